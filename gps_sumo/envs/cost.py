@@ -78,15 +78,16 @@ class CostExpansion:
 
 
 def obstacle_active(x: np.ndarray, params: CostParams) -> np.ndarray:
-    """Whether eq. 12 applies. ``x (..., dx)`` -> bool ``(...)``; always False for dx = 3."""
+    """Whether eq. 12 applies: ``x (..., dx)`` -> bool ``(...)``; always False for dx = 3."""
     x = np.asarray(x, dtype=float)
     if x.shape[-1] < DX_OBSTACLE:
         return np.zeros(x.shape[:-1], dtype=bool)
-    return (x[..., GAP] < params.gap_threshold) & (np.abs(x[..., DLAT_FRONT]) < params.lane_corridor)
+    in_lane = np.abs(x[..., DLAT_FRONT]) < params.lane_corridor
+    return (x[..., GAP] < params.gap_threshold) & in_lane
 
 
 def tracking_terms(x: np.ndarray, u: np.ndarray, params: CostParams) -> dict[str, np.ndarray]:
-    """Each term of eq. 11 and eq. 12 separately. ``x (..., dx)``, ``u (..., 2)`` -> ``(...)`` each."""
+    """Each term of eq. 11 and eq. 12: ``x (..., dx)``, ``u (..., 2)`` -> ``(...)`` each."""
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
     accel = u[..., 0] * params.accel_limit

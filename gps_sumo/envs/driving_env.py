@@ -1,0 +1,212 @@
+"""The gymnasium environment: the paper's state, action and cost on a SUMO co-simulation.
+
+* Observation ``float32 (3,)`` ``[dy, dphi, v]``, with ``obstacle=True`` ``(6,)`` adding
+  ``[gap, dv_front, dlat_front]`` (see :mod:`gps_sumo.envs.cost`), clipped to the space.
+* Action ``float32 (2,)`` in ``[-1, 1]``: ``[acceleration, steering]`` scaled by the scenario's
+  ``ego.accel_limit`` and ``ego.steer_limit``; values outside are clipped, NaN/inf are errors.
+* Cost of a step: eq. 11 (+ eq. 12 with the obstacle) of the state before the action and the
+  action, plus ``cost.collision_cost`` on a collision and ``cost.offroad_cost`` when the ego's
+  centre leaves the road, both charged once at the terminating step. ``reward = -cost``.
+* ``terminated`` on collision, leaving the road or reaching the end of the route; ``truncated``
+  after the scenario's horizon ``sim.horizon`` steps.
+* Conditions: each scenario has ``ego.conditions`` start conditions (GPS trains one controller
+  each); ``reset(options={"condition": i})`` picks one, otherwise one is drawn at random.
+  ``Mixed`` concatenates the conditions of straight, junction and roundabout.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from gps_sumo.envs.cost import tracking_terms
+from gps_sumo.envs.observation import obs_dim, observation_bounds, observe
+from gps_sumo.errors import ActionError, ConfigError
+from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
+from gps_sumo.sim.cosim import Cosimulation, EgoStart, Snapshot
+from gps_sumo.sim.sumo import SumoSimulation
+
+MIXED = ("straight", "junction", "roundabout")
+
+
+def flatten_config(config: Mapping[str, Any] | None, prefix: str = "") -> dict[str, Any]:
+    """``{"sim": {"horizon": 5}}`` or ``{"sim.horizon": 5}`` -> ``{"sim.horizon": 5}``."""
+    flat: dict[str, Any] = {}
+    for key, value in (config or {}).items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            flat.update(flatten_config(value, prefix=f"{name}."))
+        else:
+            flat[name] = value
+    return flat
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One start condition: which scenario and the base front-bumper arc length."""
+
+    scenario_index: int
+    base_s: float
+
+
+class DrivingEnv(gym.Env):
+    """Urban driving in SUMO (see the module docstring for spaces, cost and termination)."""
+
+    metadata = {"render_modes": ["human"], "render_fps": 10}
+
+    def __init__(self, scenario: str | Sequence[str] = "straight", obstacle: bool = False,
+                 config: Mapping[str, Any] | None = None, backend: str = "libsumo",
+                 render_mode: str | None = None, sumo_args: Sequence[str] | None = None) -> None:
+        if render_mode not in (None, "human"):
+            raise ConfigError(f"render_mode: unknown value '{render_mode}' (use None or 'human')")
+        names = list(MIXED) if scenario == "mixed" else (
+            [scenario] if isinstance(scenario, str) else list(scenario))
+        overrides = flatten_config(config)
+        self.specs = [load_scenario(name, overrides) for name in names]
+        self.obstacle = bool(obstacle)
+        self.render_mode = render_mode
+        self.cost_params = [spec.cost_params() for spec in self.specs]
+        low, high = observation_bounds(self.obstacle)
+        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
+        self._low, self._high = low.astype(float), high.astype(float)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self.conditions = [Condition(k, spec.ego.start_pos + i * spec.ego.condition_spacing)
+                           for k, spec in enumerate(self.specs) for i in range(spec.ego.conditions)]
+        self._backend = "traci" if render_mode == "human" else backend
+        self._sumo_args = list(sumo_args or [])
+        self._sim: SumoSimulation | None = None
+        self._cosims: list[Cosimulation | None] = [None] * len(self.specs)
+        self._active: int | None = None
+        self._last_obs = np.zeros(obs_dim(self.obstacle))
+        self._steps = 0
+        self._done = True
+        self.condition = 0
+
+    # ---- properties -------------------------------------------------------------------------
+    @property
+    def num_conditions(self) -> int:
+        """Number of distinct start conditions (over all scenarios)."""
+        return len(self.conditions)
+
+    def horizon(self, condition: int | None = None) -> int:
+        """Steps per episode of a condition's scenario (the current one by default)."""
+        cond = self.conditions[self.condition if condition is None else condition]
+        return self.specs[cond.scenario_index].sim.horizon
+
+    @property
+    def spec_of_active(self) -> ScenarioSpec:
+        """The scenario of the current episode."""
+        return self.specs[self.conditions[self.condition].scenario_index]
+
+    def cosimulation(self, scenario_index: int) -> Cosimulation:
+        """The (lazily built) co-simulation of one scenario; all share one SUMO."""
+        if self._sim is None:
+            self._sim = SumoSimulation(backend=self._backend, gui=self.render_mode == "human")
+        cosim = self._cosims[scenario_index]
+        if cosim is None:
+            cosim = Cosimulation(self.specs[scenario_index], obstacle=self.obstacle,
+                                 extra_sumo_args=self._sumo_args, sim=self._sim)
+            self._cosims[scenario_index] = cosim
+        return cosim
+
+    # ---- gymnasium API ----------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        condition = options.pop("condition", None)
+        if options:
+            raise ConfigError(f"reset options: unknown key(s) {sorted(options)} (valid: condition)")
+        if condition is None:
+            condition = int(self.np_random.integers(self.num_conditions))
+        if not 0 <= int(condition) < self.num_conditions:
+            raise ConfigError(f"reset options: condition {condition} out of range "
+                              f"[0, {self.num_conditions})")
+        self.condition = int(condition)
+        cond = self.conditions[self.condition]
+        spec = self.specs[cond.scenario_index]
+        rnd = spec.ego.randomize
+        rng = self.np_random
+        start = EgoStart(s=cond.base_s + rng.uniform(*rnd.pos),
+                         lateral=rng.uniform(*rnd.lateral),
+                         heading=rng.uniform(*rnd.heading),
+                         speed=rng.uniform(*rnd.speed))
+        sumo_seed = int(rng.integers(0, 2**31 - 1))
+        self._active = cond.scenario_index
+        snap = self.cosimulation(cond.scenario_index).reset(sumo_seed, start)
+        self._steps = 0
+        self._done = False
+        obs = observe(snap, self.obstacle)
+        self._last_obs = obs
+        info = self._info(snap, {}, 0.0, obs)
+        info.update(sumo_seed=sumo_seed, start=start)
+        return self._clip(obs), info
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self._done or self._active is None:
+            raise RuntimeError("step() called before reset() or after the episode ended")
+        u = self._validate_action(action)
+        params = self.cost_params[self._active]
+        x = self._last_obs
+        terms = {k: float(v) for k, v in tracking_terms(x, u, params).items()}
+        cost = sum(terms.values())
+        snap = self._cosims[self._active].step(u[0] * params.accel_limit,
+                                               u[1] * params.steer_limit)
+        self._steps += 1
+        collision = bool(snap.collided_with)
+        terms["collision"] = params.collision_cost if collision else 0.0
+        terms["offroad"] = params.offroad_cost if snap.offroad else 0.0
+        cost += terms["collision"] + terms["offroad"]
+        terminated = collision or snap.offroad or snap.route_end
+        truncated = not terminated and self._steps >= self.horizon()
+        self._done = terminated or truncated
+        obs = observe(snap, self.obstacle)
+        self._last_obs = obs
+        return self._clip(obs), -cost, terminated, truncated, self._info(snap, terms, cost, obs)
+
+    def render(self) -> None:
+        """With ``render_mode="human"`` SUMO runs in sumo-gui; nothing else to draw."""
+        return None
+
+    def close(self) -> None:
+        """Stop SUMO; safe to call more than once."""
+        if self._sim is not None:
+            self._sim.close()
+        self._done = True
+
+    # ---- helpers ----------------------------------------------------------------------------
+    def _validate_action(self, action: Any) -> np.ndarray:
+        try:
+            u = np.asarray(action, dtype=float).reshape(-1)
+        except (TypeError, ValueError) as exc:
+            raise ActionError(f"action: cannot be read as 2 numbers ({exc})") from exc
+        if u.shape != (2,):
+            raise ActionError(f"action: expected 2 values [accel, steer], got shape {u.shape}")
+        if not np.all(np.isfinite(u)):
+            raise ActionError(f"action: must be finite, got {u.tolist()}")
+        return np.clip(u, -1.0, 1.0)
+
+    def _clip(self, obs: np.ndarray) -> np.ndarray:
+        return np.minimum(np.maximum(obs, self._low), self._high).astype(np.float32)
+
+    def _info(self, snap: Snapshot, terms: dict[str, float], cost: float,
+              obs: np.ndarray) -> dict[str, Any]:
+        return {
+            "scenario": self.spec_of_active.name,
+            "condition": self.condition,
+            "cost": cost,
+            "cost_terms": terms,
+            "ego_state": snap.ego.copy(),
+            "s": snap.s,
+            "time": snap.time,
+            "front_vehicle": snap.front.vehicle_id,
+            "collision": bool(snap.collided_with),
+            "collided_with": snap.collided_with,
+            "offroad": snap.offroad,
+            "route_end": snap.route_end,
+            "obs_raw": obs,
+        }

@@ -1,0 +1,244 @@
+"""Training configuration: defaults, a YAML file and ``--set key=value`` merged and validated once.
+
+Layout (every key is checked; unknown keys are errors naming the key and the source)::
+
+    algo: gps | cem | sac
+    scenario: straight | junction | roundabout | mixed | PATH
+    obstacle: false
+    seed: 0
+    steps: null            # env-step budget for learning (null: the algorithm's default)
+    eval: {episodes: 2, seed: 100000}     # per condition; fixed, seeded starts
+    env: {}                # scenario.yaml overrides, dotted keys: {"sim.horizon": 40}
+    gps: {...}             # gps_sumo.gps.algorithm.GPSConfig fields + init_variance
+    cem: {...}             # gps_sumo.baselines.cem.CEMConfig fields + init_std_gain
+    sac: {...}             # SACSettings fields
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from gps_sumo.errors import ConfigError
+
+ALGOS = ("gps", "cem", "sac")
+DEFAULT_STEPS = {"gps": 1500, "cem": 3000, "sac": 100_000}
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    """Evaluation starts: ``episodes`` per condition with reset seeds ``seed, seed+1, ...``."""
+
+    episodes: int = 2
+    seed: int = 100_000
+
+
+@dataclass(frozen=True)
+class GPSSettings:
+    """GPS run settings on top of :class:`gps_sumo.gps.algorithm.GPSConfig`."""
+
+    init_variance: float = 0.1  # variance of the PD initialisation (normalised action units)
+    k_dy: float = 0.1
+    k_dphi: float = 1.0
+    k_v: float = 0.25
+
+
+@dataclass(frozen=True)
+class CEMSettings:
+    """CEM run settings on top of :class:`gps_sumo.baselines.cem.CEMConfig`."""
+
+    time_varying: bool = True  # search over (K_t, k_t) for every t (the GPS policy class)
+
+
+@dataclass(frozen=True)
+class SACSettings:
+    """stable-baselines3 SAC as the paper configured it."""
+
+    learning_rate: float = 3e-4
+    batch_size: int = 256
+    hidden: tuple[int, ...] = (256, 256)
+    buffer_size: int = 1_000_000
+    learning_starts: int = 1000
+    gamma: float = 0.99
+    train_freq: int = 1
+    eval_every: int = 2000
+    checkpoint_every: int = 10_000
+
+
+def defaults() -> dict[str, Any]:
+    """The full default configuration tree (algorithm sections included)."""
+    from gps_sumo.baselines.cem import CEMConfig
+    from gps_sumo.gps.algorithm import GPSConfig
+
+    hidden = ("eta_search", "seed")  # nested search settings keep their defaults; seed is top-level
+    gps = {f.name: getattr(GPSConfig(), f.name) for f in fields(GPSConfig) if f.name not in hidden}
+    gps.update(asdict(GPSSettings()))
+    cem = {f.name: getattr(CEMConfig(), f.name) for f in fields(CEMConfig) if f.name != "seed"}
+    cem.update(asdict(CEMSettings()))
+    sac = asdict(SACSettings())
+    sac["hidden"] = list(sac["hidden"])
+    return {
+        "algo": "gps",
+        "scenario": "straight",
+        "obstacle": False,
+        "seed": 0,
+        "steps": None,
+        "eval": asdict(EvalSettings()),
+        "env": {},
+        "gps": gps,
+        "cem": cem,
+        "sac": sac,
+    }
+
+
+def parse_set(items: Sequence[str]) -> dict[str, Any]:
+    """``["gps.kl_step=0.5", "env.sim.horizon=40"]`` -> ``{dotted key: YAML-parsed value}``."""
+    out: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise ConfigError(f"--set {item!r}: expected key=value")
+        key, raw = item.split("=", 1)
+        try:
+            out[key.strip()] = yaml.safe_load(raw)
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"--set {key}: cannot parse value {raw!r} ({exc})") from exc
+    return out
+
+
+def load_config_file(path: Path) -> dict[str, Any]:
+    """Read a YAML run configuration (a mapping)."""
+    if not path.is_file():
+        raise ConfigError(f"{path}: config file not found")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: invalid YAML ({exc})".replace("\n", " ")) from exc
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: must be a mapping of keys to values")
+    return data
+
+
+def _merge(base: dict[str, Any], update: Mapping[str, Any], source: str, prefix: str = "") -> None:
+    for key, value in update.items():
+        name = f"{prefix}{key}"
+        if key not in base:
+            valid = ", ".join(sorted(base))
+            raise ConfigError(f"{source}: unknown key '{name}' (valid: {valid})")
+        if name == "env":  # free-form: validated against scenario.yaml when the env is built
+            if not isinstance(value, Mapping):
+                raise ConfigError(f"{source}: 'env' must be a mapping of scenario keys")
+            base[key] = {**base[key], **_flatten(value)}
+        elif isinstance(base[key], dict):
+            if not isinstance(value, Mapping):
+                raise ConfigError(f"{source}: '{name}' must be a mapping")
+            _merge(base[key], value, source, prefix=f"{name}.")
+        else:
+            base[key] = value
+
+
+def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+    for key, value in tree.items():
+        if isinstance(value, Mapping):
+            flat.update(_flatten(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def _nest(dotted: Mapping[str, Any]) -> dict[str, Any]:
+    tree: dict[str, Any] = {}
+    for key, value in dotted.items():
+        head, *rest = key.split(".")
+        if head == "env":
+            tree.setdefault("env", {})[".".join(rest)] = value
+            continue
+        node = tree
+        parts = key.split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+        node[parts[-1]] = value
+    return tree
+
+
+def resolve_config(file_config: Mapping[str, Any] | None = None,
+                   overrides: Mapping[str, Any] | None = None, *,
+                   file_name: str = "config file") -> dict[str, Any]:
+    """Defaults <- file <- overrides (dotted keys), validated; returns the resolved tree."""
+    config = copy.deepcopy(defaults())
+    if file_config:
+        _merge(config, file_config, file_name)
+    if overrides:
+        _merge(config, _nest(overrides), "--set/flags")
+    validate(config)
+    if config["steps"] is None:
+        config["steps"] = DEFAULT_STEPS[config["algo"]]
+    return config
+
+
+def _typed(section: str, cls: type, values: Mapping[str, Any]) -> Any:
+    try:
+        return cls(**values)
+    except TypeError as exc:
+        raise ConfigError(f"{section}: {exc}") from exc
+
+
+def validate(config: Mapping[str, Any]) -> None:
+    """Check types and ranges of the top-level keys and build each algorithm's typed config."""
+    if config["algo"] not in ALGOS:
+        raise ConfigError(f"algo: unknown algorithm '{config['algo']}' (valid: {', '.join(ALGOS)})")
+    for key in ("seed",):
+        if not isinstance(config[key], int) or isinstance(config[key], bool) or config[key] < 0:
+            raise ConfigError(f"{key}: must be a non-negative integer, got {config[key]!r}")
+    steps = config["steps"]
+    if steps is not None and (not isinstance(steps, int) or isinstance(steps, bool) or steps < 1):
+        raise ConfigError(f"steps: must be a positive integer, got {steps!r}")
+    if not isinstance(config["obstacle"], bool):
+        raise ConfigError(f"obstacle: must be true or false, got {config['obstacle']!r}")
+    if not isinstance(config["scenario"], str | Path):
+        raise ConfigError(f"scenario: must be a name or a path, got {config['scenario']!r}")
+    ev = config["eval"]
+    for key in ("episodes", "seed"):
+        lowest = int(key == "episodes")
+        if not isinstance(ev[key], int) or isinstance(ev[key], bool) or ev[key] < lowest:
+            raise ConfigError(f"eval.{key}: must be an integer >= {int(key == 'episodes')}")
+    gps_config(config)
+    cem_config(config)
+    sac_settings(config)
+
+
+def gps_config(config: Mapping[str, Any]) -> tuple[Any, GPSSettings]:
+    """``(GPSConfig, GPSSettings)`` from the resolved tree (seeded by ``seed``)."""
+    from gps_sumo.gps.algorithm import GPSConfig
+
+    own = {f.name for f in fields(GPSSettings)}
+    section = dict(config["gps"])
+    settings = _typed("gps", GPSSettings, {k: section.pop(k) for k in own})
+    section["seed"] = config["seed"]
+    return _typed("gps", GPSConfig, section), settings
+
+
+def cem_config(config: Mapping[str, Any]) -> tuple[Any, CEMSettings]:
+    """``(CEMConfig, CEMSettings)`` from the resolved tree (seeded by ``seed``)."""
+    from gps_sumo.baselines.cem import CEMConfig
+
+    own = {f.name for f in fields(CEMSettings)}
+    section = dict(config["cem"])
+    settings = _typed("cem", CEMSettings, {k: section.pop(k) for k in own})
+    section["seed"] = config["seed"]
+    return _typed("cem", CEMConfig, section), settings
+
+
+def sac_settings(config: Mapping[str, Any]) -> SACSettings:
+    """:class:`SACSettings` from the resolved tree."""
+    section = dict(config["sac"])
+    section["hidden"] = tuple(section["hidden"])
+    settings = _typed("sac", SACSettings, section)
+    if settings.learning_rate <= 0 or settings.batch_size < 1 or settings.eval_every < 1:
+        raise ConfigError("sac: learning_rate, batch_size and eval_every must be positive")
+    return settings

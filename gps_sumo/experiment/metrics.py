@@ -1,0 +1,189 @@
+"""``metrics.csv``: one row per evaluation, fixed header, append-only, safe to resume.
+
+The header must contain :data:`REQUIRED_COLUMNS` (``env_steps, cost_mean, cost_std, wall_s``);
+algorithms add their own columns after them. Every row is flushed when written, so a crash
+loses at most the row being written; an incomplete last line (no newline) is dropped when the
+file is reopened for appending, and ignored by :func:`read_metrics` if it does not parse.
+Values are written with ``repr`` (exact float round-trip); ``nan``/``inf`` are allowed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from types import TracebackType
+
+import numpy as np
+
+from gps_sumo.errors import GpsSumoError
+from gps_sumo.experiment.run_folder import atomic_write_bytes
+
+__all__ = ["METRICS_FILE", "REQUIRED_COLUMNS", "MetricsWriter", "read_metrics"]
+
+METRICS_FILE = "metrics.csv"
+REQUIRED_COLUMNS: tuple[str, ...] = ("env_steps", "cost_mean", "cost_std", "wall_s")
+
+
+def _format(value: float | int) -> str:
+    if isinstance(value, bool):
+        return str(int(value))
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    v = float(value)
+    if math.isnan(v):
+        return "nan"
+    return repr(v)
+
+
+def _split_complete(text: str) -> tuple[str, str]:
+    """``text`` -> (complete lines incl. final newline, trailing partial line)."""
+    cut = text.rfind("\n") + 1
+    return text[:cut], text[cut:]
+
+
+class MetricsWriter:
+    """Append rows to ``path`` (a ``metrics.csv``) with the header ``columns``.
+
+    If ``path`` exists and is non-empty, its header must equal ``columns`` (resume); rows are
+    then appended after the existing ones. Use as a context manager or call :meth:`close`.
+    """
+
+    def __init__(self, path: Path, columns: list[str]) -> None:
+        self.path = Path(path)
+        self.columns = list(columns)
+        missing = [c for c in REQUIRED_COLUMNS if c not in self.columns]
+        if missing:
+            raise ValueError(f"metrics columns must include {missing}")
+        if len(set(self.columns)) != len(self.columns):
+            raise ValueError(f"metrics columns must be unique, got {self.columns}")
+        if any(("," in c) or ('"' in c) or not c for c in self.columns):
+            raise ValueError(f"metrics column names must be non-empty, without commas: {columns}")
+        self._file: io.TextIOWrapper | None = None
+        if self.path.exists() and self.path.stat().st_size > 0:
+            self._validate_existing()
+        else:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write_bytes(self.path, (",".join(self.columns) + "\n").encode("utf-8"))
+        self._open()
+
+    def _validate_existing(self) -> None:
+        text = self.path.read_text(encoding="utf-8")
+        complete, partial = _split_complete(text)
+        header = complete.split("\n", 1)[0] if complete else partial
+        found = header.strip().split(",")
+        if found != self.columns:
+            raise GpsSumoError(
+                f"{self.path}: header {','.join(found)!r} does not match the expected "
+                f"{','.join(self.columns)!r} (resuming with a different algorithm or config?)"
+            )
+        if not complete:  # header written without its newline
+            atomic_write_bytes(self.path, (header.strip() + "\n").encode("utf-8"))
+        elif partial:  # a crash mid-row: drop the incomplete line before appending
+            atomic_write_bytes(self.path, complete.encode("utf-8"))
+
+    def _open(self) -> None:
+        self._file = self.path.open("a", encoding="utf-8", newline="")
+
+    def write(self, row: Mapping[str, float | int]) -> None:
+        """Append one row; ``row`` must have exactly the writer's columns as keys."""
+        if self._file is None:
+            raise ValueError(f"{self.path}: MetricsWriter is closed")
+        keys = set(row)
+        if keys != set(self.columns):
+            missing = [c for c in self.columns if c not in keys]
+            extra = sorted(keys - set(self.columns))
+            raise ValueError(f"metrics row: missing columns {missing}, unknown columns {extra}")
+        self._file.write(",".join(_format(row[c]) for c in self.columns) + "\n")
+        self._file.flush()
+
+    def truncate_after(self, env_steps: float) -> int:
+        """Drop rows with ``env_steps`` greater than the given value (resume from a checkpoint).
+
+        Returns the number of rows dropped. The file is rewritten atomically.
+        """
+        self.close()
+        data = read_metrics(self.path)
+        keep = data["env_steps"] <= env_steps
+        n_drop = int((~keep).sum())
+        if n_drop:
+            complete, _ = _split_complete(self.path.read_text(encoding="utf-8"))
+            lines = complete.splitlines()
+            rows = [ln for ln in lines[1:] if ln.strip()]
+            if len(rows) != keep.size:  # pragma: no cover - read_metrics parsed the same lines
+                raise GpsSumoError(f"{self.path}: changed while truncating")
+            kept = [ln for ln, k in zip(rows, keep, strict=True) if k]
+            atomic_write_bytes(self.path, ("\n".join([lines[0], *kept]) + "\n").encode("utf-8"))
+        self._open()
+        return n_drop
+
+    def close(self) -> None:
+        """Close the file (idempotent)."""
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+    def __enter__(self) -> MetricsWriter:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+def read_metrics(path: Path) -> dict[str, np.ndarray]:
+    """Column arrays of a ``metrics.csv``: ``{column: (n_rows,) float64}``.
+
+    GpsSumoError if the file is missing, empty, lacks a required column, or has a row with the
+    wrong number of fields or a non-numeric value (the message names the line).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise GpsSumoError(f"{path}: metrics file not found")
+    text = path.read_text(encoding="utf-8")
+    complete, partial = _split_complete(text)
+    lines = complete.splitlines()
+    partial_is_header = not lines
+    if partial_is_header:
+        lines = [partial] if partial.strip() else []
+        partial = ""
+    if not lines or not lines[0].strip():
+        raise GpsSumoError(f"{path}: empty metrics file (no header)")
+    columns = next(csv.reader([lines[0]]))
+    columns = [c.strip() for c in columns]
+    missing = [c for c in REQUIRED_COLUMNS if c not in columns]
+    if missing:
+        raise GpsSumoError(f"{path}: header lacks required column(s) {', '.join(missing)}")
+    rows: list[list[float]] = []
+
+    def parse(lineno: int, line: str) -> list[float]:
+        fields = line.split(",")
+        if len(fields) != len(columns):
+            raise GpsSumoError(
+                f"{path} line {lineno}: expected {len(columns)} fields, got {len(fields)}"
+            )
+        out = []
+        for col, field in zip(columns, fields, strict=True):
+            try:
+                out.append(float(field))
+            except ValueError:
+                raise GpsSumoError(
+                    f"{path} line {lineno}, column {col}: not a number {field!r}"
+                ) from None
+        return out
+
+    for i, line in enumerate(lines[1:], start=2):
+        if line.strip():
+            rows.append(parse(i, line))
+    if partial.strip():  # a row being written right now: keep it only if it is complete
+        with contextlib.suppress(GpsSumoError):
+            rows.append(parse(len(lines) + 1, partial))
+    arr = np.array(rows, dtype=float).reshape(len(rows), len(columns))
+    return {c: arr[:, j].copy() for j, c in enumerate(columns)}

@@ -1,0 +1,144 @@
+"""Episodes through a gymnasium driving env, fixed-length GPS batches, and evaluation.
+
+Works with any env whose ``reset`` takes ``options={"condition": i}`` and whose ``info`` carries
+``obs_raw`` (the unclipped observation), ``collision``, ``offroad`` and ``route_end``, i.e.
+:class:`gps_sumo.envs.driving_env.DrivingEnv`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from gps_sumo.envs.cost import CostParams, step_cost
+from gps_sumo.gps.samples import SampleBatch
+
+ActFn = Callable[[int, np.ndarray], np.ndarray]  # (t, x (dx,)) -> u (du,)
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One episode: ``X (n+1, dx)`` raw observations, ``U (n, du)`` applied (clipped) actions,
+    ``costs (n,)`` as charged by the env (penalties included)."""
+
+    condition: int
+    seed: int
+    X: np.ndarray
+    U: np.ndarray
+    costs: np.ndarray
+    collision: bool
+    offroad: bool
+    route_end: bool
+
+    @property
+    def steps(self) -> int:
+        """Environment steps taken."""
+        return len(self.U)
+
+    @property
+    def total_cost(self) -> float:
+        """Undiscounted episode cost."""
+        return float(np.sum(self.costs))
+
+    @property
+    def success(self) -> bool:
+        """Finished (horizon or route end) without a collision or leaving the road."""
+        return not (self.collision or self.offroad)
+
+
+def episode_seed(*keys: int) -> int:
+    """A reset seed derived from integer keys (run seed, iteration, condition, sample)."""
+    return int(np.random.SeedSequence([int(k) for k in keys]).generate_state(1)[0])
+
+
+def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
+    """Reset on ``condition`` with ``seed`` and run ``act`` until the episode ends."""
+    _, info = env.reset(seed=seed, options={"condition": condition})
+    xs = [np.asarray(info["obs_raw"], dtype=float)]
+    us, costs = [], []
+    t = 0
+    while True:
+        u = np.clip(np.asarray(act(t, xs[-1]), dtype=float), -1.0, 1.0)
+        _, reward, terminated, truncated, info = env.step(u)
+        us.append(u)
+        costs.append(-float(reward))
+        xs.append(np.asarray(info["obs_raw"], dtype=float))
+        t += 1
+        if terminated or truncated:
+            break
+    return Episode(condition, seed, np.array(xs), np.array(us), np.array(costs),
+                   bool(info["collision"]), bool(info["offroad"]), bool(info["route_end"]))
+
+
+def to_sample_batch(episodes: Sequence[Episode], T: int, params: CostParams) -> SampleBatch:
+    """Stack episodes into a fixed-length batch ``X (N, T+1, dx)``, ``U (N, T, du)``.
+
+    An episode that ended before ``T`` steps is padded: the terminal state is held, the action is
+    zero and each padded step is charged the tracking cost of the held state (the penalty of the
+    terminating step was charged once already). ``terminated_at`` records the real length.
+    """
+    N = len(episodes)
+    dx = episodes[0].X.shape[1]
+    du = episodes[0].U.shape[1]
+    X = np.zeros((N, T + 1, dx))
+    U = np.zeros((N, T, du))
+    C = np.zeros((N, T))
+    ends = np.zeros(N, dtype=int)
+    for i, ep in enumerate(episodes):
+        n = min(ep.steps, T)
+        X[i, : n + 1] = ep.X[: n + 1]
+        U[i, :n] = ep.U[:n]
+        C[i, :n] = ep.costs[:n]
+        if n < T:
+            X[i, n + 1:] = ep.X[n]
+            C[i, n:] = step_cost(np.broadcast_to(ep.X[n], (T - n, dx)), np.zeros((T - n, du)),
+                                 params)
+        ends[i] = n
+    return SampleBatch(X=X, U=U, costs=C, terminated_at=ends)
+
+
+@dataclass(frozen=True)
+class EvalSummary:
+    """Evaluation over fixed starts: episode-cost mean/std and outcome rates."""
+
+    cost_mean: float
+    cost_std: float
+    success_rate: float
+    collision_rate: float
+    offroad_rate: float
+    episodes: int
+    per_condition_cost: tuple[float, ...]
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary."""
+        return {
+            "cost_mean": self.cost_mean, "cost_std": self.cost_std,
+            "success_rate": self.success_rate, "collision_rate": self.collision_rate,
+            "offroad_rate": self.offroad_rate, "episodes": self.episodes,
+            "per_condition_cost": list(self.per_condition_cost),
+        }
+
+
+def evaluation_starts(num_conditions: int, episodes: int, seed: int) -> list[tuple[int, int]]:
+    """``[(condition, reset seed), ...]``: ``episodes`` fixed starts per condition."""
+    return [(c, episode_seed(seed, c, k)) for c in range(num_conditions) for k in range(episodes)]
+
+
+def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[int, int]]
+             ) -> tuple[EvalSummary, list[Episode]]:
+    """Run ``act_for(condition)`` from each start; summarise episode costs and outcomes."""
+    episodes = [run_episode(env, act_for(c), c, s) for c, s in starts]
+    costs = np.array([ep.total_cost for ep in episodes])
+    conds = sorted({c for c, _ in starts})
+    per_cond = tuple(float(np.mean([ep.total_cost for ep in episodes if ep.condition == c]))
+                     for c in conds)
+    summary = EvalSummary(
+        cost_mean=float(np.mean(costs)), cost_std=float(np.std(costs)),
+        success_rate=float(np.mean([ep.success for ep in episodes])),
+        collision_rate=float(np.mean([ep.collision for ep in episodes])),
+        offroad_rate=float(np.mean([ep.offroad for ep in episodes])),
+        episodes=len(episodes), per_condition_cost=per_cond)
+    return summary, episodes

@@ -1,0 +1,166 @@
+"""Run folders (rl-zoo / CleanRL style): one NEW folder per (scenario, algorithm, seed) run.
+
+Layout, a contract other tools rely on::
+
+    <out_root>/<scenario>[-obstacle]/<algo>/seed<seed>-<YYYYmmdd-HHMMSS>[-<n>]/
+        config.yaml     fully resolved config (yaml.safe_dump, sorted keys)
+        command.txt     the exact command (shlex-joined argv)
+        metrics.csv     see :mod:`gps_sumo.experiment.metrics`
+        ...             checkpoints written with :func:`atomic_pickle`
+
+A folder is a run folder iff it contains ``config.yaml``. Folders are never reused or
+overwritten: a name clash (two runs started in the same second) appends ``-1``, ``-2``, ...
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as _dt
+import os
+import pickle
+import shlex
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from gps_sumo.errors import ConfigError, GpsSumoError
+
+__all__ = [
+    "COMMAND_FILE",
+    "CONFIG_FILE",
+    "atomic_pickle",
+    "atomic_write_bytes",
+    "create_run_folder",
+    "load_pickle",
+    "load_run_config",
+    "run_folder_name",
+    "write_run_files",
+]
+
+CONFIG_FILE = "config.yaml"
+COMMAND_FILE = "command.txt"
+_MAX_SUFFIX = 10_000
+
+
+def _check_name(key: str, value: str) -> str:
+    if (
+        not isinstance(value, str)
+        or not value
+        or value in (".", "..")
+        or any(c in value for c in ("/", "\\", os.sep))
+    ):
+        raise ConfigError(f"{key}: must be a non-empty name without path separators, got {value!r}")
+    return value
+
+
+def run_folder_name(
+    scenario: str, algo: str, seed: int, obstacle: bool, now: _dt.datetime | None = None
+) -> Path:
+    """Relative path ``<scenario>[-obstacle]/<algo>/seed<seed>-<YYYYmmdd-HHMMSS>`` (no suffix)."""
+    _check_name("scenario", scenario)
+    _check_name("algo", algo)
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
+        raise ConfigError(f"seed: must be an integer, got {seed!r}")
+    stamp = (now or _dt.datetime.now()).strftime("%Y%m%d-%H%M%S")
+    scen_dir = f"{scenario}-obstacle" if obstacle else scenario
+    return Path(scen_dir) / algo / f"seed{int(seed)}-{stamp}"
+
+
+def create_run_folder(out_root: Path, scenario: str, algo: str, seed: int, obstacle: bool) -> Path:
+    """Create and return a NEW run folder under ``out_root``; never reuses an existing one."""
+    base = Path(out_root) / run_folder_name(scenario, algo, seed, obstacle)
+    for n in range(_MAX_SUFFIX):
+        candidate = base if n == 0 else base.with_name(f"{base.name}-{n}")
+        try:
+            os.makedirs(candidate, exist_ok=False)
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            raise GpsSumoError(f"{candidate}: cannot create run folder ({exc.strerror})") from None
+        return candidate
+    raise GpsSumoError(f"{base}: more than {_MAX_SUFFIX} run folders with this name")
+
+
+def _plain(value: Any, key: str) -> Any:
+    """Config value -> YAML-safe plain data (Path -> str, tuple -> list, numpy -> Python)."""
+    if isinstance(value, np.generic):  # before float: np.float64 subclasses float
+        return value.item()
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v, f"{key}.{k}" if key else str(k)) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v, f"{key}[{i}]") for i, v in enumerate(value)]
+    raise TypeError(f"config key {key!r}: cannot write a {type(value).__name__} to YAML")
+
+
+def write_run_files(run_dir: Path, config: Mapping[str, Any], argv: list[str]) -> None:
+    """Write ``config.yaml`` (resolved config, sorted keys) and ``command.txt`` into ``run_dir``."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise GpsSumoError(f"{run_dir}: run folder does not exist")
+    text = yaml.safe_dump(_plain(dict(config), ""), sort_keys=True, default_flow_style=False)
+    atomic_write_bytes(run_dir / CONFIG_FILE, text.encode("utf-8"))
+    atomic_write_bytes(run_dir / COMMAND_FILE, (shlex.join(argv) + "\n").encode("utf-8"))
+
+
+def load_run_config(run_dir: Path) -> dict[str, Any]:
+    """The ``config.yaml`` of a run folder as a dict; GpsSumoError if it is not a run folder."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise GpsSumoError(f"{run_dir}: run folder does not exist")
+    path = run_dir / CONFIG_FILE
+    if not path.is_file():
+        raise GpsSumoError(f"{run_dir}: not a run folder (no {CONFIG_FILE})")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as exc:
+        raise GpsSumoError(f"{path}: invalid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(data, dict):
+        raise GpsSumoError(f"{path}: must be a mapping of config keys, got {type(data).__name__}")
+    return data
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` via a temp file in the same folder + ``os.replace``.
+
+    Readers see either the old file or the complete new one, never a partial write.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_pickle(path: Path, obj: Any) -> None:
+    """Pickle ``obj`` (highest protocol) to ``path`` atomically; for checkpoints."""
+    atomic_write_bytes(path, pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL))
+
+
+def load_pickle(path: Path) -> Any:
+    """Load a checkpoint written by :func:`atomic_pickle`. Only load files you trust."""
+    path = Path(path)
+    if not path.is_file():
+        raise GpsSumoError(f"{path}: checkpoint not found")
+    try:
+        with path.open("rb") as f:
+            return pickle.load(f)
+    except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError) as exc:
+        why = f"{type(exc).__name__}: {exc}"
+        raise GpsSumoError(f"{path}: not a readable checkpoint ({why})") from None

@@ -1,0 +1,289 @@
+"""The GPS outer loop (trajectory-optimisation variant): fit dynamics, adapt the step, solve for
+eta, emit new linear-Gaussian policies; one :class:`GPS` per training run, checkpointable."""
+
+from __future__ import annotations
+
+import pickle
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from gps_sumo.errors import ConfigError
+from gps_sumo.gps.dynamics import LinearGaussianDynamics, fit_dynamics
+from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
+from gps_sumo.gps.policy import LinearGaussianPolicy
+from gps_sumo.gps.samples import CostFunction, SampleBatch
+from gps_sumo.gps.step_adjust import laplace_step_adjust
+from gps_sumo.gps.traj_opt import (
+    CostQuadratic,
+    EtaSearchConfig,
+    expected_cost,
+    optimize_eta,
+    quadratize_cost,
+)
+
+STATE_VERSION = 1
+
+
+@dataclass(frozen=True)
+class GPSConfig:
+    """GPS hyper-parameters. ``epsilon = kl_step * step_mult * T`` (kl_step is per time step).
+
+    ``step_actual``: "laplace" (cbfinn: the sampled policy's cost under the new fit) or "mc"
+    (the mean charged cost of the batches, which includes penalties outside ``cost_fn``).
+    """
+
+    kl_step: float = 0.2
+    init_eta: float = 1.0
+    init_step_mult: float = 1.0
+    min_step_mult: float = 0.01
+    max_step_mult: float = 10.0
+    samples_per_condition: int = 4
+    use_prior: bool = True
+    gmm_max_clusters: int = 20
+    gmm_min_samples_per_cluster: int = 40
+    max_prior_samples: int = 20
+    prior_strength: float = 1.0
+    gmm_reg_covar: float = 1e-6
+    gmm_max_iter: int = 100
+    dyn_reg: float = 1e-6
+    x0_var_floor: float = 1e-6
+    step_actual: Literal["laplace", "mc"] = "laplace"
+    eta_search: EtaSearchConfig = field(default_factory=EtaSearchConfig)
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        positive = (
+            "kl_step",
+            "init_eta",
+            "init_step_mult",
+            "min_step_mult",
+            "prior_strength",
+            "gmm_reg_covar",
+            "dyn_reg",
+            "x0_var_floor",
+        )
+        for name in positive:
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0):
+                raise ConfigError(f"gps.{name}: must be a positive number, got {value!r}")
+        if self.max_step_mult < self.min_step_mult:
+            raise ConfigError("gps.max_step_mult: must be >= min_step_mult")
+        for name in (
+            "samples_per_condition",
+            "gmm_max_clusters",
+            "gmm_min_samples_per_cluster",
+            "max_prior_samples",
+            "gmm_max_iter",
+        ):
+            if int(getattr(self, name)) < 1:
+                raise ConfigError(f"gps.{name}: must be >= 1, got {getattr(self, name)!r}")
+        if self.step_actual not in ("laplace", "mc"):
+            raise ConfigError(f"gps.step_actual: 'laplace' or 'mc', got {self.step_actual!r}")
+
+    def prior_config(self) -> GMMPriorConfig:
+        return GMMPriorConfig(
+            max_clusters=self.gmm_max_clusters,
+            min_samples_per_cluster=self.gmm_min_samples_per_cluster,
+            max_samples=self.max_prior_samples,
+            strength=self.prior_strength,
+            reg_covar=self.gmm_reg_covar,
+            max_iter=self.gmm_max_iter,
+            seed=self.seed,
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class ConditionState:
+    """Per-condition state between iterations: ``policy`` is the one to sample next;
+    ``sampled_policy``, ``dynamics``, ``cost`` and ``mc_cost`` describe the last batch."""
+
+    policy: LinearGaussianPolicy
+    eta: float
+    step_mult: float
+    sampled_policy: LinearGaussianPolicy | None = None
+    dynamics: LinearGaussianDynamics | None = None
+    cost: CostQuadratic | None = None
+    mc_cost: float | None = None
+
+
+@dataclass(frozen=True)
+class ConditionLog:
+    """One condition of one iteration. Costs are expected totals over T steps: ``sampled_cost``
+    (Laplace, the policy that produced the batch, under the new fit), ``predicted_cost`` (the new
+    policy under the new fit), ``mc_cost`` (mean charged cost of the batch); ``predicted_impr`` /
+    ``actual_impr`` are those of the step adaptation (NaN on the first iteration)."""
+
+    condition: int
+    kl: float
+    epsilon: float
+    eta: float
+    eta_iterations: int
+    eta_converged: bool
+    step_mult: float
+    sampled_cost: float
+    predicted_cost: float
+    mc_cost: float
+    predicted_impr: float
+    actual_impr: float
+    fit_seconds: float
+    opt_seconds: float
+
+
+@dataclass(frozen=True)
+class IterationLog:
+    """Index of the iteration (0-based) and one :class:`ConditionLog` per condition."""
+
+    iteration: int
+    conditions: tuple[ConditionLog, ...]
+
+
+class GPS:
+    """Guided Policy Search with linear-Gaussian controllers, one per condition."""
+
+    def __init__(
+        self,
+        config: GPSConfig,
+        conditions: int,
+        init_policies: list[LinearGaussianPolicy],
+        cost_fn: CostFunction,
+    ) -> None:
+        if conditions < 1 or len(init_policies) != conditions:
+            raise ConfigError(
+                f"GPS: need one initial policy per condition ({conditions}), "
+                f"got {len(init_policies)}"
+            )
+        self.config = config
+        self.conditions = conditions
+        self.cost_fn = cost_fn
+        self.iteration_count = 0
+        self._states = [
+            ConditionState(policy=p, eta=config.init_eta, step_mult=config.init_step_mult)
+            for p in init_policies
+        ]
+        self._priors = [GMMPrior(config.prior_config()) for _ in range(conditions)]
+
+    @property
+    def policies(self) -> list[LinearGaussianPolicy]:
+        """The policies to sample in the next iteration, one per condition."""
+        return [s.policy for s in self._states]
+
+    @property
+    def states(self) -> tuple[ConditionState, ...]:
+        return tuple(self._states)
+
+    def iteration(self, samples: list[SampleBatch]) -> IterationLog:
+        """One GPS iteration from one batch per condition, sampled with :attr:`policies`."""
+        if len(samples) != self.conditions:
+            raise ConfigError(f"GPS.iteration: need {self.conditions} batches, got {len(samples)}")
+        logs = [self._condition_iteration(m, batch) for m, batch in enumerate(samples)]
+        log = IterationLog(iteration=self.iteration_count, conditions=tuple(logs))
+        self.iteration_count += 1
+        return log
+
+    def _condition_iteration(self, m: int, batch: SampleBatch) -> ConditionLog:
+        cfg = self.config
+        state = self._states[m]
+        pol = state.policy
+        if (batch.T, batch.dx, batch.du) != (pol.T, pol.dx, pol.du):
+            raise ConfigError(
+                f"GPS.iteration: condition {m} batch has (T, dx, du) = "
+                f"{(batch.T, batch.dx, batch.du)}, policy has {(pol.T, pol.dx, pol.du)}"
+            )
+        t0 = time.perf_counter()
+        prior = self._priors[m] if cfg.use_prior else None
+        if prior is not None:
+            prior.update(batch.X, batch.U)
+        dyn = fit_dynamics(batch, prior, reg=cfg.dyn_reg, x0_var_floor=cfg.x0_var_floor)
+        cost = quadratize_cost(batch, self.cost_fn)
+        mc = batch.mean_cost()
+        t1 = time.perf_counter()
+        step_mult = state.step_mult
+        pred_impr = act_impr = float("nan")
+        if (
+            state.dynamics is not None
+            and state.sampled_policy is not None
+            and state.cost is not None
+        ):
+            adj = laplace_step_adjust(
+                step_mult,
+                state.sampled_policy,
+                pol,
+                state.dynamics,
+                state.cost,
+                dyn,
+                cost,
+                actual_cost=mc if cfg.step_actual == "mc" else None,
+                prev_actual_cost=state.mc_cost if cfg.step_actual == "mc" else None,
+                min_step_mult=cfg.min_step_mult,
+                max_step_mult=cfg.max_step_mult,
+            )
+            step_mult, pred_impr, act_impr = adj.step_mult, adj.predicted_impr, adj.actual_impr
+        epsilon = cfg.kl_step * step_mult * pol.T
+        res = optimize_eta(dyn, cost, pol, epsilon, state.eta, cfg.eta_search)
+        t2 = time.perf_counter()
+        self._states[m] = ConditionState(
+            policy=res.policy,
+            eta=res.eta,
+            step_mult=step_mult,
+            sampled_policy=pol,
+            dynamics=dyn,
+            cost=cost,
+            mc_cost=mc,
+        )
+        return ConditionLog(
+            condition=m,
+            kl=res.kl,
+            epsilon=epsilon,
+            eta=res.eta,
+            eta_iterations=res.iterations,
+            eta_converged=res.converged,
+            step_mult=step_mult,
+            sampled_cost=expected_cost(pol, dyn, cost),
+            predicted_cost=expected_cost(res.policy, dyn, cost),
+            mc_cost=mc,
+            predicted_impr=pred_impr,
+            actual_impr=act_impr,
+            fit_seconds=t1 - t0,
+            opt_seconds=t2 - t1,
+        )
+
+    # -- checkpoints -----------------------------------------------------------------------------
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything needed to resume (config, per-condition states, GMM priors with their
+        sklearn models); the cost function is not included."""
+        return {
+            "version": STATE_VERSION,
+            "config": self.config,
+            "conditions": self.conditions,
+            "iteration_count": self.iteration_count,
+            "states": list(self._states),
+            "priors": list(self._priors),
+        }
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any], cost_fn: CostFunction) -> GPS:
+        """Inverse of :meth:`state_dict` (pass the same ``cost_fn``)."""
+        if state.get("version") != STATE_VERSION:
+            raise ConfigError(f"GPS checkpoint: unsupported version {state.get('version')!r}")
+        states = state["states"]
+        obj = cls(state["config"], state["conditions"], [s.policy for s in states], cost_fn)
+        obj._states = list(states)
+        obj._priors = list(state["priors"])
+        obj.iteration_count = int(state["iteration_count"])
+        return obj
+
+    def save(self, path: str | Path) -> None:
+        """Pickle (protocol 5) :meth:`state_dict` to ``path``."""
+        with open(path, "wb") as fh:
+            pickle.dump(self.state_dict(), fh, protocol=5)
+
+    @classmethod
+    def load(cls, path: str | Path, cost_fn: CostFunction) -> GPS:
+        """Load a checkpoint written by :meth:`save` (trusted files only: it is a pickle)."""
+        with open(path, "rb") as fh:
+            return cls.from_state(pickle.load(fh), cost_fn)

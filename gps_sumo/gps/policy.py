@@ -1,0 +1,155 @@
+"""Time-varying linear-Gaussian policy ``u_t ~ N(K_t x_t + k_t, cov_t)`` and PD initialisation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import cholesky, solve_triangular
+
+from gps_sumo.errors import ConfigError
+
+
+@dataclass(frozen=True, eq=False)
+class LinearGaussianPolicy:
+    """``K: (T, du, dx)``, ``k: (T, du)``, ``cov: (T, du, du)`` (symmetric positive definite).
+
+    ``chol: (T, du, du)`` lower Cholesky factors and ``inv_cov: (T, du, du)`` are cached.
+    """
+
+    K: np.ndarray
+    k: np.ndarray
+    cov: np.ndarray
+    chol: np.ndarray = field(init=False, repr=False, compare=False)
+    inv_cov: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        K = np.array(self.K, dtype=float)
+        k = np.array(self.k, dtype=float)
+        cov = np.array(self.cov, dtype=float)
+        if (
+            K.ndim != 3
+            or k.shape != K.shape[:2]
+            or cov.shape != (K.shape[0], K.shape[1], K.shape[1])
+        ):
+            raise ConfigError(
+                f"LinearGaussianPolicy: need K (T,du,dx), k (T,du), cov (T,du,du); "
+                f"got {K.shape}, {k.shape}, {cov.shape}"
+            )
+        if not (np.all(np.isfinite(K)) and np.all(np.isfinite(k)) and np.all(np.isfinite(cov))):
+            raise ConfigError("LinearGaussianPolicy: K, k and cov must be finite")
+        cov = 0.5 * (cov + np.swapaxes(cov, 1, 2))
+        T, du = k.shape
+        chol = np.empty_like(cov)
+        inv_cov = np.empty_like(cov)
+        eye = np.eye(du)
+        for t in range(T):
+            try:
+                chol[t] = cholesky(cov[t], lower=True)
+            except np.linalg.LinAlgError as exc:
+                raise ConfigError(
+                    f"LinearGaussianPolicy: cov[{t}] is not positive definite"
+                ) from exc
+            linv = solve_triangular(chol[t], eye, lower=True)
+            inv_cov[t] = linv.T @ linv
+        for name, value in (("K", K), ("k", k), ("cov", cov), ("chol", chol), ("inv_cov", inv_cov)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @property
+    def T(self) -> int:  # noqa: N802
+        return self.K.shape[0]
+
+    @property
+    def du(self) -> int:
+        return self.K.shape[1]
+
+    @property
+    def dx(self) -> int:
+        return self.K.shape[2]
+
+    def mean_action(self, t: int, x: np.ndarray) -> np.ndarray:
+        """Mean action ``(du,)`` at step t for state ``x (dx,)``."""
+        return self.K[t] @ np.asarray(x, dtype=float) + self.k[t]
+
+    def act(self, t: int, x: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
+        """Action ``(du,)``: mean plus ``chol_t @ noise`` for standard-normal ``noise (du,)``."""
+        u = self.mean_action(t, x)
+        if noise is not None:
+            u = u + self.chol[t] @ np.asarray(noise, dtype=float)
+        return u
+
+    def sample_noise(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """Standard-normal noise ``(n, T, du)`` for :meth:`act`."""
+        return rng.standard_normal((n, self.T, self.du))
+
+    def log_prob(self, t: int, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """``log pi_t(u|x)`` for ``x (..., dx)``, ``u (..., du)`` -> ``(...)``."""
+        x = np.asarray(x, dtype=float)
+        u = np.asarray(u, dtype=float)
+        r = u - (x @ self.K[t].T + self.k[t])
+        z = solve_triangular(self.chol[t], r.reshape(-1, self.du).T, lower=True).T
+        logdet = 2.0 * np.sum(np.log(np.diag(self.chol[t])))
+        lp = -0.5 * np.sum(z**2, axis=-1) - 0.5 * logdet - 0.5 * self.du * np.log(2 * np.pi)
+        return lp.reshape(r.shape[:-1])
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """Arrays for ``np.savez``: keys ``K``, ``k``, ``cov``."""
+        return {"K": np.array(self.K), "k": np.array(self.k), "cov": np.array(self.cov)}
+
+    @classmethod
+    def from_arrays(cls, arrays: dict[str, np.ndarray]) -> LinearGaussianPolicy:
+        """Inverse of :meth:`to_arrays` (also accepts an ``np.load`` result)."""
+        return cls(
+            K=np.asarray(arrays["K"]), k=np.asarray(arrays["k"]), cov=np.asarray(arrays["cov"])
+        )
+
+
+def pd_init(
+    T: int, dx: int, du: int, gains: np.ndarray, variance: float, x_target: np.ndarray | None = None
+) -> LinearGaussianPolicy:
+    """PD-style initial policy ``u = -gains (x - x_target)`` with isotropic ``variance`` (du noise).
+
+    ``gains: (du, dx)``, ``x_target: (dx,)`` (zeros if None). The paper initialises GPS with a PD
+    controller of *large* variance so the first samples explore; the variance is in action units.
+    """
+    gains = np.asarray(gains, dtype=float)
+    if gains.shape != (du, dx):
+        raise ConfigError(f"pd_init: gains must be ({du}, {dx}), got {gains.shape}")
+    if not (np.isfinite(variance) and variance > 0):
+        raise ConfigError(f"pd_init: variance must be positive, got {variance!r}")
+    x_target = np.zeros(dx) if x_target is None else np.asarray(x_target, dtype=float)
+    K = np.broadcast_to(-gains, (T, du, dx))
+    k = np.broadcast_to(gains @ x_target, (T, du))
+    cov = np.broadcast_to(variance * np.eye(du), (T, du, du))
+    return LinearGaussianPolicy(K=K, k=k, cov=cov)
+
+
+def driving_pd_policy(
+    T: int,
+    dx: int,
+    v_ref: float,
+    variance: float = 0.1,
+    k_dy: float = 0.1,
+    k_dphi: float = 1.0,
+    k_v: float = 0.25,
+) -> LinearGaussianPolicy:
+    """PD initialisation for the driving state ``x = [dy, dphi, v, (gap, dv_front, dlat_front)]``.
+
+    Normalised actions ``u = [u_acc, u_steer]``: ``u_acc = -k_v (v - v_ref)``,
+    ``u_steer = -k_dy dy - k_dphi dphi`` (obstacle dims get zero gain). Defaults assume
+    ``accel_limit = 4 m/s^2`` (k_v = 0.25 -> 1 m/s^2 per m/s of speed error) and
+    ``steer_limit = 0.5 rad`` with a ~2.7 m wheelbase at ~8 m/s (closed loop lateral mode
+    ~1.1 rad/s, damping ~0.7); positive dy / dphi = left of / rotated left of the lane, positive
+    steer = left. The policy is linear and unclipped: the environment clips to [-1, 1].
+    ``variance = 0.1`` (std ~0.32 per normalised action) is the "large" exploration noise.
+    """
+    if dx not in (3, 6):
+        raise ConfigError(f"driving_pd_policy: dx must be 3 or 6, got {dx}")
+    gains = np.zeros((2, dx))
+    gains[0, 2] = k_v
+    gains[1, 0] = k_dy
+    gains[1, 1] = k_dphi
+    x_target = np.zeros(dx)
+    x_target[2] = v_ref
+    return pd_init(T, dx, 2, gains, variance, x_target)

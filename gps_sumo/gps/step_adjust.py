@@ -1,0 +1,78 @@
+"""KL step-size (``step_mult``) adaptation from predicted vs actual cost improvement."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from gps_sumo.errors import ConfigError
+from gps_sumo.gps.dynamics import LinearGaussianDynamics
+from gps_sumo.gps.policy import LinearGaussianPolicy
+from gps_sumo.gps.traj_opt import CostQuadratic, expected_cost
+
+
+@dataclass(frozen=True)
+class StepAdjustment:
+    """``predicted_impr = prev_cost - predicted_cost``, ``actual_impr = prev_cost - actual_cost``,
+    ``factor`` the clipped multiplier and ``step_mult`` the new clipped step multiplier."""
+
+    prev_cost: float
+    predicted_cost: float
+    actual_cost: float
+    predicted_impr: float
+    actual_impr: float
+    factor: float
+    step_mult: float
+
+
+def step_multiplier(
+    step_mult: float,
+    predicted_impr: float,
+    actual_impr: float,
+    min_step_mult: float = 0.01,
+    max_step_mult: float = 10.0,
+    min_factor: float = 0.1,
+    max_factor: float = 5.0,
+) -> tuple[float, float]:
+    """``factor = pred / (2 max(1e-4, pred - act))`` clipped to [0.1, 5]; returns ``(factor,
+    clip(step_mult * factor, min_step_mult, max_step_mult))``.
+
+    Actual = predicted -> x5 (grow); actual = predicted / 2 -> x1; actual worse -> shrink.
+    """
+    if not (0 < min_step_mult <= max_step_mult and 0 < min_factor <= max_factor):
+        raise ConfigError("step_multiplier: need 0 < min <= max for step_mult and factor bounds")
+    factor = predicted_impr / (2.0 * max(1e-4, predicted_impr - actual_impr))
+    factor = min(max(factor, min_factor), max_factor)
+    return factor, min(max(step_mult * factor, min_step_mult), max_step_mult)
+
+
+def laplace_step_adjust(
+    step_mult: float,
+    prev_policy: LinearGaussianPolicy,
+    new_policy: LinearGaussianPolicy,
+    prev_dyn: LinearGaussianDynamics,
+    prev_cost: CostQuadratic,
+    new_dyn: LinearGaussianDynamics,
+    new_cost: CostQuadratic,
+    actual_cost: float | None = None,
+    prev_actual_cost: float | None = None,
+    min_step_mult: float = 0.01,
+    max_step_mult: float = 10.0,
+) -> StepAdjustment:
+    """Step adaptation after sampling ``new_policy`` (optimised from ``prev_policy``'s samples).
+
+    Laplace estimates: ``prev`` = prev_policy under the previous fit, ``predicted`` = new_policy
+    under the previous fit, ``actual`` = new_policy under the new fit (or, if given, the Monte
+    Carlo costs ``actual_cost`` / ``prev_actual_cost`` of the two sample batches).
+    """
+    prev = expected_cost(prev_policy, prev_dyn, prev_cost)
+    pred = expected_cost(new_policy, prev_dyn, prev_cost)
+    if actual_cost is None:
+        act = expected_cost(new_policy, new_dyn, new_cost)
+        act_impr = prev - act
+    else:
+        act = float(actual_cost)
+        base = prev if prev_actual_cost is None else float(prev_actual_cost)
+        act_impr = base - act
+    pred_impr = prev - pred
+    factor, new_mult = step_multiplier(step_mult, pred_impr, act_impr, min_step_mult, max_step_mult)
+    return StepAdjustment(prev, pred, act, pred_impr, act_impr, factor, new_mult)

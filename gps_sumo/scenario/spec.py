@@ -1,0 +1,464 @@
+"""Scenario specification: ``scenario.yaml`` parsed into frozen dataclasses and validated.
+
+A scenario folder holds SUMO plain XML (nodes, edges, optional connections), a background
+route file and ``scenario.yaml``. :func:`load_scenario` resolves a built-in name or a folder,
+applies dotted-key overrides and validates every key (unknown keys are errors).
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import itertools
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from gps_sumo.envs.cost import CostParams
+from gps_sumo.errors import ConfigError, ScenarioError
+
+SCENARIO_FILE = "scenario.yaml"
+NETS_ENV_VAR = "GPS_SUMO_NETS"
+# CostParams fields that come from the ego section, not from ``cost``.
+_COST_FROM_EGO = ("v_ref", "accel_limit", "steer_limit")
+COST_KEYS = tuple(f.name for f in dataclasses.fields(CostParams) if f.name not in _COST_FROM_EGO)
+
+# Key tree of scenario.yaml: a leaf is None, a section a dict.
+_RANGE_KEYS = ("pos", "lateral", "heading", "speed")
+_SCHEMA: dict[str, Any] = {
+    "name": None,
+    "description": None,
+    "net": dict.fromkeys(("nodes", "edges", "connections", "netconvert_args")),
+    "routes": None,
+    "ego": {
+        **dict.fromkeys(
+            ("route", "lane", "start_pos", "v_ref", "length", "width", "wheelbase",
+             "accel_limit", "steer_limit", "conditions", "condition_spacing")
+        ),
+        "randomize": dict.fromkeys(_RANGE_KEYS),
+    },
+    "sim": dict.fromkeys(("step_length", "horizon", "warmup", "ego_clearance")),
+    "obstacle": dict.fromkeys(("gap", "speed_profile", "length", "width")),
+    "cost": dict.fromkeys(COST_KEYS),
+}
+
+
+@dataclass(frozen=True)
+class NetSpec:
+    """Plain-XML sources of the network (absolute paths) and extra netconvert arguments."""
+
+    nodes: Path
+    edges: Path
+    connections: Path | None = None
+    netconvert_args: tuple[str, ...] = ()
+
+    def sources(self) -> tuple[Path, ...]:
+        """The plain XML files netconvert reads, in a fixed order."""
+        return tuple(p for p in (self.nodes, self.edges, self.connections) if p is not None)
+
+
+@dataclass(frozen=True)
+class Randomization:
+    """Uniform ranges (lo, hi): offsets added to the start pose, absolute start speed."""
+
+    pos: tuple[float, float] = (-2.0, 2.0)
+    lateral: tuple[float, float] = (-0.4, 0.4)
+    heading: tuple[float, float] = (-0.05, 0.05)
+    speed: tuple[float, float] = (6.0, 10.0)
+
+
+@dataclass(frozen=True)
+class EgoSpec:
+    """The ego's route, start, reference speed, dimensions and actuator limits."""
+
+    route: tuple[str, ...]
+    lane: int = 0
+    start_pos: float = 20.0
+    v_ref: float = 8.0
+    length: float = 4.5
+    width: float = 1.8
+    wheelbase: float = 2.7
+    accel_limit: float = 4.0
+    steer_limit: float = 0.5
+    randomize: Randomization = Randomization()
+    conditions: int = 1
+    condition_spacing: float = 10.0
+
+    def condition_positions(self) -> tuple[float, ...]:
+        """Front-bumper start position (m along the reference path) of each condition."""
+        return tuple(self.start_pos + i * self.condition_spacing for i in range(self.conditions))
+
+
+@dataclass(frozen=True)
+class SimSpec:
+    """SUMO stepping, episode length and warm-up."""
+
+    step_length: float = 0.1
+    horizon: int = 50
+    warmup: float = 20.0
+    ego_clearance: float = 8.0
+
+
+@dataclass(frozen=True)
+class ObstacleSpec:
+    """The front vehicle of the obstacle variant."""
+
+    gap: float = 25.0
+    speed_profile: tuple[tuple[float, float], ...] = ((0.0, 4.0), (3.0, 4.0), (4.0, 2.0))
+    length: float = 4.5
+    width: float = 1.8
+
+    def speed_at(self, t: float | np.ndarray) -> float | np.ndarray:
+        """Piecewise-linear speed (m/s) at time ``t`` since ego insertion, held at the ends."""
+        times, speeds = zip(*self.speed_profile, strict=True)
+        return np.interp(t, times, speeds)
+
+
+@dataclass(frozen=True)
+class ScenarioSpec:
+    """A validated scenario folder."""
+
+    folder: Path
+    name: str
+    description: str
+    net: NetSpec
+    routes_file: Path
+    ego: EgoSpec
+    sim: SimSpec
+    obstacle: ObstacleSpec
+    cost: dict[str, float]
+
+    @property
+    def yaml_path(self) -> Path:
+        """The folder's scenario.yaml."""
+        return self.folder / SCENARIO_FILE
+
+    def cost_params(self) -> CostParams:
+        """``CostParams`` from ``cost`` plus the ego's v_ref and limits."""
+        return CostParams(
+            v_ref=self.ego.v_ref,
+            accel_limit=self.ego.accel_limit,
+            steer_limit=self.ego.steer_limit,
+            **self.cost,
+        )
+
+
+# --------------------------------------------------------------------------- resolution
+
+
+def nets_root() -> Path:
+    """Folder of the built-in scenarios (``$GPS_SUMO_NETS`` overrides ``<repo>/sumo_nets``)."""
+    env = os.environ.get(NETS_ENV_VAR)
+    if env:
+        return Path(env).expanduser().resolve()
+    return Path(__file__).resolve().parents[2] / "sumo_nets"
+
+
+def builtin_scenarios() -> list[str]:
+    """Names of the built-in scenario folders."""
+    root = nets_root()
+    if not root.is_dir():
+        return []
+    return sorted(p.name for p in root.iterdir() if (p / SCENARIO_FILE).is_file())
+
+
+def _resolve(name_or_path: str | Path) -> Path:
+    """The scenario.yaml for a built-in name, a folder or a yaml file."""
+    if isinstance(name_or_path, str) and name_or_path in builtin_scenarios():
+        return nets_root() / name_or_path / SCENARIO_FILE
+    path = Path(name_or_path).expanduser()
+    if path.is_dir():
+        path = path / SCENARIO_FILE
+    if not path.is_file():
+        if isinstance(name_or_path, str) and os.sep not in name_or_path and not path.suffix:
+            raise ScenarioError(
+                f"{path}: no such scenario (built-ins: {', '.join(builtin_scenarios())})"
+            )
+        raise ScenarioError(f"{path}: no such file")
+    return path.resolve()
+
+
+# --------------------------------------------------------------------------- raw yaml
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ScenarioError(f"{path}: YAML syntax error{where}: {problem}") from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path}: must be a mapping of keys, got {type(data).__name__}")
+    return data
+
+
+def _valid(tree: dict[str, Any]) -> str:
+    return ", ".join(tree)
+
+
+def _check_keys(data: Mapping[str, Any], tree: dict[str, Any], prefix: str, src: Path) -> None:
+    """Reject keys not in the schema, recursively."""
+    for key, value in data.items():
+        dotted = f"{prefix}{key}"
+        if key not in tree:
+            where = f"'{prefix[:-1]}'" if prefix else "the top level"
+            raise ConfigError(f"{src}: unknown key '{dotted}' (valid at {where}: {_valid(tree)})")
+        sub = tree[key]
+        if isinstance(sub, dict) and value is not None:
+            if not isinstance(value, Mapping):
+                raise ConfigError(f"{src}: {dotted}: must be a mapping, got {value!r}")
+            _check_keys(value, sub, dotted + ".", src)
+
+
+def _apply_override(data: dict[str, Any], key: str, value: Any, src: Path) -> None:
+    parts = str(key).split(".")
+    tree: Any = _SCHEMA
+    node = data
+    for depth, part in enumerate(parts):
+        prefix = ".".join(parts[:depth])
+        if not isinstance(tree, dict) or part not in tree:
+            where = f"'{prefix}'" if prefix else "the top level"
+            valid = _valid(tree) if isinstance(tree, dict) else "none, it is a value"
+            raise ConfigError(f"{src}: unknown override key '{key}' (valid at {where}: {valid})")
+        tree = tree[part]
+        if depth == len(parts) - 1:
+            if isinstance(tree, dict) and isinstance(value, Mapping):
+                for sub_key, sub_value in value.items():
+                    _apply_override(data, f"{key}.{sub_key}", sub_value, src)
+            elif isinstance(tree, dict):
+                raise ConfigError(f"{src}: override '{key}': is a section, give one of its keys")
+            else:
+                node[part] = value
+            return
+        if not isinstance(node.get(part), dict):
+            node[part] = {}
+        node = node[part]
+
+
+# --------------------------------------------------------------------------- typed values
+
+_REQUIRED = object()
+
+
+def _is_number(value: Any) -> bool:
+    """A finite int or float (bools excluded)."""
+    return (
+        not isinstance(value, bool) and isinstance(value, int | float) and math.isfinite(value)
+    )
+
+
+class _Section:
+    """Typed access to one mapping of the yaml, with dotted key names in errors."""
+
+    def __init__(self, data: Any, prefix: str, src: Path) -> None:
+        self.data: Mapping[str, Any] = data if isinstance(data, Mapping) else {}
+        self.prefix = prefix
+        self.src = src
+
+    def fail(self, key: str, problem: str) -> ConfigError:
+        return ConfigError(f"{self.src}: {self.prefix}{key}: {problem}")
+
+    def raw(self, key: str, default: Any) -> Any:
+        if key not in self.data or self.data[key] is None:
+            if default is _REQUIRED:
+                raise self.fail(key, "is required")
+            return default
+        return self.data[key]
+
+    def num(self, key: str, default: Any = None, *, lo: float | None = None,
+            strict: bool = False, hi: float | None = None) -> float:
+        value = self.raw(key, default)
+        if not _is_number(value):
+            raise self.fail(key, f"must be a finite number, got {value!r}")
+        if lo is not None and (value < lo or (strict and value == lo)):
+            raise self.fail(key, f"must be {'>' if strict else '>='} {lo:g}, got {value!r}")
+        if hi is not None and value > hi:
+            raise self.fail(key, f"must be <= {hi:g}, got {value!r}")
+        return float(value)
+
+    def integer(self, key: str, default: Any = None, *, lo: int = 0) -> int:
+        value = self.raw(key, default)
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise self.fail(key, f"must be an integer, got {value!r}")
+        if value < lo:
+            raise self.fail(key, f"must be >= {lo}, got {value!r}")
+        return value
+
+    def text(self, key: str, default: Any = None) -> str:
+        value = self.raw(key, default)
+        if not isinstance(value, str):
+            raise self.fail(key, f"must be a string, got {value!r}")
+        return value
+
+    def strings(self, key: str, default: Any = None, *, nonempty: bool = False) -> tuple[str, ...]:
+        value = self.raw(key, default)
+        if isinstance(value, str) or not isinstance(value, list | tuple) or not all(
+            isinstance(v, str) and v for v in value
+        ):
+            raise self.fail(key, f"must be a list of strings, got {value!r}")
+        if nonempty and not value:
+            raise self.fail(key, "must not be empty")
+        return tuple(value)
+
+    def pair(
+        self, key: str, default: tuple[float, float], *, lo: float | None = None
+    ) -> tuple[float, float]:
+        value = self.raw(key, default)
+        if (
+            not isinstance(value, list | tuple)
+            or len(value) != 2
+            or not all(_is_number(v) for v in value)
+        ):
+            raise self.fail(key, f"must be a range [lo, hi] of two numbers, got {value!r}")
+        a, b = float(value[0]), float(value[1])
+        if a > b:
+            raise self.fail(key, f"range has lo > hi: [{a:g}, {b:g}]")
+        if lo is not None and a < lo:
+            raise self.fail(key, f"range must lie in [{lo:g}, inf), got [{a:g}, {b:g}]")
+        return a, b
+
+    def file(self, key: str, folder: Path, *, required: bool = False) -> Path | None:
+        value = self.raw(key, _REQUIRED if required else None)
+        if value is None:
+            return None
+        if not isinstance(value, str) or not value:
+            raise self.fail(key, f"must be a file name, got {value!r}")
+        path = (folder / value).resolve()
+        if not path.is_file():
+            raise ScenarioError(f"{self.src}: {self.prefix}{key}: file {path} does not exist")
+        return path
+
+    def section(self, key: str) -> _Section:
+        return _Section(self.data.get(key), f"{self.prefix}{key}.", self.src)
+
+
+def _speed_profile(sec: _Section) -> tuple[tuple[float, float], ...]:
+    value = sec.raw("speed_profile", ObstacleSpec.speed_profile)
+    ok = isinstance(value, list | tuple) and len(value) > 0 and all(
+        isinstance(p, list | tuple) and len(p) == 2
+        and all(_is_number(v) for v in p)
+        for p in value
+    )
+    if not ok:
+        raise sec.fail("speed_profile", f"must be a non-empty list of [time, speed], got {value!r}")
+    points = tuple((float(t), float(v)) for t, v in value)
+    times = [t for t, _ in points]
+    if times[0] < 0 or any(b <= a for a, b in itertools.pairwise(times)):
+        raise sec.fail("speed_profile", f"times must be >= 0 and strictly increasing, got {times}")
+    if any(v < 0 for _, v in points):
+        raise sec.fail("speed_profile", "speeds must be >= 0")
+    return points
+
+
+# --------------------------------------------------------------------------- public
+
+
+def load_scenario(
+    name_or_path: str | Path, overrides: Mapping[str, Any] | None = None
+) -> ScenarioSpec:
+    """Load and validate a scenario: a built-in name, a folder or its scenario.yaml.
+
+    ``overrides`` maps dotted keys (``"sim.horizon"``, ``"cost.alpha_lat"``) to values and is
+    applied before validation.
+    """
+    src = _resolve(name_or_path)
+    folder = src.parent
+    data = _read_yaml(src)
+    _check_keys(data, _SCHEMA, "", src)
+    data = copy.deepcopy(data)
+    for key, value in (overrides or {}).items():
+        _apply_override(data, key, value, src)
+    _check_keys(data, _SCHEMA, "", src)
+
+    top = _Section(data, "", src)
+    net_sec = top.section("net")
+    nodes = net_sec.file("nodes", folder, required=True)
+    edges = net_sec.file("edges", folder, required=True)
+    routes_file = top.file("routes", folder, required=True)
+    assert nodes is not None and edges is not None and routes_file is not None
+    net = NetSpec(
+        nodes=nodes,
+        edges=edges,
+        connections=net_sec.file("connections", folder),
+        netconvert_args=net_sec.strings("netconvert_args", []),
+    )
+
+    ego_sec = top.section("ego")
+    rnd_sec = ego_sec.section("randomize")
+    d_rnd = Randomization()
+    randomize = Randomization(
+        pos=rnd_sec.pair("pos", d_rnd.pos),
+        lateral=rnd_sec.pair("lateral", d_rnd.lateral),
+        heading=rnd_sec.pair("heading", d_rnd.heading),
+        speed=rnd_sec.pair("speed", d_rnd.speed, lo=0.0),
+    )
+    d_ego = EgoSpec(route=("",))
+    ego = EgoSpec(
+        route=ego_sec.strings("route", _REQUIRED, nonempty=True),
+        lane=ego_sec.integer("lane", d_ego.lane),
+        start_pos=ego_sec.num("start_pos", d_ego.start_pos, lo=0.0),
+        v_ref=ego_sec.num("v_ref", d_ego.v_ref, lo=0.0, strict=True),
+        length=ego_sec.num("length", d_ego.length, lo=0.0, strict=True),
+        width=ego_sec.num("width", d_ego.width, lo=0.0, strict=True),
+        wheelbase=ego_sec.num("wheelbase", d_ego.wheelbase, lo=0.0, strict=True),
+        accel_limit=ego_sec.num("accel_limit", d_ego.accel_limit, lo=0.0, strict=True),
+        steer_limit=ego_sec.num("steer_limit", d_ego.steer_limit, lo=0.0, strict=True, hi=1.5),
+        randomize=randomize,
+        conditions=ego_sec.integer("conditions", d_ego.conditions, lo=1),
+        condition_spacing=ego_sec.num("condition_spacing", d_ego.condition_spacing, lo=0.0),
+    )
+    if ego.wheelbase > ego.length:
+        raise ego_sec.fail("wheelbase", f"must not exceed ego.length {ego.length:g}")
+
+    sim_sec = top.section("sim")
+    d_sim = SimSpec()
+    sim = SimSpec(
+        step_length=sim_sec.num("step_length", d_sim.step_length, lo=0.0, strict=True),
+        horizon=sim_sec.integer("horizon", d_sim.horizon, lo=1),
+        warmup=sim_sec.num("warmup", d_sim.warmup, lo=0.0),
+        ego_clearance=sim_sec.num("ego_clearance", d_sim.ego_clearance, lo=0.0),
+    )
+
+    obs_sec = top.section("obstacle")
+    d_obs = ObstacleSpec()
+    obstacle = ObstacleSpec(
+        gap=obs_sec.num("gap", d_obs.gap, lo=0.0, strict=True),
+        speed_profile=_speed_profile(obs_sec),
+        length=obs_sec.num("length", d_obs.length, lo=0.0, strict=True),
+        width=obs_sec.num("width", d_obs.width, lo=0.0, strict=True),
+    )
+
+    cost_sec = top.section("cost")
+    cost = {key: cost_sec.num(key) for key in cost_sec.data}
+    spec = ScenarioSpec(
+        folder=folder,
+        name=top.text("name", folder.name),
+        description=top.text("description", ""),
+        net=net,
+        routes_file=routes_file,
+        ego=ego,
+        sim=sim,
+        obstacle=obstacle,
+        cost=cost,
+    )
+    try:
+        spec.cost_params()
+    except ConfigError as exc:
+        raise ConfigError(f"{src}: {exc}") from None
+    return spec

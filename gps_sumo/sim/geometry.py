@@ -1,0 +1,231 @@
+"""Reference path: a polyline with arc length, and Frenet errors against it (pure numpy).
+
+Signs: the lateral error ``dy`` is positive when the point is LEFT of the path (the cross
+product of the path tangent and the offset is positive, in SUMO's y-up frame). The heading error
+``dphi = psi - path_heading`` is wrapped to (-pi, pi]. The path heading is interpolated linearly
+in arc length between segment midpoints, so ``dphi`` has no jumps at polyline vertices (edge and
+junction boundaries included); ``dy`` is the distance to the polyline and is continuous too.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from gps_sumo.sim.vehicle import wrap_angle
+
+
+@dataclass(frozen=True)
+class Projection:
+    """A point's Frenet coordinates: arc length ``s``, lateral ``d`` (left +), path heading."""
+
+    s: float
+    d: float
+    heading: float
+
+
+class ReferencePath:
+    """A polyline ``points (M, 2)`` with cumulative arc length ``s (M,)``.
+
+    ``right_margin (M-1,)`` and ``left_margin (M-1,)`` give, per segment, how far right / left of
+    the centreline the drivable road extends (m, both positive).
+    """
+
+    def __init__(self, points: np.ndarray, right_margin: np.ndarray | None = None,
+                 left_margin: np.ndarray | None = None, resolution: float = 1.0) -> None:
+        raw = np.asarray(points, dtype=float)
+        keep = _dedupe_mask(raw)
+        raw = raw[keep]
+        if len(raw) < 2:
+            raise ValueError("a reference path needs at least two distinct points")
+        n_raw = len(raw) - 1
+        seg_keep = keep[1:]
+        right = _per_segment(right_margin, len(keep) - 1, np.inf)[seg_keep]
+        left = _per_segment(left_margin, len(keep) - 1, np.inf)[seg_keep]
+        # Headings come from the drawn polyline (densifying would make them a staircase).
+        raw_seg = np.diff(raw, axis=0)
+        raw_len = np.hypot(raw_seg[:, 0], raw_seg[:, 1])
+        raw_s = np.concatenate([[0.0], np.cumsum(raw_len)])
+        self._mid_s = 0.5 * (raw_s[:-1] + raw_s[1:])
+        self._mid_heading = np.unwrap(np.arctan2(raw_seg[:, 1], raw_seg[:, 0]))
+        pieces = [_densify(raw[i:i + 2], resolution)[1:] for i in range(n_raw)]
+        counts = np.array([len(piece) for piece in pieces])
+        self.points = np.concatenate([raw[:1], *pieces])
+        seg = np.diff(self.points, axis=0)
+        self.seg_len = np.hypot(seg[:, 0], seg[:, 1])
+        self.seg_dir = seg / self.seg_len[:, None]
+        self.s = np.concatenate([[0.0], np.cumsum(self.seg_len)])
+        self.length = float(self.s[-1])
+        self.right_margin = np.repeat(right, counts)
+        self.left_margin = np.repeat(left, counts)
+
+    @classmethod
+    def from_segments(cls, parts: list[tuple[np.ndarray, float, float]],
+                      resolution: float = 1.0) -> ReferencePath:
+        """Build from ``[(shape (K, 2), right_margin, left_margin), ...]`` pieces, in order.
+
+        A segment takes the margins of the piece it ends in (so a gap between two pieces is
+        bridged with the later piece's margins).
+        """
+        points: list[np.ndarray] = []
+        right: list[float] = []
+        left: list[float] = []
+        for shape, r, lft in parts:
+            for p in np.asarray(shape, dtype=float):
+                if points and np.hypot(*(p - points[-1])) <= _DEDUPE_TOL:
+                    continue
+                if points:
+                    right.append(r)
+                    left.append(lft)
+                points.append(p)
+        return cls(np.array(points), np.array(right), np.array(left), resolution=resolution)
+
+    def heading_at(self, s: float | np.ndarray) -> float | np.ndarray:
+        """Path heading (rad, unwrapped) at arc length ``s``, interpolated between midpoints."""
+        return np.interp(s, self._mid_s, self._mid_heading)
+
+    def curvature_at(self, s: float | np.ndarray) -> float | np.ndarray:
+        """Signed curvature (1/m, left turn +) at ``s``: slope of the interpolated heading."""
+        if len(self._mid_s) < 2:
+            return np.zeros_like(np.asarray(s, dtype=float))
+        slope = np.diff(self._mid_heading) / np.diff(self._mid_s)
+        idx = np.clip(np.searchsorted(self._mid_s, s) - 1, 0, len(slope) - 1)
+        return slope[idx]
+
+    def point_at(self, s: float) -> np.ndarray:
+        """Point ``(2,)`` on the path at arc length ``s`` (clamped to the path)."""
+        s = float(np.clip(s, 0.0, self.length))
+        return np.array([np.interp(s, self.s, self.points[:, 0]),
+                         np.interp(s, self.s, self.points[:, 1])])
+
+    def project(self, p: np.ndarray, s_hint: float | None = None,
+                window: tuple[float, float] = (-15.0, 25.0)) -> Projection:
+        """Project ``p (2,)``; with ``s_hint`` only segments within ``window`` of it are searched.
+
+        The window keeps the projection continuous where the path comes close to itself
+        (roundabouts) and makes the search O(window) instead of O(M).
+        """
+        p = np.asarray(p, dtype=float)
+        if s_hint is None:
+            lo, hi = 0, len(self.seg_len)
+        else:
+            lo = max(int(np.searchsorted(self.s, s_hint + window[0])) - 1, 0)
+            hi = min(int(np.searchsorted(self.s, s_hint + window[1])) + 1, len(self.seg_len))
+            if hi <= lo:
+                lo, hi = max(hi - 1, 0), max(hi, 1)
+        starts = self.points[lo:hi]
+        dirs = self.seg_dir[lo:hi]
+        rel = p - starts
+        along = np.clip(np.einsum("ij,ij->i", rel, dirs), 0.0, self.seg_len[lo:hi])
+        foot = starts + along[:, None] * dirs
+        dist2 = np.sum((p - foot) ** 2, axis=1)
+        i = int(np.argmin(dist2))
+        seg = lo + i
+        s = float(self.s[seg] + along[i])
+        offset = p - foot[i]
+        cross = dirs[i, 0] * offset[1] - dirs[i, 1] * offset[0]
+        d = float(np.sign(cross) * np.sqrt(dist2[i])) if cross != 0 else 0.0
+        return Projection(s=s, d=d, heading=float(self.heading_at(s)))
+
+    def project_local(self, px: float, py: float, s_hint: float) -> Projection:
+        """Fast projection for a point that moved little since ``s_hint``: walk the segments
+        from the hint's segment while the distance decreases (pure Python, O(steps moved)).
+
+        Falls back to :meth:`project` with a window when the walk exceeds ``32`` segments.
+        """
+        n = len(self.seg_len)
+        i = min(max(int(np.searchsorted(self.s, s_hint)) - 1, 0), n - 1)
+        best_i, best_along, best_d2 = i, *self._seg_foot(i, px, py)
+        for step in (1, -1):
+            j = best_i + step
+            walked = 0
+            while 0 <= j < n and walked < 32:
+                along, d2 = self._seg_foot(j, px, py)
+                if d2 > best_d2 + 1e-12:
+                    break
+                best_i, best_along, best_d2 = j, along, d2
+                j += step
+                walked += 1
+            if walked >= 32:
+                return self.project(np.array([px, py]), s_hint)
+        dx, dy = self.seg_dir[best_i]
+        sx, sy = self.points[best_i]
+        cross = dx * (py - sy - best_along * dy) - dy * (px - sx - best_along * dx)
+        d = math.copysign(math.sqrt(best_d2), cross) if cross != 0 else 0.0
+        s = float(self.s[best_i] + best_along)
+        return Projection(s=s, d=d, heading=float(self.heading_at(s)))
+
+    def _seg_foot(self, i: int, px: float, py: float) -> tuple[float, float]:
+        sx, sy = self.points[i]
+        dx, dy = self.seg_dir[i]
+        along = min(max((px - sx) * dx + (py - sy) * dy, 0.0), self.seg_len[i])
+        ex, ey = px - sx - along * dx, py - sy - along * dy
+        return float(along), float(ex * ex + ey * ey)
+
+    def project_many(self, points: np.ndarray, s_lo: float, s_hi: float
+                     ) -> tuple[np.ndarray, np.ndarray]:
+        """Vectorised projection of ``points (n, 2)`` onto the part ``[s_lo, s_hi]`` of the path
+        -> ``(s (n,), d (n,))``."""
+        lo = max(int(np.searchsorted(self.s, s_lo)) - 1, 0)
+        hi = max(min(int(np.searchsorted(self.s, s_hi)) + 1, len(self.seg_len)), lo + 1)
+        starts = self.points[lo:hi]  # (k, 2)
+        dirs = self.seg_dir[lo:hi]
+        rel = points[:, None, :] - starts[None]  # (n, k, 2)
+        along = np.clip(np.einsum("nkj,kj->nk", rel, dirs), 0.0, self.seg_len[lo:hi])
+        off = rel - along[..., None] * dirs[None]
+        dist2 = np.einsum("nkj,nkj->nk", off, off)
+        k = np.argmin(dist2, axis=1)
+        rows = np.arange(len(points))
+        o = off[rows, k]
+        cross = dirs[k, 0] * o[:, 1] - dirs[k, 1] * o[:, 0]
+        return self.s[lo + k] + along[rows, k], np.sign(cross) * np.sqrt(dist2[rows, k])
+
+    def frenet_errors(self, p: np.ndarray, psi: float, s_hint: float | None = None
+                      ) -> tuple[Projection, float]:
+        """``(projection, dphi)`` of a point ``p (2,)`` with heading ``psi``."""
+        proj = self.project(p, s_hint)
+        return proj, float(wrap_angle(psi - proj.heading))
+
+    def margins_at(self, s: float) -> tuple[float, float]:
+        """``(right, left)`` road margins (m) at arc length ``s``."""
+        idx = int(np.clip(np.searchsorted(self.s, s) - 1, 0, len(self.seg_len) - 1))
+        return float(self.right_margin[idx]), float(self.left_margin[idx])
+
+
+_DEDUPE_TOL = 1e-6
+
+
+def _dedupe_mask(points: np.ndarray) -> np.ndarray:
+    """Keep-mask ``(M,)`` dropping points closer than the tolerance to their predecessor kept."""
+    keep = np.ones(len(points), dtype=bool)
+    last = points[0]
+    for i in range(1, len(points)):
+        if np.hypot(*(points[i] - last)) <= _DEDUPE_TOL:
+            keep[i] = False
+        else:
+            last = points[i]
+    return keep
+
+
+def _densify(points: np.ndarray, resolution: float) -> np.ndarray:
+    """Insert points so that no segment is longer than ``resolution`` (m)."""
+    if not np.isfinite(resolution) or len(points) < 2:
+        return points
+    out = [points[:1]]
+    for a, b in itertools.pairwise(points):
+        n = max(int(np.ceil(np.hypot(*(b - a)) / resolution)), 1)
+        frac = np.arange(1, n + 1)[:, None] / n
+        out.append(a + frac * (b - a))
+    return np.concatenate(out)
+
+
+def _per_segment(values: np.ndarray | None, n_seg: int, default: float) -> np.ndarray:
+    if values is None:
+        return np.full(n_seg, default)
+    values = np.asarray(values, dtype=float)
+    if values.shape != (n_seg,):
+        raise ValueError(f"margins need shape ({n_seg},), got {values.shape}")
+    return values

@@ -1,0 +1,253 @@
+"""The single door to SUMO: start options, the one-live-libsumo-per-process guard, vehicle I/O.
+
+Nothing else in gps_sumo imports libsumo or traci. ``backend="libsumo"`` (default) is fast and
+headless; ``backend="traci"`` talks to a ``sumo`` or ``sumo-gui`` process (for watching/replay).
+libsumo allows ONE simulation per process and a second ``start`` silently replaces the first, so
+:class:`SumoSimulation` refuses to start while another instance in this process is live.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gps_sumo.errors import SimulationError
+
+_live_libsumo_owner: SumoSimulation | None = None
+
+
+@dataclass(frozen=True)
+class VehicleBoxes:
+    """Nearby vehicles: ``ids (n,)``, ``boxes (n, 5)`` rows ``(cx, cy, heading, length, width)``
+    with centres (not front bumpers) and headings in rad CCW from east, ``speeds (n,)``."""
+
+    ids: tuple[str, ...]
+    boxes: np.ndarray
+    speeds: np.ndarray
+
+
+def sumo_binary(gui: bool = False) -> str:
+    """Path of ``sumo`` / ``sumo-gui`` from the eclipse-sumo wheel (SUMO_HOME), else PATH."""
+    name = "sumo-gui" if gui else "sumo"
+    candidates = []
+    try:
+        import sumo as sumo_wheel  # the eclipse-sumo wheel
+
+        candidates.append(Path(sumo_wheel.SUMO_HOME) / "bin" / name)
+    except ImportError:
+        pass
+    if os.environ.get("SUMO_HOME"):
+        candidates.append(Path(os.environ["SUMO_HOME"]) / "bin" / name)
+    for path in candidates:
+        if path.exists():
+            return str(path)
+    found = shutil.which(name)
+    if found is None:
+        raise SimulationError(f"cannot find the '{name}' binary: install the eclipse-sumo wheel")
+    return found
+
+
+def _load_backend(backend: str) -> Any:
+    if backend == "libsumo":
+        try:
+            import libsumo
+        except ImportError as exc:  # pragma: no cover - depends on the machine
+            raise SimulationError(f"cannot import libsumo ({exc}); install the libsumo wheel and "
+                                  "the system libraries listed in the README") from exc
+        return libsumo
+    if backend == "traci":
+        import traci
+
+        return traci
+    raise SimulationError(f"unknown SUMO backend '{backend}' (use 'libsumo' or 'traci')")
+
+
+class SumoSimulation:
+    """One SUMO simulation. ``start`` (or ``restart`` with new options) then ``step``; ``close``
+    is idempotent."""
+
+    def __init__(self, backend: str = "libsumo", gui: bool = False) -> None:
+        if gui and backend == "libsumo":
+            backend = "traci"
+        self.backend = backend
+        self.gui = gui
+        self._api = _load_backend(backend)
+        self._const = self._api.constants
+        self._live = False
+        self._subscribed: set[str] = set()
+
+    # ---- life cycle -------------------------------------------------------------------------
+    @property
+    def live(self) -> bool:
+        """Whether this instance owns a running simulation."""
+        return self._live
+
+    def start(self, net_file: Path, route_files: list[Path], step_length: float, seed: int,
+              extra_args: list[str] | None = None) -> None:
+        """Start (or reload, when already live) SUMO with a deterministic ``--seed``."""
+        global _live_libsumo_owner
+        args = [
+            "-n", str(net_file),
+            "--step-length", repr(float(step_length)),
+            "--seed", str(int(seed)),
+            "--collision.action", "warn",
+            "--collision.check-junctions", "true",
+            "--no-step-log", "true",
+            "--no-warnings", "true",
+            "--begin", "0",
+        ]
+        if route_files:
+            args += ["-r", ",".join(str(f) for f in route_files)]
+        args += list(extra_args or [])
+        if self.backend == "libsumo":
+            owner = _live_libsumo_owner
+            if owner is not None and owner is not self and owner.live:
+                raise SimulationError(
+                    "a libsumo simulation is already live in this process (libsumo allows one "
+                    "per process); close it first or run the second one in another process")
+        try:
+            if self._live:
+                self._api.load(args)
+            else:
+                self._api.start([sumo_binary(self.gui), *args])
+        except Exception as exc:  # SUMO reports bad inputs as generic errors
+            self._live = False
+            raise SimulationError(f"SUMO failed to start on {net_file}: {exc}") from exc
+        self._live = True
+        self._subscribed.clear()
+        if self.backend == "libsumo":
+            _live_libsumo_owner = self
+
+    def close(self) -> None:
+        """Stop the simulation; safe to call more than once."""
+        global _live_libsumo_owner
+        if not self._live:
+            return
+        try:
+            self._api.close()
+        except Exception:
+            pass
+        self._live = False
+        if _live_libsumo_owner is self:
+            _live_libsumo_owner = None
+
+    def __del__(self) -> None:  # pragma: no cover - best effort
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    # ---- time -------------------------------------------------------------------------------
+    def step(self) -> None:
+        """Advance one simulation step."""
+        self._api.simulationStep()
+
+    @property
+    def time(self) -> float:
+        """Simulation time (s)."""
+        return float(self._api.simulation.getTime())
+
+    # ---- vehicles ---------------------------------------------------------------------------
+    def add_vehicle(self, veh_id: str, edges: list[str], *, length: float, width: float,
+                    depart_lane: int | str = "best", depart_pos: float | str = "base",
+                    depart_speed: float | str = 0.0, color: tuple[int, int, int, int] | None = None,
+                    controlled: bool = False) -> None:
+        """Insert a vehicle on ``edges``; ``controlled`` turns off SUMO's speed checks."""
+        api = self._api
+        route_id = f"{veh_id}_route"
+        type_id = f"{veh_id}_type"
+        api.route.add(route_id, list(edges))
+        api.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
+        api.vehicletype.setLength(type_id, float(length))
+        api.vehicletype.setWidth(type_id, float(width))
+        api.vehicletype.setMinGap(type_id, 1.0)
+        if color is not None:
+            api.vehicletype.setColor(type_id, color)
+        api.vehicle.add(veh_id, route_id, typeID=type_id, depart="now",
+                        departLane=str(depart_lane), departPos=str(depart_pos),
+                        departSpeed=str(depart_speed))
+        api.vehicle.setLaneChangeMode(veh_id, 0)
+        if controlled:
+            api.vehicle.setSpeedMode(veh_id, 0)
+
+    def move_to_xy(self, veh_id: str, front_x: float, front_y: float, angle_deg: float,
+                   speed: float) -> None:
+        """Place a vehicle's FRONT BUMPER at ``(front_x, front_y)`` with navigation ``angle_deg``,
+        anywhere (keepRoute=2), and set its speed, so SUMO's logic never overrides it."""
+        self._api.vehicle.moveToXY(veh_id, "", -1, float(front_x), float(front_y),
+                                   float(angle_deg), keepRoute=2)
+        self._api.vehicle.setSpeed(veh_id, float(speed))
+
+    def set_speed(self, veh_id: str, speed: float) -> None:
+        """Ask SUMO to drive ``veh_id`` at ``speed`` (m/s)."""
+        self._api.vehicle.setSpeed(veh_id, float(speed))
+
+    def has_vehicle(self, veh_id: str) -> bool:
+        """Whether ``veh_id`` is in the network now."""
+        return veh_id in self._api.vehicle.getIDList()
+
+    def vehicle_ids(self) -> tuple[str, ...]:
+        """IDs of every vehicle in the network."""
+        return tuple(self._api.vehicle.getIDList())
+
+    def remove_vehicle(self, veh_id: str) -> None:
+        """Remove a vehicle from the simulation."""
+        self._api.vehicle.remove(veh_id)
+
+    def lane_of(self, veh_id: str) -> str:
+        """Lane id SUMO assigns to ``veh_id`` ('' when off every lane)."""
+        return str(self._api.vehicle.getLaneID(veh_id))
+
+    def all_vehicles(self) -> VehicleBoxes:
+        """Boxes of every vehicle in the network (slow path; used at spawn time)."""
+        ids = self.vehicle_ids()
+        v = self._api.vehicle
+        rows = [(v.getPosition(i), v.getAngle(i), v.getLength(i), v.getWidth(i), v.getSpeed(i))
+                for i in ids]
+        return _boxes_from_rows(ids, rows)
+
+    def vehicles_near(self, veh_id: str, radius: float) -> VehicleBoxes:
+        """Boxes of the vehicles within ``radius`` of ``veh_id`` (a context subscription, set up
+        on first use; results are those of the last step)."""
+        c = self._const
+        v = self._api.vehicle
+        if veh_id not in self._subscribed:
+            v.subscribeContext(veh_id, c.CMD_GET_VEHICLE_VARIABLE, float(radius),
+                               [c.VAR_POSITION, c.VAR_ANGLE, c.VAR_LENGTH, c.VAR_WIDTH,
+                                c.VAR_SPEED])
+            self._subscribed.add(veh_id)
+            return self.all_vehicles_except(veh_id)
+        results = v.getContextSubscriptionResults(veh_id) or {}
+        ids = tuple(i for i in results if i != veh_id)
+        rows = [(results[i][c.VAR_POSITION], results[i][c.VAR_ANGLE], results[i][c.VAR_LENGTH],
+                 results[i][c.VAR_WIDTH], results[i][c.VAR_SPEED]) for i in ids]
+        return _boxes_from_rows(ids, rows)
+
+    def all_vehicles_except(self, veh_id: str) -> VehicleBoxes:
+        """Like :meth:`all_vehicles` without ``veh_id``."""
+        everything = self.all_vehicles()
+        keep = [k for k, i in enumerate(everything.ids) if i != veh_id]
+        return VehicleBoxes(tuple(everything.ids[k] for k in keep), everything.boxes[keep],
+                            everything.speeds[keep])
+
+    def screenshot(self, path: Path) -> None:
+        """sumo-gui only: save the view at the next step."""
+        self._api.gui.screenshot("View #0", str(path))
+
+
+def _boxes_from_rows(ids: tuple[str, ...], rows: list[tuple[Any, ...]]) -> VehicleBoxes:
+    if not rows:
+        return VehicleBoxes((), np.zeros((0, 5)), np.zeros(0))
+    arr = np.array([(p[0], p[1], a, length, w, s) for p, a, length, w, s in rows], dtype=float)
+    heading = np.radians(90.0 - arr[:, 2])
+    # SUMO positions are front-bumper centres: shift to the box centre.
+    cx = arr[:, 0] - 0.5 * arr[:, 3] * np.cos(heading)
+    cy = arr[:, 1] - 0.5 * arr[:, 3] * np.sin(heading)
+    boxes = np.stack([cx, cy, heading, arr[:, 3], arr[:, 4]], axis=1)
+    return VehicleBoxes(ids, boxes, arr[:, 5])

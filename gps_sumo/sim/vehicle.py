@@ -1,0 +1,106 @@
+"""Kinematic bicycle model of the ego (pure numpy).
+
+The reference point is the centre of the rear axle. World frame: x east, y north (SUMO's frame),
+heading ``psi`` in radians counter-clockwise from east. Inputs: acceleration ``a`` (m/s^2) and
+front-wheel steering angle ``delta`` (rad), both bounded. Speed never goes negative (no reverse).
+
+Integration is exact for inputs held over a step: with constant steering the path is a circle
+of radius ``wheelbase / tan(delta)`` (a straight line for ``delta = 0``) parametrised by arc
+length, and the arc length of a step is the exact integral of the piecewise-linear speed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class VehicleParams:
+    """Geometry and input bounds of the ego. Overhangs are symmetric front/rear."""
+
+    length: float = 4.5
+    width: float = 1.8
+    wheelbase: float = 2.7
+    accel_limit: float = 4.0
+    steer_limit: float = 0.5
+
+    @property
+    def overhang(self) -> float:
+        """Distance from an axle to the nearer bumper (m)."""
+        return 0.5 * (self.length - self.wheelbase)
+
+
+@dataclass(frozen=True)
+class EgoState:
+    """Rear-axle pose and speed: ``x, y`` (m), ``psi`` (rad, CCW from east), ``v`` (m/s)."""
+
+    x: float
+    y: float
+    psi: float
+    v: float
+
+    def as_array(self) -> np.ndarray:
+        """``(4,)`` array ``[x, y, psi, v]``."""
+        return np.array([self.x, self.y, self.psi, self.v])
+
+
+def step_bicycle(state: np.ndarray, accel: float, steer: float, dt: float,
+                 params: VehicleParams) -> np.ndarray:
+    """Advance ``state (4,) = [x, y, psi, v]`` by ``dt`` with inputs clipped to their bounds."""
+    x, y, psi, v = (float(s) for s in state)
+    a = float(np.clip(accel, -params.accel_limit, params.accel_limit))
+    delta = float(np.clip(steer, -params.steer_limit, params.steer_limit))
+    v_next = v + a * dt
+    if v_next < 0.0:  # stops inside the step
+        t_stop = v / -a if a < 0 else 0.0
+        ds = 0.5 * v * t_stop
+        v_next = 0.0
+    else:
+        ds = 0.5 * (v + v_next) * dt
+    curvature = np.tan(delta) / params.wheelbase
+    dpsi = ds * curvature
+    if abs(dpsi) < 1e-9:
+        x += ds * np.cos(psi)
+        y += ds * np.sin(psi)
+    else:
+        radius = 1.0 / curvature
+        x += radius * (np.sin(psi + dpsi) - np.sin(psi))
+        y -= radius * (np.cos(psi + dpsi) - np.cos(psi))
+    return np.array([x, y, psi + dpsi, v_next])
+
+
+def centre_point(state: np.ndarray, params: VehicleParams) -> np.ndarray:
+    """Geometric centre of the body ``(2,)`` from a rear-axle state ``(4,)``."""
+    offset = 0.5 * params.length - params.overhang
+    return state[:2] + offset * np.array([np.cos(state[2]), np.sin(state[2])])
+
+
+def front_bumper(state: np.ndarray, params: VehicleParams) -> np.ndarray:
+    """Front-bumper centre ``(2,)`` (the point SUMO's ``moveToXY`` places)."""
+    offset = params.wheelbase + params.overhang
+    return state[:2] + offset * np.array([np.cos(state[2]), np.sin(state[2])])
+
+
+def rear_axle_from_front_bumper(front: np.ndarray, psi: float, params: VehicleParams) -> np.ndarray:
+    """Inverse of :func:`front_bumper`: rear-axle point ``(2,)`` of a body at heading ``psi``."""
+    offset = params.wheelbase + params.overhang
+    return np.asarray(front, dtype=float) - offset * np.array([np.cos(psi), np.sin(psi)])
+
+
+def psi_to_navigation_deg(psi: float) -> float:
+    """Heading (rad, CCW from east) to SUMO's angle (deg, clockwise from north) in [0, 360)."""
+    return float((90.0 - np.degrees(psi)) % 360.0)
+
+
+def navigation_deg_to_psi(angle_deg: float) -> float:
+    """SUMO's angle (deg, clockwise from north) to heading (rad, CCW from east) in (-pi, pi]."""
+    return wrap_angle(np.radians(90.0 - angle_deg))
+
+
+def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
+    """Wrap to (-pi, pi]."""
+    wrapped = np.mod(np.asarray(angle) + np.pi, 2 * np.pi) - np.pi
+    wrapped = np.where(wrapped == -np.pi, np.pi, wrapped)
+    return float(wrapped) if np.ndim(wrapped) == 0 else wrapped

@@ -1,0 +1,88 @@
+"""GPS end to end on a synthetic linear system with unknown dynamics; checkpoint round trip."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gps_sumo.errors import ConfigError
+from gps_sumo.gps.algorithm import GPS, GPSConfig
+from gps_sumo.gps.dynamics import LinearGaussianDynamics
+from gps_sumo.gps.ilqr import lqr_finite_horizon
+from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
+from gps_sumo.gps.synthetic import QuadraticCost, random_system, sample
+from gps_sumo.gps.traj_opt import CostQuadratic, expected_cost, quadratize_cost
+
+DX, DU, T = 4, 2, 20
+
+
+def _setup(seed: int = 0) -> tuple[LinearGaussianDynamics, QuadraticCost, CostQuadratic, float]:
+    rng = np.random.default_rng(seed)
+    true = random_system(DX, DU, T, rng, noise=1e-3, x0_scale=2.0)
+    cost = QuadraticCost(Q=np.eye(DX), R=0.1 * np.eye(DU))
+    # Exact LQR on the affine system: augment the state with a constant 1.
+    A, B, c = true.A[0], true.B[0], true.fv[0]
+    Aa = np.block([[A, c[:, None]], [np.zeros((1, DX)), np.ones((1, 1))]])
+    Ba = np.vstack([B, np.zeros((1, DU))])
+    Qa = np.zeros((DX + 1, DX + 1))
+    Qa[:DX, :DX] = cost.Q
+    Ka, _ = lqr_finite_horizon(Aa, Ba, Qa, cost.R, T)
+    lqr = LinearGaussianPolicy(
+        K=Ka[:, :, :DX], k=Ka[:, :, DX], cov=np.broadcast_to(1e-12 * np.eye(DU), (T, DU, DU))
+    )
+    cq = quadratize_cost(sample(true, lqr, 2, rng, cost), cost)  # exact: the cost is quadratic
+    return true, cost, cq, expected_cost(lqr, true, cq)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_gps_reaches_lqr_cost_within_ten_iterations(seed: int) -> None:
+    true, cost, cq, j_lqr = _setup(seed)
+    init = pd_init(T, DX, DU, np.zeros((DU, DX)), 1.0)
+    gps = GPS(GPSConfig(), 1, [init], cost)
+    rng = np.random.default_rng(100 + seed)
+    ratios = []
+    for _ in range(10):
+        log = gps.iteration([sample(true, gps.policies[0], 4, rng, cost)])
+        ratios.append(expected_cost(gps.policies[0], true, cq) / j_lqr)
+        assert log.conditions[0].eta_converged or log.conditions[0].kl <= log.conditions[0].epsilon
+    assert ratios[0] > 1.5  # the problem is not trivial
+    assert min(ratios) <= 1.05, ratios
+    assert ratios[-1] <= 1.05, ratios
+
+
+def test_checkpoint_round_trip_gives_identical_next_iteration(tmp_path) -> None:
+    true, cost, _, _ = _setup(2)
+    inits = [pd_init(T, DX, DU, np.zeros((DU, DX)), 1.0) for _ in range(2)]
+    gps = GPS(GPSConfig(), 2, inits, cost)
+    rng = np.random.default_rng(3)
+    for _ in range(2):
+        gps.iteration([sample(true, p, 4, rng, cost) for p in gps.policies])
+    gps.save(tmp_path / "gps.pkl")
+    loaded = GPS.load(tmp_path / "gps.pkl", cost)
+    batches = [sample(true, p, 4, rng, cost) for p in gps.policies]
+    log_a = gps.iteration(batches)
+    log_b = loaded.iteration(batches)
+    for pa, pb in zip(gps.policies, loaded.policies, strict=True):
+        for name in ("K", "k", "cov"):
+            np.testing.assert_array_equal(getattr(pa, name), getattr(pb, name))
+    for ca, cb in zip(log_a.conditions, log_b.conditions, strict=True):
+        assert (ca.eta, ca.kl, ca.step_mult) == (cb.eta, cb.kl, cb.step_mult)
+    assert loaded.iteration_count == gps.iteration_count == 3
+
+
+def test_gps_rejects_mismatched_inputs() -> None:
+    _, cost, _, _ = _setup()
+    init = pd_init(T, DX, DU, np.zeros((DU, DX)), 1.0)
+    with pytest.raises(ConfigError):
+        GPS(GPSConfig(), 2, [init], cost)
+    with pytest.raises(ConfigError):
+        GPSConfig(kl_step=-1.0)
+    gps = GPS(GPSConfig(), 1, [init], cost)
+    bad = sample(
+        random_system(3, DU, T, np.random.default_rng(0)),
+        pd_init(T, 3, DU, np.zeros((DU, 3)), 1.0),
+        2,
+        np.random.default_rng(0),
+    )
+    with pytest.raises(ConfigError):
+        gps.iteration([bad])

@@ -1,0 +1,99 @@
+"""Ground truth for the per-step linear-Gaussian dynamics fit and the GMM prior."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gps_sumo.errors import ConfigError
+from gps_sumo.gps.dynamics import fit_dynamics
+from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
+from gps_sumo.gps.policy import pd_init
+from gps_sumo.gps.samples import SampleBatch
+from gps_sumo.gps.synthetic import random_system, sample
+
+
+def test_fit_recovers_linear_gaussian_system() -> None:
+    rng = np.random.default_rng(0)
+    dx, du, T = 3, 2, 10
+    true = random_system(dx, du, T, rng, noise=1e-2, x0_var=1.0)
+    pol = pd_init(T, dx, du, 0.1 * rng.standard_normal((du, dx)), 1.0)
+    fit = fit_dynamics(sample(true, pol, 1000, rng), prior=None)
+    np.testing.assert_allclose(fit.Fm, true.Fm, atol=0.03)
+    np.testing.assert_allclose(fit.fv, true.fv, atol=0.03)
+    np.testing.assert_allclose(fit.dyn_covar, true.dyn_covar, atol=3e-3)
+    np.testing.assert_allclose(fit.x0mu, true.x0mu, atol=0.15)
+    np.testing.assert_allclose(fit.x0sigma, true.x0sigma, atol=0.2)
+
+
+def _fm_error(fit, true) -> float:
+    return float(np.mean(np.linalg.norm(fit.Fm - true.Fm, axis=(1, 2))))
+
+
+def test_gmm_prior_improves_fit_with_four_samples_of_five_d_state() -> None:
+    rng = np.random.default_rng(1)
+    dx, du, T = 5, 2, 20
+    true = random_system(dx, du, T, rng, noise=1e-3)
+    pol = pd_init(T, dx, du, 0.1 * rng.standard_normal((du, dx)), 1.0)
+    prior = GMMPrior(GMMPriorConfig())
+    prior.update(*_xu(sample(true, pol, 20, rng)))  # a buffer of earlier trajectories
+    batch = sample(true, pol, 4, rng)
+    prior.update(batch.X, batch.U)  # as GPS does: the new batch joins the buffer first
+    assert prior.n_trajectories == 20
+    assert prior.n_clusters == 10  # max(2, min(20, 20 * 20 // 40))
+    plain = fit_dynamics(batch, prior=None)
+    with_prior = fit_dynamics(batch, prior=prior)
+    e_plain, e_prior = _fm_error(plain, true), _fm_error(with_prior, true)
+    assert e_prior < 0.5 * e_plain, (e_prior, e_plain)
+    for fit in (plain, with_prior):
+        assert np.all(np.isfinite(fit.Fm)) and np.all(np.isfinite(fit.dyn_covar))
+        assert np.all(np.linalg.eigvalsh(fit.dyn_covar) > 0)
+        assert np.all(np.linalg.eigvalsh(fit.x0sigma) > 0)
+
+
+def _xu(b: SampleBatch) -> tuple[np.ndarray, np.ndarray]:
+    return b.X, b.U
+
+
+def test_fit_is_robust_to_degenerate_data() -> None:
+    """N=4, dx=6, a constant state dimension and identical actions: finite, PD, no NaN."""
+    rng = np.random.default_rng(2)
+    N, T, dx, du = 4, 15, 6, 2
+    X = rng.standard_normal((N, T + 1, dx))
+    X[:, :, 3] = 20.0  # e.g. a gap that never changes
+    U = np.zeros((N, T, du))
+    b = SampleBatch(X=X, U=U, costs=np.zeros((N, T)))
+    prior = GMMPrior()
+    prior.update(b.X, b.U)
+    for p in (None, prior):
+        fit = fit_dynamics(b, prior=p)
+        for a in (fit.Fm, fit.fv, fit.dyn_covar, fit.x0sigma):
+            assert np.all(np.isfinite(a))
+        assert np.all(np.linalg.eigvalsh(fit.dyn_covar) > 0)
+        assert np.all(np.linalg.eigvalsh(fit.x0sigma) > 0)
+
+
+def test_prior_eval_moments() -> None:
+    rng = np.random.default_rng(3)
+    true = random_system(2, 1, 30, rng)
+    b = sample(true, pd_init(30, 2, 1, np.zeros((1, 2)), 1.0), 5, rng)
+    prior = GMMPrior(GMMPriorConfig(strength=2.0))
+    with pytest.raises(ConfigError):
+        prior.eval(np.zeros((3, 5)))
+    prior.update(b.X, b.U)
+    pts = np.concatenate([b.X[:, 3], b.U[:, 3], b.X[:, 4]], axis=1)
+    niw = prior.eval(pts)
+    assert niw.mu0.shape == (5,) and niw.Phi.shape == (5, 5)
+    assert niw.m == niw.n0 == 2.0
+    np.testing.assert_allclose(niw.Phi, niw.Phi.T)
+    assert np.all(np.linalg.eigvalsh(niw.Phi) > 0)
+
+
+def test_sample_batch_validates_shapes() -> None:
+    with pytest.raises(ConfigError):
+        SampleBatch(X=np.zeros((2, 5, 3)), U=np.zeros((2, 5, 2)), costs=np.zeros((2, 4)))
+    b = SampleBatch(X=np.zeros((2, 5, 3)), U=np.zeros((2, 4, 2)), costs=np.zeros((2, 4)))
+    assert (b.N, b.T, b.dx, b.du) == (2, 4, 3, 2)
+    np.testing.assert_array_equal(b.terminated_at, [4, 4])
+    nan_cost = SampleBatch(X=b.X, U=b.U, costs=np.array([[0, 0, 0, np.nan], [1, 1, 1, 1]]))
+    assert nan_cost.mean_cost() == np.inf  # a NaN rollout counts as the worst

@@ -1,0 +1,53 @@
+"""Step-multiplier adaptation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gps_sumo.gps.policy import pd_init
+from gps_sumo.gps.step_adjust import laplace_step_adjust, step_multiplier
+from gps_sumo.gps.synthetic import QuadraticCost, random_system, sample
+from gps_sumo.gps.traj_opt import optimize_eta, quadratize_cost
+
+
+def test_increases_when_actual_matches_predicted() -> None:
+    factor, mult = step_multiplier(1.0, predicted_impr=2.0, actual_impr=2.0)
+    assert factor == 5.0 and mult == 5.0
+
+
+def test_unchanged_when_actual_is_half_the_prediction() -> None:
+    factor, mult = step_multiplier(2.0, predicted_impr=2.0, actual_impr=1.0)
+    assert factor == pytest.approx(1.0) and mult == pytest.approx(2.0)
+
+
+def test_decreases_when_actual_is_worse() -> None:
+    factor, mult = step_multiplier(1.0, predicted_impr=2.0, actual_impr=0.2)
+    assert factor == pytest.approx(2.0 / 3.6) and mult < 1.0
+    factor, mult = step_multiplier(1.0, predicted_impr=2.0, actual_impr=-10.0)  # got worse
+    assert factor == 0.1 and mult == pytest.approx(0.1)
+
+
+def test_clipping_bounds() -> None:
+    assert step_multiplier(9.0, 1.0, 1.0)[1] == 10.0
+    assert step_multiplier(0.05, 1.0, -10.0)[1] == 0.01
+    assert step_multiplier(0.05, -1.0, -1.0) == (0.1, 0.01)  # predicted worsening -> min factor
+    assert step_multiplier(1.0, 1.0, 1.0, max_step_mult=3.0)[1] == 3.0
+
+
+def test_laplace_adjust_on_exact_model_grows_the_step() -> None:
+    """With the true model as both fits, actual = predicted improvement -> factor 5."""
+    rng = np.random.default_rng(0)
+    dyn = random_system(3, 2, 10, rng, x0_scale=2.0)
+    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    prev = pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)
+    cq = quadratize_cost(sample(dyn, prev, 2, rng, cost), cost)
+    new = optimize_eta(dyn, cq, prev, 2.0, 1.0).policy
+    adj = laplace_step_adjust(1.0, prev, new, dyn, cq, dyn, cq)
+    assert adj.predicted_impr > 0
+    assert adj.actual_impr == pytest.approx(adj.predicted_impr)
+    assert adj.factor == 5.0 and adj.step_mult == 5.0
+    mc = laplace_step_adjust(1.0, prev, new, dyn, cq, dyn, cq, actual_cost=adj.prev_cost + 1.0)
+    assert mc.actual_impr == pytest.approx(-1.0)
+    p = adj.predicted_impr
+    assert mc.factor == pytest.approx(p / (2 * (p + 1))) and mc.step_mult < 1.0
