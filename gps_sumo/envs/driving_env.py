@@ -113,6 +113,17 @@ class DrivingEnv(gym.Env):
             self._cosims[scenario_index] = cosim
         return cosim
 
+    def draw_start(self, rng: np.random.Generator, condition: int) -> tuple[EgoStart, int]:
+        """The randomised start of ``condition`` and a SUMO seed, drawn from ``rng`` (what
+        ``reset`` does; ``gymnasium.utils.seeding.np_random(seed)`` reproduces a reset's draw)."""
+        cond = self.conditions[condition]
+        rnd = self.specs[cond.scenario_index].ego.randomize
+        start = EgoStart(s=cond.base_s + rng.uniform(*rnd.pos),
+                         lateral=rng.uniform(*rnd.lateral),
+                         heading=rng.uniform(*rnd.heading),
+                         speed=rng.uniform(*rnd.speed))
+        return start, int(rng.integers(0, 2**31 - 1))
+
     # ---- gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -128,14 +139,7 @@ class DrivingEnv(gym.Env):
                               f"[0, {self.num_conditions})")
         self.condition = int(condition)
         cond = self.conditions[self.condition]
-        spec = self.specs[cond.scenario_index]
-        rnd = spec.ego.randomize
-        rng = self.np_random
-        start = EgoStart(s=cond.base_s + rng.uniform(*rnd.pos),
-                         lateral=rng.uniform(*rnd.lateral),
-                         heading=rng.uniform(*rnd.heading),
-                         speed=rng.uniform(*rnd.speed))
-        sumo_seed = int(rng.integers(0, 2**31 - 1))
+        start, sumo_seed = self.draw_start(self.np_random, self.condition)
         self._active = cond.scenario_index
         snap = self.cosimulation(cond.scenario_index).reset(sumo_seed, start)
         self._steps = 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pickle
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -149,7 +150,7 @@ class GPS:
         config: GPSConfig,
         conditions: int,
         init_policies: list[LinearGaussianPolicy],
-        cost_fn: CostFunction,
+        cost_fn: CostFunction | Sequence[CostFunction],
     ) -> None:
         if conditions < 1 or len(init_policies) != conditions:
             raise ConfigError(
@@ -158,7 +159,11 @@ class GPS:
             )
         self.config = config
         self.conditions = conditions
-        self.cost_fn = cost_fn
+        # one cost per condition (Mixed: each scenario has its own v_ref and weights)
+        self.cost_fns = list(cost_fn) if isinstance(cost_fn, Sequence) else [cost_fn] * conditions
+        if len(self.cost_fns) != conditions:
+            raise ConfigError(f"GPS: need one cost function per condition ({conditions}), "
+                              f"got {len(self.cost_fns)}")
         self.iteration_count = 0
         self._states = [
             ConditionState(policy=p, eta=config.init_eta, step_mult=config.init_step_mult)
@@ -198,7 +203,7 @@ class GPS:
         if prior is not None:
             prior.update(batch.X, batch.U)
         dyn = fit_dynamics(batch, prior, reg=cfg.dyn_reg, x0_var_floor=cfg.x0_var_floor)
-        cost = quadratize_cost(batch, self.cost_fn)
+        cost = quadratize_cost(batch, self.cost_fns[m])
         mc = batch.mean_cost()
         t1 = time.perf_counter()
         step_mult = state.step_mult
@@ -266,7 +271,8 @@ class GPS:
         }
 
     @classmethod
-    def from_state(cls, state: dict[str, Any], cost_fn: CostFunction) -> GPS:
+    def from_state(cls, state: dict[str, Any],
+                   cost_fn: CostFunction | Sequence[CostFunction]) -> GPS:
         """Inverse of :meth:`state_dict` (pass the same ``cost_fn``)."""
         if state.get("version") != STATE_VERSION:
             raise ConfigError(f"GPS checkpoint: unsupported version {state.get('version')!r}")
@@ -283,7 +289,8 @@ class GPS:
             pickle.dump(self.state_dict(), fh, protocol=5)
 
     @classmethod
-    def load(cls, path: str | Path, cost_fn: CostFunction) -> GPS:
+    def load(cls, path: str | Path,
+             cost_fn: CostFunction | Sequence[CostFunction]) -> GPS:
         """Load a checkpoint written by :meth:`save` (trusted files only: it is a pickle)."""
         with open(path, "rb") as fh:
             return cls.from_state(pickle.load(fh), cost_fn)

@@ -33,7 +33,7 @@ class QuadraticCost:
         eu = U - (0.0 if self.u_target is None else self.u_target)
         lx = ex @ self.Q
         lu = eu @ self.R
-        l = 0.5 * np.einsum("ti,ti->t", ex, lx) + 0.5 * np.einsum("ti,ti->t", eu, lu)  # noqa: E741
+        l = 0.5 * np.einsum("ti,ti->t", ex, lx) + 0.5 * np.einsum("ti,ti->t", eu, lu)
         return CostExpansion(
             l=l,
             lx=lx,

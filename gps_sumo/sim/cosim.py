@@ -184,12 +184,7 @@ class Cosimulation:
                        sumo_seed, self.extra_sumo_args)
         for _ in range(int(round(spec.sim.warmup / spec.sim.step_length))):
             self.sim.step()
-        path_heading = float(self.path.heading_at(start.s))
-        normal = np.array([-math.sin(path_heading), math.cos(path_heading)])
-        front = self.path.point_at(start.s) + start.lateral * normal
-        psi = path_heading + start.heading
-        self._state = np.array([*rear_axle_from_front_bumper(front, psi, self.vehicle), psi,
-                                max(start.speed, 0.0)])
+        self._state = self.initial_state(start)
         clear_points = [centre_point(self._state, self.vehicle)]
         if self.obstacle:
             s_obstacle_front = start.s + spec.obstacle.gap + spec.obstacle.length
@@ -209,6 +204,15 @@ class Cosimulation:
         self._t0 = self.sim.time
         self._s = self.path.project(centre_point(self._state, self.vehicle)).s
         return self._snapshot()
+
+    def initial_state(self, start: EgoStart) -> np.ndarray:
+        """Rear-axle world state ``(4,)`` of a start (no SUMO needed)."""
+        path_heading = float(self.path.heading_at(start.s))
+        normal = np.array([-math.sin(path_heading), math.cos(path_heading)])
+        front = self.path.point_at(start.s) + start.lateral * normal
+        psi = path_heading + start.heading
+        return np.array([*rear_axle_from_front_bumper(front, psi, self.vehicle), psi,
+                         max(start.speed, 0.0)])
 
     # ---- stepping ---------------------------------------------------------------------------
     def step(self, accel: float, steer: float) -> Snapshot:

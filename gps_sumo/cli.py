@@ -1,0 +1,167 @@
+"""``gps-sumo``: train, evaluate, plot, oracle, build-nets, replay.
+
+Thin: parses flags, calls :mod:`gps_sumo.experiment`, and turns user errors
+(:class:`gps_sumo.errors.GpsSumoError`) into one line on stderr with exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from gps_sumo.errors import USER_ERROR_EXIT_CODE, GpsSumoError
+
+
+def _add_train(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("train", help="train GPS, CEM or SAC; prints the run folder last")
+    p.add_argument("--algo", choices=None, help="gps | cem | sac (default gps)")
+    p.add_argument("--scenario", help="straight | junction | roundabout | mixed | PATH")
+    p.add_argument("--obstacle", action="store_true", default=None,
+                   help="the front-vehicle variant")
+    p.add_argument("--seed", type=int, help="seeds SUMO, numpy and torch (default 0)")
+    p.add_argument("--steps", type=int, help="env-step budget for learning")
+    p.add_argument("--out", type=Path, default=Path("runs"), help="root of run folders (runs/)")
+    p.add_argument("--config", type=Path, help="YAML run configuration")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a config key, e.g. gps.kl_step=0.5 or env.sim.horizon=40")
+    p.add_argument("--resume", type=Path, metavar="RUN", help="continue an interrupted run")
+    p.add_argument("--plot", action="store_true", help="write learning_curve.png into the run")
+
+
+def _add_others(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("eval", help="evaluate a run's saved policy on held-out starts (JSON)")
+    p.add_argument("run", type=Path)
+    p.add_argument("--episodes", type=int, default=5, help="episodes per condition (5)")
+    p.add_argument("--seed", type=int, default=7_000_000, help="seed of the held-out starts")
+
+    p = sub.add_parser("plot", help="learning curves of runs (PNG + CSV)")
+    p.add_argument("paths", type=Path, nargs="+", metavar="RUN_OR_DIR")
+    p.add_argument("-o", "--output", type=Path, default=Path("learning_curves.png"))
+    p.add_argument("--stat", choices=("iqm", "mean"), default="iqm")
+    p.add_argument("--yscale", choices=("linear", "symlog", "log"), default="linear")
+
+    p = sub.add_parser("oracle", help="iLQR cost on the exact ego model (no-obstacle tasks)")
+    p.add_argument("--scenario", default="straight")
+    p.add_argument("--episodes", type=int, default=2, help="starts per condition (as eval.episodes)")
+    p.add_argument("--seed", type=int, default=100_000, help="as eval.seed of training runs")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="scenario override, e.g. sim.horizon=40")
+
+    p = sub.add_parser("build-nets", help="build and validate every scenario under DIR")
+    p.add_argument("dir", type=Path, nargs="?", default=None)
+
+    p = sub.add_parser("replay", help="replay a run's policy in sumo-gui (or record FCD)")
+    p.add_argument("run", type=Path)
+    p.add_argument("--condition", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--fcd", type=Path, help="record an FCD trace to this file instead of a GUI")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``gps-sumo``."""
+    parser = argparse.ArgumentParser(prog="gps-sumo", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_train(sub)
+    _add_others(sub)
+    return parser
+
+
+def _train(args: argparse.Namespace, argv: list[str]) -> int:
+    from gps_sumo.experiment.config import load_config_file, parse_set, resolve_config
+    from gps_sumo.experiment.train import resume_run, start_run
+
+    if args.resume is not None:
+        run_dir = resume_run(args.resume)
+    else:
+        file_config = load_config_file(args.config) if args.config else None
+        overrides = parse_set(args.sets)
+        for key in ("algo", "scenario", "obstacle", "seed", "steps"):
+            value = getattr(args, key)
+            if value is not None:
+                overrides[key] = value
+        config = resolve_config(file_config, overrides, file_name=str(args.config or ""))
+        run_dir = start_run(config, args.out, ["gps-sumo", *argv])
+    if args.plot:
+        from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
+
+        png = run_dir / "learning_curve.png"
+        plot_learning_curves(discover_runs([run_dir]), png, stat="mean")
+        print(f"plot: {png}", file=sys.stderr)
+    print(run_dir)
+    return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from gps_sumo.experiment.evaluate import evaluate_run
+
+    print(json.dumps(evaluate_run(args.run, args.episodes, args.seed), indent=2))
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
+
+    csv = plot_learning_curves(discover_runs(args.paths), args.output, stat=args.stat,
+                               yscale=args.yscale)
+    print(args.output)
+    print(csv)
+    return 0
+
+
+def _oracle(args: argparse.Namespace) -> int:
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.config import parse_set
+    from gps_sumo.experiment.oracle import oracle_costs
+    from gps_sumo.experiment.trainers import initial_policies
+    from gps_sumo.experiment.config import resolve_config
+
+    env_overrides = parse_set(args.sets)
+    env = DrivingEnv(scenario=args.scenario, config=env_overrides)
+    config = resolve_config(None, {"scenario": args.scenario})
+    result = oracle_costs(env, args.episodes, args.seed, initial_policies(env, config))
+    print(json.dumps({"scenario": args.scenario, **result.as_dict()}, indent=2))
+    return 0
+
+
+def _build_nets(args: argparse.Namespace) -> int:
+    from gps_sumo.scenario.build import build_all
+
+    for name, path in build_all(args.dir):
+        print(f"{name}: {path}")
+    return 0
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from gps_sumo.experiment.replay import replay_run
+
+    print(replay_run(args.run, args.condition, args.seed, args.fcd))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "train":
+            return _train(args, argv)
+        handlers = {"eval": _eval, "plot": _plot, "oracle": _oracle,
+                    "build-nets": _build_nets, "replay": _replay}
+        return handlers[args.command](args)
+    except GpsSumoError as exc:
+        print(f"gps-sumo: error: {exc}", file=sys.stderr)
+        return USER_ERROR_EXIT_CODE
+    except KeyboardInterrupt:
+        print("gps-sumo: interrupted (resume a training run with --resume RUN)", file=sys.stderr)
+        return 130
+
+
+def console_main() -> None:
+    """``gps-sumo`` console script."""
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    console_main()

@@ -1,0 +1,206 @@
+"""Per-algorithm training steps behind one interface (GPS and CEM; SAC lives in sac_trainer).
+
+A trainer does one learning *round* at a time (a GPS iteration, a CEM generation) through the
+environment, reports how many environment steps that round used and its own metrics, and gives
+the mean-action policy of each condition for evaluation. Reset seeds derive from
+``(seed, round, condition, sample)`` so a resumed run samples exactly what an uninterrupted one
+would have.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+
+from gps_sumo.baselines.cem import CEM
+from gps_sumo.envs.driving_env import DrivingEnv
+from gps_sumo.experiment.config import cem_config, gps_config
+from gps_sumo.experiment.rollout import ActFn, episode_seed, run_episode, to_sample_batch
+from gps_sumo.gps.algorithm import GPS
+from gps_sumo.gps.policy import LinearGaussianPolicy, driving_pd_policy
+from gps_sumo.gps.samples import DrivingCost
+
+
+@dataclass(frozen=True)
+class RoundResult:
+    """What one learning round used and measured."""
+
+    env_steps: int
+    metrics: dict[str, float]
+
+
+class Trainer(Protocol):
+    """The interface the training loop drives."""
+
+    extra_columns: tuple[str, ...]
+
+    def learn_round(self, round_index: int) -> RoundResult: ...
+
+    def act_for(self, condition: int) -> ActFn: ...
+
+    def state_dict(self) -> Any: ...
+
+    def load_state_dict(self, state: Any) -> None: ...
+
+    def policy_payload(self) -> dict[str, Any]: ...
+
+
+def mean_policy_act(policy: LinearGaussianPolicy) -> ActFn:
+    """Deterministic ``u_t = K_t x + k_t`` (the policy's mean action)."""
+    return policy.mean_action
+
+
+def initial_policies(env: DrivingEnv, config: dict[str, Any]) -> list[LinearGaussianPolicy]:
+    """The paper's PD initialisation, one per condition (shared by GPS and CEM)."""
+    _, settings = gps_config(config)
+    dx = env.observation_space.shape[0]
+    policies = []
+    for c in range(env.num_conditions):
+        params = env.cost_params[env.conditions[c].scenario_index]
+        policies.append(driving_pd_policy(env.horizon(c), dx, params.v_ref,
+                                          variance=settings.init_variance, k_dy=settings.k_dy,
+                                          k_dphi=settings.k_dphi, k_v=settings.k_v))
+    return policies
+
+
+def condition_costs(env: DrivingEnv) -> list[DrivingCost]:
+    """The eq. 11/12 cost of each condition's scenario."""
+    return [DrivingCost(env.cost_params[env.conditions[c].scenario_index])
+            for c in range(env.num_conditions)]
+
+
+class GPSTrainer:
+    """GPS: sample N noisy trajectories per condition, fit, optimise under the KL bound."""
+
+    extra_columns = ("sample_cost", "kl", "epsilon", "eta", "step_mult", "predicted_cost",
+                     "sample_s", "fit_s", "opt_s")
+
+    def __init__(self, env: DrivingEnv, config: dict[str, Any]) -> None:
+        self.env = env
+        self.seed = int(config["seed"])
+        gps_cfg, _ = gps_config(config)
+        self.samples = gps_cfg.samples_per_condition
+        self.costs = condition_costs(env)
+        self.gps = GPS(gps_cfg, env.num_conditions, initial_policies(env, config), self.costs)
+
+    def learn_round(self, round_index: int) -> RoundResult:
+        t0 = time.perf_counter()
+        batches, steps = [], 0
+        for c, policy in enumerate(self.gps.policies):
+            episodes = []
+            for j in range(self.samples):
+                rng = np.random.default_rng([self.seed, round_index, c, j, 1])
+                noise = policy.sample_noise(rng, 1)[0]
+
+                def act(t: int, x: np.ndarray, p: LinearGaussianPolicy = policy,
+                        n: np.ndarray = noise) -> np.ndarray:
+                    return p.act(t, x, n[t])
+
+                ep = run_episode(self.env, act, c, episode_seed(self.seed, round_index, c, j))
+                steps += ep.steps
+                episodes.append(ep)
+            batches.append(to_sample_batch(episodes, policy.T, self.costs[c].params))
+        t1 = time.perf_counter()
+        log = self.gps.iteration(batches)
+        logs = log.conditions
+        return RoundResult(steps, {
+            "sample_cost": float(np.mean([lg.mc_cost for lg in logs])),
+            "kl": float(np.mean([lg.kl for lg in logs])),
+            "epsilon": float(np.mean([lg.epsilon for lg in logs])),
+            "eta": float(np.mean([lg.eta for lg in logs])),
+            "step_mult": float(np.mean([lg.step_mult for lg in logs])),
+            "predicted_cost": float(np.mean([lg.predicted_cost for lg in logs])),
+            "sample_s": t1 - t0,
+            "fit_s": float(sum(lg.fit_seconds for lg in logs)),
+            "opt_s": float(sum(lg.opt_seconds for lg in logs)),
+        })
+
+    def act_for(self, condition: int) -> ActFn:
+        return mean_policy_act(self.gps.policies[condition])
+
+    def state_dict(self) -> Any:
+        return self.gps.state_dict()
+
+    def load_state_dict(self, state: Any) -> None:
+        self.gps = GPS.from_state(state, self.costs)
+
+    def policy_payload(self) -> dict[str, Any]:
+        return {"kind": "linear_gaussian", "policies": [p.to_arrays() for p in self.gps.policies]}
+
+
+def _flatten_policy(policy: LinearGaussianPolicy, time_varying: bool) -> np.ndarray:
+    if time_varying:
+        return np.concatenate([policy.K.ravel(), policy.k.ravel()])
+    return np.concatenate([policy.K[0].ravel(), policy.k[0].ravel()])
+
+
+def _policy_from_params(theta: np.ndarray, template: LinearGaussianPolicy,
+                        time_varying: bool) -> LinearGaussianPolicy:
+    T, du, dx = template.K.shape
+    if time_varying:
+        K = theta[: T * du * dx].reshape(T, du, dx)
+        k = theta[T * du * dx:].reshape(T, du)
+    else:
+        K = np.broadcast_to(theta[: du * dx].reshape(du, dx), (T, du, dx))
+        k = np.broadcast_to(theta[du * dx:], (T, du))
+    return LinearGaussianPolicy(K=np.array(K), k=np.array(k), cov=template.cov)
+
+
+class CEMTrainer:
+    """CEM over the linear-Gaussian policy's ``(K_t, k_t)``, one distribution per condition,
+    initialised at the PD controller; each sampled parameter vector drives one rollout with its
+    mean action (the exploration is in parameter space)."""
+
+    extra_columns = ("sample_cost", "best_sample_cost", "param_std", "sample_s")
+
+    def __init__(self, env: DrivingEnv, config: dict[str, Any]) -> None:
+        self.env = env
+        self.seed = int(config["seed"])
+        self.cfg, settings = cem_config(config)
+        self.time_varying = settings.time_varying
+        self.templates = initial_policies(env, config)
+        self.cems = [CEM(self.cfg, _flatten_policy(p, self.time_varying)) for p in self.templates]
+
+    def learn_round(self, round_index: int) -> RoundResult:
+        t0 = time.perf_counter()
+        steps, costs = 0, []
+        for c, cem in enumerate(self.cems):
+            rng = np.random.default_rng([self.seed, round_index, c, 2])
+            population = cem.ask(rng)
+            scores = []
+            for j, theta in enumerate(population):
+                policy = _policy_from_params(theta, self.templates[c], self.time_varying)
+                ep = run_episode(self.env, policy.mean_action, c,
+                                 episode_seed(self.seed, round_index, c, j))
+                steps += ep.steps
+                scores.append(ep.total_cost)
+            cem.tell(population, np.array(scores))
+            costs.extend(scores)
+        finite = np.array(costs)[np.isfinite(costs)]
+        return RoundResult(steps, {
+            "sample_cost": float(np.mean(finite)) if finite.size else float("nan"),
+            "best_sample_cost": float(np.min(finite)) if finite.size else float("nan"),
+            "param_std": float(np.mean([np.mean(cem.std) for cem in self.cems])),
+            "sample_s": time.perf_counter() - t0,
+        })
+
+    def policy(self, condition: int) -> LinearGaussianPolicy:
+        """The current mean parameters as a policy."""
+        return _policy_from_params(self.cems[condition].mean, self.templates[condition],
+                                   self.time_varying)
+
+    def act_for(self, condition: int) -> ActFn:
+        return mean_policy_act(self.policy(condition))
+
+    def state_dict(self) -> Any:
+        return [cem.state_dict() for cem in self.cems]
+
+    def load_state_dict(self, state: Any) -> None:
+        self.cems = [CEM.from_state(self.cfg, s) for s in state]
+
+    def policy_payload(self) -> dict[str, Any]:
+        return {"kind": "linear_gaussian",
+                "policies": [self.policy(c).to_arrays() for c in range(len(self.cems))]}
