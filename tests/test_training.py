@@ -1,0 +1,121 @@
+"""End-to-end training on real SUMO: GPS improves on the PD initialisation, runs are
+reproducible, an interrupted run resumes to exactly the uninterrupted result, and bad input gives
+one clear line with exit code 2."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gps_sumo.cli import main
+from gps_sumo.envs.driving_env import DrivingEnv
+from gps_sumo.experiment import trainers
+from gps_sumo.experiment.config import resolve_config
+from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.oracle import oracle_costs
+from gps_sumo.experiment.train import resume_run, start_run
+
+
+def _config(**overrides: object) -> dict:
+    return resolve_config(None, dict(overrides))
+
+
+def _metrics(run: Path) -> dict[str, np.ndarray]:
+    return read_metrics(run / "metrics.csv")
+
+
+def test_gps_on_junction_beats_pd_init_and_approaches_the_oracle(tmp_path: Path) -> None:
+    config = _config(algo="gps", scenario="junction", steps=700, seed=0)
+    run = start_run(config, tmp_path, ["test"])
+    m = _metrics(run)
+    assert m["env_steps"][0] == 0 and m["env_steps"][-1] >= 700
+    initial, final = m["cost_mean"][0], m["cost_mean"][-1]
+    # The PD initialisation leaves the road in the turn on some starts (cost in the hundreds).
+    assert initial > 100.0
+    assert final < 0.05 * initial
+    assert m["collision_rate"][-1] == 0 and m["offroad_rate"][-1] == 0
+    env = DrivingEnv("junction")
+    try:
+        oracle = oracle_costs(env, config["eval"]["episodes"], config["eval"]["seed"],
+                              trainers.initial_policies(env, config))
+    finally:
+        env.close()
+    # Same evaluation starts: GPS after 700 steps is within 25% of the exact-model optimum.
+    assert final <= 1.25 * oracle.cost_mean
+    assert final >= oracle.cost_mean * 0.98  # the oracle is a lower bound (up to iLQR tolerance)
+    for name in ("config.yaml", "command.txt", "policy.pkl", "checkpoint.pkl"):
+        assert (run / name).is_file()
+
+
+def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
+                                                                 monkeypatch: pytest.MonkeyPatch
+                                                                 ) -> None:
+    config = _config(algo="gps", scenario="straight", steps=600, seed=3,
+                     **{"eval.episodes": 1})
+    full = start_run(config, tmp_path / "a", ["test"])
+    again = start_run(config, tmp_path / "b", ["test"])
+    a, b = _metrics(full), _metrics(again)
+    for key in ("env_steps", "cost_mean", "kl", "eta"):
+        np.testing.assert_array_equal(a[key], b[key])
+
+    original = trainers.GPSTrainer.learn_round
+
+    def crash_in_round_two(self: trainers.GPSTrainer, round_index: int) -> trainers.RoundResult:
+        if round_index == 1:
+            raise KeyboardInterrupt
+        return original(self, round_index)
+
+    monkeypatch.setattr(trainers.GPSTrainer, "learn_round", crash_in_round_two)
+    with pytest.raises(KeyboardInterrupt):
+        start_run(config, tmp_path / "c", ["test"])
+    monkeypatch.setattr(trainers.GPSTrainer, "learn_round", original)
+    interrupted = next((tmp_path / "c").glob("*/gps/*"))
+    assert len(_metrics(interrupted)["env_steps"]) == 2
+    resume_run(interrupted)
+    c = _metrics(interrupted)
+    for key in ("env_steps", "cost_mean", "kl", "eta", "step_mult"):
+        np.testing.assert_array_equal(a[key], c[key])
+
+
+def test_cem_runs_and_writes_the_metrics_contract(tmp_path: Path) -> None:
+    run = start_run(_config(algo="cem", scenario="straight", steps=400), tmp_path, ["test"])
+    m = _metrics(run)
+    assert {"env_steps", "cost_mean", "cost_std", "wall_s", "best_sample_cost"} <= set(m)
+    assert np.all(np.diff(m["env_steps"]) > 0) and np.all(np.isfinite(m["cost_mean"]))
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["train", "--algo", "ppo"], "algo: unknown algorithm 'ppo'"),
+        (["train", "--scenario", "nowhere"], "nowhere"),
+        (["train", "--set", "gps.not_a_key=1"], "unknown key 'gps.not_a_key'"),
+        (["train", "--set", "env.sim.not_a_key=1"], "sim.not_a_key"),
+        (["train", "--steps", "0"], "steps: must be a positive integer"),
+        (["train", "--set", "noequals"], "expected key=value"),
+        (["train", "--resume", "/nonexistent/run"], "/nonexistent/run"),
+        (["eval", "/nonexistent/run"], "/nonexistent/run"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2_and_writes_nothing(
+        args: list[str], needle: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = main([*args, *(["--out", str(tmp_path / "runs")] if args[0] == "train"
+                          and "--resume" not in args else [])])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert err.startswith("gps-sumo: error:") and needle in err
+    assert "\n" not in err and "Traceback" not in err
+    assert not (tmp_path / "runs").exists()
+
+
+def test_console_script_reports_bad_config_file_without_traceback(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("gps: {kl_step: [1, 2\n")
+    proc = subprocess.run([sys.executable, "-m", "gps_sumo.cli", "train", "--config", str(bad)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert str(bad) in proc.stderr and "Traceback" not in proc.stderr
