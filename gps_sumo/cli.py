@@ -44,7 +44,8 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("oracle", help="iLQR cost on the exact ego model (no-obstacle tasks)")
     p.add_argument("--scenario", default="straight")
-    p.add_argument("--episodes", type=int, default=2, help="starts per condition (as eval.episodes)")
+    p.add_argument("--episodes", type=int, default=2,
+                   help="starts per condition (as eval.episodes)")
     p.add_argument("--seed", type=int, default=100_000, help="as eval.seed of training runs")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                    help="scenario override, e.g. sim.horizon=40")
@@ -112,10 +113,9 @@ def _plot(args: argparse.Namespace) -> int:
 
 def _oracle(args: argparse.Namespace) -> int:
     from gps_sumo.envs.driving_env import DrivingEnv
-    from gps_sumo.experiment.config import parse_set
+    from gps_sumo.experiment.config import parse_set, resolve_config
     from gps_sumo.experiment.oracle import oracle_costs
     from gps_sumo.experiment.trainers import initial_policies
-    from gps_sumo.experiment.config import resolve_config
 
     env_overrides = parse_set(args.sets)
     env = DrivingEnv(scenario=args.scenario, config=env_overrides)

@@ -46,6 +46,10 @@ class GPSSettings:
     k_dy: float = 0.1
     k_dphi: float = 1.0
     k_v: float = 0.25
+    global_policy: bool = True  # distil a global MLP from the local controllers every iteration
+    global_epochs: int = 100
+    global_hidden: tuple[int, ...] = (64, 64)
+    global_buffer_iterations: int = 10  # visited states kept for re-labelling
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,7 @@ class SACSettings:
     train_freq: int = 1
     eval_every: int = 2000
     checkpoint_every: int = 10_000
+    torch_threads: int = 1  # intra-op threads of the training process (0: torch's default)
 
 
 def defaults() -> dict[str, Any]:
@@ -78,6 +83,7 @@ def defaults() -> dict[str, Any]:
     hidden = ("eta_search", "seed")  # nested search settings keep their defaults; seed is top-level
     gps = {f.name: getattr(GPSConfig(), f.name) for f in fields(GPSConfig) if f.name not in hidden}
     gps.update(asdict(GPSSettings()))
+    gps["global_hidden"] = list(gps["global_hidden"])
     cem = {f.name: getattr(CEMConfig(), f.name) for f in fields(CEMConfig) if f.name != "seed"}
     cem.update(asdict(CEMSettings()))
     sac = asdict(SACSettings())
@@ -218,7 +224,9 @@ def gps_config(config: Mapping[str, Any]) -> tuple[Any, GPSSettings]:
 
     own = {f.name for f in fields(GPSSettings)}
     section = dict(config["gps"])
-    settings = _typed("gps", GPSSettings, {k: section.pop(k) for k in own})
+    own_values = {k: section.pop(k) for k in own}
+    own_values["global_hidden"] = tuple(own_values["global_hidden"])
+    settings = _typed("gps", GPSSettings, own_values)
     section["seed"] = config["seed"]
     return _typed("gps", GPSConfig, section), settings
 
@@ -241,4 +249,17 @@ def sac_settings(config: Mapping[str, Any]) -> SACSettings:
     settings = _typed("sac", SACSettings, section)
     if settings.learning_rate <= 0 or settings.batch_size < 1 or settings.eval_every < 1:
         raise ConfigError("sac: learning_rate, batch_size and eval_every must be positive")
+    ints = {"buffer_size": 1, "learning_starts": 0, "train_freq": 1, "checkpoint_every": 1,
+            "torch_threads": 0}
+    for key, lowest in ints.items():
+        value = getattr(settings, key)
+        if not isinstance(value, int) or isinstance(value, bool) or value < lowest:
+            raise ConfigError(f"sac.{key}: must be an integer >= {lowest}, got {value!r}")
+    gamma = settings.gamma
+    if not isinstance(gamma, int | float) or isinstance(gamma, bool) or not 0.0 < gamma <= 1.0:
+        raise ConfigError(f"sac.gamma: must be in (0, 1], got {settings.gamma!r}")
+    if not settings.hidden or not all(isinstance(h, int) and not isinstance(h, bool) and h > 0
+                                      for h in settings.hidden):
+        raise ConfigError(f"sac.hidden: must be a list of positive layer sizes, "
+                          f"got {list(settings.hidden)!r}")
     return settings

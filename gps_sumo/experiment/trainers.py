@@ -18,10 +18,18 @@ import numpy as np
 from gps_sumo.baselines.cem import CEM
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.experiment.config import cem_config, gps_config
-from gps_sumo.experiment.rollout import ActFn, episode_seed, run_episode, to_sample_batch
+from gps_sumo.experiment.rollout import (
+    ActFn,
+    episode_seed,
+    evaluate,
+    evaluation_starts,
+    run_episode,
+    to_sample_batch,
+)
 from gps_sumo.gps.algorithm import GPS
 from gps_sumo.gps.policy import LinearGaussianPolicy, driving_pd_policy
 from gps_sumo.gps.samples import DrivingCost
+from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
 
 @dataclass(frozen=True)
@@ -76,15 +84,20 @@ class GPSTrainer:
     """GPS: sample N noisy trajectories per condition, fit, optimise under the KL bound."""
 
     extra_columns = ("sample_cost", "kl", "epsilon", "eta", "step_mult", "predicted_cost",
-                     "sample_s", "fit_s", "opt_s")
+                     "sample_s", "fit_s", "opt_s", "global_cost_mean", "global_fit_loss",
+                     "global_s")
 
     def __init__(self, env: DrivingEnv, config: dict[str, Any]) -> None:
         self.env = env
         self.seed = int(config["seed"])
-        gps_cfg, _ = gps_config(config)
+        gps_cfg, self.settings = gps_config(config)
         self.samples = gps_cfg.samples_per_condition
         self.costs = condition_costs(env)
         self.gps = GPS(gps_cfg, env.num_conditions, initial_policies(env, config), self.costs)
+        self.starts = evaluation_starts(env.num_conditions, config["eval"]["episodes"],
+                                        config["eval"]["seed"])
+        self.global_policy: GlobalPolicy | None = None
+        self.visited: list[tuple[int, np.ndarray]] = []  # (condition, states (N, T, dx))
 
     def learn_round(self, round_index: int) -> RoundResult:
         t0 = time.perf_counter()
@@ -106,7 +119,9 @@ class GPSTrainer:
         t1 = time.perf_counter()
         log = self.gps.iteration(batches)
         logs = log.conditions
+        global_metrics = self._distil(batches) if self.settings.global_policy else {}
         return RoundResult(steps, {
+            **global_metrics,
             "sample_cost": float(np.mean([lg.mc_cost for lg in logs])),
             "kl": float(np.mean([lg.kl for lg in logs])),
             "epsilon": float(np.mean([lg.epsilon for lg in logs])),
@@ -118,17 +133,59 @@ class GPSTrainer:
             "opt_s": float(sum(lg.opt_seconds for lg in logs)),
         })
 
+    def _distil(self, batches: list[Any]) -> dict[str, float]:
+        """Fit the global MLP to the new local controllers on the buffered visited states and
+        evaluate it on the evaluation starts (those steps are not learning steps)."""
+        t0 = time.perf_counter()
+        for c, batch in enumerate(batches):
+            valid = [batch.X[i, : batch.terminated_at[i]] for i in range(batch.N)]
+            self.visited.append((c, valid))
+        keep = self.settings.global_buffer_iterations * len(batches)
+        self.visited = self.visited[-keep:]
+        xs, us, ps = [], [], []
+        for c, trajectories in self.visited:
+            policy = self.gps.policies[c]
+            for X in trajectories:
+                t = np.arange(len(X))
+                xs.append(X)
+                us.append(np.einsum("tij,tj->ti", policy.K[t], X) + policy.k[t])
+                ps.append(policy.inv_cov[t])
+        dx = self.env.observation_space.shape[0]
+        if self.global_policy is None:
+            self.global_policy = GlobalPolicy(dx, 2, GlobalPolicyConfig(
+                hidden=self.settings.global_hidden, epochs=self.settings.global_epochs,
+                seed=self.seed))
+        loss = self.global_policy.fit(np.concatenate(xs), np.concatenate(us), np.concatenate(ps))
+        summary, _ = evaluate(self.env, self.global_act_for, self.starts)
+        return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
+                "global_s": time.perf_counter() - t0}
+
+    def global_act_for(self, condition: int) -> ActFn:
+        """The global policy (ignores the condition and the time index)."""
+        policy = self.global_policy
+        if policy is None:
+            raise RuntimeError("the global policy is fitted after the first iteration")
+        return lambda t, x: policy.act(x)
+
     def act_for(self, condition: int) -> ActFn:
         return mean_policy_act(self.gps.policies[condition])
 
     def state_dict(self) -> Any:
-        return self.gps.state_dict()
+        return {"gps": self.gps.state_dict(), "visited": self.visited,
+                "global": None if self.global_policy is None else self.global_policy.state_dict()}
 
     def load_state_dict(self, state: Any) -> None:
-        self.gps = GPS.from_state(state, self.costs)
+        self.gps = GPS.from_state(state["gps"], self.costs)
+        self.visited = list(state["visited"])
+        self.global_policy = (None if state["global"] is None
+                              else GlobalPolicy.from_state(state["global"]))
 
     def policy_payload(self) -> dict[str, Any]:
-        return {"kind": "linear_gaussian", "policies": [p.to_arrays() for p in self.gps.policies]}
+        payload: dict[str, Any] = {"kind": "linear_gaussian",
+                                   "policies": [p.to_arrays() for p in self.gps.policies]}
+        if self.global_policy is not None:
+            payload["global_policy"] = self.global_policy.state_dict()
+        return payload
 
 
 def _flatten_policy(policy: LinearGaussianPolicy, time_varying: bool) -> np.ndarray:

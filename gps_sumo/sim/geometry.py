@@ -9,6 +9,7 @@ junction boundaries included); ``dy`` is the distance to the polyline and is con
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 from dataclasses import dataclass
@@ -61,6 +62,23 @@ class ReferencePath:
         self.length = float(self.s[-1])
         self.right_margin = np.repeat(right, counts)
         self.left_margin = np.repeat(left, counts)
+        # Plain-Python copies for the per-step scalar paths (numpy is slow on scalars).
+        self._s_list = self.s.tolist()
+        self._px = self.points[:, 0].tolist()
+        self._py = self.points[:, 1].tolist()
+        self._dx = self.seg_dir[:, 0].tolist()
+        self._dy = self.seg_dir[:, 1].tolist()
+        self._len = self.seg_len.tolist()
+        self._right_list = self.right_margin.tolist()
+        self._left_list = self.left_margin.tolist()
+        self._mid_s_list = self._mid_s.tolist()
+        self._mid_heading_list = self._mid_heading.tolist()
+        # The drawn (not densified) segments: same geometry, far fewer of them.
+        self._raw_x = raw[:-1, 0].tolist()
+        self._raw_y = raw[:-1, 1].tolist()
+        self._raw_dx = (raw_seg[:, 0] / raw_len).tolist()
+        self._raw_dy = (raw_seg[:, 1] / raw_len).tolist()
+        self._raw_s = raw_s.tolist()
 
     @classmethod
     def from_segments(cls, parts: list[tuple[np.ndarray, float, float]],
@@ -85,7 +103,22 @@ class ReferencePath:
 
     def heading_at(self, s: float | np.ndarray) -> float | np.ndarray:
         """Path heading (rad, unwrapped) at arc length ``s``, interpolated between midpoints."""
+        if isinstance(s, float | int):
+            return self._heading_scalar(float(s))
         return np.interp(s, self._mid_s, self._mid_heading)
+
+    def _heading_scalar(self, s: float) -> float:
+        """:meth:`heading_at` of one float, in plain Python (same formula as ``np.interp``)."""
+        xs = self._mid_s_list
+        fs = self._mid_heading_list
+        j = bisect.bisect_right(xs, s)
+        if j == 0:
+            return fs[0]
+        if j == len(xs):
+            return fs[-1]
+        x0 = xs[j - 1]
+        slope = (fs[j] - fs[j - 1]) / (xs[j] - x0)
+        return slope * (s - x0) + fs[j - 1]
 
     def curvature_at(self, s: float | np.ndarray) -> float | np.ndarray:
         """Signed curvature (1/m, left turn +) at ``s``: slope of the interpolated heading."""
@@ -128,7 +161,7 @@ class ReferencePath:
         offset = p - foot[i]
         cross = dirs[i, 0] * offset[1] - dirs[i, 1] * offset[0]
         d = float(np.sign(cross) * np.sqrt(dist2[i])) if cross != 0 else 0.0
-        return Projection(s=s, d=d, heading=float(self.heading_at(s)))
+        return Projection(s=s, d=d, heading=self._heading_scalar(s))
 
     def project_local(self, px: float, py: float, s_hint: float) -> Projection:
         """Fast projection for a point that moved little since ``s_hint``: walk the segments
@@ -136,14 +169,16 @@ class ReferencePath:
 
         Falls back to :meth:`project` with a window when the walk exceeds ``32`` segments.
         """
-        n = len(self.seg_len)
-        i = min(max(int(np.searchsorted(self.s, s_hint)) - 1, 0), n - 1)
-        best_i, best_along, best_d2 = i, *self._seg_foot(i, px, py)
+        n = len(self._len)
+        i = min(max(bisect.bisect_left(self._s_list, s_hint) - 1, 0), n - 1)
+        foot = self._seg_foot
+        best_i = i
+        best_along, best_d2 = foot(i, px, py)
         for step in (1, -1):
             j = best_i + step
             walked = 0
             while 0 <= j < n and walked < 32:
-                along, d2 = self._seg_foot(j, px, py)
+                along, d2 = foot(j, px, py)
                 if d2 > best_d2 + 1e-12:
                     break
                 best_i, best_along, best_d2 = j, along, d2
@@ -151,26 +186,34 @@ class ReferencePath:
                 walked += 1
             if walked >= 32:
                 return self.project(np.array([px, py]), s_hint)
-        dx, dy = self.seg_dir[best_i]
-        sx, sy = self.points[best_i]
+        dx = self._dx[best_i]
+        dy = self._dy[best_i]
+        sx = self._px[best_i]
+        sy = self._py[best_i]
         cross = dx * (py - sy - best_along * dy) - dy * (px - sx - best_along * dx)
         d = math.copysign(math.sqrt(best_d2), cross) if cross != 0 else 0.0
-        s = float(self.s[best_i] + best_along)
-        return Projection(s=s, d=d, heading=float(self.heading_at(s)))
+        s = self._s_list[best_i] + best_along
+        return Projection(s=s, d=d, heading=self._heading_scalar(s))
 
     def _seg_foot(self, i: int, px: float, py: float) -> tuple[float, float]:
-        sx, sy = self.points[i]
-        dx, dy = self.seg_dir[i]
-        along = min(max((px - sx) * dx + (py - sy) * dy, 0.0), self.seg_len[i])
-        ex, ey = px - sx - along * dx, py - sy - along * dy
-        return float(along), float(ex * ex + ey * ey)
+        sx = self._px[i]
+        sy = self._py[i]
+        dx = self._dx[i]
+        dy = self._dy[i]
+        along = (px - sx) * dx + (py - sy) * dy
+        if along < 0.0:
+            along = 0.0
+        elif along > self._len[i]:
+            along = self._len[i]
+        ex = px - sx - along * dx
+        ey = py - sy - along * dy
+        return along, ex * ex + ey * ey
 
     def project_many(self, points: np.ndarray, s_lo: float, s_hi: float
                      ) -> tuple[np.ndarray, np.ndarray]:
         """Vectorised projection of ``points (n, 2)`` onto the part ``[s_lo, s_hi]`` of the path
         -> ``(s (n,), d (n,))``."""
-        lo = max(int(np.searchsorted(self.s, s_lo)) - 1, 0)
-        hi = max(min(int(np.searchsorted(self.s, s_hi)) + 1, len(self.seg_len)), lo + 1)
+        lo, hi = self._window(s_lo, s_hi)
         starts = self.points[lo:hi]  # (k, 2)
         dirs = self.seg_dir[lo:hi]
         rel = points[:, None, :] - starts[None]  # (n, k, 2)
@@ -183,6 +226,61 @@ class ReferencePath:
         cross = dirs[k, 0] * o[:, 1] - dirs[k, 1] * o[:, 0]
         return self.s[lo + k] + along[rows, k], np.sign(cross) * np.sqrt(dist2[rows, k])
 
+    def _window(self, s_lo: float, s_hi: float) -> tuple[int, int]:
+        """Densified segment range ``[lo, hi)`` that :meth:`project_many` searches."""
+        s_list = self._s_list
+        n = len(self._len)
+        lo = min(max(bisect.bisect_left(s_list, s_lo) - 1, 0), n - 1)
+        hi = max(min(bisect.bisect_left(s_list, s_hi) + 1, n), lo + 1)
+        return lo, hi
+
+    def project_points(self, xs: list[float], ys: list[float], s_lo: float, s_hi: float
+                       ) -> list[tuple[float, float]]:
+        """:meth:`project_many` for a few points given as plain lists -> ``[(s, d), ...]``.
+
+        The same search window and the same geometry (the drawn segments, clipped to the
+        window, instead of their densified pieces), in plain Python when that is cheap.
+        """
+        lo, hi = self._window(s_lo, s_hi)
+        w_lo = self._s_list[lo]
+        w_hi = self._s_list[hi]
+        raw_s = self._raw_s
+        r_lo = max(bisect.bisect_right(raw_s, w_lo) - 1, 0)
+        r_hi = min(bisect.bisect_left(raw_s, w_hi), len(raw_s) - 1)
+        if len(xs) * (r_hi - r_lo) > 40:
+            s_arr, d_arr = self.project_many(np.column_stack([xs, ys]), s_lo, s_hi)
+            return list(zip(s_arr.tolist(), d_arr.tolist(), strict=True))
+        # (start x, start y, dir x, dir y, along range) of each drawn segment in the window
+        segs = []
+        for r in range(r_lo, r_hi):
+            a0 = max(w_lo - raw_s[r], 0.0)
+            a1 = min(w_hi, raw_s[r + 1]) - raw_s[r]
+            if a1 >= a0:
+                segs.append((self._raw_x[r], self._raw_y[r], self._raw_dx[r], self._raw_dy[r],
+                             raw_s[r], a0, a1))
+        out = []
+        for px, py in zip(xs, ys, strict=True):
+            best = math.inf
+            best_s = best_cross = 0.0
+            for sx, sy, dx, dy, s0, a0, a1 in segs:
+                rx = px - sx
+                ry = py - sy
+                along = rx * dx + ry * dy
+                if along < a0:
+                    along = a0
+                elif along > a1:
+                    along = a1
+                ex = rx - along * dx
+                ey = ry - along * dy
+                d2 = ex * ex + ey * ey
+                if d2 < best:
+                    best = d2
+                    best_s = s0 + along
+                    best_cross = dx * ey - dy * ex
+            d = math.copysign(math.sqrt(best), best_cross) if best_cross != 0 else 0.0
+            out.append((best_s, d))
+        return out
+
     def frenet_errors(self, p: np.ndarray, psi: float, s_hint: float | None = None
                       ) -> tuple[Projection, float]:
         """``(projection, dphi)`` of a point ``p (2,)`` with heading ``psi``."""
@@ -191,8 +289,8 @@ class ReferencePath:
 
     def margins_at(self, s: float) -> tuple[float, float]:
         """``(right, left)`` road margins (m) at arc length ``s``."""
-        idx = int(np.clip(np.searchsorted(self.s, s) - 1, 0, len(self.seg_len) - 1))
-        return float(self.right_margin[idx]), float(self.left_margin[idx])
+        idx = min(max(bisect.bisect_left(self._s_list, s) - 1, 0), len(self._len) - 1)
+        return self._right_list[idx], self._left_list[idx]
 
 
 _DEDUPE_TOL = 1e-6

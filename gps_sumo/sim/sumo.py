@@ -53,6 +53,24 @@ def sumo_binary(gui: bool = False) -> str:
     return found
 
 
+def sumo_args(net_file: Path, route_files: list[Path], step_length: float, seed: int,
+              extra_args: list[str] | None = None) -> list[str]:
+    """The command-line options :meth:`SumoSimulation.start` gives SUMO (without the binary)."""
+    args = [
+        "-n", str(net_file),
+        "--step-length", repr(float(step_length)),
+        "--seed", str(int(seed)),
+        "--collision.action", "warn",
+        "--collision.check-junctions", "true",
+        "--no-step-log", "true",
+        "--no-warnings", "true",
+        "--begin", "0",
+    ]
+    if route_files:
+        args += ["-r", ",".join(str(f) for f in route_files)]
+    return args + list(extra_args or [])
+
+
 def _load_backend(backend: str) -> Any:
     if backend == "libsumo":
         try:
@@ -92,19 +110,7 @@ class SumoSimulation:
               extra_args: list[str] | None = None) -> None:
         """Start (or reload, when already live) SUMO with a deterministic ``--seed``."""
         global _live_libsumo_owner
-        args = [
-            "-n", str(net_file),
-            "--step-length", repr(float(step_length)),
-            "--seed", str(int(seed)),
-            "--collision.action", "warn",
-            "--collision.check-junctions", "true",
-            "--no-step-log", "true",
-            "--no-warnings", "true",
-            "--begin", "0",
-        ]
-        if route_files:
-            args += ["-r", ",".join(str(f) for f in route_files)]
-        args += list(extra_args or [])
+        args = sumo_args(net_file, route_files, step_length, seed, extra_args)
         if self.backend == "libsumo":
             owner = _live_libsumo_owner
             if owner is not None and owner is not self and owner.live:
