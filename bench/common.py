@@ -14,11 +14,13 @@ renamed, so an interrupted copy never counts as done.
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -57,6 +59,22 @@ def subprocess_env(n_jobs: int) -> dict[str, str]:
         for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
             env.setdefault(var, "1")
     return env
+
+
+def run_process(argv: Sequence[str], env: dict[str, str],
+                timeout_s: float | None = None) -> subprocess.CompletedProcess[str]:
+    """Run ``argv`` in its own session; on timeout or interrupt kill its whole process group
+    (SAC's env subprocesses included) and re-raise."""
+    proc = subprocess.Popen(list(argv), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env, cwd=REPO, start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=timeout_s)
+    except BaseException:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
+    return subprocess.CompletedProcess(list(argv), proc.returncode, out, err)
 
 
 @dataclass(frozen=True)
@@ -125,12 +143,11 @@ def run_eval(run_dir: Path, episodes: int, env: dict[str, str],
     """``gps-sumo eval RUN --episodes N`` -> (parsed JSON or None, message). Never raises."""
     argv = [*cli_command(), "eval", str(run_dir), "--episodes", str(episodes)]
     try:
-        proc = subprocess.run(argv, capture_output=True, text=True, env=env, cwd=REPO,
-                              timeout=timeout_s, check=False)
+        proc = run_process(argv, env, timeout_s)
     except (OSError, subprocess.TimeoutExpired) as exc:
         return None, f"eval failed: {exc}"
     if proc.returncode != 0:
-        return None, f"eval failed (rc {proc.returncode}): {_tail(proc.stderr, 3)}"
+        return None, f"eval failed (rc {proc.returncode}): {_tail(proc.stderr, 1)}"
     try:
         data = json.loads(proc.stdout)
     except json.JSONDecodeError:
@@ -165,8 +182,7 @@ def execute_job(job: Job, n_jobs: int) -> JobResult:
     started = _dt.datetime.now().isoformat(timespec="seconds")
     t0 = time.perf_counter()
     try:
-        proc = subprocess.run(argv, capture_output=True, text=True, env=env, cwd=REPO,
-                              timeout=job.timeout_s, check=False)
+        proc = run_process(argv, env, job.timeout_s)
     except subprocess.TimeoutExpired as exc:
         log_file.write_text(f"{argv}\nTIMEOUT after {job.timeout_s} s\n{exc.stderr or ''}")
         return JobResult(job, "failed", time.perf_counter() - t0, f"timeout ({job.timeout_s} s)")

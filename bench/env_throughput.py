@@ -8,8 +8,10 @@
     controller, with and without the obstacle; ``sim.horizon`` is raised so an episode runs to
     the end of the route (or a collision), and episodes repeat until enough steps are timed.
 
-Resets and warm-ups are never timed. Each measurement is repeated (interleaved) and the best
-rate kept, since the machine may be shared. Writes ``docs/bench/env_throughput.json``.
+Resets and warm-ups are never timed. Raw, env and env-with-obstacle episodes are interleaved
+(raw episodes reload the env's live libsumo) so they share whatever load the machine has; the
+ratio is the median over repeats of the ratio within one interleaved run, the rates the best
+over repeats. Writes ``docs/bench/env_throughput.json``.
 
     .venv/bin/python bench/env_throughput.py [--steps 3000] [--repeats 3] [--profile]
 """
@@ -33,7 +35,7 @@ from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.scenario.build import sumo_version
 from gps_sumo.scenario.spec import load_scenario
 from gps_sumo.sim.cosim import EGO_ID, ScenarioGeometry
-from gps_sumo.sim.sumo import sumo_args, sumo_binary
+from gps_sumo.sim.sumo import sumo_args
 
 SCENARIOS = ("straight", "junction", "roundabout")
 SEED = 12345
@@ -43,53 +45,61 @@ RESULTS = Path(__file__).resolve().parents[1] / "docs" / "bench" / "env_throughp
 # ---------------------------------------------------------------------------------------- raw
 
 
-def raw_libsumo_rate(scenario: str, n_steps: int, speed: float = 8.0) -> float:
-    """Steps/s of plain libsumo with a moved ego (episodes along the whole reference path)."""
-    import libsumo
+class RawLibsumo:
+    """Plain libsumo with a moved ego, one episode along the whole reference path at a time.
 
-    spec = load_scenario(scenario)
-    geo = ScenarioGeometry.from_spec(spec)
-    path = geo.path
-    dt = spec.sim.step_length
-    s0 = spec.ego.start_pos
-    n_episode = max(int((path.length - s0 - 1.0) / (speed * dt)), 1)
-    # front-bumper pose along the lane, in SUMO's navigation angle
-    track = []
-    for k in range(n_episode):
-        s = s0 + k * speed * dt
-        x, y = path.point_at(s)
-        angle = (90.0 - math.degrees(float(path.heading_at(s)))) % 360.0
-        track.append((float(x), float(y), angle))
-    args = sumo_args(geo.net_file, [spec.routes_file], dt, SEED)
-    v = libsumo.vehicle
-    libsumo.start([sumo_binary(), *args])
-    lane_index = int(geo.lane_ids[0].rsplit("_", 1)[1])
-    timed = 0.0
-    done = 0
-    try:
-        while done < n_steps:
-            libsumo.load(args)
-            for _ in range(int(round(spec.sim.warmup / dt))):
-                libsumo.simulationStep()
-            libsumo.route.add("ego_route", list(spec.ego.route))
-            libsumo.vehicletype.copy("DEFAULT_VEHTYPE", "ego_type")
-            libsumo.vehicletype.setLength("ego_type", spec.ego.length)
-            libsumo.vehicletype.setWidth("ego_type", spec.ego.width)
-            v.add(EGO_ID, "ego_route", typeID="ego_type", depart="now",
-                  departLane=str(lane_index), departPos="0", departSpeed="0")
-            v.setLaneChangeMode(EGO_ID, 0)
-            v.setSpeedMode(EGO_ID, 0)
-            steps = track[: n_steps - done]
-            t = time.perf_counter()
-            for x, y, angle in steps:
-                v.moveToXY(EGO_ID, "", -1, x, y, angle, keepRoute=2)
-                v.setSpeed(EGO_ID, speed)
-                libsumo.simulationStep()
-            timed += time.perf_counter() - t
-            done += len(steps)
-    finally:
-        libsumo.close()
-    return n_steps / timed
+    It drives the libsumo simulation that is already running in this process (the env's), by
+    ``libsumo.load``-ing the scenario: one libsumo per process, so raw and env runs interleave.
+    """
+
+    def __init__(self, scenario: str, speed: float = 8.0) -> None:
+        import libsumo
+
+        self.libsumo = libsumo
+        self.spec = spec = load_scenario(scenario)
+        geo = ScenarioGeometry.from_spec(spec)
+        path = geo.path
+        self.dt = dt = spec.sim.step_length
+        self.speed = speed
+        s0 = spec.ego.start_pos
+        n_episode = max(int((path.length - s0 - 1.0) / (speed * dt)), 1)
+        # front-bumper poses along the lane (SUMO's navigation angle), precomputed
+        self.track = []
+        for k in range(n_episode):
+            s = s0 + k * speed * dt
+            x, y = path.point_at(s)
+            angle = (90.0 - math.degrees(float(path.heading_at(s)))) % 360.0
+            self.track.append((float(x), float(y), angle))
+        self.args = sumo_args(geo.net_file, [spec.routes_file], dt, SEED)
+        self.lane_index = int(geo.lane_ids[0].rsplit("_", 1)[1])
+
+    def episode(self, max_steps: int) -> tuple[int, float]:
+        """(steps, seconds) of one timed episode; the reload and warm-up are not timed."""
+        libsumo = self.libsumo
+        v = libsumo.vehicle
+        spec = self.spec
+        libsumo.load(self.args)
+        for _ in range(round(spec.sim.warmup / self.dt)):
+            libsumo.simulationStep()
+        libsumo.route.add("ego_route", list(spec.ego.route))
+        libsumo.vehicletype.copy("DEFAULT_VEHTYPE", "ego_type")
+        libsumo.vehicletype.setLength("ego_type", spec.ego.length)
+        libsumo.vehicletype.setWidth("ego_type", spec.ego.width)
+        v.add(EGO_ID, "ego_route", typeID="ego_type", depart="now",
+              departLane=str(self.lane_index), departPos="0", departSpeed="0")
+        v.setLaneChangeMode(EGO_ID, 0)
+        v.setSpeedMode(EGO_ID, 0)
+        steps = self.track[:max_steps]
+        speed = self.speed
+        move = v.moveToXY
+        set_speed = v.setSpeed
+        sim_step = libsumo.simulationStep
+        t = time.perf_counter()
+        for x, y, angle in steps:
+            move(EGO_ID, "", -1, x, y, angle, keepRoute=2)
+            set_speed(EGO_ID, speed)
+            sim_step()
+        return len(steps), time.perf_counter() - t
 
 
 # ---------------------------------------------------------------------------------------- env
@@ -106,40 +116,55 @@ def _controller(obs: np.ndarray, v_ref: float, obstacle: bool) -> list[float]:
     return [acc, steer]
 
 
-def env_rate(env: DrivingEnv, n_steps: int, seed0: int = SEED) -> tuple[float, dict[str, int]]:
-    """Steps/s of ``env.step`` (resets not timed) and how the episodes ended."""
+def env_episode(env: DrivingEnv, seed: int, max_steps: int) -> tuple[int, float, str]:
+    """(steps, seconds, how it ended) of one episode of ``env.step``; the reset is not timed."""
     v_ref = env.specs[0].ego.v_ref
-    ends = {"route_end": 0, "collision": 0, "offroad": 0, "truncated": 0}
-    timed = 0.0
-    done = 0
-    episode = 0
+    obs, _ = env.reset(seed=seed)
     step = env.step
-    while done < n_steps:
-        obs, _ = env.reset(seed=seed0 + episode)
-        episode += 1
-        t = time.perf_counter()
-        while done < n_steps:
-            obs, _, terminated, truncated, info = step(_controller(obs, v_ref, env.obstacle))
-            done += 1
-            if terminated or truncated:
-                break
-        timed += time.perf_counter() - t
+    obstacle = env.obstacle
+    n = 0
+    end = "max_steps"
+    t = time.perf_counter()
+    while n < max_steps:
+        obs, _, terminated, truncated, info = step(_controller(obs, v_ref, obstacle))
+        n += 1
         if terminated or truncated:
-            for key in ("route_end", "collision", "offroad"):
-                if info[key]:
-                    ends[key] += 1
-                    break
-            else:
-                ends["truncated"] += 1
-    return n_steps / timed, ends
+            break
+    elapsed = time.perf_counter() - t
+    if terminated or truncated:
+        end = next((k for k in ("collision", "offroad", "route_end") if info[k]), "truncated")
+    return n, elapsed, end
 
 
-def measure_env(scenario: str, obstacle: bool, n_steps: int) -> tuple[float, dict[str, int]]:
-    env = DrivingEnv(scenario, obstacle=obstacle, config={"sim.horizon": 100_000})
+def measure(scenario: str, n_steps: int) -> dict[str, object]:
+    """Interleave raw, env and env-with-obstacle episodes (so that they share the machine's
+    load) until each has ``n_steps`` timed steps."""
+    raw = RawLibsumo(scenario)
+    envs = {key: DrivingEnv(scenario, obstacle=obstacle, config={"sim.horizon": 100_000})
+            for key, obstacle in (("env", False), ("env_obstacle", True))}
+    steps = dict.fromkeys(("raw", *envs), 0)
+    seconds = dict.fromkeys(steps, 0.0)
+    ends: dict[str, dict[str, int]] = {key: {} for key in envs}
+    episode = 0
     try:
-        return env_rate(env, n_steps)
+        while min(steps.values()) < n_steps:
+            for key, env in envs.items():
+                if steps[key] < n_steps:
+                    n, dt, end = env_episode(env, SEED + episode, n_steps - steps[key])
+                    steps[key] += n
+                    seconds[key] += dt
+                    ends[key][end] = ends[key].get(end, 0) + 1
+                if steps["raw"] < n_steps:  # in the env's live libsumo
+                    n, dt = raw.episode(n_steps - steps["raw"])
+                    steps["raw"] += n
+                    seconds["raw"] += dt
+                env.close()
+            episode += 1
     finally:
-        env.close()
+        for env in envs.values():
+            env.close()
+    rates = {key: steps[key] / seconds[key] for key in steps}
+    return {"rates": rates, "ends": ends}
 
 
 # ---------------------------------------------------------------------------------------- main
@@ -170,11 +195,13 @@ def main(argv: list[str] | None = None) -> int:
         for scenario in args.scenarios:
             for obstacle in (False, True):
                 env = DrivingEnv(scenario, obstacle=obstacle, config={"sim.horizon": 100_000})
+                prof = cProfile.Profile()
                 try:
-                    env_rate(env, 200)
-                    prof = cProfile.Profile()
+                    env_episode(env, SEED, 200)
                     prof.enable()
-                    env_rate(env, args.steps)
+                    done = 0
+                    while done < args.steps:
+                        done += env_episode(env, SEED + done, args.steps - done)[0]
                     prof.disable()
                 finally:
                     env.close()
@@ -185,29 +212,32 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for scenario in args.scenarios:
         best = {"raw": 0.0, "env": 0.0, "env_obstacle": 0.0}
-        ends: dict[str, dict[str, int]] = {}
+        ratios: dict[str, list[float]] = {"env": [], "env_obstacle": []}
         for _ in range(args.repeats):
-            best["raw"] = max(best["raw"], raw_libsumo_rate(scenario, args.steps))
-            for key, obstacle in (("env", False), ("env_obstacle", True)):
-                rate, ends[key] = measure_env(scenario, obstacle, args.steps)
-                best[key] = max(best[key], rate)
+            m = measure(scenario, args.steps)
+            rates = m["rates"]
+            for key in best:
+                best[key] = max(best[key], rates[key])
+            for key in ratios:
+                ratios[key].append(rates[key] / rates["raw"])
         row = {
             "scenario": scenario,
             "raw_steps_per_s": round(best["raw"], 1),
             "env_steps_per_s": round(best["env"], 1),
             "env_obstacle_steps_per_s": round(best["env_obstacle"], 1),
-            "ratio_env_over_raw": round(best["env"] / best["raw"], 3),
-            "ratio_env_obstacle_over_raw": round(best["env_obstacle"] / best["raw"], 3),
-            "raw_ms_per_step": round(1e3 / best["raw"], 4),
-            "env_ms_per_step": round(1e3 / best["env"], 4),
-            "env_obstacle_ms_per_step": round(1e3 / best["env_obstacle"], 4),
-            "episode_ends": ends,
+            # median over repeats of the ratio within one interleaved run
+            "ratio_env_over_raw": round(float(np.median(ratios["env"])), 3),
+            "ratio_env_obstacle_over_raw": round(float(np.median(ratios["env_obstacle"])), 3),
+            "raw_us_per_step": round(1e6 / best["raw"], 1),
+            "env_us_per_step": round(1e6 / best["env"], 1),
+            "env_obstacle_us_per_step": round(1e6 / best["env_obstacle"], 1),
+            "episode_ends": m["ends"],
         }
         rows.append(row)
         print(f"{scenario:<11} raw {row['raw_steps_per_s']:>8.0f} steps/s | env "
-              f"{row['env_steps_per_s']:>8.0f} ({row['ratio_env_over_raw']:.2f}x) | env+obstacle "
-              f"{row['env_obstacle_steps_per_s']:>8.0f} ({row['ratio_env_obstacle_over_raw']:.2f}x)",
-              flush=True)
+              f"{row['env_steps_per_s']:>8.0f} ({row['ratio_env_over_raw']:.2f}x) | "
+              f"env+obstacle {row['env_obstacle_steps_per_s']:>8.0f} "
+              f"({row['ratio_env_obstacle_over_raw']:.2f}x)", flush=True)
     result = {
         "benchmark": "env_throughput",
         "target": "env >= 0.5x raw libsumo",

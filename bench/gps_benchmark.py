@@ -56,7 +56,12 @@ from gps_sumo.experiment.stats import final_cost, steps_to_converge
 
 TARGET_STEPS = 1000
 TARGET_RATIO = 1.10
-SPLIT = ("sample_s", "fit_s", "opt_s")
+SPLIT = ("sample_s", "fit_s", "opt_s", "global_s")
+
+
+def fmt_ratio(x: float) -> str:
+    """A ratio with 3 decimals."""
+    return "–" if x is None or not np.isfinite(x) else f"{x:.3f}"
 
 
 def oracle(scenario: str, episodes: int, seed: int, cache_dir: Path) -> dict[str, Any]:
@@ -91,6 +96,8 @@ def analyse_run(dest: Path, oracle_cost: float, n_final: int) -> dict[str, Any]:
     other = mean_iter - sum(v for v in split.values() if np.isfinite(v))
     ratio = final / oracle_cost if oracle_cost > 0 else float("nan")
     last = float(cost[-1])
+    glob = (final_cost(m["global_cost_mean"], n_final) if "global_cost_mean" in m
+            else float("nan"))
     return {
         "env_steps_total": int(steps[-1]),
         "iterations": int(it.sum()),
@@ -100,6 +107,8 @@ def analyse_run(dest: Path, oracle_cost: float, n_final: int) -> dict[str, Any]:
         "oracle_cost": oracle_cost,
         "final_over_oracle": ratio,
         "last_over_oracle": last / oracle_cost if oracle_cost > 0 else float("nan"),
+        "global_final_cost": glob,
+        "global_final_over_oracle": glob / oracle_cost if oracle_cost > 0 else float("nan"),
         "steps_to_converge": conv,
         "converged_within_target": bool(np.isfinite(conv) and conv <= TARGET_STEPS),
         "within_10pct_of_oracle": bool(np.isfinite(ratio) and ratio <= TARGET_RATIO),
@@ -159,8 +168,13 @@ def report(scenarios: list[str], seeds: list[int], results_dir: Path, out_json: 
                                  "cost stays within 10% of final_cost (stats.steps_to_converge)",
             "oracle_cost": "gps-sumo oracle: iLQR on the exact ego model, same evaluation starts",
             "time split": "per GPS iteration: sample_s (rollouts), fit_s (dynamics/GMM prior), "
-                          "opt_s (KL-constrained trajectory optimisation), other_s = the rest "
-                          "of the iteration (bookkeeping; evaluation is excluded from wall_s)",
+                          "opt_s (KL-constrained trajectory optimisation), "
+                          "global_s (distilling the global MLP policy and evaluating it, when "
+                          "gps.global_policy is on), "
+                          "other_s = the rest of the iteration (from wall_s, which excludes "
+                          "the per-round evaluation of the local policies)",
+            "global NN final/oracle": "final cost of the distilled global policy "
+                                      "(global_cost_mean column) over the oracle's",
         },
         "steps_budget": budget,
         "scenarios": per_scen,
@@ -171,19 +185,24 @@ def report(scenarios: list[str], seeds: list[int], results_dir: Path, out_json: 
     out_json.write_text(json.dumps(summary, indent=2, allow_nan=True) + "\n")
 
     headers = ["scenario", "seed", "init cost", "final cost", "oracle", "final/oracle",
-               "steps to converge", "≤1000?", "≤1.10×?", "iters", "iter s", "sample s",
-               "fit s", "opt s"]
+               "last eval/oracle", "steps to converge", "≤1000?", "≤1.10×?",
+               "global NN final/oracle", "iters", "iter s", "sample s", "fit s", "opt s",
+               "global s"]
     rows = [[r["scenario"], r["seed"], fmt(r["initial_cost"]), fmt(r["final_cost"]),
-             fmt(r["oracle_cost"]), fmt(r["final_over_oracle"]), fmt(r["steps_to_converge"]),
+             fmt(r["oracle_cost"]), fmt_ratio(r["final_over_oracle"]),
+             fmt_ratio(r["last_over_oracle"]), fmt(r["steps_to_converge"]),
              "yes" if r["converged_within_target"] else "NO",
-             "yes" if r["within_10pct_of_oracle"] else "NO", r["iterations"],
-             fmt(r["iter_s"]), fmt(r["sample_s"]), fmt(r["fit_s"]), fmt(r["opt_s"])]
+             "yes" if r["within_10pct_of_oracle"] else "NO",
+             fmt_ratio(r["global_final_over_oracle"]), r["iterations"],
+             fmt(r["iter_s"]), fmt(r["sample_s"]), fmt(r["fit_s"]), fmt(r["opt_s"]),
+             fmt(r["global_s"])]
             for r in runs]
     s_headers = ["scenario", "runs", "oracle", "final/oracle mean (max)",
                  "steps to converge median (max)", "converge ≤1000", "≤10% of oracle",
-                 "iter s", "sample / fit / opt / other s"]
+                 "iter s", "sample / fit / opt / global / other s"]
     s_rows = [[s, v["n_runs"], fmt(v["oracle_cost"]),
-               f"{fmt(v['final_over_oracle_mean'])} ({fmt(v['final_over_oracle_max'])})",
+               f"{fmt_ratio(v['final_over_oracle_mean'])} "
+               f"({fmt_ratio(v['final_over_oracle_max'])})",
                f"{fmt(v['steps_to_converge_median'])} ({fmt(v['steps_to_converge_max'])})",
                f"{v['converged_within_target']}/{v['n_runs']}",
                f"{v['within_10pct_of_oracle']}/{v['n_runs']}", fmt(v["iter_s_mean"]),

@@ -67,7 +67,7 @@ PAPER_RATIO = {"cem": "≈ 2× (CEM takes roughly twice as much data, paper §V)
                "sac": "≈ 100× (SAC > 100k steps vs GPS ≈ 1k, paper Fig. 5)"}
 REL_TOL = 0.10  # threshold: within 10% of the best final cost ...
 SCALE_TOL = 0.01  # ... but at least 1% of the initial-to-best cost range (near-zero guard)
-N_FINAL = 3
+FINAL_FRAC = 0.2  # final cost: evaluations in the last 20% of a run's env steps
 
 
 def sac_available() -> bool:
@@ -138,6 +138,18 @@ def _find_key(data: Any, key: str) -> float | None:
     return None
 
 
+def final_window_cost(steps: np.ndarray, cost: np.ndarray, frac: float = FINAL_FRAC) -> float:
+    """Mean cost of the evaluations at ``env_steps >= (1 - frac) * last env_steps`` (at least
+    the last one). Comparable across algorithms whose evaluations are spaced differently (GPS:
+    every 200-440 steps, CEM: every ~25-50, SAC: every ``sac.eval_every``)."""
+    ok = np.isfinite(cost)
+    s, c = steps[ok], cost[ok]
+    if not c.size:
+        return math.nan
+    window = s >= (1.0 - frac) * s[-1]
+    return final_cost(c[window], n_final=int(window.sum()))
+
+
 def load_run(dest: Path) -> dict[str, Any]:
     """One stored run: its curve and per-run numbers."""
     m = read_metrics(dest / "metrics.csv")
@@ -151,9 +163,11 @@ def load_run(dest: Path) -> dict[str, Any]:
         "cost": cost,
         "budget": int(cfg.get("steps", 0)),
         "initial": float(cost[0]) if cost.size else math.nan,
-        "final": final_cost(cost, N_FINAL),
+        "final": final_window_cost(m["env_steps"], cost),
         "last_steps": float(m["env_steps"][-1]) if cost.size else math.nan,
         "success": float(m["success_rate"][-1]) if "success_rate" in m and cost.size else math.nan,
+        "final_success": (final_window_cost(m["env_steps"], m["success_rate"])
+                          if "success_rate" in m else math.nan),
         "collision": (float(m["collision_rate"][-1]) if "collision_rate" in m and cost.size
                       else math.nan),
         "train_wall_s": float(m["wall_s"][-1]) if cost.size else math.nan,
@@ -188,8 +202,10 @@ def threshold_for(runs_by_algo: dict[str, dict[int, dict[str, Any]]]) -> dict[st
     initial = float(np.median([r["initial"] for rs in runs_by_algo.values()
                                for r in rs.values()]))
     tol = max(REL_TOL * abs(best), SCALE_TOL * abs(initial - best))
+    best_success = float(np.nanmean([r["final_success"]
+                                     for r in runs_by_algo[best_algo].values()]))
     return {"best": best, "best_algo": best_algo, "initial": initial, "tolerance": tol,
-            "threshold": best + tol}
+            "threshold": best + tol, "best_success": best_success}
 
 
 def _median_steps(values: list[float]) -> float:
@@ -262,7 +278,8 @@ def ratio_text(cell: dict[str, Any], gps: dict[str, Any]) -> str:
     if np.isfinite(s):
         return f"{s / g:.1f}× ({fmt(s)} / {fmt(g)} steps)"
     bound = cell["unreached_max_steps"]
-    return f"> {bound / g:.1f}× (median seed not at threshold within {fmt(bound)} steps)"
+    return (f"median seed not at threshold within {fmt(bound)} steps "
+            f"(ratio > {bound / g:.1f}× if it ever gets there)")
 
 
 # ------------------------------------------------------------------------------------- report
@@ -271,15 +288,19 @@ def ratio_text(cell: dict[str, Any], gps: dict[str, Any]) -> str:
 def write_figures(results_dir: Path, fig_dir: Path, stored: dict) -> list[tuple[str, Path]]:
     """Learning-curve PNGs (log x): one for the no-obstacle tasks, one for the obstacle tasks."""
     figs = []
-    dests = {False: [], True: []}
+    dests: dict[bool, list[Path]] = {False: [], True: []}
+    positive = {False: True, True: True}
     for (task, _), runs in stored.items():
         for r in runs.values():
-            dests[task.endswith("-obstacle")].append(r["dest"])
+            obstacle = task.endswith("-obstacle")
+            dests[obstacle].append(r["dest"])
+            positive[obstacle] &= bool(np.all(r["cost"][np.isfinite(r["cost"])] > 0))
     for obstacle, name in ((False, "no_obstacle"), (True, "obstacle")):
         if not dests[obstacle]:
             continue
         png = fig_dir / f"comparison_{name}.png"
-        plot_learning_curves(discover_runs(dests[obstacle]), png, stat="iqm", yscale="symlog")
+        yscale = "log" if positive[obstacle] else "symlog"  # costs span ~0.3 .. ~1000
+        plot_learning_curves(discover_runs(dests[obstacle]), png, stat="iqm", yscale=yscale)
         figs.append((name, png))
     return figs
 
@@ -312,7 +333,9 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
         "mean-action policy on the fixed evaluation starts (`eval.episodes` = 2 per condition, "
         "`eval.seed` = 100000; evaluation steps are not counted in env steps). Lower is better; "
         "leaving the road or colliding adds a large penalty (≈ 1000).",
-        f"- **final cost**: per seed, the mean of the last {N_FINAL} evaluations; across seeds "
+        f"- **final cost**: per seed, the mean of the evaluations in the last "
+        f"{FINAL_FRAC:.0%} of the run's env steps (at least the last one; evaluations are "
+        "spaced differently per algorithm, so a fixed count would not be comparable); across seeds "
         "the IQM (interquartile mean) with a 95% percentile-bootstrap CI over seeds "
         "(2000 resamples).",
         "- **common threshold** (per task, shared by all algorithms): `best + max(10% · |best|, "
@@ -356,6 +379,12 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
             md += [f"Threshold {fmt(thr['threshold'], 4)} = best {fmt(thr['best'], 4)} "
                    f"({thr['best_algo'].upper()}) + {fmt(thr['tolerance'], 3)} "
                    f"(initial {fmt(thr['initial'], 4)}).", ""]
+            if thr["best_success"] < 0.5:
+                md += [f"**Warning**: the best algorithm here ({thr['best_algo'].upper()}) "
+                       f"succeeds on only {_pct(thr['best_success'])} of the evaluation "
+                       "episodes over its final window, i.e. no algorithm solves this task "
+                       "within its budget yet; the threshold (and the ratios below) only "
+                       "compare failures.", ""]
         rows = []
         for algo in plan.algos:
             c = v["algos"].get(algo, {"n": 0, "planned": 0})
@@ -390,7 +419,7 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
         rel_png = Path(png).resolve().relative_to(Path(report).resolve().parent) \
             if Path(png).resolve().is_relative_to(Path(report).resolve().parent) else png
         title = "without obstacle" if name == "no_obstacle" else "with the obstacle"
-        md += [f"IQM over seeds with 95% bootstrap band, log env-step axis, symlog cost axis, "
+        md += [f"IQM over seeds with 95% bootstrap band, log env-step axis, log cost axis, "
                f"{title} (data: `{Path(rel_png).with_suffix('.csv')}`):", "",
                f"![learning curves {title}]({rel_png})", ""]
     report.parent.mkdir(parents=True, exist_ok=True)

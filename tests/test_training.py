@@ -38,6 +38,8 @@ def test_gps_on_junction_beats_pd_init_and_approaches_the_oracle(tmp_path: Path)
     assert initial > 100.0
     assert final < 0.05 * initial
     assert m["collision_rate"][-1] == 0 and m["offroad_rate"][-1] == 0
+    # the distilled global policy (no time index, no curvature preview) also stays on the road
+    assert m["global_cost_mean"][-1] < 0.05 * initial
     env = DrivingEnv("junction")
     try:
         oracle = oracle_costs(env, config["eval"]["episodes"], config["eval"]["seed"],
@@ -55,11 +57,11 @@ def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
                                                                  monkeypatch: pytest.MonkeyPatch
                                                                  ) -> None:
     config = _config(algo="gps", scenario="straight", steps=600, seed=3,
-                     **{"eval.episodes": 1})
+                     **{"eval.episodes": 1, "gps.global_epochs": 5})
     full = start_run(config, tmp_path / "a", ["test"])
     again = start_run(config, tmp_path / "b", ["test"])
     a, b = _metrics(full), _metrics(again)
-    for key in ("env_steps", "cost_mean", "kl", "eta"):
+    for key in ("env_steps", "cost_mean", "kl", "eta", "global_cost_mean"):
         np.testing.assert_array_equal(a[key], b[key])
 
     original = trainers.GPSTrainer.learn_round
@@ -77,7 +79,7 @@ def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
     assert len(_metrics(interrupted)["env_steps"]) == 2
     resume_run(interrupted)
     c = _metrics(interrupted)
-    for key in ("env_steps", "cost_mean", "kl", "eta", "step_mult"):
+    for key in ("env_steps", "cost_mean", "kl", "eta", "step_mult", "global_cost_mean"):
         np.testing.assert_array_equal(a[key], c[key])
 
 

@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -23,8 +24,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from gps_sumo.envs.cost import tracking_terms
-from gps_sumo.envs.observation import obs_dim, observation_bounds, observe
+from gps_sumo.envs.cost import DX_OBSTACLE, CostParams
+from gps_sumo.envs.observation import obs_dim, observation_bounds, observe, observe_values
 from gps_sumo.errors import ActionError, ConfigError
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
 from gps_sumo.sim.cosim import Cosimulation, EgoStart, Snapshot
@@ -73,6 +74,7 @@ class DrivingEnv(gym.Env):
         low, high = observation_bounds(self.obstacle)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self._low, self._high = low.astype(float), high.astype(float)
+        self._bounds = list(zip(self._low.tolist(), self._high.tolist(), strict=True))
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.conditions = [Condition(k, spec.ego.start_pos + i * spec.ego.condition_spacing)
                            for k, spec in enumerate(self.specs) for i in range(spec.ego.conditions)]
@@ -82,6 +84,9 @@ class DrivingEnv(gym.Env):
         self._cosims: list[Cosimulation | None] = [None] * len(self.specs)
         self._active: int | None = None
         self._last_obs = np.zeros(obs_dim(self.obstacle))
+        self._last_x: list[float] = self._last_obs.tolist()
+        self._horizon = 0
+        self._scenario_name = ""
         self._steps = 0
         self._done = True
         self.condition = 0
@@ -142,10 +147,13 @@ class DrivingEnv(gym.Env):
         start, sumo_seed = self.draw_start(self.np_random, self.condition)
         self._active = cond.scenario_index
         snap = self.cosimulation(cond.scenario_index).reset(sumo_seed, start)
+        self._horizon = self.horizon()
+        self._scenario_name = self.spec_of_active.name
         self._steps = 0
         self._done = False
         obs = observe(snap, self.obstacle)
         self._last_obs = obs
+        self._last_x = obs.tolist()
         info = self._info(snap, {}, 0.0, obs)
         info.update(sumo_seed=sumo_seed, start=start)
         return self._clip(obs), info
@@ -153,24 +161,23 @@ class DrivingEnv(gym.Env):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._done or self._active is None:
             raise RuntimeError("step() called before reset() or after the episode ended")
-        u = self._validate_action(action)
+        u_acc, u_steer = self._validate_action(action)
         params = self.cost_params[self._active]
-        x = self._last_obs
-        terms = {k: float(v) for k, v in tracking_terms(x, u, params).items()}
+        terms = _tracking_terms(self._last_x, u_acc, u_steer, params)
         cost = sum(terms.values())
-        snap = self._cosims[self._active].step(u[0] * params.accel_limit,
-                                               u[1] * params.steer_limit)
+        snap = self._cosims[self._active].step(u_acc * params.accel_limit,
+                                               u_steer * params.steer_limit)
         self._steps += 1
         collision = bool(snap.collided_with)
         terms["collision"] = params.collision_cost if collision else 0.0
         terms["offroad"] = params.offroad_cost if snap.offroad else 0.0
         cost += terms["collision"] + terms["offroad"]
         terminated = collision or snap.offroad or snap.route_end
-        truncated = not terminated and self._steps >= self.horizon()
+        truncated = not terminated and self._steps >= self._horizon
         self._done = terminated or truncated
-        obs = observe(snap, self.obstacle)
-        self._last_obs = obs
-        return self._clip(obs), -cost, terminated, truncated, self._info(snap, terms, cost, obs)
+        self._last_x = x = observe_values(snap, self.obstacle)
+        self._last_obs = obs = np.array(x)
+        return self._clip(x), -cost, terminated, truncated, self._info(snap, terms, cost, obs)
 
     def render(self) -> None:
         """With ``render_mode="human"`` SUMO runs in sumo-gui; nothing else to draw."""
@@ -183,24 +190,46 @@ class DrivingEnv(gym.Env):
         self._done = True
 
     # ---- helpers ----------------------------------------------------------------------------
-    def _validate_action(self, action: Any) -> np.ndarray:
-        try:
-            u = np.asarray(action, dtype=float).reshape(-1)
-        except (TypeError, ValueError) as exc:
-            raise ActionError(f"action: cannot be read as 2 numbers ({exc})") from exc
-        if u.shape != (2,):
-            raise ActionError(f"action: expected 2 values [accel, steer], got shape {u.shape}")
-        if not np.all(np.isfinite(u)):
-            raise ActionError(f"action: must be finite, got {u.tolist()}")
-        return np.clip(u, -1.0, 1.0)
+    def _validate_action(self, action: Any) -> tuple[float, float]:
+        """``(u_acc, u_steer)`` clipped to [-1, 1]; ActionError unless 2 finite numbers."""
+        a = b = None
+        if isinstance(action, np.ndarray):
+            if action.shape == (2,) and action.dtype.kind in "fiub":
+                a, b = action.tolist()
+        elif isinstance(action, list | tuple) and len(action) == 2:
+            try:
+                a, b = float(action[0]), float(action[1])
+            except (TypeError, ValueError):
+                a = b = None
+        if a is None or b is None:  # the general path: anything numpy reads as 2 numbers
+            try:
+                u = np.asarray(action, dtype=float).reshape(-1)
+            except (TypeError, ValueError) as exc:
+                raise ActionError(f"action: cannot be read as 2 numbers ({exc})") from exc
+            if u.shape != (2,):
+                raise ActionError(f"action: expected 2 values [accel, steer], got shape {u.shape}")
+            a, b = u.tolist()
+        a = float(a)
+        b = float(b)
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise ActionError(f"action: must be finite, got {[a, b]}")
+        return (-1.0 if a < -1.0 else (1.0 if a > 1.0 else a),
+                -1.0 if b < -1.0 else (1.0 if b > 1.0 else b))
 
-    def _clip(self, obs: np.ndarray) -> np.ndarray:
-        return np.minimum(np.maximum(obs, self._low), self._high).astype(np.float32)
+    def _clip(self, obs: np.ndarray | list[float]) -> np.ndarray:
+        values = obs.tolist() if isinstance(obs, np.ndarray) else list(obs)
+        for k, (lo, hi) in enumerate(self._bounds):
+            v = values[k]
+            if v < lo:
+                values[k] = lo
+            elif v > hi:
+                values[k] = hi
+        return np.array(values, dtype=np.float32)
 
     def _info(self, snap: Snapshot, terms: dict[str, float], cost: float,
               obs: np.ndarray) -> dict[str, Any]:
         return {
-            "scenario": self.spec_of_active.name,
+            "scenario": self._scenario_name,
             "condition": self.condition,
             "cost": cost,
             "cost_terms": terms,
@@ -214,3 +243,25 @@ class DrivingEnv(gym.Env):
             "route_end": snap.route_end,
             "obs_raw": obs,
         }
+
+
+def _tracking_terms(x: list[float], u_acc: float, u_steer: float, p: CostParams
+                    ) -> dict[str, float]:
+    """:func:`gps_sumo.envs.cost.tracking_terms` of one state and action, on plain floats
+    (the same formulas in the same order, so the same numbers; a test keeps them in step)."""
+    accel = u_acc * p.accel_limit
+    steer = u_steer * p.steer_limit
+    dy, dphi, dv = x[0], x[1], x[2] - p.v_ref
+    terms = {  # numpy squares arrays as x * x
+        "lateral": p.alpha_lat * (dy * dy),
+        "yaw": p.alpha_yaw * (dphi * dphi),
+        "speed": p.alpha_v * (dv * dv),
+        "accel": p.alpha_acc * (accel * accel),
+        "steer": p.alpha_steer * (steer * steer),
+        "front_gap": 0.0,
+        "front_speed": 0.0,
+    }
+    if len(x) >= DX_OBSTACLE and x[3] < p.gap_threshold and abs(x[5]) < p.lane_corridor:
+        terms["front_gap"] = p.beta_gap * (p.gap_threshold - x[3])
+        terms["front_speed"] = -p.beta_dv * x[4]
+    return terms

@@ -25,12 +25,17 @@ def observation_bounds(obstacle: bool) -> tuple[np.ndarray, np.ndarray]:
 
 def observe(snap: Snapshot, obstacle: bool) -> np.ndarray:
     """Observation ``(dx,)`` float64 (unclipped) from a co-simulation snapshot."""
+    return np.array(observe_values(snap, obstacle))
+
+
+def observe_values(snap: Snapshot, obstacle: bool) -> list[float]:
+    """:func:`observe` as a list of floats (the environment's per-step path)."""
     v = float(snap.ego[3])
     if not obstacle:
-        return np.array([snap.dy, snap.dphi, v])
+        return [snap.dy, snap.dphi, v]
     front = snap.front
     dv = front.speed - v if front.vehicle_id is not None else 0.0
-    return np.array([snap.dy, snap.dphi, v, front.gap, dv, front.dlat])
+    return [snap.dy, snap.dphi, v, front.gap, dv, front.dlat]
 
 
 def obs_dim(obstacle: bool) -> int:

@@ -72,7 +72,18 @@ class GlobalPolicy:
         opt = torch.optim.Adam(self.net.parameters(), lr=self.config.learning_rate,
                                weight_decay=self.config.weight_decay)
         n = len(xs)
-        loss_value = float("nan")
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)  # a tiny MLP: threads only add overhead (restored below)
+        try:
+            self._train(xs, us, ps, opt, n)
+        finally:
+            torch.set_num_threads(threads)
+        with torch.no_grad():
+            r = self.net(xs) - us
+            return float(torch.einsum("ni,nij,nj->n", r, ps, r).mean())
+
+    def _train(self, xs: torch.Tensor, us: torch.Tensor, ps: torch.Tensor,
+               opt: torch.optim.Optimizer, n: int) -> None:
         for _ in range(self.config.epochs):
             order = torch.randperm(n, generator=self._generator)
             for start in range(0, n, self.config.batch_size):
@@ -82,10 +93,6 @@ class GlobalPolicy:
                 opt.zero_grad()
                 loss.backward()
                 opt.step()
-        with torch.no_grad():
-            r = self.net(xs) - us
-            loss_value = float(torch.einsum("ni,nij,nj->n", r, ps, r).mean())
-        return loss_value
 
     def act(self, x: np.ndarray) -> np.ndarray:
         """Action ``(du,)`` for one observation ``x (dx,)``."""

@@ -13,6 +13,7 @@ Front vehicle: the nearest vehicle ahead along the reference path whose centre l
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,11 +29,7 @@ from gps_sumo.sim.sumo import SumoSimulation, VehicleBoxes
 from gps_sumo.sim.vehicle import (
     VehicleParams,
     centre_point,
-    front_bumper,
-    psi_to_navigation_deg,
     rear_axle_from_front_bumper,
-    step_bicycle,
-    wrap_angle,
 )
 
 EGO_ID = "ego"
@@ -168,9 +165,19 @@ class Cosimulation:
         self.sim = sim or SumoSimulation(backend=backend, gui=gui)
         self.extra_sumo_args = list(extra_sumo_args or [])
         self._profile = np.asarray(spec.obstacle.speed_profile, dtype=float).reshape(-1, 2)
+        self._profile_t = self._profile[:, 0].tolist()
+        self._profile_v = self._profile[:, 1].tolist()
         self._state = np.zeros(4)
+        self._xs = (0.0, 0.0, 0.0, 0.0)  # the same state as plain floats (the per-step path)
         self._s = 0.0
         self._t0 = 0.0
+        self._time = 0.0  # seconds since the ego's insertion, as of the last snapshot
+        self._obstacle_live = False
+        self._dt = spec.sim.step_length
+        veh = self.vehicle
+        self._centre_offset = 0.5 * veh.length - veh.overhang
+        self._front_offset = veh.wheelbase + veh.overhang
+        self._ego_diag = math.hypot(veh.length, veh.width)
 
     # ---- life cycle -------------------------------------------------------------------------
     def close(self) -> None:
@@ -182,7 +189,7 @@ class Cosimulation:
         spec = self.spec
         self.sim.start(self.geometry.net_file, [spec.routes_file], spec.sim.step_length,
                        sumo_seed, self.extra_sumo_args)
-        for _ in range(int(round(spec.sim.warmup / spec.sim.step_length))):
+        for _ in range(round(spec.sim.warmup / spec.sim.step_length)):
             self.sim.step()
         self._state = self.initial_state(start)
         clear_points = [centre_point(self._state, self.vehicle)]
@@ -199,6 +206,8 @@ class Cosimulation:
             self.sim.add_vehicle(OBSTACLE_ID, edges, length=spec.obstacle.length,
                                  width=spec.obstacle.width, depart_lane=lane, depart_pos=pos,
                                  depart_speed=self._obstacle_speed(0.0), color=OBSTACLE_COLOR)
+        self._obstacle_live = self.obstacle
+        self._xs = tuple(float(v) for v in self._state)
         self._push_ego()
         self.sim.step()
         self._t0 = self.sim.time
@@ -217,21 +226,33 @@ class Cosimulation:
     # ---- stepping ---------------------------------------------------------------------------
     def step(self, accel: float, steer: float) -> Snapshot:
         """Apply physical ``accel`` (m/s^2) and ``steer`` (rad) for one step."""
-        self._state = step_bicycle(self._state, accel, steer, self.spec.sim.step_length,
-                                   self.vehicle)
+        self._xs = _step_bicycle(self._xs, float(accel), float(steer), self._dt, self.vehicle)
         self._push_ego()
-        if self.obstacle and self.sim.has_vehicle(OBSTACLE_ID):
-            self.sim.set_speed(OBSTACLE_ID, self._obstacle_speed(self.sim.time - self._t0))
+        # the obstacle's speed at the time of the last snapshot (= the sim time before the step)
+        if self._obstacle_live and not self.sim.try_set_speed(
+                OBSTACLE_ID, self._obstacle_speed(self._time)):
+            self._obstacle_live = False  # it left the network (end of its route)
         self.sim.step()
         return self._snapshot()
 
     # ---- internals --------------------------------------------------------------------------
     def _obstacle_speed(self, t: float) -> float:
-        return float(np.interp(t, self._profile[:, 0], self._profile[:, 1]))
+        """The scripted speed profile at ``t`` (piecewise linear, held at the ends)."""
+        ts = self._profile_t
+        vs = self._profile_v
+        j = bisect.bisect_right(ts, t)
+        if j == 0:
+            return vs[0]
+        if j == len(ts):
+            return vs[-1]
+        slope = (vs[j] - vs[j - 1]) / (ts[j] - ts[j - 1])
+        return slope * (t - ts[j - 1]) + vs[j - 1]
 
     def _push_ego(self) -> None:
-        fx, fy = front_bumper(self._state, self.vehicle)
-        self.sim.move_to_xy(EGO_ID, fx, fy, psi_to_navigation_deg(self._state[2]), self._state[3])
+        x, y, psi, v = self._xs
+        off = self._front_offset
+        self.sim.move_to_xy(EGO_ID, x + off * math.cos(psi), y + off * math.sin(psi),
+                            (90.0 - math.degrees(psi)) % 360.0, v)
 
     def _clear_around(self, points: list[np.ndarray], radius: float) -> None:
         others = self.sim.all_vehicles()
@@ -241,48 +262,136 @@ class Cosimulation:
 
     def _snapshot(self) -> Snapshot:
         veh = self.vehicle
-        centre = centre_point(self._state, veh)
-        proj = self.path.project_local(float(centre[0]), float(centre[1]), self._s)
-        self._s = proj.s
-        dphi = float(wrap_angle(self._state[2] - proj.heading))
-        neighbours = self.sim.vehicles_near(EGO_ID, NEIGHBOUR_RADIUS)
+        x, y, psi, _ = self._xs
+        cos_psi = math.cos(psi)
+        sin_psi = math.sin(psi)
+        cx = x + self._centre_offset * cos_psi
+        cy = y + self._centre_offset * sin_psi
+        proj = self.path.project_local(cx, cy, self._s)
+        self._s = s_ego = proj.s
+        d_ego = proj.d
+        dphi = _wrap(psi - proj.heading)
+        rows = self.sim.nearby_rows(EGO_ID, NEIGHBOUR_RADIUS)
         collided: tuple[str, ...] = ()
-        if neighbours.ids:
+        front = _NO_FRONT
+        if rows:
             # only boxes whose circumscribed circles meet can overlap
-            reach = 0.5 * (math.hypot(veh.length, veh.width)
-                           + np.hypot(neighbours.boxes[:, 3], neighbours.boxes[:, 4]))
-            near = np.flatnonzero(np.hypot(*(neighbours.boxes[:, :2] - centre).T) < reach)
-            if len(near):
-                ego_box = (centre[0], centre[1], self._state[2], veh.length, veh.width)
-                hits = overlaps_any(ego_box, neighbours.boxes[near])
-                collided = tuple(neighbours.ids[k] for k in near[hits])
-        right, left = self.path.margins_at(proj.s)
-        offroad = proj.d > left or proj.d < -right
-        route_end = proj.s >= self.path.length - 0.5 * veh.length - 1.0
-        return Snapshot(ego=self._state.copy(), s=proj.s, dy=proj.d, dphi=dphi,
-                        front=self._front_vehicle(proj.s, proj.d, centre, neighbours),
-                        collided_with=collided, offroad=bool(offroad), route_end=bool(route_end),
-                        time=self.sim.time - self._t0)
+            hypot = math.hypot
+            ego_diag = self._ego_diag
+            near = [r for r in rows
+                    if hypot(r[1] - cx, r[2] - cy) < 0.5 * (ego_diag + hypot(r[4], r[5]))
+                    and not _separated_on_axes(cx, cy, cos_psi, sin_psi, veh.length,
+                                               veh.width, r)]
+            if near:
+                ego_box = (cx, cy, psi, veh.length, veh.width)
+                hits = overlaps_any(ego_box, np.array([r[1:6] for r in near], dtype=float))
+                collided = tuple(r[0] for r, hit in zip(near, hits.tolist(), strict=True) if hit)
+            front = self._front_vehicle_rows(s_ego, d_ego, cx, cy, cos_psi, sin_psi, rows)
+        right, left = self.path.margins_at(s_ego)
+        offroad = d_ego > left or d_ego < -right
+        route_end = s_ego >= self.path.length - 0.5 * veh.length - 1.0
+        self._time = self.sim.time - self._t0
+        # the snapshot's array is the cosimulation's state (stepping uses the floats)
+        self._state = ego = np.array(self._xs)
+        return Snapshot(ego, s_ego, d_ego, dphi, front, collided, offroad, route_end, self._time)
 
     def _front_vehicle(self, s_ego: float, d_ego: float, centre: np.ndarray,
                        nb: VehicleBoxes) -> FrontVehicle:
-        none = FrontVehicle(None, FRONT_RANGE, 0.0, 0.0)
-        if not nb.ids:
-            return none
-        heading = self._state[2]
-        rel = nb.boxes[:, :2] - centre
-        ahead = rel @ np.array([math.cos(heading), math.sin(heading)]) > -2.0
-        candidates = np.flatnonzero(ahead & (np.hypot(rel[:, 0], rel[:, 1]) < FRONT_RANGE + 10.0))
-        if len(candidates) == 0:
-            return none
-        s_other, d_other = self.path.project_many(nb.boxes[candidates, :2], s_ego - 2.0,
-                                                  s_ego + FRONT_RANGE + 10.0)
-        gaps = s_other - s_ego - 0.5 * (self.vehicle.length + nb.boxes[candidates, 3])
-        dlat = d_other - d_ego
-        valid = (s_other > s_ego) & (gaps < FRONT_RANGE) & (np.abs(dlat) < FRONT_CORRIDOR)
-        if not np.any(valid):
-            return none
-        k = int(np.argmin(np.where(valid, gaps, np.inf)))
-        idx = candidates[k]
-        return FrontVehicle(nb.ids[idx], float(max(gaps[k], 0.0)), float(nb.speeds[idx]),
-                            float(dlat[k]))
+        """The front vehicle among ``nb`` for an ego centre at Frenet ``(s_ego, d_ego)``."""
+        heading = float(self._state[2])
+        rows = [(i, *map(float, box), float(speed))
+                for i, box, speed in zip(nb.ids, nb.boxes, nb.speeds, strict=True)]
+        return self._front_vehicle_rows(s_ego, d_ego, float(centre[0]), float(centre[1]),
+                                        math.cos(heading), math.sin(heading), rows)
+
+    def _front_vehicle_rows(self, s_ego: float, d_ego: float, cx: float, cy: float,
+                            cos_psi: float, sin_psi: float,
+                            rows: list[tuple[str, float, float, float, float, float, float]]
+                            ) -> FrontVehicle:
+        reach = FRONT_RANGE + 10.0
+        candidates = []
+        for r in rows:
+            rx = r[1] - cx
+            ry = r[2] - cy
+            # cheap prefilter: not behind the ego, within reach (straight-line)
+            if rx * cos_psi + ry * sin_psi > -2.0 and math.hypot(rx, ry) < reach:
+                candidates.append(r)
+        if not candidates:
+            return _NO_FRONT
+        projected = self.path.project_points([r[1] for r in candidates],
+                                             [r[2] for r in candidates],
+                                             s_ego - 2.0, s_ego + reach)
+        ego_length = self.vehicle.length
+        best = None
+        best_gap = math.inf
+        best_dlat = 0.0
+        for r, (s_other, d_other) in zip(candidates, projected, strict=True):
+            if s_other <= s_ego:
+                continue
+            gap = s_other - s_ego - 0.5 * (ego_length + r[4])
+            dlat = d_other - d_ego
+            if gap < FRONT_RANGE and abs(dlat) < FRONT_CORRIDOR and gap < best_gap:
+                best, best_gap, best_dlat = r, gap, dlat
+        if best is None:
+            return _NO_FRONT
+        return FrontVehicle(best[0], max(best_gap, 0.0), best[6], best_dlat)
+
+
+_NO_FRONT = FrontVehicle(None, FRONT_RANGE, 0.0, 0.0)
+
+
+def _separated_on_axes(cx: float, cy: float, cos_a: float, sin_a: float, length: float,
+                       width: float, row: tuple[str, float, float, float, float, float, float]
+                       ) -> bool:
+    """Whether the box ``row`` is separated from box A (centre, heading cosine/sine, size)
+    along one of A's own two axes: the first half of the separating-axis test of
+    :func:`~gps_sumo.sim.collision.overlaps_any`, in plain Python, to skip it for vehicles side
+    by side in the next lane."""
+    _, bx, by, bh, bl, bw, _ = row
+    cb = math.cos(bh)
+    sb = math.sin(bh)
+    ex = bx - cx
+    ey = by - cy
+    # A's forward axis (cos_a, sin_a), then A's left axis (-sin_a, cos_a)
+    fwd_b = cos_a * cb + sin_a * sb  # axis . B's forward
+    left_b = -cos_a * sb + sin_a * cb  # axis . B's left
+    if abs(ex * cos_a + ey * sin_a) >= (0.5 * length + abs(fwd_b) * 0.5 * bl
+                                         + abs(left_b) * 0.5 * bw):
+        return True
+    fwd_b = -sin_a * cb + cos_a * sb
+    left_b = sin_a * sb + cos_a * cb
+    return abs(-ex * sin_a + ey * cos_a) >= (0.5 * width + abs(fwd_b) * 0.5 * bl
+                                              + abs(left_b) * 0.5 * bw)
+
+
+def _wrap(angle: float) -> float:
+    """:func:`~gps_sumo.sim.vehicle.wrap_angle` of one float, in plain Python."""
+    wrapped = (angle + math.pi) % (2 * math.pi) - math.pi
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+def _step_bicycle(state: tuple[float, float, float, float], accel: float, steer: float,
+                  dt: float, params: VehicleParams) -> tuple[float, float, float, float]:
+    """:func:`~gps_sumo.sim.vehicle.step_bicycle` on plain floats (the same formulas)."""
+    x, y, psi, v = state
+    lim = params.accel_limit
+    a = -lim if accel < -lim else (lim if accel > lim else accel)
+    lim = params.steer_limit
+    delta = -lim if steer < -lim else (lim if steer > lim else steer)
+    v_next = v + a * dt
+    if v_next < 0.0:  # stops inside the step
+        t_stop = v / -a if a < 0 else 0.0
+        ds = 0.5 * v * t_stop
+        v_next = 0.0
+    else:
+        ds = 0.5 * (v + v_next) * dt
+    curvature = math.tan(delta) / params.wheelbase
+    dpsi = ds * curvature
+    if abs(dpsi) < 1e-9:
+        x += ds * math.cos(psi)
+        y += ds * math.sin(psi)
+    else:
+        radius = 1.0 / curvature
+        x += radius * (math.sin(psi + dpsi) - math.sin(psi))
+        y -= radius * (math.cos(psi + dpsi) - math.cos(psi))
+    return x, y, psi + dpsi, v_next

@@ -79,6 +79,16 @@ class ReferencePath:
         self._raw_dx = (raw_seg[:, 0] / raw_len).tolist()
         self._raw_dy = (raw_seg[:, 1] / raw_len).tolist()
         self._raw_s = raw_s.tolist()
+        self._raw_segs = [(x, y, dx, dy, s0, 0.0, length) for x, y, dx, dy, s0, length in zip(
+            self._raw_x, self._raw_y, self._raw_dx, self._raw_dy, self._raw_s, raw_len.tolist(),
+            strict=False)]
+        # bounding circle (centre x, centre y, radius) of each group of _CHUNK drawn segments
+        self._chunks = []
+        for c in range(0, n_raw, _CHUNK):
+            vertices = raw[c:min(c + _CHUNK, n_raw) + 1]
+            centre = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
+            radius = float(np.max(np.hypot(*(vertices - centre).T)))
+            self._chunks.append((float(centre[0]), float(centre[1]), radius))
 
     @classmethod
     def from_segments(cls, parts: list[tuple[np.ndarray, float, float]],
@@ -169,16 +179,31 @@ class ReferencePath:
 
         Falls back to :meth:`project` with a window when the walk exceeds ``32`` segments.
         """
-        n = len(self._len)
+        xs = self._px
+        ys = self._py
+        dxs = self._dx
+        dys = self._dy
+        lens = self._len
+        n = len(lens)
         i = min(max(bisect.bisect_left(self._s_list, s_hint) - 1, 0), n - 1)
-        foot = self._seg_foot
-        best_i = i
-        best_along, best_d2 = foot(i, px, py)
+        best_i, best_along, best_d2 = i, *self._seg_foot(i, px, py)
         for step in (1, -1):
             j = best_i + step
             walked = 0
             while 0 <= j < n and walked < 32:
-                along, d2 = foot(j, px, py)
+                # the foot on segment j (inlined _seg_foot)
+                rx = px - xs[j]
+                ry = py - ys[j]
+                dx = dxs[j]
+                dy = dys[j]
+                along = rx * dx + ry * dy
+                if along < 0.0:
+                    along = 0.0
+                elif along > lens[j]:
+                    along = lens[j]
+                ex = rx - along * dx
+                ey = ry - along * dy
+                d2 = ex * ex + ey * ey
                 if d2 > best_d2 + 1e-12:
                     break
                 best_i, best_along, best_d2 = j, along, d2
@@ -186,14 +211,12 @@ class ReferencePath:
                 walked += 1
             if walked >= 32:
                 return self.project(np.array([px, py]), s_hint)
-        dx = self._dx[best_i]
-        dy = self._dy[best_i]
-        sx = self._px[best_i]
-        sy = self._py[best_i]
-        cross = dx * (py - sy - best_along * dy) - dy * (px - sx - best_along * dx)
+        dx = dxs[best_i]
+        dy = dys[best_i]
+        cross = dx * (py - ys[best_i] - best_along * dy) - dy * (px - xs[best_i] - best_along * dx)
         d = math.copysign(math.sqrt(best_d2), cross) if cross != 0 else 0.0
         s = self._s_list[best_i] + best_along
-        return Projection(s=s, d=d, heading=self._heading_scalar(s))
+        return Projection(s, d, self._heading_scalar(s))
 
     def _seg_foot(self, i: int, px: float, py: float) -> tuple[float, float]:
         sx = self._px[i]
@@ -238,8 +261,10 @@ class ReferencePath:
                        ) -> list[tuple[float, float]]:
         """:meth:`project_many` for a few points given as plain lists -> ``[(s, d), ...]``.
 
-        The same search window and the same geometry (the drawn segments, clipped to the
-        window, instead of their densified pieces), in plain Python when that is cheap.
+        The same search window, the same geometry (the drawn segments, clipped to the window,
+        instead of their densified pieces) and the same tie-break (the first segment), in plain
+        Python: groups of drawn segments whose bounding circle is farther than the best distance
+        found so far are skipped, so a point costs a few segments, not the whole window.
         """
         lo, hi = self._window(s_lo, s_hi)
         w_lo = self._s_list[lo]
@@ -247,36 +272,63 @@ class ReferencePath:
         raw_s = self._raw_s
         r_lo = max(bisect.bisect_right(raw_s, w_lo) - 1, 0)
         r_hi = min(bisect.bisect_left(raw_s, w_hi), len(raw_s) - 1)
-        if len(xs) * (r_hi - r_lo) > 40:
+        # (start x, start y, dir x, dir y, start s, along range) of each drawn segment in the
+        # window: the inner ones whole, the first and the last clipped to the window
+        segs = self._raw_segs[r_lo:r_hi]
+        if not segs:
             s_arr, d_arr = self.project_many(np.column_stack([xs, ys]), s_lo, s_hi)
             return list(zip(s_arr.tolist(), d_arr.tolist(), strict=True))
-        # (start x, start y, dir x, dir y, along range) of each drawn segment in the window
-        segs = []
-        for r in range(r_lo, r_hi):
-            a0 = max(w_lo - raw_s[r], 0.0)
-            a1 = min(w_hi, raw_s[r + 1]) - raw_s[r]
-            if a1 >= a0:
-                segs.append((self._raw_x[r], self._raw_y[r], self._raw_dx[r], self._raw_dy[r],
-                             raw_s[r], a0, a1))
+        first = segs[0]
+        a0 = max(w_lo - first[4], 0.0)
+        if a0 > 0.0:
+            segs[0] = (*first[:5], a0, first[6])
+        last = segs[-1]
+        a1 = min(w_hi - last[4], last[6])
+        if a1 < last[6]:
+            segs[-1] = (*last[:6], a1)
+        size = _CHUNK
+        if len(segs) <= size:
+            groups = [(0.0, 0, len(segs))]
+        else:
+            c_lo = r_lo // size
+            c_hi = (r_hi - 1) // size + 1
+            chunks = [(c, self._chunks[c]) for c in range(c_lo, c_hi)]
         out = []
+        hypot = math.hypot
         for px, py in zip(xs, ys, strict=True):
+            if len(segs) > size:
+                # (lower bound of the distance, first, end) per group of segments, nearest first
+                groups = sorted(
+                    (max(hypot(px - cx, py - cy) - radius - 1e-9, 0.0),
+                     max(c * size - r_lo, 0), min((c + 1) * size - r_lo, len(segs)))
+                    for c, (cx, cy, radius) in chunks)
             best = math.inf
+            best_k = len(segs)
             best_s = best_cross = 0.0
-            for sx, sy, dx, dy, s0, a0, a1 in segs:
-                rx = px - sx
-                ry = py - sy
-                along = rx * dx + ry * dy
-                if along < a0:
-                    along = a0
-                elif along > a1:
-                    along = a1
-                ex = rx - along * dx
-                ey = ry - along * dy
-                d2 = ex * ex + ey * ey
-                if d2 < best:
-                    best = d2
-                    best_s = s0 + along
-                    best_cross = dx * ey - dy * ex
+            for bound, k_lo, k_hi in groups:
+                if bound * bound > best:
+                    break
+                for k in range(k_lo, k_hi):
+                    sx, sy, dx, dy, s0, a0, a1 = segs[k]
+                    if a1 < a0:
+                        continue
+                    rx = px - sx
+                    ry = py - sy
+                    along = rx * dx + ry * dy
+                    if along < a0:
+                        along = a0
+                    elif along > a1:
+                        along = a1
+                    ex = rx - along * dx
+                    ey = ry - along * dy
+                    d2 = ex * ex + ey * ey
+                    if d2 < best or (d2 == best and k < best_k):
+                        best = d2
+                        best_k = k
+                        best_s = s0 + along
+                        best_cross = dx * ey - dy * ex
+            if best_k == len(segs):  # pragma: no cover - every window has a segment
+                raise ValueError("empty projection window")
             d = math.copysign(math.sqrt(best), best_cross) if best_cross != 0 else 0.0
             out.append((best_s, d))
         return out
@@ -294,6 +346,7 @@ class ReferencePath:
 
 
 _DEDUPE_TOL = 1e-6
+_CHUNK = 8  # drawn segments per bounding circle in ReferencePath.project_points
 
 
 def _dedupe_mask(points: np.ndarray) -> np.ndarray:

@@ -9,6 +9,7 @@ libsumo allows ONE simulation per process and a second ``start`` silently replac
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import shutil
 from dataclasses import dataclass
@@ -20,6 +21,10 @@ import numpy as np
 from gps_sumo.errors import SimulationError
 
 _live_libsumo_owner: SumoSimulation | None = None
+# moveToXY considers the lanes within this radius of the point (SUMO's default: 100 m). The
+# winner is always within a few metres while the ego is on the road, and a smaller radius makes
+# the call several times cheaper next to junctions, where many internal lanes are in range.
+MOVE_MATCH_RADIUS = 20.0
 
 
 @dataclass(frozen=True)
@@ -99,6 +104,12 @@ class SumoSimulation:
         self._const = self._api.constants
         self._live = False
         self._subscribed: set[str] = set()
+        c = self._const
+        # Lengths and widths are fixed per vehicle: read once per id, not subscribed.
+        self._context_vars = [c.VAR_POSITION, c.VAR_ANGLE, c.VAR_SPEED]
+        self._dims: dict[str, tuple[float, float]] = {}
+        self._vehicle_api = self._api.vehicle
+        self._traci_exception = self._api.TraCIException
 
     # ---- life cycle -------------------------------------------------------------------------
     @property
@@ -127,6 +138,7 @@ class SumoSimulation:
             raise SimulationError(f"SUMO failed to start on {net_file}: {exc}") from exc
         self._live = True
         self._subscribed.clear()
+        self._dims.clear()
         if self.backend == "libsumo":
             _live_libsumo_owner = self
 
@@ -135,19 +147,15 @@ class SumoSimulation:
         global _live_libsumo_owner
         if not self._live:
             return
-        try:
+        with contextlib.suppress(Exception):
             self._api.close()
-        except Exception:
-            pass
         self._live = False
         if _live_libsumo_owner is self:
             _live_libsumo_owner = None
 
     def __del__(self) -> None:  # pragma: no cover - best effort
-        try:
+        with contextlib.suppress(Exception):
             self.close()
-        except Exception:
-            pass
 
     # ---- time -------------------------------------------------------------------------------
     def step(self) -> None:
@@ -186,13 +194,23 @@ class SumoSimulation:
                    speed: float) -> None:
         """Place a vehicle's FRONT BUMPER at ``(front_x, front_y)`` with navigation ``angle_deg``,
         anywhere (keepRoute=2), and set its speed, so SUMO's logic never overrides it."""
-        self._api.vehicle.moveToXY(veh_id, "", -1, float(front_x), float(front_y),
-                                   float(angle_deg), keepRoute=2)
-        self._api.vehicle.setSpeed(veh_id, float(speed))
+        v = self._vehicle_api
+        v.moveToXY(veh_id, "", -1, float(front_x), float(front_y), float(angle_deg), keepRoute=2,
+                   matchThreshold=MOVE_MATCH_RADIUS)
+        v.setSpeed(veh_id, float(speed))
 
     def set_speed(self, veh_id: str, speed: float) -> None:
         """Ask SUMO to drive ``veh_id`` at ``speed`` (m/s)."""
-        self._api.vehicle.setSpeed(veh_id, float(speed))
+        self._vehicle_api.setSpeed(veh_id, float(speed))
+
+    def try_set_speed(self, veh_id: str, speed: float) -> bool:
+        """:meth:`set_speed`, returning False (instead of raising) when ``veh_id`` is unknown
+        (it left the network), without asking SUMO for the list of vehicles first."""
+        try:
+            self._vehicle_api.setSpeed(veh_id, float(speed))
+        except self._traci_exception:
+            return False
+        return True
 
     def has_vehicle(self, veh_id: str) -> bool:
         """Whether ``veh_id`` is in the network now."""
@@ -221,19 +239,47 @@ class SumoSimulation:
     def vehicles_near(self, veh_id: str, radius: float) -> VehicleBoxes:
         """Boxes of the vehicles within ``radius`` of ``veh_id`` (a context subscription, set up
         on first use; results are those of the last step)."""
-        c = self._const
-        v = self._api.vehicle
+        rows = self.nearby_rows(veh_id, radius)
+        if not rows:
+            return VehicleBoxes((), np.zeros((0, 5)), np.zeros(0))
+        boxes = np.array([r[1:6] for r in rows], dtype=float)
+        return VehicleBoxes(tuple(r[0] for r in rows), boxes,
+                            np.array([r[6] for r in rows], dtype=float))
+
+    def nearby_rows(self, veh_id: str, radius: float
+                    ) -> list[tuple[str, float, float, float, float, float, float]]:
+        """:meth:`vehicles_near` as plain tuples ``(id, cx, cy, heading, length, width, speed)``
+        (box centre, heading in rad CCW from east): the per-step path, no numpy."""
+        v = self._vehicle_api
         if veh_id not in self._subscribed:
-            v.subscribeContext(veh_id, c.CMD_GET_VEHICLE_VARIABLE, float(radius),
-                               [c.VAR_POSITION, c.VAR_ANGLE, c.VAR_LENGTH, c.VAR_WIDTH,
-                                c.VAR_SPEED])
+            v.subscribeContext(veh_id, self._const.CMD_GET_VEHICLE_VARIABLE, float(radius),
+                               self._context_vars)
             self._subscribed.add(veh_id)
-            return self.all_vehicles_except(veh_id)
-        results = v.getContextSubscriptionResults(veh_id) or {}
-        ids = tuple(i for i in results if i != veh_id)
-        rows = [(results[i][c.VAR_POSITION], results[i][c.VAR_ANGLE], results[i][c.VAR_LENGTH],
-                 results[i][c.VAR_WIDTH], results[i][c.VAR_SPEED]) for i in ids]
-        return _boxes_from_rows(ids, rows)
+            everything = self.all_vehicles_except(veh_id)
+            return [(i, *map(float, box), float(speed)) for i, box, speed
+                    in zip(everything.ids, everything.boxes, everything.speeds, strict=True)]
+        results = v.getContextSubscriptionResults(veh_id)
+        if not results:
+            return []
+        k_pos, k_angle, k_speed = self._context_vars
+        dims = self._dims
+        cos = math.cos
+        sin = math.sin
+        rows = []
+        for i, r in results.items():
+            if i == veh_id:
+                continue
+            dim = dims.get(i)
+            if dim is None:
+                dim = dims[i] = (v.getLength(i), v.getWidth(i))
+            length, width = dim
+            x, y = r[k_pos]
+            heading = math.radians(90.0 - r[k_angle])
+            # SUMO positions are front-bumper centres: shift to the box centre.
+            half = 0.5 * length
+            rows.append((i, x - half * cos(heading), y - half * sin(heading), heading, length,
+                         width, r[k_speed]))
+        return rows
 
     def all_vehicles_except(self, veh_id: str) -> VehicleBoxes:
         """Like :meth:`all_vehicles` without ``veh_id``."""
