@@ -3,7 +3,9 @@
 (a) raw libsumo: the scenario's net, background routes, seed and step length with the options
     the environment gives SUMO (:func:`gps_sumo.sim.sumo.sumo_args`), the same warm-up, an ego
     added as the environment adds it, then every step ``vehicle.moveToXY(..., keepRoute=2)`` +
-    ``setSpeed`` along the ego's lane (positions precomputed) and ``simulationStep()``.
+    ``setSpeed`` along the ego's lane (positions precomputed) and ``simulationStep()``; once
+    with SUMO's default ``matchThreshold`` (100 m, "raw") and once with the environment's
+    ``MOVE_MATCH_RADIUS`` ("raw_radius", the fairer baseline for the Python overhead).
 (b) ``DrivingEnv.step`` (unwrapped, no gymnasium wrappers) driven by a lane-keeping PD
     controller, with and without the obstacle; ``sim.horizon`` is raised so an episode runs to
     the end of the route (or a collision), and episodes repeat until enough steps are timed.
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import importlib.metadata
 import json
 import math
 import os
@@ -35,7 +38,7 @@ from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.scenario.build import sumo_version
 from gps_sumo.scenario.spec import load_scenario
 from gps_sumo.sim.cosim import EGO_ID, ScenarioGeometry
-from gps_sumo.sim.sumo import sumo_args
+from gps_sumo.sim.sumo import MOVE_MATCH_RADIUS, sumo_args
 
 SCENARIOS = ("straight", "junction", "roundabout")
 SEED = 12345
@@ -52,7 +55,8 @@ class RawLibsumo:
     ``libsumo.load``-ing the scenario: one libsumo per process, so raw and env runs interleave.
     """
 
-    def __init__(self, scenario: str, speed: float = 8.0) -> None:
+    def __init__(self, scenario: str, speed: float = 8.0,
+                 match_radius: float | None = None) -> None:
         import libsumo
 
         self.libsumo = libsumo
@@ -61,6 +65,8 @@ class RawLibsumo:
         path = geo.path
         self.dt = dt = spec.sim.step_length
         self.speed = speed
+        # moveToXY's matchThreshold: None = SUMO's default (100 m)
+        self.move_kwargs = {} if match_radius is None else {"matchThreshold": match_radius}
         s0 = spec.ego.start_pos
         n_episode = max(int((path.length - s0 - 1.0) / (speed * dt)), 1)
         # front-bumper poses along the lane (SUMO's navigation angle), precomputed
@@ -94,9 +100,10 @@ class RawLibsumo:
         move = v.moveToXY
         set_speed = v.setSpeed
         sim_step = libsumo.simulationStep
+        kwargs = self.move_kwargs
         t = time.perf_counter()
         for x, y, angle in steps:
-            move(EGO_ID, "", -1, x, y, angle, keepRoute=2)
+            move(EGO_ID, "", -1, x, y, angle, keepRoute=2, **kwargs)
             set_speed(EGO_ID, speed)
             sim_step()
         return len(steps), time.perf_counter() - t
@@ -139,10 +146,11 @@ def env_episode(env: DrivingEnv, seed: int, max_steps: int) -> tuple[int, float,
 def measure(scenario: str, n_steps: int) -> dict[str, object]:
     """Interleave raw, env and env-with-obstacle episodes (so that they share the machine's
     load) until each has ``n_steps`` timed steps."""
-    raw = RawLibsumo(scenario)
+    raws = {"raw": RawLibsumo(scenario),
+            "raw_radius": RawLibsumo(scenario, match_radius=MOVE_MATCH_RADIUS)}
     envs = {key: DrivingEnv(scenario, obstacle=obstacle, config={"sim.horizon": 100_000})
             for key, obstacle in (("env", False), ("env_obstacle", True))}
-    steps = dict.fromkeys(("raw", *envs), 0)
+    steps = dict.fromkeys((*raws, *envs), 0)
     seconds = dict.fromkeys(steps, 0.0)
     ends: dict[str, dict[str, int]] = {key: {} for key in envs}
     episode = 0
@@ -154,10 +162,11 @@ def measure(scenario: str, n_steps: int) -> dict[str, object]:
                     steps[key] += n
                     seconds[key] += dt
                     ends[key][end] = ends[key].get(end, 0) + 1
-                if steps["raw"] < n_steps:  # in the env's live libsumo
-                    n, dt = raw.episode(n_steps - steps["raw"])
-                    steps["raw"] += n
-                    seconds["raw"] += dt
+                for rkey, raw in raws.items():  # in the env's live libsumo
+                    if steps[rkey] < n_steps:
+                        n, dt = raw.episode(n_steps - steps[rkey])
+                        steps[rkey] += n
+                        seconds[rkey] += dt
                 env.close()
             episode += 1
     finally:
@@ -177,6 +186,7 @@ def machine_info() -> dict[str, object]:
         "python": sys.version.split()[0],
         "platform": platform.platform(),
         "sumo": sumo_version(),
+        "libsumo": importlib.metadata.version("libsumo"),
         "numpy": np.__version__,
     }
 
@@ -211,36 +221,46 @@ def main(argv: list[str] | None = None) -> int:
 
     rows = []
     for scenario in args.scenarios:
-        best = {"raw": 0.0, "env": 0.0, "env_obstacle": 0.0}
-        ratios: dict[str, list[float]] = {"env": [], "env_obstacle": []}
+        best = dict.fromkeys(("raw", "raw_radius", "env", "env_obstacle"), 0.0)
+        ratios: dict[str, list[float]] = {
+            f"{env_key}_over_{raw_key}": [] for env_key in ("env", "env_obstacle")
+            for raw_key in ("raw", "raw_radius")}
         for _ in range(args.repeats):
             m = measure(scenario, args.steps)
             rates = m["rates"]
             for key in best:
                 best[key] = max(best[key], rates[key])
             for key in ratios:
-                ratios[key].append(rates[key] / rates["raw"])
-        row = {
-            "scenario": scenario,
-            "raw_steps_per_s": round(best["raw"], 1),
-            "env_steps_per_s": round(best["env"], 1),
-            "env_obstacle_steps_per_s": round(best["env_obstacle"], 1),
-            # median over repeats of the ratio within one interleaved run
-            "ratio_env_over_raw": round(float(np.median(ratios["env"])), 3),
-            "ratio_env_obstacle_over_raw": round(float(np.median(ratios["env_obstacle"])), 3),
-            "raw_us_per_step": round(1e6 / best["raw"], 1),
-            "env_us_per_step": round(1e6 / best["env"], 1),
-            "env_obstacle_us_per_step": round(1e6 / best["env_obstacle"], 1),
-            "episode_ends": m["ends"],
-        }
+                env_key, raw_key = key.split("_over_")
+                ratios[key].append(rates[env_key] / rates[raw_key])
+        row: dict[str, object] = {"scenario": scenario}
+        for key, rate in best.items():
+            row[f"{key}_steps_per_s"] = round(rate, 1)
+            row[f"{key}_us_per_step"] = round(1e6 / rate, 1)
+        # median over repeats of the ratio within one interleaved run
+        for key, values in ratios.items():
+            row[f"ratio_{key}"] = round(float(np.median(values)), 3)
+        row["episode_ends"] = m["ends"]
         rows.append(row)
-        print(f"{scenario:<11} raw {row['raw_steps_per_s']:>8.0f} steps/s | env "
-              f"{row['env_steps_per_s']:>8.0f} ({row['ratio_env_over_raw']:.2f}x) | "
-              f"env+obstacle {row['env_obstacle_steps_per_s']:>8.0f} "
-              f"({row['ratio_env_obstacle_over_raw']:.2f}x)", flush=True)
+        print(f"{scenario:<11} raw {row['raw_steps_per_s']:>7.0f}/s "
+              f"(radius {MOVE_MATCH_RADIUS:g} m: {row['raw_radius_steps_per_s']:>7.0f}/s) | env "
+              f"{row['env_steps_per_s']:>7.0f}/s = {row['ratio_env_over_raw']:.2f}x raw "
+              f"({row['ratio_env_over_raw_radius']:.2f}x) | env+obstacle "
+              f"{row['env_obstacle_steps_per_s']:>7.0f}/s = "
+              f"{row['ratio_env_obstacle_over_raw']:.2f}x "
+              f"({row['ratio_env_obstacle_over_raw_radius']:.2f}x)", flush=True)
     result = {
         "benchmark": "env_throughput",
         "target": "env >= 0.5x raw libsumo",
+        "definitions": {
+            "raw": "libsumo moveToXY(keepRoute=2, default matchThreshold 100 m) + setSpeed + "
+                   "simulationStep per step, ego along its lane",
+            "raw_radius": f"the same with matchThreshold={MOVE_MATCH_RADIUS:g} m, as the env",
+            "env": "DrivingEnv.step (unwrapped), lane-keeping PD controller, no obstacle",
+            "env_obstacle": "the same with the obstacle variant",
+            "ratio_*": "median over repeats of env rate / raw rate within one interleaved run",
+            "*_steps_per_s": "best over repeats; resets and warm-ups are never timed",
+        },
         "command": " ".join([Path(sys.executable).name, *sys.argv]),
         "steps_per_measurement": args.steps,
         "repeats_best_of": args.repeats,

@@ -9,8 +9,8 @@ there; checkpoints stay in the git-ignored ``bench/out/comparison``. The report
 (``docs/results.md`` + learning-curve PNGs under ``docs/figures/``) is regenerated from the
 stored files alone (``--only-report``) and shows missing cells as "not run yet".
 
-Work order: GPS and CEM (cheap) first, seed by seed over the tasks; then SAC on the no-obstacle
-tasks (paper Fig. 5), then SAC with the obstacle.
+Work order: GPS and CEM (cheap) first, no-obstacle tasks before obstacle tasks, seed by seed;
+then SAC on the no-obstacle tasks (paper Fig. 5), then SAC with the obstacle.
 
 Usage::
 
@@ -95,7 +95,8 @@ class Plan:
 
 def make_jobs(plan: Plan, results_dir: Path, runs_dir: Path, sets: dict[str, tuple[str, ...]],
               eval_episodes: int | None, timeout_s: float | None) -> list[Job]:
-    """Jobs in work order: GPS+CEM seed by seed, then SAC no-obstacle, then SAC obstacle."""
+    """Jobs in work order: GPS+CEM without the obstacle (seed by seed over the scenarios), then
+    with it, then SAC without the obstacle (paper Fig. 5), then SAC with it."""
 
     def job(algo: str, scen: str, obst: bool, seed: int) -> Job:
         dest = results_dir / task_label(scen, obst) / algo / f"seed{seed}"
@@ -105,11 +106,12 @@ def make_jobs(plan: Plan, results_dir: Path, runs_dir: Path, sets: dict[str, tup
     cheap = [a for a in plan.algos if a != "sac"]
     max_seeds = max((len(plan.seeds[a]) for a in cheap), default=0)
     jobs = []
-    for i in range(max_seeds):
-        for scen, obst in plan.tasks:
-            for algo in cheap:
-                if i < len(plan.seeds[algo]):
-                    jobs.append(job(algo, scen, obst, plan.seeds[algo][i]))
+    for obstacle in (False, True):
+        for i in range(max_seeds):
+            for scen, obst in plan.tasks:
+                for algo in cheap:
+                    if obst == obstacle and i < len(plan.seeds[algo]):
+                        jobs.append(job(algo, scen, obst, plan.seeds[algo][i]))
     if "sac" in plan.algos:
         for obstacle in (False, True):
             for seed in plan.seeds["sac"]:
@@ -256,6 +258,7 @@ def summarise(stored: dict[tuple[str, str], dict[int, dict[str, Any]]],
                 "eval_success": mean_of("eval_success"),
                 "eval_collision": mean_of("eval_collision"),
                 "eval_n": sum(r["eval_success"] is not None for r in rs),
+                "eval_cost": mean_of("eval_cost"),
                 "train_wall_s": mean_of("train_wall_s"),
                 "process_wall_s": mean_of("process_wall_s"),
             }
@@ -352,7 +355,8 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
         "- **success / collision**: share of evaluation episodes that ended without leaving the "
         "road or colliding / with a collision — at the last evaluation of training (the "
         "training evaluation starts), and from `gps-sumo eval RUN --episodes 5` (held-out "
-        "starts, eval.json) where that exists.",
+        "starts, seed 7000000; eval.json) where that exists, averaged over the seeds that "
+        "have one (the held-out cost is the mean episode cost there).",
         "- **wall**: training wall time per run (metrics `wall_s`, learning only) and the whole "
         "process (training + evaluations + start-up), on this 2-core machine with up to "
         "`--jobs` runs at once — indicative only.",
@@ -370,7 +374,8 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
 
     headers = ["algo", "seeds", "initial cost", "final cost IQM [95% CI]",
                "steps to threshold, median (reached)", "success / collision (last training eval)",
-               "success / collision (eval.json, 5 ep)", "train wall s/run", "process wall s/run"]
+               "held-out eval.json: cost / success / collision", "train wall s/run",
+               "process wall s/run"]
     ratio_rows = []
     for task, v in summary.items():
         thr = v["threshold"]
@@ -393,10 +398,12 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
                 continue
             ci = c["final_ci"]
             ev = ("–" if not c["eval_n"] else
-                  f"{_pct(c['eval_success'])} / {_pct(c['eval_collision'])} (n={c['eval_n']})")
+                  f"{fmt(c['eval_cost'])} / {_pct(c['eval_success'])} / "
+                  f"{_pct(c['eval_collision'])} ({c['eval_n']} seeds)")
             rows.append([
                 algo.upper(), f"{c['n']}/{c['planned']}", fmt(c["initial"]),
-                f"{fmt(c['final_iqm'])} [{fmt(ci[0])}, {fmt(ci[1])}]",
+                f"{fmt(c['final_iqm'])} [{fmt(ci[0])}, {fmt(ci[1])}]"
+                + (" (worse than its initial policy)" if c["final_iqm"] > c["initial"] else ""),
                 f"{fmt(c['steps_median'])} ({c['reached']}/{c['n']})",
                 f"{_pct(c['success'])} / {_pct(c['collision'])}", ev,
                 fmt(c["train_wall_s"]), fmt(c["process_wall_s"]),

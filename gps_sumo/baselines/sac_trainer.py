@@ -4,6 +4,8 @@
   (``sac.hidden``), batch 256, learning rate 3e-4, random initialisation, entropy coefficient
   tuned automatically (SB3 default), seeded with the run's ``seed`` (``SAC(..., seed=seed)``
   after :func:`stable_baselines3.common.utils.set_random_seed`). Settings: :class:`SACSettings`.
+* Call it through the CLI or from a script under ``if __name__ == "__main__":`` (the 'spawn'
+  worker re-imports the main module; ``python -`` / stdin scripts cannot be re-imported).
 * The TRAINING env lives in this process (one libsumo simulation: ``Monitor`` +
   ``DummyVecEnv`` of one env; an episode draws its start condition at random). The policy acts
   on the env's float32 observation, clipped to the observation space.
@@ -23,7 +25,9 @@
   ``learn(reset_num_timesteps=False)``. SB3 does not save the env's state, so a resumed run
   starts a fresh episode (the interrupted one counts as truncated, which SAC's bootstrapped
   targets handle) and reseeds numpy/torch/the env from ``(seed, env_steps)``: a resumed run is
-  reproducible, not bit-identical to an uninterrupted one.
+  reproducible, not bit-identical to an uninterrupted one. Results are deterministic for a
+  fixed seed AND ``sac.torch_threads`` (default 1: float reductions depend on the thread count;
+  more threads were also much slower on a shared 2-core machine).
 * ``policy.pkl`` (after every evaluation): ``{"config", "kind": "sac", "env_steps", "hidden",
   "actor_state_dict" (numpy arrays of the evaluated actor), "model_path": "sac_model.zip"}``;
   :func:`sac_act_for` rebuilds the deterministic actor from it (no SB3 model file needed).
@@ -31,6 +35,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import math
@@ -114,8 +119,11 @@ def sac_act_for(payload: Mapping[str, Any], observation_space: Any,
 # ---------------------------------------------------------------------------- eval worker
 def _worker_main(conn: Any, config: dict[str, Any]) -> None:
     """The evaluation process: one env (its own SUMO), evaluations on request."""
+    import signal
+
     import torch
 
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the trainer's; it closes us
     torch.set_num_threads(1)
     env = None
     try:
@@ -192,10 +200,8 @@ class EvalWorker:
     def close(self) -> None:
         """Stop the worker (idempotent)."""
         if self._proc.is_alive():
-            try:
+            with contextlib.suppress(OSError):  # BrokenPipeError is an OSError
                 self._conn.send(("close", None))
-            except (OSError, BrokenPipeError):
-                pass
             self._proc.join(timeout=10)
             if self._proc.is_alive():
                 self._proc.terminate()
@@ -302,8 +308,8 @@ def train_sac(config: dict[str, Any], run_dir: Path, resume: bool) -> Path:
     try:
         if resume:
             model, state = load_checkpoint(run_dir, vec_env)
-            env_steps, wall, evals = int(state["env_steps"]), float(state["wall_s"]), \
-                int(state.get("evals", 0))
+            env_steps, wall = int(state["env_steps"]), float(state["wall_s"])
+            evals = int(state.get("evals", 0))
             _reseed(model, vec_env, episode_seed(seed, env_steps, 3))
         else:
             model = _new_model(vec_env, settings, seed)

@@ -6,9 +6,11 @@ override it while the traffic reacts to it (the ego has its full route). The opt
 a SUMO vehicle inserted ahead of the ego on its lane, whose speed follows a scripted profile.
 
 Front vehicle: the nearest vehicle ahead along the reference path whose centre lies within
-``FRONT_CORRIDOR`` metres laterally of the ego's centre and within ``FRONT_RANGE`` metres
-(bumper to bumper). When there is none the observation uses ``gap = FRONT_RANGE``,
-``dv_front = 0`` and ``dlat_front = 0`` (so eq. 12 is inactive and the state size is fixed).
+``FRONT_CORRIDOR`` metres laterally of the ego's centre (its lane, not the next one: lanes are
+3.2 m apart), within ``FRONT_RANGE`` metres (bumper to bumper), and that is not oncoming (heading
+more than ``ONCOMING_ANGLE`` away from the path's). When there is none the observation uses
+``gap = FRONT_RANGE``, ``dv_front = 0`` and ``dlat_front = 0`` (so eq. 12 is inactive and the
+state size is fixed).
 """
 
 from __future__ import annotations
@@ -35,7 +37,11 @@ from gps_sumo.sim.vehicle import (
 EGO_ID = "ego"
 OBSTACLE_ID = "obstacle"
 FRONT_RANGE = 50.0  # m, bumper to bumper; also the "no front vehicle" default gap
-FRONT_CORRIDOR = 4.0  # m, |lateral offset| between centres for a vehicle to count as in front
+# m, |lateral offset| between centres for a vehicle to count as in front: the cost's default
+# lane_corridor, less than a lane width (3.2 m) minus the ego's start offsets (0.4 m), so a car
+# in the next lane is not the front vehicle (with 4.0 it often was, hiding the obstacle).
+FRONT_CORRIDOR = 2.6
+ONCOMING_ANGLE = 2.0 * math.pi / 3.0  # rad; a vehicle heading further from the path is oncoming
 NEIGHBOUR_RADIUS = 70.0  # m, context-subscription radius around the ego
 INTERNAL_LANE_EXTRA_MARGIN = 1.5  # m, junction areas are wider than their internal lanes
 EGO_COLOR = (220, 30, 30, 255)
@@ -267,10 +273,9 @@ class Cosimulation:
         sin_psi = math.sin(psi)
         cx = x + self._centre_offset * cos_psi
         cy = y + self._centre_offset * sin_psi
-        proj = self.path.project_local(cx, cy, self._s)
-        self._s = s_ego = proj.s
-        d_ego = proj.d
-        dphi = _wrap(psi - proj.heading)
+        s_ego, d_ego, path_heading = self.path.project_local_values(cx, cy, self._s)
+        self._s = s_ego
+        dphi = _wrap(psi - path_heading)
         rows = self.sim.nearby_rows(EGO_ID, NEIGHBOUR_RADIUS)
         collided: tuple[str, ...] = ()
         front = _NO_FRONT
@@ -310,17 +315,20 @@ class Cosimulation:
                             ) -> FrontVehicle:
         reach = FRONT_RANGE + 10.0
         candidates = []
+        hints = []
         for r in rows:
             rx = r[1] - cx
             ry = r[2] - cy
+            ahead = rx * cos_psi + ry * sin_psi
             # cheap prefilter: not behind the ego, within reach (straight-line)
-            if rx * cos_psi + ry * sin_psi > -2.0 and math.hypot(rx, ry) < reach:
+            if ahead > -2.0 and math.hypot(rx, ry) < reach:
                 candidates.append(r)
+                hints.append(s_ego + ahead)
         if not candidates:
             return _NO_FRONT
         projected = self.path.project_points([r[1] for r in candidates],
                                              [r[2] for r in candidates],
-                                             s_ego - 2.0, s_ego + reach)
+                                             s_ego - 2.0, s_ego + reach, hints)
         ego_length = self.vehicle.length
         best = None
         best_gap = math.inf
@@ -330,7 +338,8 @@ class Cosimulation:
                 continue
             gap = s_other - s_ego - 0.5 * (ego_length + r[4])
             dlat = d_other - d_ego
-            if gap < FRONT_RANGE and abs(dlat) < FRONT_CORRIDOR and gap < best_gap:
+            if (gap < FRONT_RANGE and abs(dlat) < FRONT_CORRIDOR and gap < best_gap
+                    and math.cos(r[3] - self.path.heading_at(s_other)) > _ONCOMING_COS):
                 best, best_gap, best_dlat = r, gap, dlat
         if best is None:
             return _NO_FRONT
@@ -338,6 +347,7 @@ class Cosimulation:
 
 
 _NO_FRONT = FrontVehicle(None, FRONT_RANGE, 0.0, 0.0)
+_ONCOMING_COS = math.cos(ONCOMING_ANGLE)
 
 
 def _separated_on_axes(cx: float, cy: float, cos_a: float, sin_a: float, length: float,

@@ -73,22 +73,12 @@ class ReferencePath:
         self._left_list = self.left_margin.tolist()
         self._mid_s_list = self._mid_s.tolist()
         self._mid_heading_list = self._mid_heading.tolist()
-        # The drawn (not densified) segments: same geometry, far fewer of them.
-        self._raw_x = raw[:-1, 0].tolist()
-        self._raw_y = raw[:-1, 1].tolist()
-        self._raw_dx = (raw_seg[:, 0] / raw_len).tolist()
-        self._raw_dy = (raw_seg[:, 1] / raw_len).tolist()
+        # The drawn (not densified) segments, the same geometry in fewer pieces:
+        # (start x, start y, dir x, dir y, start s, along from, along to) each.
         self._raw_s = raw_s.tolist()
-        self._raw_segs = [(x, y, dx, dy, s0, 0.0, length) for x, y, dx, dy, s0, length in zip(
-            self._raw_x, self._raw_y, self._raw_dx, self._raw_dy, self._raw_s, raw_len.tolist(),
-            strict=False)]
-        # bounding circle (centre x, centre y, radius) of each group of _CHUNK drawn segments
-        self._chunks = []
-        for c in range(0, n_raw, _CHUNK):
-            vertices = raw[c:min(c + _CHUNK, n_raw) + 1]
-            centre = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
-            radius = float(np.max(np.hypot(*(vertices - centre).T)))
-            self._chunks.append((float(centre[0]), float(centre[1]), radius))
+        self._dense_to_raw = np.repeat(np.arange(n_raw), counts).tolist()
+        self._raw_segs = [tuple(row) for row in np.column_stack([
+            raw[:-1], raw_seg / raw_len[:, None], raw_s[:-1], np.zeros(n_raw), raw_len]).tolist()]
 
     @classmethod
     def from_segments(cls, parts: list[tuple[np.ndarray, float, float]],
@@ -179,6 +169,11 @@ class ReferencePath:
 
         Falls back to :meth:`project` with a window when the walk exceeds ``32`` segments.
         """
+        return Projection(*self.project_local_values(px, py, s_hint))
+
+    def project_local_values(self, px: float, py: float, s_hint: float
+                             ) -> tuple[float, float, float]:
+        """:meth:`project_local` as a plain ``(s, d, heading)`` tuple."""
         xs = self._px
         ys = self._py
         dxs = self._dx
@@ -210,13 +205,14 @@ class ReferencePath:
                 j += step
                 walked += 1
             if walked >= 32:
-                return self.project(np.array([px, py]), s_hint)
+                proj = self.project(np.array([px, py]), s_hint)
+                return proj.s, proj.d, proj.heading
         dx = dxs[best_i]
         dy = dys[best_i]
         cross = dx * (py - ys[best_i] - best_along * dy) - dy * (px - xs[best_i] - best_along * dx)
         d = math.copysign(math.sqrt(best_d2), cross) if cross != 0 else 0.0
         s = self._s_list[best_i] + best_along
-        return Projection(s, d, self._heading_scalar(s))
+        return s, d, self._heading_scalar(s)
 
     def _seg_foot(self, i: int, px: float, py: float) -> tuple[float, float]:
         sx = self._px[i]
@@ -253,31 +249,39 @@ class ReferencePath:
         """Densified segment range ``[lo, hi)`` that :meth:`project_many` searches."""
         s_list = self._s_list
         n = len(self._len)
-        lo = min(max(bisect.bisect_left(s_list, s_lo) - 1, 0), n - 1)
-        hi = max(min(bisect.bisect_left(s_list, s_hi) + 1, n), lo + 1)
+        lo = bisect.bisect_left(s_list, s_lo) - 1
+        if lo < 0:
+            lo = 0
+        elif lo > n - 1:
+            lo = n - 1
+        hi = bisect.bisect_left(s_list, s_hi) + 1
+        if hi > n:
+            hi = n
+        if hi < lo + 1:
+            hi = lo + 1
         return lo, hi
 
-    def project_points(self, xs: list[float], ys: list[float], s_lo: float, s_hi: float
-                       ) -> list[tuple[float, float]]:
+    def project_points(self, xs: list[float], ys: list[float], s_lo: float, s_hi: float,
+                       hints: list[float] | None = None) -> list[tuple[float, float]]:
         """:meth:`project_many` for a few points given as plain lists -> ``[(s, d), ...]``.
 
         The same search window, the same geometry (the drawn segments, clipped to the window,
         instead of their densified pieces) and the same tie-break (the first segment), in plain
-        Python: groups of drawn segments whose bounding circle is farther than the best distance
-        found so far are skipped, so a point costs a few segments, not the whole window.
+        Python. ``hints`` (arc lengths near the answers) only make it faster: a local descent
+        from the hint bounds the distance, then the window is scanned skipping every stretch of
+        path that the triangle inequality puts farther than that bound.
         """
         lo, hi = self._window(s_lo, s_hi)
         w_lo = self._s_list[lo]
         w_hi = self._s_list[hi]
         raw_s = self._raw_s
-        r_lo = max(bisect.bisect_right(raw_s, w_lo) - 1, 0)
-        r_hi = min(bisect.bisect_left(raw_s, w_hi), len(raw_s) - 1)
+        # the drawn segments holding the window's densified ones (so no sliver of a segment the
+        # window only touches at a vertex: its direction would decide the sign of d there)
+        r_lo = self._dense_to_raw[lo]
+        r_hi = self._dense_to_raw[hi - 1] + 1
         # (start x, start y, dir x, dir y, start s, along range) of each drawn segment in the
         # window: the inner ones whole, the first and the last clipped to the window
         segs = self._raw_segs[r_lo:r_hi]
-        if not segs:
-            s_arr, d_arr = self.project_many(np.column_stack([xs, ys]), s_lo, s_hi)
-            return list(zip(s_arr.tolist(), d_arr.tolist(), strict=True))
         first = segs[0]
         a0 = max(w_lo - first[4], 0.0)
         if a0 > 0.0:
@@ -286,50 +290,66 @@ class ReferencePath:
         a1 = min(w_hi - last[4], last[6])
         if a1 < last[6]:
             segs[-1] = (*last[:6], a1)
-        size = _CHUNK
-        if len(segs) <= size:
-            groups = [(0.0, 0, len(segs))]
-        else:
-            c_lo = r_lo // size
-            c_hi = (r_hi - 1) // size + 1
-            chunks = [(c, self._chunks[c]) for c in range(c_lo, c_hi)]
+        n = len(segs)
         out = []
-        hypot = math.hypot
-        for px, py in zip(xs, ys, strict=True):
-            if len(segs) > size:
-                # (lower bound of the distance, first, end) per group of segments, nearest first
-                groups = sorted(
-                    (max(hypot(px - cx, py - cy) - radius - 1e-9, 0.0),
-                     max(c * size - r_lo, 0), min((c + 1) * size - r_lo, len(segs)))
-                    for c, (cx, cy, radius) in chunks)
+        sqrt = math.sqrt
+        for q, (px, py) in enumerate(zip(xs, ys, strict=True)):
             best = math.inf
-            best_k = len(segs)
+            best_k = n
             best_s = best_cross = 0.0
-            for bound, k_lo, k_hi in groups:
-                if bound * bound > best:
-                    break
-                for k in range(k_lo, k_hi):
-                    sx, sy, dx, dy, s0, a0, a1 = segs[k]
-                    if a1 < a0:
+
+            if n > 4:
+                # 1. descend from the hint's segment: an upper bound of the distance
+                hint = w_lo if hints is None else hints[q]
+                k0 = min(max(bisect.bisect_right(raw_s, hint) - 1 - r_lo, 0), n - 1)
+                for step in (1, -1):
+                    k = k0 if step == 1 else k0 - 1
+                    while 0 <= k < n:
+                        sx, sy, dx, dy, s0, a0, a1 = segs[k]
+                        rx = px - sx
+                        ry = py - sy
+                        along = rx * dx + ry * dy
+                        if along < a0:
+                            along = a0
+                        elif along > a1:
+                            along = a1
+                        ex = rx - along * dx
+                        ey = ry - along * dy
+                        d2 = ex * ex + ey * ey
+                        if d2 > best:
+                            break
+                        if d2 < best or k < best_k:
+                            best, best_k = d2, k
+                            best_s, best_cross = s0 + along, dx * ey - dy * ex
+                        k += step
+            # 2. scan the window in order; from a point at distance v of P, the next v - bound
+            # metres of path are farther than the bound (a path is never shorter than a chord)
+            k = 0
+            while k < n:
+                sx, sy, dx, dy, s0, a0, a1 = segs[k]
+                rx = px - sx
+                ry = py - sy
+                if best < math.inf:
+                    qx = rx - a0 * dx
+                    qy = ry - a0 * dy
+                    skip = sqrt(qx * qx + qy * qy) - sqrt(best) - 1e-9
+                    if skip > a1 - a0:
+                        # jump to the segment holding arc length s0 + a0 + skip
+                        k = max(bisect.bisect_right(raw_s, s0 + a0 + skip) - 1 - r_lo, k + 1)
                         continue
-                    rx = px - sx
-                    ry = py - sy
-                    along = rx * dx + ry * dy
-                    if along < a0:
-                        along = a0
-                    elif along > a1:
-                        along = a1
-                    ex = rx - along * dx
-                    ey = ry - along * dy
-                    d2 = ex * ex + ey * ey
-                    if d2 < best or (d2 == best and k < best_k):
-                        best = d2
-                        best_k = k
-                        best_s = s0 + along
-                        best_cross = dx * ey - dy * ex
-            if best_k == len(segs):  # pragma: no cover - every window has a segment
-                raise ValueError("empty projection window")
-            d = math.copysign(math.sqrt(best), best_cross) if best_cross != 0 else 0.0
+                along = rx * dx + ry * dy
+                if along < a0:
+                    along = a0
+                elif along > a1:
+                    along = a1
+                ex = rx - along * dx
+                ey = ry - along * dy
+                d2 = ex * ex + ey * ey
+                if d2 < best or (d2 == best and k < best_k):
+                    best, best_k = d2, k
+                    best_s, best_cross = s0 + along, dx * ey - dy * ex
+                k += 1
+            d = math.copysign(sqrt(best), best_cross) if best_cross != 0 else 0.0
             out.append((best_s, d))
         return out
 
@@ -346,7 +366,6 @@ class ReferencePath:
 
 
 _DEDUPE_TOL = 1e-6
-_CHUNK = 8  # drawn segments per bounding circle in ReferencePath.project_points
 
 
 def _dedupe_mask(points: np.ndarray) -> np.ndarray:

@@ -174,6 +174,7 @@ class SumoSimulation:
                     controlled: bool = False) -> None:
         """Insert a vehicle on ``edges``; ``controlled`` turns off SUMO's speed checks."""
         api = self._api
+        self._dims.pop(veh_id, None)
         route_id = f"{veh_id}_route"
         type_id = f"{veh_id}_type"
         api.route.add(route_id, list(edges))
@@ -223,6 +224,7 @@ class SumoSimulation:
     def remove_vehicle(self, veh_id: str) -> None:
         """Remove a vehicle from the simulation."""
         self._api.vehicle.remove(veh_id)
+        self._dims.pop(veh_id, None)
 
     def lane_of(self, veh_id: str) -> str:
         """Lane id SUMO assigns to ``veh_id`` ('' when off every lane)."""

@@ -50,6 +50,7 @@ sac:
   - 256
   learning_rate: 0.0003
   learning_starts: 1000
+  torch_threads: 1
   train_freq: 1
 scenario: roundabout
 seed: 1

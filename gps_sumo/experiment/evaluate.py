@@ -1,0 +1,103 @@
+"""``gps-sumo eval RUN``: the saved policy of a run on held-out starts, as a JSON-able summary.
+
+The run's ``config.yaml`` rebuilds the env (scenario, obstacle, ``env`` overrides) and its
+``policy.pkl`` the policy, which acts with its mean (GPS/CEM: ``u_t = K_t x + k_t``) or
+deterministic (SAC: ``tanh`` of the actor's mean) action from
+``evaluation_starts(num_conditions, episodes, seed)``. Use a ``seed`` other than the run's
+``eval.seed`` (the training-time evaluation starts): the CLI default, 7_000_000, is; the summary
+says whether the starts were ``held_out``. Same run + episodes + seed -> the same numbers.
+
+``success_rate`` is the fraction of episodes without a collision and without leaving the road.
+The scenario horizons (``sim.horizon``) end BEFORE the end of the route by design, so a success
+means "reached the horizon (or the route end) without incident", not "arrived".
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from gps_sumo.errors import GpsSumoError
+from gps_sumo.experiment.rollout import ActFn, evaluate, evaluation_starts
+from gps_sumo.experiment.run_folder import load_pickle, load_run_config
+
+POLICY_FILE = "policy.pkl"  # the same name as gps_sumo.experiment.train.POLICY_FILE
+
+
+def load_run_policy(run_dir: Path) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``(config, policy payload)`` of a run folder; GpsSumoError (one line) if it is not a run
+    folder, has no policy yet, or the policy file is unreadable."""
+    run_dir = Path(run_dir)
+    config = load_run_config(run_dir)
+    path = run_dir / POLICY_FILE
+    if not path.is_file():
+        raise GpsSumoError(f"{run_dir}: no {POLICY_FILE} yet (the run has not finished its "
+                           "first learning round)")
+    payload = load_pickle(path)
+    if not isinstance(payload, dict) or "kind" not in payload:
+        raise GpsSumoError(f"{path}: not a policy file (no 'kind')")
+    return config, payload
+
+
+def policy_act_for(payload: Mapping[str, Any], env: Any) -> Callable[[int], ActFn]:
+    """``act_for(condition) -> act(t, x_raw) -> u`` of a policy payload on ``env``."""
+    kind = payload["kind"]
+    if kind == "linear_gaussian":
+        from gps_sumo.gps.policy import LinearGaussianPolicy
+
+        try:
+            policies = [LinearGaussianPolicy.from_arrays(a) for a in payload["policies"]]
+        except (KeyError, TypeError, ValueError) as exc:
+            raise GpsSumoError(f"policy file: bad linear-Gaussian policies ({exc})") from None
+        if len(policies) != env.num_conditions:
+            raise GpsSumoError(f"policy file: {len(policies)} policies for "
+                               f"{env.num_conditions} conditions")
+        for c, p in enumerate(policies):
+            if env.horizon(c) > p.T or p.dx != env.observation_space.shape[0]:
+                raise GpsSumoError(f"policy file: policy {c} (T={p.T}, dx={p.dx}) does not fit "
+                                   f"the env (horizon {env.horizon(c)}, "
+                                   f"dx={env.observation_space.shape[0]})")
+        return lambda condition: policies[condition].mean_action
+    if kind == "sac":
+        from gps_sumo.baselines.sac_trainer import sac_act_for
+
+        return sac_act_for(payload, env.observation_space, env.action_space)
+    raise GpsSumoError(f"policy file: unknown policy kind {kind!r} (linear_gaussian or sac)")
+
+
+def evaluate_run(run_dir: Path, episodes: int, seed: int) -> dict[str, Any]:
+    """Evaluate a run's saved policy on ``episodes`` held-out starts per condition.
+
+    Returns ``{run, algo, scenario, obstacle, env_steps, eval_seed, held_out,
+    episodes_per_condition, episodes, cost_mean, cost_std, success_rate, collision_rate,
+    offroad_rate, per_condition_cost}`` (``episodes`` in total; ``env_steps`` of the saved
+    policy when the file records it, else null).
+    """
+    from gps_sumo.experiment.train import make_env
+
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+        raise GpsSumoError(f"--episodes: must be a positive integer, got {episodes!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
+    config, payload = load_run_policy(run_dir)
+    env = make_env(config)
+    try:
+        act_for = policy_act_for(payload, env)
+        starts = evaluation_starts(env.num_conditions, episodes, seed)
+        summary, _ = evaluate(env, act_for, starts)
+    finally:
+        env.close()
+    train_seed = config.get("eval", {}).get("seed")
+    env_steps = payload.get("env_steps")
+    return {
+        "run": str(run_dir),
+        "algo": config.get("algo"),
+        "scenario": str(config.get("scenario")),
+        "obstacle": bool(config.get("obstacle", False)),
+        "env_steps": None if env_steps is None else int(env_steps),
+        "eval_seed": seed,
+        "held_out": seed != train_seed,
+        "episodes_per_condition": episodes,
+        **summary.as_dict(),
+    }

@@ -1,0 +1,93 @@
+"""``gps-sumo eval`` / ``replay`` on a tiny real GPS run (Straight, 100 env steps)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import pytest
+import yaml
+
+from gps_sumo.cli import main
+from gps_sumo.experiment.evaluate import evaluate_run
+from gps_sumo.experiment.replay import vtypes_path
+
+pytestmark = pytest.mark.sumo
+
+
+@pytest.fixture(scope="module")
+def gps_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A GPS run trained in a subprocess (one round: a policy.pkl exists)."""
+    out_root = tmp_path_factory.mktemp("runs")
+    out = subprocess.run([sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps",
+                          "--steps", "100", "--set", "eval.episodes=1", "--out", str(out_root)],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return Path(out.stdout.strip().splitlines()[-1])
+
+
+def test_eval_is_deterministic_and_depends_on_the_seed(gps_run: Path) -> None:
+    a = evaluate_run(gps_run, 2, 7_000_000)
+    b = evaluate_run(gps_run, 2, 7_000_000)
+    c = evaluate_run(gps_run, 2, 7_000_001)
+    assert a == b
+    assert a["cost_mean"] != c["cost_mean"]
+    assert a["algo"] == "gps" and a["scenario"] == "straight" and a["obstacle"] is False
+    assert a["episodes"] == 2 and a["episodes_per_condition"] == 2 and a["held_out"] is True
+    assert len(a["per_condition_cost"]) == 1
+    for key in ("success_rate", "collision_rate", "offroad_rate"):
+        assert 0.0 <= a[key] <= 1.0
+    assert evaluate_run(gps_run, 1, 100_000)["held_out"] is False  # the training eval seed
+
+
+def test_eval_cli_prints_json(gps_run: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["eval", str(gps_run), "--episodes", "1", "--seed", "5"]) == 0
+    out = capsys.readouterr().out
+    assert yaml.safe_load(out)["eval_seed"] == 5  # JSON is YAML
+
+
+def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str], match: str) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.count("\n") == 1, err
+    assert err.startswith("gps-sumo: error: ") and match in err, err
+
+
+def test_eval_bad_run_paths_give_one_line_errors(tmp_path: Path, gps_run: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    _one_line_error(capsys, ["eval", str(tmp_path / "missing")], "does not exist")
+    _one_line_error(capsys, ["eval", str(tmp_path)], "not a run folder")
+    no_policy = tmp_path / "run"
+    no_policy.mkdir()
+    (no_policy / "config.yaml").write_text((gps_run / "config.yaml").read_text())
+    _one_line_error(capsys, ["eval", str(no_policy)], "no policy.pkl")
+    (no_policy / "policy.pkl").write_bytes(b"not a pickle")
+    _one_line_error(capsys, ["eval", str(no_policy)], "not a readable checkpoint")
+    _one_line_error(capsys, ["eval", str(gps_run), "--episodes", "0"], "--episodes")
+
+
+def test_replay_records_an_fcd_trace_with_the_ego(gps_run: Path, tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    fcd = tmp_path / "trace.xml"
+    assert main(["replay", str(gps_run), "--fcd", str(fcd), "--seed", "3"]) == 0
+    assert capsys.readouterr().out.strip() == str(fcd)
+    root = ET.parse(fcd).getroot()
+    assert root.tag == "fcd-export"
+    ego = [v for ts in root.iter("timestep") for v in ts.iter("vehicle") if v.get("id") == "ego"]
+    assert len(ego) >= 10
+    assert {"x", "y", "angle", "speed", "lane", "pos", "posLat", "type"} <= set(ego[0].attrib)
+    types = {t.get("id") for t in ET.parse(vtypes_path(fcd)).getroot().iter("vType")}
+    used = {v.get("type") for v in root.iter("vehicle")}
+    assert used <= types  # the trace can be replayed with --device.fcd-replay.files
+
+
+def test_replay_errors(gps_run: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                       capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    _one_line_error(capsys, ["replay", str(gps_run)], "xvfb-run -a")
+    _one_line_error(capsys, ["replay", str(gps_run), "--condition", "3", "--fcd",
+                             str(tmp_path / "t.xml")], "--condition")
+    _one_line_error(capsys, ["replay", str(gps_run), "--fcd", str(tmp_path / "no" / "t.xml")],
+                    "does not exist")

@@ -1,0 +1,110 @@
+"""SAC baseline on the real Straight scenario: metrics.csv contract, checkpoints, resume, eval.
+
+Training runs in a subprocess (it holds one SUMO and starts its own evaluation process), so
+this pytest process never holds a live simulation beside it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pickle
+import subprocess
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+
+from gps_sumo.baselines.sac_trainer import (
+    BUFFER_FILE,
+    EXTRA_COLUMNS,
+    MODEL_FILE,
+    STATE_FILE,
+    actor_state,
+    make_policy,
+    sac_act_for,
+)
+from gps_sumo.errors import ConfigError
+from gps_sumo.experiment.config import resolve_config
+from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.train import BASE_COLUMNS
+
+FAST = ["--set", "sac.learning_starts=100", "--set", "sac.eval_every=150",
+        "--set", "sac.batch_size=64", "--set", "sac.buffer_size=5000",
+        "--set", "sac.checkpoint_every=200"]
+
+
+def _cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    out = subprocess.run([sys.executable, "-m", "gps_sumo.cli", *args], capture_output=True,
+                         text=True, timeout=timeout)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return out
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+def test_sac_trains_writes_metrics_and_resumes(tmp_path: Path) -> None:
+    out = _cli("train", "--algo", "sac", "--steps", "300", "--out", str(tmp_path), *FAST)
+    run = Path(out.stdout.strip().splitlines()[-1])
+    assert run.parent == tmp_path / "straight" / "sac" and run.name.startswith("seed0-")
+    for name in ("config.yaml", "command.txt", "metrics.csv", "policy.pkl", MODEL_FILE,
+                 BUFFER_FILE, STATE_FILE):
+        assert (run / name).is_file(), name
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["algo"] == "sac" and config["sac"]["batch_size"] == 64
+    header = (run / "metrics.csv").read_text().splitlines()[0].split(",")
+    assert header == [*BASE_COLUMNS, *EXTRA_COLUMNS]
+    m = read_metrics(run / "metrics.csv")
+    assert m["env_steps"].tolist() == [0, 150, 300]
+    assert np.all(np.isfinite(m["cost_mean"])) and np.all(np.isfinite(m["cost_std"]))
+    for rate in ("success_rate", "collision_rate", "offroad_rate"):
+        assert np.all((m[rate] >= 0) & (m[rate] <= 1))
+    assert m["round"].tolist() == [0, 1, 2] and m["wall_s"][0] == 0 and m["wall_s"][2] > 0
+    assert m["gradient_steps"].tolist() == [0, 50, 200]  # updates start after learning_starts
+    assert math.isnan(m["actor_loss"][0]) and np.isfinite(m["actor_loss"][1:]).all()
+    assert json.loads((run / STATE_FILE).read_text())["env_steps"] == 300
+    with (run / "policy.pkl").open("rb") as f:
+        payload = pickle.load(f)
+    assert payload["kind"] == "sac" and payload["env_steps"] == 300
+    assert payload["model_path"] == MODEL_FILE and payload["config"]["seed"] == 0
+
+    # Extend the budget and resume: rows after the checkpoint continue, none are repeated.
+    config["steps"] = 450
+    (run / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=True))
+    _cli("train", "--resume", str(run))
+    m2 = read_metrics(run / "metrics.csv")
+    assert m2["env_steps"].tolist() == [0, 150, 300, 450]
+    assert np.array_equal(m2["cost_mean"][:3], m["cost_mean"])
+    assert m2["gradient_steps"][-1] == 350  # the optimiser state went on from 200 updates
+    assert np.all(np.diff(m2["episodes"]) >= 0) and np.all(np.diff(m2["wall_s"]) > 0)
+    assert json.loads((run / STATE_FILE).read_text())["env_steps"] == 450
+
+    # The saved deterministic actor through `gps-sumo eval` (held-out starts).
+    summary = json.loads(_cli("eval", str(run), "--episodes", "1").stdout)
+    assert summary["algo"] == "sac" and summary["env_steps"] == 450 and summary["held_out"]
+    assert summary["episodes"] == 1 and np.isfinite(summary["cost_mean"])
+
+
+def test_sac_act_clips_raw_observations_like_the_env() -> None:
+    low, high = np.array([-20.0, -np.pi, 0.0]), np.array([20.0, np.pi, 40.0])
+    obs_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32))
+    act_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+    policy = make_policy(obs_space, act_space, (8, 8))
+    payload = {"kind": "sac", "hidden": [8, 8], "actor_state_dict": actor_state(policy)}
+    act = sac_act_for(payload, obs_space, act_space)(0)
+    raw = np.array([35.0, 0.2, -3.0])  # outside the space: the env would clip it
+    u = act(0, raw)
+    assert u.shape == (2,) and np.all(np.abs(u) <= 1.0)
+    assert np.array_equal(u, act(5, np.clip(raw, low, high)))
+    direct, _ = policy.predict(np.clip(raw, low, high).astype(np.float32), deterministic=True)
+    assert np.allclose(u, direct)
+
+
+@pytest.mark.parametrize("key, value", [("sac.gamma", 1.5), ("sac.buffer_size", 0),
+                                        ("sac.hidden", []), ("sac.torch_threads", -1)])
+def test_sac_settings_are_validated(key: str, value: object) -> None:
+    with pytest.raises(ConfigError, match=key):
+        resolve_config(None, {"algo": "sac", key: value})
