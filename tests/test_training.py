@@ -34,12 +34,12 @@ def test_gps_on_junction_beats_pd_init_and_approaches_the_oracle(tmp_path: Path)
     m = _metrics(run)
     assert m["env_steps"][0] == 0 and m["env_steps"][-1] >= 700
     initial, final = m["cost_mean"][0], m["cost_mean"][-1]
-    # The PD initialisation leaves the road in the turn on some starts (cost in the hundreds).
-    assert initial > 100.0
-    assert final < 0.05 * initial
+    # The PD initialisation stays on the road but tracks the turn loosely.
+    assert m["offroad_rate"][0] == 0 and initial > 10.0
+    assert final < 0.25 * initial
     assert m["collision_rate"][-1] == 0 and m["offroad_rate"][-1] == 0
-    # the distilled global policy (no time index, no curvature preview) also stays on the road
-    assert m["global_cost_mean"][-1] < 0.05 * initial
+    # the distilled global policy (no time index, no curvature preview) improves on it too
+    assert m["global_cost_mean"][-1] < 0.5 * initial
     env = DrivingEnv("junction")
     try:
         oracle = oracle_costs(env, config["eval"]["episodes"], config["eval"]["seed"],

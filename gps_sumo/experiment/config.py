@@ -10,7 +10,7 @@ Layout (every key is checked; unknown keys are errors naming the key and the sou
     eval: {episodes: 2, seed: 100000}     # per condition; fixed, seeded starts
     env: {}                # scenario.yaml overrides, dotted keys: {"sim.horizon": 40}
     gps: {...}             # gps_sumo.gps.algorithm.GPSConfig fields + init_variance
-    cem: {...}             # gps_sumo.baselines.cem.CEMConfig fields + init_std_gain
+    cem: {...}             # gps_sumo.baselines.cem.CEMConfig fields + CEMSettings
     sac: {...}             # SACSettings fields
 """
 
@@ -43,8 +43,10 @@ class GPSSettings:
     """GPS run settings on top of :class:`gps_sumo.gps.algorithm.GPSConfig`."""
 
     init_variance: float = 0.1  # variance of the PD initialisation (normalised action units)
-    k_dy: float = 0.1
-    k_dphi: float = 1.0
+    # PD gains of the initialisation (normalised steer per m / per rad): they keep the car on the
+    # road through the junction and roundabout but track loosely (cost ~6x the oracle's).
+    k_dy: float = 0.3
+    k_dphi: float = 1.5
     k_v: float = 0.25
     global_policy: bool = True  # distil a global MLP from the local controllers every iteration
     global_epochs: int = 100
@@ -85,6 +87,9 @@ def defaults() -> dict[str, Any]:
     gps.update(asdict(GPSSettings()))
     gps["global_hidden"] = list(gps["global_hidden"])
     cem = {f.name: getattr(CEMConfig(), f.name) for f in fields(CEMConfig) if f.name != "seed"}
+    # In the normalised search space of the trainers' CEMParameterisation a unit moves the action
+    # by ~1 (of [-1, 1]): start at 0.1, floor 0.02, and re-evaluate the best (4 samples are few).
+    cem.update(init_std=0.1, min_std=0.02, keep_elite=True)
     cem.update(asdict(CEMSettings()))
     sac = asdict(SACSettings())
     sac["hidden"] = list(sac["hidden"])

@@ -188,28 +188,58 @@ class GPSTrainer:
         return payload
 
 
-def _flatten_policy(policy: LinearGaussianPolicy, time_varying: bool) -> np.ndarray:
-    if time_varying:
-        return np.concatenate([policy.K.ravel(), policy.k.ravel()])
-    return np.concatenate([policy.K[0].ravel(), policy.k[0].ravel()])
+# Typical magnitude of each observation's deviation from its set point: CEM perturbs the gain on
+# state j by ``scale / STATE_SCALE[j]`` so every gain moves the action by about the same amount.
+STATE_SCALE = np.array([0.5, 0.1, 2.0, 10.0, 2.0, 1.0])  # dy, dphi, v, gap, dv_front, dlat_front
 
 
-def _policy_from_params(theta: np.ndarray, template: LinearGaussianPolicy,
-                        time_varying: bool) -> LinearGaussianPolicy:
-    T, du, dx = template.K.shape
-    if time_varying:
-        K = theta[: T * du * dx].reshape(T, du, dx)
-        k = theta[T * du * dx:].reshape(T, du)
-    else:
-        K = np.broadcast_to(theta[: du * dx].reshape(du, dx), (T, du, dx))
-        k = np.broadcast_to(theta[du * dx:], (T, du))
-    return LinearGaussianPolicy(K=np.array(K), k=np.array(k), cov=template.cov)
+@dataclass(frozen=True)
+class CEMParameterisation:
+    """Maps CEM's search variable ``z (P,)`` to a linear policy ``u_t = K_t (x - x_c) + k_t``.
+
+    ``theta = theta0 + scale * z`` where ``theta0`` is the PD initialisation in this centred
+    form (``x_c`` = the set point: zero errors, ``v_ref``, the eq. 12 gap threshold), so a unit of
+    ``z`` is a comparable change of the action whatever the state's units. ``time_varying``
+    searches ``(K_t, k_t)`` for every t (the GPS policy class); otherwise one ``(K, k)``.
+    """
+
+    template: LinearGaussianPolicy
+    centre: np.ndarray
+    time_varying: bool
+
+    @property
+    def theta0(self) -> np.ndarray:
+        """The initial policy's centred parameters ``(P,)``."""
+        K = self.template.K
+        k_centred = self.template.k + np.einsum("tij,j->ti", K, self.centre)
+        if not self.time_varying:
+            K, k_centred = K[:1], k_centred[:1]
+        return np.concatenate([K.ravel(), k_centred.ravel()])
+
+    @property
+    def scale(self) -> np.ndarray:
+        """Per-parameter step scale ``(P,)``."""
+        T, du, dx = self.template.K.shape
+        steps = T if self.time_varying else 1
+        gains = np.broadcast_to(1.0 / STATE_SCALE[:dx], (steps, du, dx)).ravel()
+        return np.concatenate([gains, np.ones(steps * du)])
+
+    def policy(self, z: np.ndarray) -> LinearGaussianPolicy:
+        """The policy of search point ``z``."""
+        T, du, dx = self.template.K.shape
+        theta = self.theta0 + self.scale * np.asarray(z, dtype=float)
+        steps = T if self.time_varying else 1
+        K = theta[: steps * du * dx].reshape(steps, du, dx)
+        k_centred = theta[steps * du * dx:].reshape(steps, du)
+        K = np.broadcast_to(K, (T, du, dx))
+        k = np.broadcast_to(k_centred, (T, du)) - np.einsum("tij,j->ti", K, self.centre)
+        return LinearGaussianPolicy(K=np.array(K), k=np.array(k), cov=self.template.cov)
 
 
 class CEMTrainer:
-    """CEM over the linear-Gaussian policy's ``(K_t, k_t)``, one distribution per condition,
-    initialised at the PD controller; each sampled parameter vector drives one rollout with its
-    mean action (the exploration is in parameter space)."""
+    """CEM over the linear-Gaussian policy's ``(K_t, k_t)`` (see :class:`CEMParameterisation`),
+    one distribution per condition, initialised at the PD controller; each sampled parameter
+    vector drives one rollout with its mean action (the exploration is in parameter space)."""
 
     extra_columns = ("sample_cost", "best_sample_cost", "param_std", "sample_s")
 
@@ -217,9 +247,13 @@ class CEMTrainer:
         self.env = env
         self.seed = int(config["seed"])
         self.cfg, settings = cem_config(config)
-        self.time_varying = settings.time_varying
-        self.templates = initial_policies(env, config)
-        self.cems = [CEM(self.cfg, _flatten_policy(p, self.time_varying)) for p in self.templates]
+        self.maps = []
+        for c, template in enumerate(initial_policies(env, config)):
+            params = env.cost_params[env.conditions[c].scenario_index]
+            centre = np.array([0.0, 0.0, params.v_ref, params.gap_threshold, 0.0, 0.0])
+            self.maps.append(CEMParameterisation(template, centre[: template.dx],
+                                                 settings.time_varying))
+        self.cems = [CEM(self.cfg, np.zeros(len(m.theta0))) for m in self.maps]
 
     def learn_round(self, round_index: int) -> RoundResult:
         t0 = time.perf_counter()
@@ -229,7 +263,7 @@ class CEMTrainer:
             population = cem.ask(rng)
             scores = []
             for j, theta in enumerate(population):
-                policy = _policy_from_params(theta, self.templates[c], self.time_varying)
+                policy = self.maps[c].policy(theta)
                 ep = run_episode(self.env, policy.mean_action, c,
                                  episode_seed(self.seed, round_index, c, j))
                 steps += ep.steps
@@ -246,8 +280,7 @@ class CEMTrainer:
 
     def policy(self, condition: int) -> LinearGaussianPolicy:
         """The current mean parameters as a policy."""
-        return _policy_from_params(self.cems[condition].mean, self.templates[condition],
-                                   self.time_varying)
+        return self.maps[condition].policy(self.cems[condition].mean)
 
     def act_for(self, condition: int) -> ActFn:
         return mean_policy_act(self.policy(condition))

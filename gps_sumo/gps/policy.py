@@ -130,8 +130,8 @@ def driving_pd_policy(
     dx: int,
     v_ref: float,
     variance: float = 0.1,
-    k_dy: float = 0.1,
-    k_dphi: float = 1.0,
+    k_dy: float = 0.3,
+    k_dphi: float = 1.5,
     k_v: float = 0.25,
 ) -> LinearGaussianPolicy:
     """PD initialisation for the driving state ``x = [dy, dphi, v, (gap, dv_front, dlat_front)]``.
