@@ -20,14 +20,14 @@ import numpy as np
 import pytest
 
 import gps_sumo  # noqa: F401  (registers the gymnasium ids)
-from gps_sumo.envs.cost import CostParams, tracking_terms
-from gps_sumo.envs.driving_env import DrivingEnv, _tracking_terms
+from gps_sumo.envs.cost import CostParams, tracking_terms, tracking_terms_floats
+from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.errors import ActionError, ConfigError, SimulationError
 from gps_sumo.scenario.spec import load_scenario
 from gps_sumo.sim import cosim as cosim_module
 from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.cosim import EGO_ID, OBSTACLE_ID, Cosimulation, ScenarioGeometry
-from gps_sumo.sim.vehicle import VehicleParams, step_bicycle, wrap_angle
+from gps_sumo.sim.vehicle import wrap_angle
 
 pytestmark = pytest.mark.sumo
 
@@ -246,20 +246,14 @@ def test_reward_adds_eq12_only_when_the_front_vehicle_is_close_and_in_lane() -> 
 def test_plain_python_fast_paths_match_their_numpy_references() -> None:
     rng = np.random.default_rng(5)
     p = CostParams()
-    vehicle = VehicleParams()
     for _ in range(300):
         x = rng.normal(0, [1, 0.3, 4, 15, 3, 2]) + np.array([0, 0, 8, 20, 0, 0])
         u = rng.uniform(-1, 1, 2)
         for dx in (3, 6):
             ref = {k: float(v) for k, v in tracking_terms(x[:dx], u, p).items()}
-            assert _tracking_terms(x[:dx].tolist(), float(u[0]), float(u[1]), p) == ref
-        state = rng.normal(0, [50, 50, 3, 4]) + np.array([0, 0, 0, 6])
-        accel, steer = rng.normal(0, [6, 0.6])
-        np.testing.assert_allclose(
-            cosim_module._step_bicycle(tuple(state), accel, steer, DT, vehicle),
-            step_bicycle(state, accel, steer, DT, vehicle), rtol=1e-12, atol=1e-12)
+            assert tracking_terms_floats(x[:dx].tolist(), float(u[0]), float(u[1]), p) == ref
         angle = float(rng.uniform(-20, 20))
-        assert cosim_module._wrap(angle) == pytest.approx(wrap_angle(angle), abs=1e-12)
+        assert wrap_angle(angle) == pytest.approx(float(wrap_angle(np.array(angle))), abs=1e-12)
     # the plain SAT prefilter never calls overlapping boxes separated
     ego = (0.0, 0.0, 0.3, 4.5, 1.8)
     boxes = np.column_stack([rng.uniform(-6, 6, 400), rng.uniform(-6, 6, 400),

@@ -111,6 +111,28 @@ def tracking_terms(x: np.ndarray, u: np.ndarray, params: CostParams) -> dict[str
     return terms
 
 
+def tracking_terms_floats(x: list[float], u_acc: float, u_steer: float, p: CostParams
+                          ) -> dict[str, float]:
+    """:func:`tracking_terms` of one state and action, on plain floats
+    (the same formulas in the same order, so the same numbers; a test keeps them in step)."""
+    accel = u_acc * p.accel_limit
+    steer = u_steer * p.steer_limit
+    dy, dphi, dv = x[0], x[1], x[2] - p.v_ref
+    terms = {  # numpy squares arrays as x * x
+        "lateral": p.alpha_lat * (dy * dy),
+        "yaw": p.alpha_yaw * (dphi * dphi),
+        "speed": p.alpha_v * (dv * dv),
+        "accel": p.alpha_acc * (accel * accel),
+        "steer": p.alpha_steer * (steer * steer),
+        "front_gap": 0.0,
+        "front_speed": 0.0,
+    }
+    if len(x) >= DX_OBSTACLE and x[3] < p.gap_threshold and abs(x[5]) < p.lane_corridor:
+        terms["front_gap"] = p.beta_gap * (p.gap_threshold - x[3])
+        terms["front_speed"] = -p.beta_dv * x[4]
+    return terms
+
+
 def step_cost(x: np.ndarray, u: np.ndarray, params: CostParams) -> np.ndarray:
     """Eq. 11 + eq. 12. ``x (..., dx)``, ``u (..., 2)`` -> ``(...)``."""
     return sum(tracking_terms(x, u, params).values())

@@ -24,7 +24,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from gps_sumo.envs.cost import DX_OBSTACLE, CostParams
+from gps_sumo.envs.cost import tracking_terms_floats
 from gps_sumo.envs.observation import obs_dim, observation_bounds, observe, observe_values
 from gps_sumo.errors import ActionError, ConfigError
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
@@ -163,7 +163,7 @@ class DrivingEnv(gym.Env):
             raise RuntimeError("step() called before reset() or after the episode ended")
         u_acc, u_steer = self._validate_action(action)
         params = self.cost_params[self._active]
-        terms = _tracking_terms(self._last_x, u_acc, u_steer, params)
+        terms = tracking_terms_floats(self._last_x, u_acc, u_steer, params)
         cost = sum(terms.values())
         snap = self._cosims[self._active].step(u_acc * params.accel_limit,
                                                u_steer * params.steer_limit)
@@ -243,25 +243,3 @@ class DrivingEnv(gym.Env):
             "route_end": snap.route_end,
             "obs_raw": obs,
         }
-
-
-def _tracking_terms(x: list[float], u_acc: float, u_steer: float, p: CostParams
-                    ) -> dict[str, float]:
-    """:func:`gps_sumo.envs.cost.tracking_terms` of one state and action, on plain floats
-    (the same formulas in the same order, so the same numbers; a test keeps them in step)."""
-    accel = u_acc * p.accel_limit
-    steer = u_steer * p.steer_limit
-    dy, dphi, dv = x[0], x[1], x[2] - p.v_ref
-    terms = {  # numpy squares arrays as x * x
-        "lateral": p.alpha_lat * (dy * dy),
-        "yaw": p.alpha_yaw * (dphi * dphi),
-        "speed": p.alpha_v * (dv * dv),
-        "accel": p.alpha_acc * (accel * accel),
-        "steer": p.alpha_steer * (steer * steer),
-        "front_gap": 0.0,
-        "front_speed": 0.0,
-    }
-    if len(x) >= DX_OBSTACLE and x[3] < p.gap_threshold and abs(x[5]) < p.lane_corridor:
-        terms["front_gap"] = p.beta_gap * (p.gap_threshold - x[3])
-        terms["front_speed"] = -p.beta_dv * x[4]
-    return terms

@@ -32,6 +32,8 @@ from gps_sumo.sim.vehicle import (
     VehicleParams,
     centre_point,
     rear_axle_from_front_bumper,
+    step_bicycle_floats,
+    wrap_angle,
 )
 
 EGO_ID = "ego"
@@ -232,7 +234,7 @@ class Cosimulation:
     # ---- stepping ---------------------------------------------------------------------------
     def step(self, accel: float, steer: float) -> Snapshot:
         """Apply physical ``accel`` (m/s^2) and ``steer`` (rad) for one step."""
-        self._xs = _step_bicycle(self._xs, float(accel), float(steer), self._dt, self.vehicle)
+        self._xs = step_bicycle_floats(self._xs, float(accel), float(steer), self._dt, self.vehicle)
         self._push_ego()
         # the obstacle's speed at the time of the last snapshot (= the sim time before the step)
         if self._obstacle_live and not self.sim.try_set_speed(
@@ -275,7 +277,7 @@ class Cosimulation:
         cy = y + self._centre_offset * sin_psi
         s_ego, d_ego, path_heading = self.path.project_local_values(cx, cy, self._s)
         self._s = s_ego
-        dphi = _wrap(psi - path_heading)
+        dphi = wrap_angle(psi - path_heading)
         rows = self.sim.nearby_rows(EGO_ID, NEIGHBOUR_RADIUS)
         collided: tuple[str, ...] = ()
         front = _NO_FRONT
@@ -372,36 +374,3 @@ def _separated_on_axes(cx: float, cy: float, cos_a: float, sin_a: float, length:
     left_b = sin_a * sb + cos_a * cb
     return abs(-ex * sin_a + ey * cos_a) >= (0.5 * width + abs(fwd_b) * 0.5 * bl
                                               + abs(left_b) * 0.5 * bw)
-
-
-def _wrap(angle: float) -> float:
-    """:func:`~gps_sumo.sim.vehicle.wrap_angle` of one float, in plain Python."""
-    wrapped = (angle + math.pi) % (2 * math.pi) - math.pi
-    return math.pi if wrapped == -math.pi else wrapped
-
-
-def _step_bicycle(state: tuple[float, float, float, float], accel: float, steer: float,
-                  dt: float, params: VehicleParams) -> tuple[float, float, float, float]:
-    """:func:`~gps_sumo.sim.vehicle.step_bicycle` on plain floats (the same formulas)."""
-    x, y, psi, v = state
-    lim = params.accel_limit
-    a = -lim if accel < -lim else (lim if accel > lim else accel)
-    lim = params.steer_limit
-    delta = -lim if steer < -lim else (lim if steer > lim else steer)
-    v_next = v + a * dt
-    if v_next < 0.0:  # stops inside the step
-        t_stop = v / -a if a < 0 else 0.0
-        ds = 0.5 * v * t_stop
-        v_next = 0.0
-    else:
-        ds = 0.5 * (v + v_next) * dt
-    curvature = math.tan(delta) / params.wheelbase
-    dpsi = ds * curvature
-    if abs(dpsi) < 1e-9:
-        x += ds * math.cos(psi)
-        y += ds * math.sin(psi)
-    else:
-        radius = 1.0 / curvature
-        x += radius * (math.sin(psi + dpsi) - math.sin(psi))
-        y -= radius * (math.cos(psi + dpsi) - math.cos(psi))
-    return x, y, psi + dpsi, v_next

@@ -11,6 +11,7 @@ length, and the arc length of a step is the exact integral of the piecewise-line
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -50,8 +51,17 @@ def step_bicycle(state: np.ndarray, accel: float, steer: float, dt: float,
                  params: VehicleParams) -> np.ndarray:
     """Advance ``state (4,) = [x, y, psi, v]`` by ``dt`` with inputs clipped to their bounds."""
     x, y, psi, v = (float(s) for s in state)
-    a = float(np.clip(accel, -params.accel_limit, params.accel_limit))
-    delta = float(np.clip(steer, -params.steer_limit, params.steer_limit))
+    return np.array(step_bicycle_floats((x, y, psi, v), float(accel), float(steer), dt, params))
+
+
+def step_bicycle_floats(state: tuple[float, float, float, float], accel: float, steer: float,
+                        dt: float, params: VehicleParams) -> tuple[float, float, float, float]:
+    """:func:`step_bicycle` on plain floats (the co-simulation's hot path)."""
+    x, y, psi, v = state
+    lim = params.accel_limit
+    a = -lim if accel < -lim else (lim if accel > lim else accel)
+    lim = params.steer_limit
+    delta = -lim if steer < -lim else (lim if steer > lim else steer)
     v_next = v + a * dt
     if v_next < 0.0:  # stops inside the step
         t_stop = v / -a if a < 0 else 0.0
@@ -59,16 +69,16 @@ def step_bicycle(state: np.ndarray, accel: float, steer: float, dt: float,
         v_next = 0.0
     else:
         ds = 0.5 * (v + v_next) * dt
-    curvature = np.tan(delta) / params.wheelbase
+    curvature = math.tan(delta) / params.wheelbase
     dpsi = ds * curvature
     if abs(dpsi) < 1e-9:
-        x += ds * np.cos(psi)
-        y += ds * np.sin(psi)
+        x += ds * math.cos(psi)
+        y += ds * math.sin(psi)
     else:
         radius = 1.0 / curvature
-        x += radius * (np.sin(psi + dpsi) - np.sin(psi))
-        y -= radius * (np.cos(psi + dpsi) - np.cos(psi))
-    return np.array([x, y, psi + dpsi, v_next])
+        x += radius * (math.sin(psi + dpsi) - math.sin(psi))
+        y -= radius * (math.cos(psi + dpsi) - math.cos(psi))
+    return x, y, psi + dpsi, v_next
 
 
 def centre_point(state: np.ndarray, params: VehicleParams) -> np.ndarray:
@@ -100,7 +110,10 @@ def navigation_deg_to_psi(angle_deg: float) -> float:
 
 
 def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
-    """Wrap to (-pi, pi]."""
+    """Wrap to (-pi, pi] (plain Python for a float, the hot path; numpy for arrays)."""
+    if isinstance(angle, float | int):
+        wrapped = (angle + math.pi) % (2 * math.pi) - math.pi
+        return math.pi if wrapped == -math.pi else wrapped
     wrapped = np.mod(np.asarray(angle) + np.pi, 2 * np.pi) - np.pi
     wrapped = np.where(wrapped == -np.pi, np.pi, wrapped)
     return float(wrapped) if np.ndim(wrapped) == 0 else wrapped
