@@ -74,7 +74,13 @@ def _train(args: argparse.Namespace, argv: list[str]) -> int:
     from gps_sumo.experiment.train import resume_run, start_run
 
     if args.resume is not None:
-        run_dir = resume_run(args.resume)
+        ignored = [flag for flag in ("algo", "scenario", "obstacle", "seed", "config")
+                   if getattr(args, flag) is not None] + (["set"] if args.sets else [])
+        if ignored:
+            raise GpsSumoError(f"--resume continues the run's own config.yaml; drop "
+                               f"{', '.join('--' + f for f in ignored)} (only --steps may raise "
+                               "the budget)")
+        run_dir = resume_run(args.resume, args.steps)
     else:
         file_config = load_config_file(args.config) if args.config else None
         overrides = parse_set(args.sets)

@@ -82,6 +82,15 @@ def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
     for key in ("env_steps", "cost_mean", "kl", "eta", "step_mult", "global_cost_mean"):
         np.testing.assert_array_equal(a[key], c[key])
 
+    # extending a finished run's budget continues exactly as a longer run would have
+    resume_run(full, steps=900)
+    longer = start_run({**config, "steps": 900}, tmp_path / "d", ["test"])
+    e, f = _metrics(full), _metrics(longer)
+    assert e["env_steps"][-1] >= 900
+    for key in ("env_steps", "cost_mean", "kl", "eta"):
+        np.testing.assert_array_equal(e[key], f[key])
+    assert "--resume" in (full / "command.txt").read_text()
+
 
 def test_cem_runs_and_writes_the_metrics_contract(tmp_path: Path) -> None:
     run = start_run(_config(algo="cem", scenario="straight", steps=400), tmp_path, ["test"])

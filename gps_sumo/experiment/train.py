@@ -79,9 +79,19 @@ def start_run(config: dict[str, Any], out_root: Path, argv: list[str]) -> Path:
     return _loop(env, trainer, config, run_dir, state=None)
 
 
-def resume_run(run_dir: Path) -> Path:
-    """Continue an interrupted run from its last checkpoint."""
+def resume_run(run_dir: Path, steps: int | None = None) -> Path:
+    """Continue an interrupted run from its last checkpoint; ``steps`` raises the budget
+    (``config.yaml`` is updated, and ``command.txt`` gains the resume command)."""
     config = load_run_config(run_dir)
+    if steps is not None:
+        if steps < int(config["steps"]):
+            raise GpsSumoError(f"--steps {steps}: below the run's budget {config['steps']}; "
+                               "a resumed run can only be extended")
+        config["steps"] = int(steps)
+        command = (run_dir / "command.txt").read_text().strip()
+        write_run_files(run_dir, config, [])
+        (run_dir / "command.txt").write_text(f"{command}\ngps-sumo train --resume {run_dir} "
+                                             f"--steps {steps}\n")
     if config["algo"] == "sac":
         from gps_sumo.baselines.sac_trainer import train_sac
 
@@ -132,7 +142,8 @@ def _loop(env: DrivingEnv, trainer: Any, config: dict[str, Any], run_dir: Path,
             summary, _ = evaluate(env, trainer.act_for, starts)
             writer.write(_metric_row(env_steps, summary, wall, round_index, result.metrics,
                                      trainer.extra_columns))
-            atomic_pickle(run_dir / POLICY_FILE, {"config": config, **trainer.policy_payload()})
+            atomic_pickle(run_dir / POLICY_FILE, {"config": config, "env_steps": env_steps,
+                                                  **trainer.policy_payload()})
             atomic_pickle(run_dir / CHECKPOINT_FILE, {"trainer": trainer.state_dict(),
                                                       "env_steps": env_steps,
                                                       "round": round_index, "wall_s": wall})
