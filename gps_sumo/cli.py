@@ -94,10 +94,28 @@ def _train(args: argparse.Namespace, argv: list[str]) -> int:
         from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
 
         png = run_dir / "learning_curve.png"
-        plot_learning_curves(discover_runs([run_dir]), png, stat="mean")
+        plot_learning_curves(discover_runs([run_dir]), png, stat="mean",
+                             references=_oracle_reference(run_dir))
         print(f"plot: {png}", file=sys.stderr)
     print(run_dir)
     return 0
+
+
+def _oracle_reference(run_dir: Path) -> dict[str, dict[str, float]]:
+    """``{panel: {"oracle (iLQR, exact model)": cost}}`` for a no-obstacle run, else ``{}``."""
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.oracle import oracle_costs
+    from gps_sumo.experiment.run_folder import load_run_config
+    from gps_sumo.experiment.train import scenario_label
+    from gps_sumo.experiment.trainers import initial_policies
+
+    config = load_run_config(run_dir)
+    if config["obstacle"]:
+        return {}
+    env = DrivingEnv(scenario=str(config["scenario"]), config=config["env"])
+    result = oracle_costs(env, config["eval"]["episodes"], config["eval"]["seed"],
+                          initial_policies(env, config))
+    return {scenario_label(config): {"oracle (iLQR, exact model)": result.cost_mean}}
 
 
 def _eval(args: argparse.Namespace) -> int:

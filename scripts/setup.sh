@@ -31,4 +31,4 @@ if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
     || { echo "setup: the Python environment is incomplete (see pip's output above)" >&2; exit 1; }
   touch "$stamp"
 fi
-echo "setup: ready ($(.venv/bin/python -c 'import torch, libsumo; print("torch", torch.__version__, "| SUMO", libsumo.getVersion()[1])'))" >&2
+echo "setup: ready ($(.venv/bin/python -c 'import torch, libsumo; print("torch", torch.__version__, "|", libsumo.getVersion()[1])'))" >&2

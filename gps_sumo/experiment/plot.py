@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import csv
 import warnings
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -139,11 +139,14 @@ def plot_learning_curves(
     yscale: Literal["linear", "symlog", "log"] = "linear",
     cost_column: str = "cost_mean",
     max_grid: int = 300,
+    references: Mapping[str, Mapping[str, float]] | None = None,
 ) -> Path:
     """Write ``out_png`` and ``<png stem>.csv`` beside it; returns the CSV path.
 
     CSV columns: :data:`CSV_COLUMNS` (``scenario`` is the panel name, with ``-obstacle``); one
-    row per (panel, algo, grid point with >= 1 seed).
+    row per (panel, algo, grid point with >= 1 seed). The log x-axis cannot show env_steps = 0,
+    so the initial policy's point is drawn at half the first positive step, at a tick labelled
+    "0". ``references`` draws dashed horizontal lines, e.g. ``{"junction": {"oracle": 3.2}}``.
     """
     if not runs:
         raise GpsSumoError("no runs to plot")
@@ -161,6 +164,9 @@ def plot_learning_curves(
     fig = Figure(figsize=(5.0 * ncols, 3.8 * nrows), constrained_layout=True)
     FigureCanvasAgg(fig)
     axes = fig.subplots(nrows, ncols, squeeze=False).reshape(-1)
+    all_steps = np.concatenate([read_metrics(r.path / METRICS_FILE)["env_steps"] for r in runs])
+    positive = all_steps[all_steps > 0]
+    x_zero = 0.5 * float(positive.min()) if positive.size else 1.0
 
     for ax, panel in zip(axes, panels, strict=False):
         for algo in algos:
@@ -187,11 +193,19 @@ def plot_learning_curves(
                 (panel, algo, g, c, lo, hi, int(k))
                 for g, c, lo, hi, k in zip(grid, centre, low, high, n, strict=True)
             )
-            shown = grid > 0
+            x = np.where(grid > 0, grid, x_zero)
+            shown = grid >= 0
             color = colors[algo]
-            ax.plot(grid[shown], centre[shown], color=color, label=f"{algo} (n={len(curves)})")
-            ax.fill_between(grid[shown], low[shown], high[shown], color=color, alpha=0.2, lw=0)
+            ax.plot(x[shown], centre[shown], color=color, label=f"{algo} (n={len(curves)})")
+            ax.fill_between(x[shown], low[shown], high[shown], color=color, alpha=0.2, lw=0)
+        for k, (name, value) in enumerate((references or {}).get(panel, {}).items()):
+            ax.axhline(value, color="k", ls=("--", ":", "-.")[k % 3], lw=1.0,
+                       label=f"{name} ({value:.3g})")
         ax.set_xscale("log")
+        ax.axvline(x_zero, color="0.6", lw=0.5)
+        ticks = [t for t in ax.get_xticks() if t > x_zero * 1.5]
+        ax.set_xticks([x_zero, *ticks], ["0", *[f"{t:g}" for t in ticks]])
+        ax.set_xlim(x_zero / 1.3, float(all_steps.max()) * 1.3)
         ax.set_yscale(yscale)
         ax.set_title(panel)
         ax.set_xlabel("environment steps")
