@@ -58,7 +58,11 @@ class GPSSettings:
 class CEMSettings:
     """CEM run settings on top of :class:`gps_sumo.baselines.cem.CEMConfig`."""
 
-    time_varying: bool = True  # search over (K_t, k_t) for every t (the GPS policy class)
+    # False: one (K, k) for all t (3000 steps, paired starts: junction 18.5 -> 6.5, roundabout
+    # 30.8 -> 13.3); True: (K_t, k_t) for every t, ~400 numbers that 4 rollouts per generation
+    # barely move (junction -> 10.7, roundabout diverged). Both are the GPS policy class.
+    time_varying: bool = False
+    paired_starts: bool = True  # a generation's samples share one start (common random numbers)
 
 
 @dataclass(frozen=True)

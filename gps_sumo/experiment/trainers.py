@@ -247,6 +247,7 @@ class CEMTrainer:
         self.env = env
         self.seed = int(config["seed"])
         self.cfg, settings = cem_config(config)
+        self.paired = settings.paired_starts
         self.maps = []
         for c, template in enumerate(initial_policies(env, config)):
             params = env.cost_params[env.conditions[c].scenario_index]
@@ -264,8 +265,11 @@ class CEMTrainer:
             scores = []
             for j, theta in enumerate(population):
                 policy = self.maps[c].policy(theta)
+                # common random numbers: with paired starts the ranking compares parameters,
+                # not the luck of the start (settings.paired_starts; off = a start each)
+                start_key = 0 if self.paired else j
                 ep = run_episode(self.env, policy.mean_action, c,
-                                 episode_seed(self.seed, round_index, c, j))
+                                 episode_seed(self.seed, round_index, c, start_key))
                 steps += ep.steps
                 scores.append(ep.total_cost)
             cem.tell(population, np.array(scores))
