@@ -10,10 +10,16 @@ copied into its *result folder*; checkpoints and policies stay in the git-ignore
 A job whose result folder already holds ``metrics.csv`` and ``config.yaml`` is skipped, so
 re-running a benchmark resumes it. Result folders are written to a temporary sibling and
 renamed, so an interrupted copy never counts as done.
+
+Two backends run the jobs (``--backend``, see :func:`add_backend_args`): ``local`` (default) runs
+them as subprocesses of this machine; ``ray`` runs the same command as Ray tasks on whichever
+node of a Ray cluster has a free CPU, in a temporary run folder there, and sends the small files
+back (``bench/ray_backend.py``, ``docs/ray.md``). Either way the result folders come out the same.
 """
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import datetime as _dt
 import json
@@ -61,12 +67,12 @@ def subprocess_env(n_jobs: int) -> dict[str, str]:
     return env
 
 
-def run_process(argv: Sequence[str], env: dict[str, str],
-                timeout_s: float | None = None) -> subprocess.CompletedProcess[str]:
-    """Run ``argv`` in its own session; on timeout or interrupt kill its whole process group
-    (SAC's env subprocesses included) and re-raise."""
+def run_process(argv: Sequence[str], env: dict[str, str], timeout_s: float | None = None,
+                cwd: Path | str | None = None) -> subprocess.CompletedProcess[str]:
+    """Run ``argv`` in its own session (in ``cwd``, default the repository); on timeout or
+    interrupt kill its whole process group (SAC's env subprocesses included) and re-raise."""
     proc = subprocess.Popen(list(argv), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env, cwd=REPO, start_new_session=True)
+                            env=env, cwd=REPO if cwd is None else cwd, start_new_session=True)
     try:
         out, err = proc.communicate(timeout=timeout_s)
     except BaseException:
@@ -98,15 +104,19 @@ class Job:
         scen = f"{self.scenario}-obstacle" if self.obstacle else self.scenario
         return f"{scen}/{self.algo}/seed{self.seed}"
 
-    def train_argv(self) -> list[str]:
-        """The full training command."""
-        argv = [*cli_command(), "train", "--algo", self.algo, "--scenario", self.scenario,
-                "--seed", str(self.seed), "--steps", str(self.steps), "--out", str(self.runs_dir)]
+    def train_args(self, out: Path | str) -> list[str]:
+        """The arguments of ``gps-sumo train`` (after the ``gps-sumo`` prefix), runs in ``out``."""
+        args = ["train", "--algo", self.algo, "--scenario", self.scenario,
+                "--seed", str(self.seed), "--steps", str(self.steps), "--out", str(out)]
         if self.obstacle:
-            argv.append("--obstacle")
+            args.append("--obstacle")
         for item in self.sets:
-            argv += ["--set", item]
-        return argv
+            args += ["--set", item]
+        return args
+
+    def train_argv(self) -> list[str]:
+        """The full training command (local backend: runs go to ``runs_dir``)."""
+        return [*cli_command(), *self.train_args(self.runs_dir)]
 
 
 @dataclass
@@ -138,12 +148,12 @@ def _tail(text: str, n: int = 15) -> str:
     return "\n".join(text.strip().splitlines()[-n:])
 
 
-def run_eval(run_dir: Path, episodes: int, env: dict[str, str],
-             timeout_s: float | None = None) -> tuple[dict[str, Any] | None, str]:
+def run_eval(run_dir: Path, episodes: int, env: dict[str, str], timeout_s: float | None = None,
+             cwd: Path | str | None = None) -> tuple[dict[str, Any] | None, str]:
     """``gps-sumo eval RUN --episodes N`` -> (parsed JSON or None, message). Never raises."""
     argv = [*cli_command(), "eval", str(run_dir), "--episodes", str(episodes)]
     try:
-        proc = run_process(argv, env, timeout_s)
+        proc = run_process(argv, env, timeout_s, cwd)
     except (OSError, subprocess.TimeoutExpired) as exc:
         return None, f"eval failed: {exc}"
     if proc.returncode != 0:
@@ -172,45 +182,88 @@ def _atomic_dir(dest: Path, fill: Callable[[Path], None]) -> None:
             shutil.rmtree(tmp)
 
 
-def execute_job(job: Job, n_jobs: int) -> JobResult:
-    """Run one job (training, then eval if asked) and store its small files in ``job.dest``."""
-    env = subprocess_env(n_jobs)
+def run_training(train_args: Sequence[str], *, env: dict[str, str], cwd: Path | str,
+                 eval_episodes: int | None = None,
+                 timeout_s: float | None = None) -> dict[str, Any]:
+    """Run ``gps-sumo <train_args>`` (then ``gps-sumo eval`` on its run folder if asked) in
+    ``cwd`` and read back the run's small files. Never raises for a failed run.
+
+    Shared by both backends (the Ray backend calls it inside a task on a cluster node), so it
+    returns plain data only: ``argv``, ``started``, ``wall_s`` (the training process),
+    ``timeout`` (bool), ``rc``, ``stdout``, ``stderr``, ``run_dir`` (the stdout's last line or
+    None), ``files`` (``{name: bytes}`` of :data:`RESULT_FILES` found there), ``eval`` (parsed
+    eval JSON or None) and ``eval_msg``.
+    """
+    argv = [*cli_command(), *train_args]
+    started = _dt.datetime.now().isoformat(timespec="seconds")
+    out: dict[str, Any] = {"argv": argv, "started": started, "timeout": False, "rc": None,
+                           "stdout": "", "stderr": "", "run_dir": None, "files": {},
+                           "eval": None, "eval_msg": "not requested"}
+    t0 = time.perf_counter()
+    try:
+        proc = run_process(argv, env, timeout_s, cwd)
+    except subprocess.TimeoutExpired as exc:
+        err = exc.stderr or ""
+        out.update(wall_s=time.perf_counter() - t0, timeout=True,
+                   stderr=err.decode(errors="replace") if isinstance(err, bytes) else err)
+        return out
+    out.update(wall_s=time.perf_counter() - t0, rc=proc.returncode, stdout=proc.stdout,
+               stderr=proc.stderr)
+    lines = proc.stdout.strip().splitlines()
+    if not lines:
+        return out
+    run_dir = Path(lines[-1])
+    out["run_dir"] = str(run_dir)
+    out["files"] = {name: (run_dir / name).read_bytes() for name in RESULT_FILES
+                    if (run_dir / name).is_file()}
+    if proc.returncode == 0 and is_done(run_dir) and eval_episodes:
+        out["eval"], out["eval_msg"] = run_eval(run_dir, eval_episodes, env, timeout_s, cwd)
+    return out
+
+
+def finish_job(job: Job, outcome: dict[str, Any], n_jobs: int,
+               extra_info: dict[str, Any] | None = None, log_header: str = "") -> JobResult:
+    """Log a :func:`run_training` outcome to ``runs_dir/logs/<label>.log`` and, if the run
+    succeeded, write its small files (+ eval.json, bench_run.json) atomically to ``job.dest``."""
     log_dir = job.runs_dir / "logs"
     log_dir.mkdir(parents=True, exist_ok=True)
     log_file = log_dir / (job.label.replace("/", "_") + ".log")
-    argv = job.train_argv()
-    started = _dt.datetime.now().isoformat(timespec="seconds")
-    t0 = time.perf_counter()
-    try:
-        proc = run_process(argv, env, job.timeout_s)
-    except subprocess.TimeoutExpired as exc:
-        log_file.write_text(f"{argv}\nTIMEOUT after {job.timeout_s} s\n{exc.stderr or ''}")
-        return JobResult(job, "failed", time.perf_counter() - t0, f"timeout ({job.timeout_s} s)")
-    wall = time.perf_counter() - t0
-    log_file.write_text(f"$ {' '.join(argv)}\n--- stdout\n{proc.stdout}\n--- stderr\n"
-                        f"{proc.stderr}\n--- rc {proc.returncode}\n")
-    lines = proc.stdout.strip().splitlines()
-    run_dir = Path(lines[-1]) if lines else None
-    if proc.returncode != 0 or run_dir is None or not is_done(run_dir):
+    argv, wall = outcome["argv"], outcome["wall_s"]
+    if outcome["timeout"]:
+        log_file.write_text(f"{log_header}{argv}\nTIMEOUT after {job.timeout_s} s\n"
+                            f"{outcome['stderr']}")
+        return JobResult(job, "failed", wall, f"timeout ({job.timeout_s} s)")
+    rc = outcome["rc"]
+    log_file.write_text(f"{log_header}$ {' '.join(argv)}\n--- stdout\n{outcome['stdout']}\n"
+                        f"--- stderr\n{outcome['stderr']}\n--- rc {rc}\n")
+    files: dict[str, bytes] = outcome["files"]
+    if rc != 0 or outcome["run_dir"] is None or not all(
+            name in files for name in ("metrics.csv", "config.yaml")):
         return JobResult(job, "failed", wall,
-                         f"rc {proc.returncode}: {_tail(proc.stderr, 5)} (log: {log_file})")
-    eval_data, eval_msg = None, "not requested"
-    if job.eval_episodes:
-        eval_data, eval_msg = run_eval(run_dir, job.eval_episodes, env, job.timeout_s)
-    info = {"command": argv[2:], "started": started, "process_wall_s": wall,
-            "source_run": str(run_dir), "steps_budget": job.steps, "sets": list(job.sets),
-            "eval": eval_msg, "eval_episodes": job.eval_episodes, "host_jobs": n_jobs}
+                         f"rc {rc}: {_tail(outcome['stderr'], 5)} (log: {log_file})")
+    eval_data, eval_msg = outcome["eval"], outcome["eval_msg"]
+    info = {"command": argv[2:], "started": outcome["started"], "process_wall_s": wall,
+            "source_run": outcome["run_dir"], "steps_budget": job.steps, "sets": list(job.sets),
+            "eval": eval_msg, "eval_episodes": job.eval_episodes, "host_jobs": n_jobs,
+            **(extra_info or {})}
 
     def fill(tmp: Path) -> None:
-        for name in RESULT_FILES:
-            if (run_dir / name).is_file():
-                shutil.copy2(run_dir / name, tmp / name)
+        for name, data in files.items():
+            (tmp / name).write_bytes(data)
         if eval_data is not None:
             (tmp / EVAL_FILE).write_text(json.dumps(eval_data, indent=2) + "\n")
         (tmp / RUN_INFO_FILE).write_text(json.dumps(info, indent=2) + "\n")
 
     _atomic_dir(job.dest, fill)
-    return JobResult(job, "done", wall, eval_msg, {"run_dir": str(run_dir)})
+    return JobResult(job, "done", wall, eval_msg, {"run_dir": outcome["run_dir"]})
+
+
+def execute_job(job: Job, n_jobs: int) -> JobResult:
+    """Run one job here (training, then eval if asked) and store its small files in ``job.dest``;
+    its run folder (checkpoints, policy) stays under ``job.runs_dir``."""
+    outcome = run_training(job.train_args(job.runs_dir), env=subprocess_env(n_jobs), cwd=REPO,
+                           eval_episodes=job.eval_episodes, timeout_s=job.timeout_s)
+    return finish_job(job, outcome, n_jobs)
 
 
 def retry_eval(dest: Path, episodes: int, n_jobs: int) -> str:
@@ -232,9 +285,32 @@ def retry_eval(dest: Path, episodes: int, n_jobs: int) -> str:
     return msg
 
 
+BACKENDS = ("local", "ray")
+
+
+def add_backend_args(parser: argparse.ArgumentParser) -> None:
+    """``--backend {local,ray}`` and ``--ray-address`` (the bench scripts' shared options)."""
+    parser.add_argument("--backend", choices=BACKENDS, default="local",
+                        help="local: training processes on this machine (default); ray: Ray "
+                             "tasks on a Ray cluster (docs/ray.md)")
+    parser.add_argument("--ray-address", default=None, metavar="ADDRESS",
+                        help="--backend ray: cluster to join, e.g. 'auto' or HOST:6379 (default: "
+                             "$RAY_ADDRESS, else start a local Ray with --jobs CPUs)")
+
+
+def _progress(i: int, n: int, t0: float, res: JobResult) -> None:
+    log(f"[{i}/{n} {time.perf_counter() - t0:7.1f}s] {res.status:6s} "
+        f"{res.job.label} ({res.wall_s:.1f} s){' ' + res.message if res.message else ''}")
+
+
 def run_jobs(jobs: Sequence[Job], n_jobs: int = 2, *, force: bool = False,
-             retry_missing_eval: bool = False) -> list[JobResult]:
-    """Run ``jobs`` (in the given order) on ``n_jobs`` workers, skipping cached ones."""
+             retry_missing_eval: bool = False, backend: str = "local",
+             ray_address: str | None = None) -> list[JobResult]:
+    """Run ``jobs`` (started in the given order, at most ``n_jobs`` at once), skipping cached
+    ones, on the ``local`` or the ``ray`` backend (``ray_address``: see
+    :func:`add_backend_args`)."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend {backend!r}: not one of {BACKENDS}")
     results: list[JobResult] = []
     todo: list[Job] = []
     for job in jobs:
@@ -249,10 +325,21 @@ def run_jobs(jobs: Sequence[Job], n_jobs: int = 2, *, force: bool = False,
                 log(f"[cached] {job.label}{note}")
         else:
             todo.append(job)
-    log(f"{len(todo)} job(s) to run, {len(results)} cached, {n_jobs} worker(s)")
+    where = " on Ray" if backend == "ray" else ""
+    log(f"{len(todo)} job(s) to run, {len(results)} cached, {n_jobs} worker(s){where}")
     if not todo:
         return results
     t0 = time.perf_counter()
+    if backend == "ray":
+        if str(Path(__file__).resolve().parent) not in sys.path:
+            sys.path.insert(0, str(Path(__file__).resolve().parent))
+        import ray_backend  # lazy: Ray is optional
+
+        with contextlib.closing(ray_backend.run_on_ray(todo, n_jobs, ray_address)) as done:
+            for i, res in enumerate(done, start=1):
+                results.append(res)
+                _progress(i, len(todo), t0, res)
+        return results
     with ThreadPoolExecutor(max_workers=max(1, n_jobs)) as pool:
         futures = {pool.submit(execute_job, job, n_jobs): job for job in todo}
         for i, fut in enumerate(as_completed(futures), start=1):
@@ -262,8 +349,7 @@ def run_jobs(jobs: Sequence[Job], n_jobs: int = 2, *, force: bool = False,
             except Exception as exc:  # a bug in this script, not in the run: keep going
                 res = JobResult(job, "failed", message=f"{type(exc).__name__}: {exc}")
             results.append(res)
-            log(f"[{i}/{len(todo)} {time.perf_counter() - t0:7.1f}s] {res.status:6s} "
-                f"{job.label} ({res.wall_s:.1f} s){' ' + res.message if res.message else ''}")
+            _progress(i, len(todo), t0, res)
     return results
 
 

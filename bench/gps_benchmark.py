@@ -17,6 +17,7 @@ Usage::
 
     .venv/bin/python bench/gps_benchmark.py [--scenarios straight,junction,roundabout]
         [--seeds 0-2] [--steps 1500] [--jobs 2] [--only-report]
+        [--backend ray [--ray-address auto]]   # on a Ray cluster: docs/ray.md
 
 Runs go to ``bench/out/gps_benchmark`` (git-ignored); their metrics.csv + config.yaml are kept in
 ``docs/results/gps_benchmark/<scenario>/seed<N>/`` (a re-run skips runs found there) and the
@@ -40,6 +41,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import (
     REPO,
     Job,
+    add_backend_args,
     cli_command,
     fmt,
     load_json,
@@ -255,13 +257,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--report-dir", type=Path, default=REPO / "docs/bench")
     p.add_argument("--only-report", action="store_true", help="no training, just the report")
     p.add_argument("--force", action="store_true", help="re-run runs that are already stored")
+    add_backend_args(p)
     args = p.parse_args(argv)
     scenarios = parse_list(args.scenarios)
     seeds = parse_list(args.seeds, int)
     if not args.only_report:
         jobs = [Job("gps", scen, False, seed, args.steps, args.results_dir / scen / f"seed{seed}",
                     args.runs_dir, tuple(args.sets)) for seed in seeds for scen in scenarios]
-        results = run_jobs(jobs, args.jobs, force=args.force)
+        results = run_jobs(jobs, args.jobs, force=args.force, backend=args.backend,
+                           ray_address=args.ray_address)
         failed = [r for r in results if r.status == "failed"]
         for r in failed:
             log(f"FAILED {r.job.label}: {r.message}")

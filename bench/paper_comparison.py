@@ -18,6 +18,7 @@ Usage::
         [--scenarios straight,junction,roundabout] [--seeds-gps 0-4] [--seeds-cem 0-4]
         [--seeds-sac 0-2] [--steps-gps 1500] [--steps-cem 3000] [--steps-sac 100000]
         [--jobs 2] [--only-report] [--smoke --results-dir TMP]
+        [--backend ray [--ray-address auto]]   # on a Ray cluster: docs/ray.md
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ from common import (
     REPO,
     RUN_INFO_FILE,
     Job,
+    add_backend_args,
     fmt,
     is_done,
     load_json,
@@ -478,6 +480,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="re-run runs that are already stored")
     p.add_argument("--smoke", action="store_true",
                    help="1 scenario, 1 seed, tiny budgets; needs --results-dir (a temp dir)")
+    add_backend_args(p)
     return p
 
 
@@ -519,7 +522,8 @@ def main(argv: list[str] | None = None) -> int:
         run_plan = Plan(run_algos, plan.tasks, seeds, steps)
         jobs = make_jobs(run_plan, results_dir, runs_dir, sets, eval_episodes, args.timeout)
         results = run_jobs(jobs, args.jobs, force=args.force,
-                           retry_missing_eval=eval_episodes is not None)
+                           retry_missing_eval=eval_episodes is not None,
+                           backend=args.backend, ray_address=args.ray_address)
         failed = [r for r in results if r.status == "failed"]
         for r in failed:
             log(f"FAILED {r.job.label}: {r.message}")

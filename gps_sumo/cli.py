@@ -141,6 +141,8 @@ def _oracle(args: argparse.Namespace) -> int:
     from gps_sumo.experiment.oracle import oracle_costs
     from gps_sumo.experiment.trainers import initial_policies
 
+    if args.episodes < 1:
+        raise GpsSumoError(f"--episodes: must be >= 1, got {args.episodes}")
     env_overrides = parse_set(args.sets)
     env = DrivingEnv(scenario=args.scenario, config=env_overrides)
     config = resolve_config(None, {"scenario": args.scenario})

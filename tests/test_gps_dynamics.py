@@ -97,3 +97,53 @@ def test_sample_batch_validates_shapes() -> None:
     np.testing.assert_array_equal(b.terminated_at, [4, 4])
     nan_cost = SampleBatch(X=b.X, U=b.U, costs=np.array([[0, 0, 0, np.nan], [1, 1, 1, 1]]))
     assert nan_cost.mean_cost() == np.inf  # a NaN rollout counts as the worst
+
+
+def _terminate_early(batch: SampleBatch, ends: np.ndarray) -> SampleBatch:
+    """Pad samples after ``ends`` the way the env sampler does: held state, zero action."""
+    X, U = batch.X.copy(), batch.U.copy()
+    for i, n in enumerate(ends):
+        X[i, n + 1:] = X[i, n]
+        U[i, n:] = 0.0
+    return SampleBatch(X=X, U=U, costs=batch.costs, terminated_at=ends)
+
+
+def test_padding_after_early_termination_is_kept_out_of_the_fit() -> None:
+    rng = np.random.default_rng(7)
+    dx, du, T = 2, 1, 12
+    true = random_system(dx, du, T, rng, noise=1e-4, x0_var=1.0)
+    pol = pd_init(T, dx, du, np.zeros((du, dx)), 1.0)
+    batch = sample(true, pol, 16, rng)
+    ends = np.where(np.arange(16) < 8, 3, T)  # half the samples end at step 3
+    padded = _terminate_early(batch, ends)
+    masked = fit_dynamics(padded)
+    as_if_real = fit_dynamics(SampleBatch(X=padded.X, U=padded.U, costs=padded.costs))
+    late = slice(4, T)
+    err_masked = np.abs(masked.Fm[late] - true.Fm[late]).max()
+    err_naive = np.abs(as_if_real.Fm[late] - true.Fm[late]).max()
+    assert err_masked < 0.05  # 8 real transitions per step recover the true system
+    assert err_naive > 0.2  # the held states would have taught "the car ignores u"
+    prior = GMMPrior(GMMPriorConfig(min_samples_per_cluster=10))
+    prior.update(padded.X, padded.U, padded.valid())
+    assert prior.fitted and prior._gmm.n_components <= (8 * T + 8 * 3) // 10
+
+
+def test_penalties_outside_the_cost_model_reach_the_expected_cost() -> None:
+    from gps_sumo.gps.synthetic import QuadraticCost
+    from gps_sumo.gps.traj_opt import expected_cost, quadratize_cost
+
+    rng = np.random.default_rng(8)
+    dx, du, T = 2, 1, 6
+    true = random_system(dx, du, T, rng)
+    cost = QuadraticCost(Q=np.eye(dx), R=np.eye(du))
+    pol = pd_init(T, dx, du, np.zeros((du, dx)), 0.5)
+    batch = sample(true, pol, 4, rng, cost_fn=cost)
+    penalised = SampleBatch(X=batch.X, U=batch.U, costs=batch.costs.copy())
+    penalised.costs[0, 2] += 1000.0  # one sample charged a collision penalty at t = 2
+    plain, with_penalty = quadratize_cost(batch, cost), quadratize_cost(penalised, cost)
+    np.testing.assert_allclose(with_penalty.cc - plain.cc, [0, 0, 250.0, 0, 0, 0], atol=1e-9)
+    np.testing.assert_array_equal(with_penalty.Cm, plain.Cm)
+    np.testing.assert_array_equal(with_penalty.cv, plain.cv)
+    fit = fit_dynamics(batch)
+    assert expected_cost(pol, fit, with_penalty) == pytest.approx(
+        expected_cost(pol, fit, plain) + 250.0)

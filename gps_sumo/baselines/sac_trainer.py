@@ -286,13 +286,8 @@ def train_sac(config: dict[str, Any], run_dir: Path, resume: bool) -> Path:
     from tqdm import tqdm
 
     from gps_sumo.experiment.metrics import METRICS_FILE, MetricsWriter
-    from gps_sumo.experiment.run_folder import atomic_pickle
-    from gps_sumo.experiment.train import (
-        BASE_COLUMNS,
-        POLICY_FILE,
-        make_env,
-        scenario_label,
-    )
+    from gps_sumo.experiment.run_folder import POLICY_FILE, atomic_pickle
+    from gps_sumo.experiment.train import BASE_COLUMNS, make_env, scenario_label
 
     run_dir = Path(run_dir)
     settings = sac_settings(config)

@@ -24,14 +24,15 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from gps_sumo.envs.cost import tracking_terms_floats
+from gps_sumo.envs.cost import CostParams, tracking_terms_floats
 from gps_sumo.envs.observation import obs_dim, observation_bounds, observe, observe_values
 from gps_sumo.errors import ActionError, ConfigError
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
-from gps_sumo.sim.cosim import Cosimulation, EgoStart, Snapshot
+from gps_sumo.sim.cosim import EGO_ID, FRONT_CORRIDOR, FRONT_RANGE, Cosimulation, EgoStart, Snapshot
 from gps_sumo.sim.sumo import SumoSimulation
 
 MIXED = ("straight", "junction", "roundabout")
+GUI_FOLLOW_RADIUS = 30.0  # m around the ego that render_mode="human" shows (the view follows it)
 
 
 def flatten_config(config: Mapping[str, Any] | None, prefix: str = "") -> dict[str, Any]:
@@ -44,6 +45,18 @@ def flatten_config(config: Mapping[str, Any] | None, prefix: str = "") -> dict[s
         else:
             flat[name] = value
     return flat
+
+
+def _check_front_detection(spec: ScenarioSpec, params: CostParams) -> None:
+    """Eq. 12 can only see what front-vehicle detection reports (within ``FRONT_CORRIDOR``
+    laterally and ``FRONT_RANGE`` ahead, the "no vehicle" gap): refuse costs beyond that."""
+    where = spec.folder / "scenario.yaml"
+    if params.lane_corridor > FRONT_CORRIDOR:
+        raise ConfigError(f"{where}: cost.lane_corridor {params.lane_corridor} exceeds the "
+                          f"front-vehicle detection corridor ({FRONT_CORRIDOR} m)")
+    if params.gap_threshold >= FRONT_RANGE:
+        raise ConfigError(f"{where}: cost.gap_threshold {params.gap_threshold} must be below the "
+                          f"front-vehicle range ({FRONT_RANGE} m, the gap reported when none)")
 
 
 @dataclass(frozen=True)
@@ -71,6 +84,8 @@ class DrivingEnv(gym.Env):
         self.obstacle = bool(obstacle)
         self.render_mode = render_mode
         self.cost_params = [spec.cost_params() for spec in self.specs]
+        for spec, params in zip(self.specs, self.cost_params, strict=True):
+            _check_front_detection(spec, params)
         low, high = observation_bounds(self.obstacle)
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self._low, self._high = low.astype(float), high.astype(float)
@@ -147,6 +162,8 @@ class DrivingEnv(gym.Env):
         start, sumo_seed = self.draw_start(self.np_random, self.condition)
         self._active = cond.scenario_index
         snap = self.cosimulation(cond.scenario_index).reset(sumo_seed, start)
+        if self.render_mode == "human" and self._sim is not None:
+            self._sim.gui_follow(EGO_ID, GUI_FOLLOW_RADIUS)
         self._horizon = self.horizon()
         self._scenario_name = self.spec_of_active.name
         self._steps = 0
@@ -180,7 +197,8 @@ class DrivingEnv(gym.Env):
         return self._clip(x), -cost, terminated, truncated, self._info(snap, terms, cost, obs)
 
     def render(self) -> None:
-        """With ``render_mode="human"`` SUMO runs in sumo-gui; nothing else to draw."""
+        """With ``render_mode="human"`` SUMO runs in sumo-gui (the view follows the ego, see
+        ``GUI_FOLLOW_RADIUS``); nothing else to draw."""
         return None
 
     def close(self) -> None:

@@ -24,6 +24,7 @@ from typing import Any
 
 import yaml
 
+from gps_sumo.envs.driving_env import flatten_config
 from gps_sumo.errors import ConfigError
 
 ALGOS = ("gps", "cem", "sac")
@@ -32,7 +33,8 @@ DEFAULT_STEPS = {"gps": 1500, "cem": 3000, "sac": 100_000}
 
 @dataclass(frozen=True)
 class EvalSettings:
-    """Evaluation starts: ``episodes`` per condition with reset seeds ``seed, seed+1, ...``."""
+    """Evaluation starts: ``episodes`` per condition; reset seeds derived from
+    ``(seed, condition, k)`` (:func:`gps_sumo.experiment.rollout.evaluation_starts`)."""
 
     episodes: int = 2
     seed: int = 100_000
@@ -147,23 +149,13 @@ def _merge(base: dict[str, Any], update: Mapping[str, Any], source: str, prefix:
         if name == "env":  # free-form: validated against scenario.yaml when the env is built
             if not isinstance(value, Mapping):
                 raise ConfigError(f"{source}: 'env' must be a mapping of scenario keys")
-            base[key] = {**base[key], **_flatten(value)}
+            base[key] = {**base[key], **flatten_config(value)}
         elif isinstance(base[key], dict):
             if not isinstance(value, Mapping):
                 raise ConfigError(f"{source}: '{name}' must be a mapping")
             _merge(base[key], value, source, prefix=f"{name}.")
         else:
             base[key] = value
-
-
-def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    flat: dict[str, Any] = {}
-    for key, value in tree.items():
-        if isinstance(value, Mapping):
-            flat.update(_flatten(value, f"{prefix}{key}."))
-        else:
-            flat[f"{prefix}{key}"] = value
-    return flat
 
 
 def _nest(dotted: Mapping[str, Any]) -> dict[str, Any]:
@@ -236,6 +228,11 @@ def gps_config(config: Mapping[str, Any]) -> tuple[Any, GPSSettings]:
     own_values = {k: section.pop(k) for k in own}
     own_values["global_hidden"] = tuple(own_values["global_hidden"])
     settings = _typed("gps", GPSSettings, own_values)
+    if not (settings.init_variance > 0 and settings.global_epochs >= 1
+            and settings.global_buffer_iterations >= 1
+            and all(int(h) >= 1 for h in settings.global_hidden)):
+        raise ConfigError("gps: init_variance must be > 0; global_epochs, "
+                          "global_buffer_iterations and every global_hidden width >= 1")
     section["seed"] = config["seed"]
     return _typed("gps", GPSConfig, section), settings
 

@@ -20,9 +20,7 @@ from typing import Any
 
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.rollout import ActFn, evaluate, evaluation_starts
-from gps_sumo.experiment.run_folder import load_pickle, load_run_config
-
-POLICY_FILE = "policy.pkl"  # the same name as gps_sumo.experiment.train.POLICY_FILE
+from gps_sumo.experiment.run_folder import POLICY_FILE, load_pickle, load_run_config
 
 
 def load_run_policy(run_dir: Path) -> tuple[dict[str, Any], dict[str, Any]]:

@@ -7,9 +7,10 @@
   inserted. The ego is placed by the Python bicycle model each step (``moveToXY``), so its
   ``lane``/``pos`` are SUMO's map-matching of that pose (``x``, ``y``, ``angle`` are exact).
 * Without ``--fcd``: ``render_mode="human"`` (TraCI + ``sumo-gui``, started with ``--start``
-  and ``--quit-on-end``), paced at real time (one ``sim.step_length`` per step). Needs a
+  and ``--quit-on-end``), paced at real time (one ``sim.step_length`` per step; the warm-up
+  runs unpaced), the view following the ego ("real world" scheme, 60 m across). Needs a
   display; on a headless machine run ``xvfb-run -a gps-sumo replay RUN`` or record with
-  ``--fcd``.
+  ``--fcd``. Closing the window ends the replay with a one-line error.
 
 Watching an FCD file offline (SUMO 1.28: ``--device.fcd-replay.files``; the older singular
 ``--device.fcd-replay.file`` is still accepted). The replay needs every vehicle type of the
@@ -17,10 +18,15 @@ trace, so ``--fcd trace.xml`` also writes ``trace.vtypes.xml`` (the scenario's b
 vTypes and the ego's/obstacle's); the net is the one named in the trace's header comment
 (``<net-file value=...>``, under ``sumo_nets/<scenario>/.build/``)::
 
-    sumo-gui -n <net.xml> -a trace.vtypes.xml --device.fcd-replay.files trace.xml --begin 20
+    sumo-gui -n <net.xml> -a trace.vtypes.xml --device.fcd-replay.files trace.xml \
+        --step-length 0.1 --begin 20 --end 26 --delay 100
 
-(``--begin <sim.warmup>`` skips the warm-up.) ``sumo-gui`` comes with the eclipse-sumo wheel
-(``.venv/bin/sumo-gui``).
+``--step-length`` must be the trace's (``sim.step_length``; SUMO's default of 1 s mangles the
+replay: vehicles jam and teleport). ``--begin <sim.warmup>`` skips the warm-up; ``--end`` the
+trace's last time (past it SUMO keeps driving the replayed vehicles along their routes);
+``--delay 100`` (ms per step) plays it at real time. ``sumo-gui`` comes with the eclipse-sumo wheel
+(``.venv/bin/sumo-gui``). ``bench/render_replay.py`` renders screenshots from a run or a trace
+this way (see ``docs/replay.md``).
 """
 
 from __future__ import annotations
@@ -35,6 +41,7 @@ from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
 from gps_sumo.experiment.rollout import ActFn, run_episode
 from gps_sumo.scenario.spec import ScenarioSpec
+from gps_sumo.sim.sumo import connection_lost_error
 
 FCD_ATTRIBUTES = "x,y,angle,speed,lane,pos,posLat,type"
 VTYPES_SUFFIX = ".vtypes.xml"
@@ -115,7 +122,13 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
         act = policy_act_for(payload, env)(condition)
         if fcd is None:
             act = _paced(act, env.specs[env.conditions[condition].scenario_index].sim.step_length)
-        episode = run_episode(env, act, condition, seed)
+            try:
+                episode = run_episode(env, act, condition, seed)
+            except connection_lost_error() as exc:  # the window was closed
+                raise GpsSumoError(f"replay: sumo-gui went away before the episode ended "
+                                   f"({exc})") from None
+        else:
+            episode = run_episode(env, act, condition, seed)
     finally:
         env.close()  # SUMO finishes the FCD file on close
     if fcd is not None:

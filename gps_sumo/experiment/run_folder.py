@@ -43,6 +43,7 @@ __all__ = [
 
 CONFIG_FILE = "config.yaml"
 COMMAND_FILE = "command.txt"
+POLICY_FILE = "policy.pkl"  # the saved policy that eval and replay load
 _MAX_SUFFIX = 10_000
 
 

@@ -19,6 +19,7 @@ from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.metrics import METRICS_FILE, MetricsWriter
 from gps_sumo.experiment.rollout import EvalSummary, evaluate, evaluation_starts
 from gps_sumo.experiment.run_folder import (
+    POLICY_FILE,
     atomic_pickle,
     create_run_folder,
     load_pickle,
@@ -27,7 +28,6 @@ from gps_sumo.experiment.run_folder import (
 )
 
 CHECKPOINT_FILE = "checkpoint.pkl"
-POLICY_FILE = "policy.pkl"
 BASE_COLUMNS = ("env_steps", "cost_mean", "cost_std", "wall_s", "round", "success_rate",
                 "collision_rate", "offroad_rate")
 
@@ -83,6 +83,14 @@ def resume_run(run_dir: Path, steps: int | None = None) -> Path:
     """Continue an interrupted run from its last checkpoint; ``steps`` raises the budget
     (``config.yaml`` is updated, and ``command.txt`` gains the resume command)."""
     config = load_run_config(run_dir)
+    if config["algo"] == "sac":
+        from gps_sumo.baselines.sac_trainer import STATE_FILE
+
+        needed = run_dir / STATE_FILE
+    else:
+        needed = run_dir / CHECKPOINT_FILE
+    if not needed.is_file():
+        raise GpsSumoError(f"{run_dir}: no {needed.name} to resume from")
     if steps is not None:
         if steps < int(config["steps"]):
             raise GpsSumoError(f"--steps {steps}: below the run's budget {config['steps']}; "
@@ -97,8 +105,6 @@ def resume_run(run_dir: Path, steps: int | None = None) -> Path:
 
         return train_sac(config, run_dir, resume=True)
     checkpoint = run_dir / CHECKPOINT_FILE
-    if not checkpoint.is_file():
-        raise GpsSumoError(f"{run_dir}: no {CHECKPOINT_FILE} to resume from")
     env = make_env(config)
     trainer = make_trainer(env, config)
     return _loop(env, trainer, config, run_dir, state=load_pickle(checkpoint))
@@ -138,7 +144,7 @@ def _loop(env: DrivingEnv, trainer: Any, config: dict[str, Any], run_dir: Path,
             result = trainer.learn_round(round_index)
             round_index += 1
             env_steps += result.env_steps
-            wall += time.perf_counter() - t0
+            wall += time.perf_counter() - t0 - result.eval_seconds  # learning time only
             summary, _ = evaluate(env, trainer.act_for, starts)
             writer.write(_metric_row(env_steps, summary, wall, round_index, result.metrics,
                                      trainer.extra_columns))

@@ -38,6 +38,7 @@ class RoundResult:
 
     env_steps: int
     metrics: dict[str, float]
+    eval_seconds: float = 0.0  # time spent evaluating inside the round (not learning time)
 
 
 class Trainer(Protocol):
@@ -120,7 +121,8 @@ class GPSTrainer:
         log = self.gps.iteration(batches)
         logs = log.conditions
         global_metrics = self._distil(batches) if self.settings.global_policy else {}
-        return RoundResult(steps, {
+        eval_seconds = global_metrics.pop("global_eval_s", 0.0)
+        return RoundResult(steps, eval_seconds=eval_seconds, metrics={
             **global_metrics,
             "sample_cost": float(np.mean([lg.mc_cost for lg in logs])),
             "kl": float(np.mean([lg.kl for lg in logs])),
@@ -156,9 +158,10 @@ class GPSTrainer:
                 hidden=self.settings.global_hidden, epochs=self.settings.global_epochs,
                 seed=self.seed))
         loss = self.global_policy.fit(np.concatenate(xs), np.concatenate(us), np.concatenate(ps))
+        t1 = time.perf_counter()
         summary, _ = evaluate(self.env, self.global_act_for, self.starts)
         return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
-                "global_s": time.perf_counter() - t0}
+                "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1}
 
     def global_act_for(self, condition: int) -> ActFn:
         """The global policy (ignores the condition and the time index)."""

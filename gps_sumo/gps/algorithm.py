@@ -201,7 +201,7 @@ class GPS:
         t0 = time.perf_counter()
         prior = self._priors[m] if cfg.use_prior else None
         if prior is not None:
-            prior.update(batch.X, batch.U)
+            prior.update(batch.X, batch.U, batch.valid())
         dyn = fit_dynamics(batch, prior, reg=cfg.dyn_reg, x0_var_floor=cfg.x0_var_floor)
         cost = quadratize_cost(batch, self.cost_fns[m])
         mc = batch.mean_cost()

@@ -82,10 +82,17 @@ def gauss_fit_joint_prior(
     """
     N = pts.shape[0]
     dxu = dx + du
-    mu = pts.mean(axis=0)
-    diff = pts - mu
-    emp = _sym(diff.T @ diff / N)
-    if prior is None:
+    if N == 0:  # no real transition at this step: the prior alone
+        if prior is None:
+            raise ConfigError("gauss_fit_joint_prior: no points and no prior")
+        mu, sigma = prior.mu0, prior.Phi / prior.n0
+    else:
+        mu = pts.mean(axis=0)
+        diff = pts - mu
+        emp = _sym(diff.T @ diff / N)
+    if N == 0:
+        pass  # sigma is the prior's
+    elif prior is None:
         sigma = emp
     else:
         d0 = mu - prior.mu0
@@ -115,6 +122,11 @@ def fit_dynamics(
     """Per-step linear-Gaussian fit of ``samples`` (NIW posterior with ``prior``'s moments if
     given).
 
+    Only real transitions enter the fit of step t (``samples.valid()``): the padding after an
+    early termination (a held state under a zero action) would teach the model that the car
+    stops responding to its controls. A step with fewer than 2 real transitions is fitted from
+    the prior (plus any real ones); without a fitted prior it falls back to all samples.
+
     Robust for few samples (N < dx + du): regularised, symmetrised, never singular. The initial
     state distribution is the empirical mean / (biased) covariance plus ``x0_var_floor * I``.
     """
@@ -127,10 +139,18 @@ def fit_dynamics(
     fv = np.empty((T, dx))
     covar = np.empty((T, dx, dx))
     use_prior = prior is not None and prior.fitted
+    valid = samples.valid()
     for t in range(T):
         pts = np.concatenate([X[:, t], U[:, t], X[:, t + 1]], axis=1)
-        niw = prior.eval(pts) if use_prior else None
-        Fm[t], fv[t], covar[t] = gauss_fit_joint_prior(pts, dx, du, niw, reg)
+        real = pts[valid[:, t]]
+        if use_prior:
+            # responsibilities from every point at t (padded ones too: they are still where
+            # the samples were); the likelihood only from the real transitions
+            niw = prior.eval(pts)
+            Fm[t], fv[t], covar[t] = gauss_fit_joint_prior(real, dx, du, niw, reg)
+        else:
+            fit_pts = real if len(real) >= 2 else pts
+            Fm[t], fv[t], covar[t] = gauss_fit_joint_prior(fit_pts, dx, du, None, reg)
     x0 = X[:, 0]
     x0mu = x0.mean(axis=0)
     d0 = x0 - x0mu

@@ -53,6 +53,7 @@ class GMMPrior:
         self.config = config or GMMPriorConfig()
         self._X: deque[np.ndarray] = deque(maxlen=self.config.max_samples)
         self._U: deque[np.ndarray] = deque(maxlen=self.config.max_samples)
+        self._valid: deque[np.ndarray] = deque(maxlen=self.config.max_samples)
         self._gmm: GaussianMixture | None = None
 
     @property
@@ -67,19 +68,23 @@ class GMMPrior:
     def n_clusters(self) -> int:
         return 0 if self._gmm is None else int(self._gmm.n_components)
 
-    def update(self, X: np.ndarray, U: np.ndarray) -> None:
-        """Add trajectories ``X (N, T+1, dx)``, ``U (N, T, du)`` to the buffer; refit (warm EM)."""
+    def update(self, X: np.ndarray, U: np.ndarray, valid: np.ndarray | None = None) -> None:
+        """Add trajectories ``X (N, T+1, dx)``, ``U (N, T, du)`` to the buffer; refit (warm EM).
+
+        ``valid (N, T)`` marks real transitions (default all); padding is kept out of the GMM.
+        """
         X = np.asarray(X, dtype=float)
         U = np.asarray(U, dtype=float)
+        valid = np.ones(U.shape[:2], dtype=bool) if valid is None else np.asarray(valid, bool)
         for n in range(X.shape[0]):
             self._X.append(X[n].copy())
             self._U.append(U[n].copy())
+            self._valid.append(valid[n].copy())
         Xb = np.stack(self._X)
         Ub = np.stack(self._U)
-        N, T = Ub.shape[:2]
-        points = np.concatenate([Xb[:, :-1], Ub, Xb[:, 1:]], axis=2).reshape(N * T, -1)
+        points = np.concatenate([Xb[:, :-1], Ub, Xb[:, 1:]], axis=2)[np.stack(self._valid)]
         cfg = self.config
-        K = int(max(2, min(cfg.max_clusters, (N * T) // cfg.min_samples_per_cluster)))
+        K = int(max(2, min(cfg.max_clusters, len(points) // cfg.min_samples_per_cluster)))
         K = min(K, points.shape[0])
         if self._gmm is None or self._gmm.n_components != K:
             self._gmm = GaussianMixture(

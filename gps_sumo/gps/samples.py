@@ -81,6 +81,11 @@ class SampleBatch:
     def du(self) -> int:
         return self.U.shape[2]
 
+    def valid(self) -> np.ndarray:
+        """``(N, T)`` bool: transition t of sample i is real (``t < terminated_at[i]``), not the
+        padding that holds a terminated episode's last state."""
+        return np.arange(self.T)[None, :] < self.terminated_at[:, None]
+
     def mean_cost(self) -> float:
         """Monte Carlo estimate of the expected total cost, NaN/inf counted as +inf (worst)."""
         totals = self.costs.sum(axis=1)

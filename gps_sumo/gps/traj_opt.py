@@ -41,7 +41,13 @@ class CostQuadratic:
 
 
 def quadratize_cost(samples: SampleBatch, cost_fn: CostFunction) -> CostQuadratic:
-    """Average over the samples of the cost expansion at each sample, re-centred at ``xu = 0``."""
+    """Average over the samples of the cost expansion at each sample, re-centred at ``xu = 0``.
+
+    The constant term also carries, per step, the samples' mean charged cost that ``cost_fn``
+    does not model (collision / off-road penalties: ``samples.costs - l``), so expected costs
+    under a fit, and with them the step adaptation, see the penalties; the gradients and the
+    Hessians, and so the LQG policy, do not change.
+    """
     N, T, du = samples.U.shape
     dx = samples.dx
     dxu = dx + du
@@ -64,6 +70,7 @@ def quadratize_cost(samples: SampleBatch, cost_fn: CostFunction) -> CostQuadrati
         Cm += H
         cv += g - Hxu
         cc += e.l - np.einsum("ti,ti->t", g, xu) + 0.5 * np.einsum("ti,ti->t", xu, Hxu)
+        cc += samples.costs[n] - e.l  # unmodelled (penalty) part of the charged cost
     return CostQuadratic(Cm=Cm / N, cv=cv / N, cc=cc / N)
 
 

@@ -27,7 +27,7 @@ from gps_sumo.scenario.reference import load_net, reference_lanes
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.geometry import ReferencePath
-from gps_sumo.sim.sumo import SumoSimulation, VehicleBoxes
+from gps_sumo.sim.sumo import SumoSimulation
 from gps_sumo.sim.vehicle import (
     VehicleParams,
     centre_point,
@@ -301,15 +301,6 @@ class Cosimulation:
         # the snapshot's array is the cosimulation's state (stepping uses the floats)
         self._state = ego = np.array(self._xs)
         return Snapshot(ego, s_ego, d_ego, dphi, front, collided, offroad, route_end, self._time)
-
-    def _front_vehicle(self, s_ego: float, d_ego: float, centre: np.ndarray,
-                       nb: VehicleBoxes) -> FrontVehicle:
-        """The front vehicle among ``nb`` for an ego centre at Frenet ``(s_ego, d_ego)``."""
-        heading = float(self._state[2])
-        rows = [(i, *map(float, box), float(speed))
-                for i, box, speed in zip(nb.ids, nb.boxes, nb.speeds, strict=True)]
-        return self._front_vehicle_rows(s_ego, d_ego, float(centre[0]), float(centre[1]),
-                                        math.cos(heading), math.sin(heading), rows)
 
     def _front_vehicle_rows(self, s_ego: float, d_ego: float, cx: float, cy: float,
                             cos_psi: float, sin_psi: float,

@@ -25,6 +25,11 @@ _live_libsumo_owner: SumoSimulation | None = None
 # winner is always within a few metres while the ego is on the road, and a smaller radius makes
 # the call several times cheaper next to junctions, where many internal lanes are in range.
 MOVE_MATCH_RADIUS = 20.0
+GUI_VIEW = "View #0"  # sumo-gui's first (only) view
+# traci.start launches SUMO again, on another port, each time it cannot connect; when sumo-gui
+# dies at once (no X display) the default 60 retries take over a minute to fail. Each retry also
+# waits up to this many seconds for the port, ample for sumo-gui to load our small nets.
+GUI_CONNECT_RETRIES = 10
 
 
 @dataclass(frozen=True)
@@ -131,11 +136,15 @@ class SumoSimulation:
         try:
             if self._live:
                 self._api.load(args)
+            elif self.gui:
+                self._api.start([sumo_binary(True), *args], numRetries=GUI_CONNECT_RETRIES)
             else:
-                self._api.start([sumo_binary(self.gui), *args])
+                self._api.start([sumo_binary(False), *args])
         except Exception as exc:  # SUMO reports bad inputs as generic errors
             self._live = False
-            raise SimulationError(f"SUMO failed to start on {net_file}: {exc}") from exc
+            hint = (f" (sumo-gui needs a working X display, DISPLAY={os.environ.get('DISPLAY')!r}"
+                    "; on a headless machine use 'xvfb-run -a')") if self.gui else ""
+            raise SimulationError(f"SUMO failed to start on {net_file}: {exc}{hint}") from exc
         self._live = True
         self._subscribed.clear()
         self._dims.clear()
@@ -238,20 +247,11 @@ class SumoSimulation:
                 for i in ids]
         return _boxes_from_rows(ids, rows)
 
-    def vehicles_near(self, veh_id: str, radius: float) -> VehicleBoxes:
-        """Boxes of the vehicles within ``radius`` of ``veh_id`` (a context subscription, set up
-        on first use; results are those of the last step)."""
-        rows = self.nearby_rows(veh_id, radius)
-        if not rows:
-            return VehicleBoxes((), np.zeros((0, 5)), np.zeros(0))
-        boxes = np.array([r[1:6] for r in rows], dtype=float)
-        return VehicleBoxes(tuple(r[0] for r in rows), boxes,
-                            np.array([r[6] for r in rows], dtype=float))
-
     def nearby_rows(self, veh_id: str, radius: float
                     ) -> list[tuple[str, float, float, float, float, float, float]]:
-        """:meth:`vehicles_near` as plain tuples ``(id, cx, cy, heading, length, width, speed)``
-        (box centre, heading in rad CCW from east): the per-step path, no numpy."""
+        """The vehicles within ``radius`` of ``veh_id`` as plain tuples ``(id, cx, cy, heading,
+        length, width, speed)`` (box centre, heading in rad CCW from east), from a context
+        subscription set up on first use (results of the last step): the per-step path."""
         v = self._vehicle_api
         if veh_id not in self._subscribed:
             v.subscribeContext(veh_id, self._const.CMD_GET_VEHICLE_VARIABLE, float(radius),
@@ -292,7 +292,26 @@ class SumoSimulation:
 
     def screenshot(self, path: Path) -> None:
         """sumo-gui only: save the view at the next step."""
-        self._api.gui.screenshot("View #0", str(path))
+        self._api.gui.screenshot(GUI_VIEW, str(path))
+
+    def gui_follow(self, veh_id: str, radius: float = 40.0, scheme: str = "real world") -> None:
+        """sumo-gui only: show ``radius`` metres around ``veh_id`` and keep it centred (the
+        default view shows the whole net, where a car is a few pixels), in ``scheme``
+        (sumo-gui's "real world" draws cars as cars, in their vType colours)."""
+        gui = self._api.gui
+        x, y = self._api.vehicle.getPosition(veh_id)
+        with contextlib.suppress(self._traci_exception):  # an unknown scheme name
+            gui.setSchema(GUI_VIEW, scheme)
+        gui.setBoundary(GUI_VIEW, x - radius, y - radius, x + radius, y + radius)
+        gui.trackVehicle(GUI_VIEW, veh_id)
+
+
+def connection_lost_error() -> type[Exception]:
+    """The exception TraCI raises when its SUMO process is gone (e.g. the sumo-gui window was
+    closed); libsumo has no such case."""
+    from traci.exceptions import FatalTraCIError
+
+    return FatalTraCIError
 
 
 def _boxes_from_rows(ids: tuple[str, ...], rows: list[tuple[Any, ...]]) -> VehicleBoxes:

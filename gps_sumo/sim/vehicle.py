@@ -33,20 +33,6 @@ class VehicleParams:
         return 0.5 * (self.length - self.wheelbase)
 
 
-@dataclass(frozen=True)
-class EgoState:
-    """Rear-axle pose and speed: ``x, y`` (m), ``psi`` (rad, CCW from east), ``v`` (m/s)."""
-
-    x: float
-    y: float
-    psi: float
-    v: float
-
-    def as_array(self) -> np.ndarray:
-        """``(4,)`` array ``[x, y, psi, v]``."""
-        return np.array([self.x, self.y, self.psi, self.v])
-
-
 def step_bicycle(state: np.ndarray, accel: float, steer: float, dt: float,
                  params: VehicleParams) -> np.ndarray:
     """Advance ``state (4,) = [x, y, psi, v]`` by ``dt`` with inputs clipped to their bounds."""
