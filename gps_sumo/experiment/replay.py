@@ -19,14 +19,15 @@ vTypes and the ego's/obstacle's); the net is the one named in the trace's header
 (``<net-file value=...>``, under ``sumo_nets/<scenario>/.build/``)::
 
     sumo-gui -n <net.xml> -a trace.vtypes.xml --device.fcd-replay.files trace.xml \
-        --step-length 0.1 --begin 20 --end 26 --delay 100
+        --step-length 0.1 --begin 20 --end 26 --delay 1000
 
 ``--step-length`` must be the trace's (``sim.step_length``; SUMO's default of 1 s mangles the
 replay: vehicles jam and teleport). ``--begin <sim.warmup>`` skips the warm-up; ``--end`` the
 trace's last time (past it SUMO keeps driving the replayed vehicles along their routes);
-``--delay 100`` (ms per step) plays it at real time. ``sumo-gui`` comes with the eclipse-sumo wheel
-(``.venv/bin/sumo-gui``). ``bench/render_replay.py`` renders screenshots from a run or a trace
-this way (see ``docs/replay.md``).
+``--delay 1000`` plays it at real time (SUMO's delay is in ms per simulated second, not per
+step). ``sumo-gui`` comes with the eclipse-sumo wheel (``.venv/bin/sumo-gui``).
+``bench/render_replay.py`` renders screenshots from a run or a trace this way (see
+``docs/replay.md``).
 """
 
 from __future__ import annotations

@@ -133,8 +133,9 @@ class SumoSimulation:
                 raise SimulationError(
                     "a libsumo simulation is already live in this process (libsumo allows one "
                     "per process); close it first or run the second one in another process")
+        reload = self._live
         try:
-            if self._live:
+            if reload:
                 self._api.load(args)
             elif self.gui:
                 self._api.start([sumo_binary(True), *args], numRetries=GUI_CONNECT_RETRIES)
@@ -143,7 +144,7 @@ class SumoSimulation:
         except Exception as exc:  # SUMO reports bad inputs as generic errors
             self._live = False
             hint = (f" (sumo-gui needs a working X display, DISPLAY={os.environ.get('DISPLAY')!r}"
-                    "; on a headless machine use 'xvfb-run -a')") if self.gui else ""
+                    "; on a headless machine use 'xvfb-run -a')") if self.gui and not reload else ""
             raise SimulationError(f"SUMO failed to start on {net_file}: {exc}{hint}") from exc
         self._live = True
         self._subscribed.clear()
