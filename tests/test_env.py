@@ -188,6 +188,30 @@ def test_zero_steer_keeps_dy_and_speed_integrates_the_acceleration() -> None:
         assert info["s"] - (30.0 - 2.25) == pytest.approx(v0 * n * DT + 0.5 * (n * DT) ** 2)
 
 
+def test_sumo_places_the_ego_where_the_bicycle_model_says() -> None:
+    """SUMO's own position (front bumper), angle (navigation degrees) and speed of the ego equal
+    the Python bicycle state pushed into it, through the junction turn."""
+    from gps_sumo.sim.vehicle import VehicleParams, front_bumper, psi_to_navigation_deg
+
+    with running("junction") as env:
+        _, info = env.reset(seed=4)
+        spec = env.specs[0].ego
+        params = VehicleParams(spec.length, spec.width, spec.wheelbase, spec.accel_limit,
+                               spec.steer_limit)
+        api = env.cosimulation(0).sim._api.vehicle
+        for _ in range(60):
+            _, _, term, trunc, info = env.step(lane_keeping(info["obs_raw"], v_ref=7.0))
+            state = info["ego_state"]
+            np.testing.assert_allclose(api.getPosition("ego"), front_bumper(state, params),
+                                       atol=1e-6)
+            angle_err = (api.getAngle("ego") - psi_to_navigation_deg(state[2]) + 180) % 360 - 180
+            assert abs(angle_err) < 1e-6
+            assert api.getSpeed("ego") == pytest.approx(state[3], abs=1e-9)
+            if term or trunc:
+                break
+        assert abs(info["ego_state"][2] - (-np.pi / 2)) < 0.2  # it did turn right
+
+
 # ---------------------------------------------------------------------------- cost
 
 

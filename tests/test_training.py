@@ -130,3 +130,23 @@ def test_console_script_reports_bad_config_file_without_traceback(tmp_path: Path
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert str(bad) in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_oracle_actions_replayed_in_the_env_cost_what_the_oracle_says() -> None:
+    """The exact model is the env's ego: iLQR's open-loop actions, replayed from the same
+    reset(seed) start in real SUMO, are charged the oracle's cost."""
+    from gps_sumo.experiment.oracle import oracle_episode
+    from gps_sumo.experiment.rollout import evaluation_starts, run_episode
+
+    env = DrivingEnv("junction")
+    try:
+        config = _config(scenario="junction")
+        init = trainers.initial_policies(env, config)
+        for condition, seed in evaluation_starts(1, 2, 100_000):
+            cost, W, U = oracle_episode(env, condition, seed, init[condition])
+            episode = run_episode(env, lambda t, x, U=U: U[t], condition, seed)
+            assert episode.steps == len(U)
+            assert episode.total_cost == pytest.approx(cost, rel=1e-9)
+            np.testing.assert_allclose(episode.X[-1][2], W[-1][3], atol=1e-9)  # final speed
+    finally:
+        env.close()
