@@ -51,3 +51,58 @@ def test_laplace_adjust_on_exact_model_grows_the_step() -> None:
     assert mc.actual_impr == pytest.approx(-1.0)
     p = adj.predicted_impr
     assert mc.factor == pytest.approx(p / (2 * (p + 1))) and mc.step_mult < 1.0
+
+
+def test_laplace_adjust_with_two_different_fits_uses_each_where_it_belongs() -> None:
+    """prev / predicted come from the previous fit, actual from the new fit (cbfinn's order):
+    checked against expected_cost computed by hand on two deliberately different systems."""
+    from gps_sumo.gps.dynamics import LinearGaussianDynamics
+    from gps_sumo.gps.traj_opt import expected_cost
+
+    rng = np.random.default_rng(1)
+    old = random_system(3, 2, 10, rng, x0_scale=2.0)
+    weaker = LinearGaussianDynamics(  # the new fit says the controls work half as well
+        Fm=np.concatenate([old.Fm[:, :, :3], 0.5 * old.Fm[:, :, 3:]], axis=2),
+        fv=old.fv, dyn_covar=old.dyn_covar, x0mu=old.x0mu, x0sigma=old.x0sigma)
+    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    prev = pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)
+    cq_old = quadratize_cost(sample(old, prev, 3, rng, cost), cost)
+    new = optimize_eta(old, cq_old, prev, 2.0, 1.0).policy
+    cq_new = quadratize_cost(sample(weaker, new, 3, rng, cost), cost)
+    adj = laplace_step_adjust(1.0, prev, new, old, cq_old, weaker, cq_new)
+    j_prev = expected_cost(prev, old, cq_old)
+    assert adj.prev_cost == pytest.approx(j_prev)
+    assert adj.predicted_impr == pytest.approx(j_prev - expected_cost(new, old, cq_old))
+    assert adj.actual_impr == pytest.approx(j_prev - expected_cost(new, weaker, cq_new))
+    assert adj.actual_impr != pytest.approx(adj.predicted_impr)
+
+
+def test_gps_passes_the_previous_and_the_new_fit_to_the_step_adjustment(monkeypatch) -> None:
+    from gps_sumo.gps import algorithm
+    from gps_sumo.gps.algorithm import GPS, GPSConfig
+
+    calls: list[dict] = []
+    real = algorithm.laplace_step_adjust
+
+    def spy(step_mult, prev_policy, new_policy, prev_dyn, prev_cost, new_dyn, new_cost,
+            **kwargs):
+        calls.append(dict(prev_policy=prev_policy, new_policy=new_policy, prev_dyn=prev_dyn,
+                          new_dyn=new_dyn))
+        return real(step_mult, prev_policy, new_policy, prev_dyn, prev_cost, new_dyn, new_cost,
+                    **kwargs)
+
+    monkeypatch.setattr(algorithm, "laplace_step_adjust", spy)
+    rng = np.random.default_rng(2)
+    true = random_system(3, 2, 10, rng)
+    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    gps = GPS(GPSConfig(use_prior=False), 1, [pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)], cost)
+    first_policy = gps.policies[0]
+    gps.iteration([sample(true, first_policy, 4, rng, cost)])
+    fit_1, second_policy = gps.states[0].dynamics, gps.policies[0]
+    assert calls == []  # nothing to compare against on the first iteration
+    gps.iteration([sample(true, second_policy, 4, rng, cost)])
+    fit_2 = gps.states[0].dynamics
+    assert len(calls) == 1
+    call = calls[0]
+    assert call["prev_policy"] is first_policy and call["new_policy"] is second_policy
+    assert call["prev_dyn"] is fit_1 and call["new_dyn"] is fit_2
