@@ -4,9 +4,10 @@ cem:
   init_std: 0.1
   keep_elite: true
   min_std: 0.02
+  paired_starts: true
   population: 4
   smoothing: 0.8
-  time_varying: true
+  time_varying: false
 env: {}
 eval:
   episodes: 2
