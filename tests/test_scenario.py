@@ -22,6 +22,7 @@ from gps_sumo.scenario import (
     scenario_reference,
     validate_scenario,
 )
+from gps_sumo.sim.cosim import ScenarioGeometry
 
 BUILTINS = ("straight", "junction", "roundabout")
 
@@ -87,6 +88,21 @@ def test_reference_is_continuous_and_fits_horizon(name: str) -> None:
     dt = spec.sim.step_length * spec.sim.horizon
     far = spec.ego.start_pos + spec.ego.randomize.pos[1] + dt * spec.ego.randomize.speed[1]
     assert far < ref.length - 20.0
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_lane_starts_match_lane_geometry(name: str) -> None:
+    """Each lane starts where the previous ones end along the path the co-simulation uses."""
+    spec = load_scenario(name)
+    ref = scenario_reference(spec)
+    geo = ScenarioGeometry.from_spec(spec)
+    assert geo.lane_ids == ref.lane_ids and geo.lane_start_s == ref.lane_start_s
+    assert geo.path.length == pytest.approx(ref.length, abs=1e-6)
+    net = load_net(ref.net_path)
+    for lane_id, s0 in zip(ref.lane_ids, ref.lane_start_s, strict=True):
+        start = np.asarray(net.getLane(lane_id).getShape()[0])
+        proj = geo.path.project(start, s0)
+        assert proj.s == pytest.approx(s0, abs=0.05) and abs(proj.d) < 0.05, lane_id
 
 
 def test_straight_has_two_lanes_per_direction() -> None:

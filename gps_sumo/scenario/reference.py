@@ -90,14 +90,24 @@ def path_length(polyline: np.ndarray) -> float:
     return float(np.linalg.norm(np.diff(polyline, axis=0), axis=1).sum())
 
 
+def lane_start_offsets(net: Any, lane_ids: Sequence[str]) -> list[float]:
+    """Arc length (m) at which each lane of ``lane_ids`` starts: the summed shape lengths of the
+    lanes before it."""
+    lengths = [path_length(np.asarray(net.getLane(lid).getShape(), float)[:, :2])
+               for lid in lane_ids]
+    return [0.0, *itertools.accumulate(lengths[:-1])]
+
+
 @dataclass(frozen=True, eq=False)
 class EgoReference:
-    """The ego's reference: lane ids (junction lanes included), centreline and lane widths."""
+    """The ego's reference: lane ids (junction lanes included), centreline ``polyline (M, 2)``,
+    lane widths and where each lane starts along it (``lane_start_s``, m)."""
 
     net_path: Path
     lane_ids: tuple[str, ...]
     polyline: np.ndarray
     widths: tuple[float, ...]
+    lane_start_s: tuple[float, ...]
 
     @property
     def length(self) -> float:
@@ -116,4 +126,5 @@ def build_reference(
         lane_ids=tuple(lanes),
         polyline=reference_polyline(net, lanes),
         widths=tuple(lane_widths(net, lanes)),
+        lane_start_s=tuple(lane_start_offsets(net, lanes)),
     )

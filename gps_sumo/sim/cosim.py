@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from gps_sumo.scenario.build import build_net
-from gps_sumo.scenario.reference import load_net, reference_lanes
+from gps_sumo.scenario.build import scenario_reference
+from gps_sumo.scenario.reference import load_net
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.geometry import ReferencePath
@@ -118,23 +118,21 @@ class ScenarioGeometry:
 
     @classmethod
     def from_spec(cls, spec: ScenarioSpec) -> ScenarioGeometry:
-        """Build (or reuse) the net and extract the ego's reference path."""
-        net_file = build_net(spec)
-        net = load_net(net_file)
-        lane_ids = reference_lanes(net, list(spec.ego.route), spec.ego.lane)
-        parts, starts, edges, internal = [], [], [], []
-        s = 0.0
-        for lane_id in lane_ids:
-            lane = net.getLane(lane_id)
-            right, left = _lane_margins(lane)
-            shape = np.asarray(lane.getShape(), dtype=float)
-            parts.append((shape, right, left))
-            starts.append(s)
-            s += float(np.sum(np.hypot(*np.diff(shape, axis=0).T)))
-            edges.append(lane.getEdge().getID())
-            internal.append(lane.getEdge().getFunction() == "internal")
-        path = ReferencePath.from_segments(parts)
-        return cls(net_file, tuple(lane_ids), tuple(starts), tuple(edges), tuple(internal), path)
+        """Build (or reuse) the net and turn the ego's :class:`EgoReference` into a
+        :class:`ReferencePath` with road margins."""
+        ref = scenario_reference(spec)
+        net = load_net(ref.net_path)
+        lanes = [net.getLane(lane_id) for lane_id in ref.lane_ids]
+        path = ReferencePath.from_segments(
+            [(np.asarray(lane.getShape(), dtype=float), *_lane_margins(lane)) for lane in lanes])
+        return cls(
+            net_file=ref.net_path,
+            lane_ids=ref.lane_ids,
+            lane_start_s=ref.lane_start_s,
+            lane_edges=tuple(lane.getEdge().getID() for lane in lanes),
+            lane_internal=tuple(lane.getEdge().getFunction() == "internal" for lane in lanes),
+            path=path,
+        )
 
     def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:
         """For arc length ``s``: ``(remaining route edges, lane index, position on that edge)``;
