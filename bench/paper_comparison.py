@@ -56,7 +56,13 @@ from common import (
 
 from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
-from gps_sumo.experiment.stats import bootstrap_ci, final_cost, iqm, steps_to_threshold
+from gps_sumo.experiment.stats import (
+    bootstrap_ci,
+    final_cost,
+    iqm,
+    steps_to_stay_below,
+    steps_to_threshold,
+)
 
 ALGOS = ("gps", "cem", "sac")
 SCENARIOS = ("straight", "junction", "roundabout")
@@ -206,8 +212,9 @@ def threshold_for(runs_by_algo: dict[str, dict[int, dict[str, Any]]]) -> dict[st
     initial = float(np.median([r["initial"] for rs in runs_by_algo.values()
                                for r in rs.values()]))
     tol = max(REL_TOL * abs(best), SCALE_TOL * abs(initial - best))
-    best_success = float(np.nanmean([r["final_success"]
-                                     for r in runs_by_algo[best_algo].values()]))
+    successes = [r["final_success"] for r in runs_by_algo[best_algo].values()
+                 if np.isfinite(r["final_success"])]
+    best_success = float(np.mean(successes)) if successes else math.nan
     return {"best": best, "best_algo": best_algo, "initial": initial, "tolerance": tol,
             "threshold": best + tol, "best_success": best_success}
 
@@ -241,8 +248,11 @@ def summarise(stored: dict[tuple[str, str], dict[int, dict[str, Any]]],
             finals = np.array([r["final"] for r in rs])
             lo, hi = bootstrap_ci(finals, iqm, n_boot=2000, rng=np.random.default_rng(0))
             hits = [steps_to_threshold(r["steps"], r["cost"], thr["threshold"]) for r in rs]
-            unreached_max = max((r["last_steps"] for r, h in zip(rs, hits, strict=True)
-                                 if np.isnan(h)), default=math.nan)
+            stays = [steps_to_stay_below(r["steps"], r["cost"], thr["threshold"]) for r in rs]
+
+            def unreached_max(steps: list[float], rs: list[dict[str, Any]] = rs) -> float:
+                return max((r["last_steps"] for r, h in zip(rs, steps, strict=True)
+                            if np.isnan(h)), default=math.nan)
 
             def mean_of(key: str, rs: list[dict[str, Any]] = rs) -> float | None:
                 vals = [r[key] for r in rs if r[key] is not None and np.isfinite(r[key])]
@@ -255,7 +265,9 @@ def summarise(stored: dict[tuple[str, str], dict[int, dict[str, Any]]],
                 "final_iqm": float(iqm(finals)), "final_ci": [float(lo[0]), float(hi[0])],
                 "final_per_seed": [float(x) for x in finals],
                 "steps_to_threshold": hits, "reached": int(np.sum(~np.isnan(hits))),
-                "steps_median": _median_steps(hits), "unreached_max_steps": unreached_max,
+                "steps_median": _median_steps(hits), "unreached_max_steps": unreached_max(hits),
+                "steps_to_stay_below": stays, "stayed": int(np.sum(~np.isnan(stays))),
+                "stay_median": _median_steps(stays), "unstayed_max_steps": unreached_max(stays),
                 "success": mean_of("success"), "collision": mean_of("collision"),
                 "eval_success": mean_of("eval_success"),
                 "eval_collision": mean_of("eval_collision"),
@@ -268,23 +280,25 @@ def summarise(stored: dict[tuple[str, str], dict[int, dict[str, Any]]],
     return summary
 
 
-def ratio_text(cell: dict[str, Any], gps: dict[str, Any]) -> str:
-    """Sample-efficiency ratio (median steps to threshold) of an algorithm over GPS."""
+def ratio_text(cell: dict[str, Any], gps: dict[str, Any], sustained: bool = False) -> str:
+    """Sample-efficiency ratio of an algorithm over GPS: median steps to first reach the
+    threshold, or (``sustained``) to stay below it until the end of the run."""
     if not cell.get("n"):
         return "not run yet"
     if not gps.get("n"):
         return "GPS not run yet"
-    g = gps["steps_median"]
+    median, unreached = (("stay_median", "unstayed_max_steps") if sustained
+                         else ("steps_median", "unreached_max_steps"))
+    g = gps[median]
     if not np.isfinite(g):
-        return "GPS did not reach the threshold"
+        return "GPS's median seed does not get there"
     if g <= 0:
         return "n/a (GPS at threshold at 0 steps)"
-    s = cell["steps_median"]
+    s = cell[median]
     if np.isfinite(s):
         return f"{s / g:.1f}× ({fmt(s)} / {fmt(g)} steps)"
-    bound = cell["unreached_max_steps"]
-    return (f"median seed not at threshold within {fmt(bound)} steps "
-            f"(ratio > {bound / g:.1f}× if it ever gets there)")
+    bound = cell[unreached]
+    return f"> {bound / g:.1f}× (median seed not there within {fmt(bound)} steps)"
 
 
 # ------------------------------------------------------------------------------------- report
@@ -349,11 +363,13 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
         "evaluation (before learning) over all runs of the task. The second term guards "
         "against near-zero best costs (a 10% band around ≈ 0 would be unreachable noise). The "
         "threshold moves when runs are added (e.g. when SAC arrives).",
-        "- **steps to threshold**: env steps of the first evaluation with cost ≤ threshold; "
-        "the median over seeds counts a seed that never got there as ∞ (\"k/n\" = seeds that "
-        "reached it).",
-        "- **sample-efficiency ratio** X/GPS: median steps to threshold of X over GPS's; when X's "
-        "median seed never reached it, a lower bound from its budget.",
+        "- **steps to threshold**, two readings: *first* = env steps of the first evaluation "
+        "with cost ≤ threshold; *stays* = env steps of the first evaluation from which every "
+        "later one is ≤ threshold to the end of the run (one lucky evaluation of a noisy "
+        "learner does not count). The median over seeds counts a seed that never got there as "
+        "∞ (\"k/n\" = seeds that got there).",
+        "- **sample-efficiency ratio** X/GPS: median steps to threshold of X over GPS's, for "
+        "both readings; when X's median seed never got there, a lower bound from its budget.",
         "- **success / collision**: share of evaluation episodes that ended without leaving the "
         "road or colliding / with a collision — at the last evaluation of training (the "
         "training evaluation starts), and from `gps-sumo eval RUN --episodes 5` (held-out "
@@ -375,7 +391,8 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
            markdown_table(["task", *[a.upper() for a in plan.algos]], status_rows), ""]
 
     headers = ["algo", "seeds", "initial cost", "final cost IQM [95% CI]",
-               "steps to threshold, median (reached)", "success / collision (last training eval)",
+               "steps to threshold, median: first (k/n) / stays (k/n)",
+               "success / collision (last training eval)",
                "held-out eval.json: cost / success / collision", "train wall s/run",
                "process wall s/run"]
     ratio_rows = []
@@ -406,7 +423,8 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
                 algo.upper(), f"{c['n']}/{c['planned']}", fmt(c["initial"]),
                 f"{fmt(c['final_iqm'])} [{fmt(ci[0])}, {fmt(ci[1])}]"
                 + (" (worse than its initial policy)" if c["final_iqm"] > c["initial"] else ""),
-                f"{fmt(c['steps_median'])} ({c['reached']}/{c['n']})",
+                f"{fmt(c['steps_median'])} ({c['reached']}/{c['n']}) / "
+                f"{fmt(c['stay_median'])} ({c['stayed']}/{c['n']})",
                 f"{_pct(c['success'])} / {_pct(c['collision'])}", ev,
                 fmt(c["train_wall_s"]), fmt(c["process_wall_s"]),
             ])
@@ -414,13 +432,15 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
         gps = v["algos"].get("gps", {"n": 0})
         for algo in ("cem", "sac"):
             if algo in plan.algos:
-                ratio_rows.append([task, f"{algo.upper()}/GPS",
-                                   ratio_text(v["algos"].get(algo, {"n": 0}), gps),
-                                   PAPER_RATIO[algo]])
+                cell = v["algos"].get(algo, {"n": 0})
+                ratio_rows.append([task, f"{algo.upper()}/GPS", ratio_text(cell, gps),
+                                   ratio_text(cell, gps, sustained=True), PAPER_RATIO[algo]])
     if ratio_rows:
         md += ["## Sample efficiency against GPS", "",
-               "Median env steps to the task's common threshold, algorithm over GPS.", "",
-               markdown_table(["task", "ratio", "measured", "paper"], ratio_rows), ""]
+               "Median env steps to the task's common threshold, algorithm over GPS: to first "
+               "reach it, and to stay below it to the end of the run.", "",
+               markdown_table(["task", "ratio", "measured: first reached",
+                               "measured: stays below", "paper"], ratio_rows), ""]
     md += ["## Learning curves", ""]
     if not figs:
         md += ["No runs stored yet.", ""]
@@ -442,13 +462,14 @@ def print_summary(summary: dict[str, Any], plan: Plan) -> None:
         for algo in plan.algos:
             c = v["algos"].get(algo, {"n": 0, "planned": 0})
             if not c["n"]:
-                rows.append([task, algo, f"0/{c['planned']}", "not run yet", "", "", ""])
+                rows.append([task, algo, f"0/{c['planned']}", "not run yet", "", "", "", ""])
                 continue
             rows.append([task, algo, f"{c['n']}/{c['planned']}", fmt(c["final_iqm"]),
                          f"{fmt(c['steps_median'])} ({c['reached']}/{c['n']})",
+                         f"{fmt(c['stay_median'])} ({c['stayed']}/{c['n']})",
                          _pct(c["success"]), fmt(c["train_wall_s"])])
-    print(text_table(["task", "algo", "seeds", "final IQM", "steps to thr (reached)",
-                      "success", "train s"], rows))
+    print(text_table(["task", "algo", "seeds", "final IQM", "first at thr (k/n)",
+                      "stays below (k/n)", "success", "train s"], rows))
 
 
 # --------------------------------------------------------------------------------------- main

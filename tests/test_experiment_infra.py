@@ -29,6 +29,7 @@ from gps_sumo.experiment.stats import (
     iqm,
     nanmean,
     steps_to_converge,
+    steps_to_stay_below,
     steps_to_threshold,
 )
 
@@ -235,6 +236,18 @@ def test_steps_to_threshold() -> None:
     s = np.array([10.0, 20.0, 30.0, 40.0])
     assert steps_to_threshold(s, np.array([5.0, np.nan, 2.0, 1.0]), 2.0) == 30.0
     assert np.isnan(steps_to_threshold(s, np.array([5.0, 4.0, 3.0, 3.0]), 1.0))
+
+
+def test_steps_to_stay_below() -> None:
+    s = np.array([10.0, 20.0, 30.0, 40.0, 50.0])
+    # a dip at 20 that does not last: first reached at 20, stays below from 40
+    dip = np.array([5.0, 1.0, 3.0, 2.0, 1.5])
+    assert steps_to_threshold(s, dip, 2.0) == 20.0
+    assert steps_to_stay_below(s, dip, 2.0) == 40.0
+    assert steps_to_stay_below(s, np.array([1.0, 1.0, 1.0, 1.0, 1.0]), 2.0) == 10.0
+    assert steps_to_stay_below(s, np.array([1.0, np.nan, 1.0, 1.0, 1.0]), 2.0) == 30.0
+    assert np.isnan(steps_to_stay_below(s, np.array([1.0, 1.0, 1.0, 1.0, 2.5]), 2.0))
+    assert np.isnan(steps_to_stay_below(s[:0], s[:0], 2.0))
 
 
 def test_steps_to_converge_exponential_decay() -> None:

@@ -23,6 +23,7 @@ __all__ = [
     "nanmean",
     "resolve_stat",
     "steps_to_converge",
+    "steps_to_stay_below",
     "steps_to_threshold",
 ]
 
@@ -150,6 +151,19 @@ def steps_to_threshold(env_steps: np.ndarray, cost: np.ndarray, threshold: float
     c = np.asarray(cost, dtype=float).reshape(-1)
     hit = np.flatnonzero(c <= threshold)
     return float(s[hit[0]]) if hit.size else float("nan")
+
+
+def steps_to_stay_below(env_steps: np.ndarray, cost: np.ndarray, threshold: float) -> float:
+    """First ``env_steps`` from which every later ``cost <= threshold`` (to the run's end); NaN
+    if the last evaluation is above it. A NaN cost counts as above. Unlike
+    :func:`steps_to_threshold` one lucky evaluation of a noisy learner does not count."""
+    s = np.asarray(env_steps, dtype=float).reshape(-1)
+    c = np.asarray(cost, dtype=float).reshape(-1)
+    below = c <= threshold  # NaN -> False
+    if not below.size or not below[-1]:
+        return float("nan")
+    above = np.flatnonzero(~below)
+    return float(s[0 if above.size == 0 else above[-1] + 1])
 
 
 def final_cost(cost: np.ndarray, n_final: int = 3) -> float:
