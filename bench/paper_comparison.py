@@ -16,7 +16,7 @@ Usage::
 
     .venv/bin/python bench/paper_comparison.py [--algos gps,cem,sac] [--obstacle both]
         [--scenarios straight,junction,roundabout] [--seeds-gps 0-4] [--seeds-cem 0-4]
-        [--seeds-sac 0-2] [--steps-gps 1500] [--steps-cem 3000] [--steps-sac 100000]
+        [--seeds-sac 0-2] [--steps-gps 3000] [--steps-cem 6000] [--steps-sac 100000]
         [--jobs 2] [--only-report] [--smoke --results-dir TMP]
         [--backend ray [--ray-address auto]]   # on a Ray cluster: docs/ray.md
 """
@@ -66,7 +66,7 @@ from gps_sumo.experiment.stats import (
 
 ALGOS = ("gps", "cem", "sac")
 SCENARIOS = ("straight", "junction", "roundabout")
-DEFAULT_STEPS = {"gps": 1500, "cem": 3000, "sac": 100_000}
+DEFAULT_STEPS = {"gps": 3000, "cem": 6000, "sac": 100_000}
 DEFAULT_SEEDS = {"gps": "0-4", "cem": "0-4", "sac": "0-2"}
 SMOKE_STEPS = {"gps": 100, "cem": 100, "sac": 300}
 SMOKE_SETS = {"sac": ("sac.learning_starts=100", "sac.eval_every=100", "sac.batch_size=32",

@@ -55,4 +55,4 @@ sac:
   train_freq: 1
 scenario: junction
 seed: 0
-steps: 3000
+steps: 6000

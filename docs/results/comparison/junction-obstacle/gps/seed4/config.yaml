@@ -55,4 +55,4 @@ sac:
   train_freq: 1
 scenario: junction
 seed: 4
-steps: 1500
+steps: 3000

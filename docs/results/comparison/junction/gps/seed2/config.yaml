@@ -55,4 +55,4 @@ sac:
   train_freq: 1
 scenario: junction
 seed: 2
-steps: 1500
+steps: 3000

@@ -55,4 +55,4 @@ sac:
   train_freq: 1
 scenario: junction
 seed: 3
-steps: 1500
+steps: 3000

@@ -55,4 +55,4 @@ sac:
   train_freq: 1
 scenario: roundabout
 seed: 3
-steps: 3000
+steps: 6000

@@ -55,4 +55,4 @@ sac:
   train_freq: 1
 scenario: straight
 seed: 1
-steps: 1500
+steps: 3000
