@@ -159,11 +159,16 @@ def steps_to_stay_below(env_steps: np.ndarray, cost: np.ndarray, threshold: floa
     :func:`steps_to_threshold` one lucky evaluation of a noisy learner does not count."""
     s = np.asarray(env_steps, dtype=float).reshape(-1)
     c = np.asarray(cost, dtype=float).reshape(-1)
-    below = c <= threshold  # NaN -> False
-    if not below.size or not below[-1]:
+    return _start_of_final_run(s, c <= threshold)  # NaN -> False
+
+
+def _start_of_final_run(env_steps: np.ndarray, inside: np.ndarray) -> float:
+    """``env_steps (n,)`` of the first of the trailing run of True in ``inside (n,)``; NaN if
+    ``inside`` is empty or ends False."""
+    if not inside.size or not inside[-1]:
         return float("nan")
-    above = np.flatnonzero(~below)
-    return float(s[0 if above.size == 0 else above[-1] + 1])
+    outside = np.flatnonzero(~inside)
+    return float(env_steps[0 if outside.size == 0 else outside[-1] + 1])
 
 
 def final_cost(cost: np.ndarray, n_final: int = 3) -> float:
@@ -193,9 +198,4 @@ def steps_to_converge(
     if np.isnan(final):
         return float("nan")
     band = max(rel * abs(final), atol)
-    inside = np.abs(c - final) <= band  # NaN -> False
-    if not inside[-1]:
-        return float("nan")
-    outside = np.flatnonzero(~inside)
-    first = 0 if outside.size == 0 else outside[-1] + 1
-    return float(s[first])
+    return _start_of_final_run(s, np.abs(c - final) <= band)  # NaN -> False
