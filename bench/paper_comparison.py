@@ -319,7 +319,9 @@ def write_figures(results_dir: Path, fig_dir: Path, stored: dict) -> list[tuple[
             continue
         png = fig_dir / f"comparison_{name}.png"
         yscale = "log" if positive[obstacle] else "symlog"  # costs span ~0.3 .. ~1000
-        plot_learning_curves(discover_runs(dests[obstacle]), png, stat="iqm", yscale=yscale)
+        order = [task_label(scenario, obstacle) for scenario in SCENARIOS]
+        plot_learning_curves(discover_runs(dests[obstacle]), png, stat="iqm", yscale=yscale,
+                             panel_order=order)
         figs.append((name, png))
     return figs
 

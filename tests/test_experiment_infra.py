@@ -315,6 +315,12 @@ def test_plot_learning_curves_png_and_csv(tmp_path: Path) -> None:
     out2 = plot_learning_curves(runs, tmp_path / "iqm.png", stat="iqm", n_boot=100)
     with out2.open() as f:
         assert [float(r["stat"]) for r in csv.DictReader(f)][:1] == [11.0]
+    # Panels (and CSV rows) follow panel_order; names without runs are skipped.
+    out3 = plot_learning_curves(runs, tmp_path / "ordered.png", n_boot=10,
+                                panel_order=["nowhere", "merge-obstacle"])
+    with out3.open() as f:
+        names = [r["scenario"] for r in csv.DictReader(f)]
+    assert names == ["merge-obstacle"] * 3 + ["merge"] * 4
 
 
 def test_discover_runs_errors(tmp_path: Path) -> None:

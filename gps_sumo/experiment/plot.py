@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import csv
 import warnings
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -140,6 +140,7 @@ def plot_learning_curves(
     cost_column: str = "cost_mean",
     max_grid: int = 300,
     references: Mapping[str, Mapping[str, float]] | None = None,
+    panel_order: Sequence[str] = (),
 ) -> Path:
     """Write ``out_png`` and ``<png stem>.csv`` beside it; returns the CSV path.
 
@@ -147,6 +148,7 @@ def plot_learning_curves(
     row per (panel, algo, grid point with >= 1 seed). The log x-axis cannot show env_steps = 0,
     so the initial policy's point is drawn at half the first positive step, at a tick labelled
     "0". ``references`` draws dashed horizontal lines, e.g. ``{"junction": {"oracle": 3.2}}``.
+    Panels follow ``panel_order`` (names in it without runs are skipped), then the rest sorted.
     """
     if not runs:
         raise GpsSumoError("no runs to plot")
@@ -155,7 +157,9 @@ def plot_learning_curves(
     runs = _dedupe_seeds(list(runs))
     rng = np.random.default_rng(seed)
 
-    panels = sorted({r.label for r in runs})
+    labels = {r.label for r in runs}
+    panels = [p for p in dict.fromkeys(panel_order) if p in labels]
+    panels += sorted(labels - set(panels))
     algos = sorted({r.algo for r in runs})
     colors = {a: f"C{i % 10}" for i, a in enumerate(algos)}
     rows: list[tuple[str, str, float, float, float, float, int]] = []
