@@ -89,16 +89,12 @@ def gauss_fit_joint_prior(
     else:
         mu = pts.mean(axis=0)
         diff = pts - mu
-        emp = _sym(diff.T @ diff / N)
-    if N == 0:
-        pass  # sigma is the prior's
-    elif prior is None:
-        sigma = emp
-    else:
-        d0 = mu - prior.mu0
-        sigma = (N * emp + prior.Phi + (N * prior.m) / (N + prior.m) * np.outer(d0, d0)) / (
-            N + prior.n0
-        )
+        sigma = _sym(diff.T @ diff / N)  # empirical
+        if prior is not None:
+            d0 = mu - prior.mu0
+            sigma = (N * sigma + prior.Phi + (N * prior.m) / (N + prior.m) * np.outer(d0, d0)) / (
+                N + prior.n0
+            )
     sigma = _sym(sigma)
     sigma[:dxu, :dxu] += reg * np.eye(dxu)
     s_in = sigma[:dxu, :dxu]
