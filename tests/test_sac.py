@@ -108,3 +108,22 @@ def test_sac_act_clips_raw_observations_like_the_env() -> None:
 def test_sac_settings_are_validated(key: str, value: object) -> None:
     with pytest.raises(ConfigError, match=key):
         resolve_config(None, {"algo": "sac", key: value})
+
+
+def test_resume_without_the_whole_checkpoint_changes_nothing(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A SAC run whose replay buffer is gone: one line naming it, exit 2, config.yaml as was."""
+    from gps_sumo.cli import main
+    from gps_sumo.experiment.run_folder import write_run_files
+
+    run = tmp_path / "run"
+    run.mkdir()
+    write_run_files(run, resolve_config(None, {"algo": "sac", "steps": 300}), ["test"])
+    (run / STATE_FILE).write_text('{"env_steps": 300}\n')
+    (run / MODEL_FILE).write_bytes(b"")
+    before = (run / "config.yaml").read_text()
+    assert main(["train", "--resume", str(run), "--steps", "600"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("gps-sumo: error:") and "\n" not in err
+    assert BUFFER_FILE in err and STATE_FILE not in err
+    assert (run / "config.yaml").read_text() == before

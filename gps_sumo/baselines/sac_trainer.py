@@ -235,11 +235,16 @@ def save_checkpoint(model: Any, run_dir: Path, state: dict[str, Any]) -> None:
     atomic_write_bytes(run_dir / STATE_FILE, (json.dumps(state, indent=2) + "\n").encode())
 
 
+def missing_checkpoint_files(run_dir: Path) -> list[str]:
+    """Names of the checkpoint files a resume needs that ``run_dir`` lacks (empty: all there)."""
+    return [f for f in (STATE_FILE, MODEL_FILE, BUFFER_FILE) if not (Path(run_dir) / f).is_file()]
+
+
 def load_checkpoint(run_dir: Path, vec_env: Any) -> tuple[Any, dict[str, Any]]:
     """``(model, state)``; GpsSumoError if the files are missing or do not belong together."""
     from stable_baselines3 import SAC
 
-    missing = [f for f in (STATE_FILE, MODEL_FILE, BUFFER_FILE) if not (run_dir / f).is_file()]
+    missing = missing_checkpoint_files(run_dir)
     if missing:
         raise GpsSumoError(f"{run_dir}: no SAC checkpoint to resume from (missing "
                            f"{', '.join(missing)})")

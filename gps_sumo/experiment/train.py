@@ -83,14 +83,16 @@ def resume_run(run_dir: Path, steps: int | None = None) -> Path:
     """Continue an interrupted run from its last checkpoint; ``steps`` raises the budget
     (``config.yaml`` is updated, and ``command.txt`` gains the resume command)."""
     config = load_run_config(run_dir)
+    # checked before anything is rewritten, so a failed resume leaves the run as it was
     if config["algo"] == "sac":
-        from gps_sumo.baselines.sac_trainer import STATE_FILE
+        from gps_sumo.baselines.sac_trainer import missing_checkpoint_files
 
-        needed = run_dir / STATE_FILE
+        missing = missing_checkpoint_files(run_dir)
     else:
-        needed = run_dir / CHECKPOINT_FILE
-    if not needed.is_file():
-        raise GpsSumoError(f"{run_dir}: no {needed.name} to resume from")
+        missing = [] if (run_dir / CHECKPOINT_FILE).is_file() else [CHECKPOINT_FILE]
+    if missing:
+        raise GpsSumoError(f"{run_dir}: no checkpoint to resume from (missing "
+                           f"{', '.join(missing)})")
     if steps is not None:
         if steps < int(config["steps"]):
             raise GpsSumoError(f"--steps {steps}: below the run's budget {config['steps']}; "
@@ -104,10 +106,9 @@ def resume_run(run_dir: Path, steps: int | None = None) -> Path:
         from gps_sumo.baselines.sac_trainer import train_sac
 
         return train_sac(config, run_dir, resume=True)
-    checkpoint = run_dir / CHECKPOINT_FILE
     env = make_env(config)
     trainer = make_trainer(env, config)
-    return _loop(env, trainer, config, run_dir, state=load_pickle(checkpoint))
+    return _loop(env, trainer, config, run_dir, state=load_pickle(run_dir / CHECKPOINT_FILE))
 
 
 def _metric_row(env_steps: int, summary: EvalSummary, wall: float, round_index: int,
