@@ -123,13 +123,11 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
         act = policy_act_for(payload, env)(condition)
         if fcd is None:
             act = _paced(act, env.specs[env.conditions[condition].scenario_index].sim.step_length)
-            try:
-                episode = run_episode(env, act, condition, seed)
-            except connection_lost_error() as exc:  # the window was closed
-                raise GpsSumoError(f"replay: sumo-gui went away before the episode ended "
-                                   f"({exc})") from None
-        else:
+        try:
             episode = run_episode(env, act, condition, seed)
+        except connection_lost_error() as exc:  # the sumo-gui window was closed (TraCI only)
+            raise GpsSumoError(f"replay: sumo-gui went away before the episode ended "
+                               f"({exc})") from None
     finally:
         env.close()  # SUMO finishes the FCD file on close
     if fcd is not None:
