@@ -101,8 +101,10 @@ def vtype_sizes(vtypes_file: Path) -> dict[str, tuple[float, float]]:
 def box_of(x: float, y: float, angle: float, length: float, width: float
            ) -> tuple[float, float, float, float, float]:
     """SUMO front-bumper pose -> ``(cx, cy, heading, length, width)``."""
-    h = math.radians(90.0 - angle)
-    return (x - 0.5 * length * math.cos(h), y - 0.5 * length * math.sin(h), h, length, width)
+    from gps_sumo.sim.vehicle import box_from_front_bumper
+
+    cx, cy, heading = box_from_front_bumper(x, y, angle, length)
+    return float(cx), float(cy), float(heading), length, width
 
 
 def outline(box: tuple[float, float, float, float, float]) -> list[tuple[float, float]]:

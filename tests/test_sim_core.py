@@ -9,6 +9,7 @@ from gps_sumo.sim.collision import box_corners, boxes_overlap, overlaps_any
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.vehicle import (
     VehicleParams,
+    box_from_front_bumper,
     front_bumper,
     navigation_deg_to_psi,
     psi_to_navigation_deg,
@@ -163,3 +164,15 @@ def test_overlaps_any_matches_pairwise_and_corner_geometry() -> None:
     assert np.allclose(np.mean(corners, axis=0), [0.0, 0.0])
     inside = (corners[0][0] * 0.95, corners[0][1] * 0.95, 1.0, 4.5, 1.8)
     assert boxes_overlap(ego, inside)
+
+
+def test_box_from_front_bumper_north_east_and_arrays() -> None:
+    # SUMO angle 0 = north: a 4 m car with its front bumper at (10, 20) is centred at (10, 18)
+    cx, cy, h = box_from_front_bumper(10.0, 20.0, 0.0, 4.0)
+    assert (float(cx), float(cy)) == pytest.approx((10.0, 18.0)) and h == pytest.approx(np.pi / 2)
+    # angle 90 = east, vectorised over several vehicles
+    cx, cy, h = box_from_front_bumper(np.array([0.0, 5.0]), np.array([0.0, 1.0]),
+                                      np.array([90.0, 90.0]), np.array([4.0, 6.0]))
+    np.testing.assert_allclose(cx, [-2.0, 2.0], atol=1e-12)
+    np.testing.assert_allclose(cy, [0.0, 1.0], atol=1e-12)
+    np.testing.assert_allclose(h, [0.0, 0.0], atol=1e-12)

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from gps_sumo.errors import SimulationError
+from gps_sumo.sim.vehicle import box_from_front_bumper
 
 _live_libsumo_owner: SumoSimulation | None = None
 # moveToXY considers the lanes within this radius of the point (SUMO's default: 100 m). The
@@ -319,9 +320,6 @@ def _boxes_from_rows(ids: tuple[str, ...], rows: list[tuple[Any, ...]]) -> Vehic
     if not rows:
         return VehicleBoxes((), np.zeros((0, 5)), np.zeros(0))
     arr = np.array([(p[0], p[1], a, length, w, s) for p, a, length, w, s in rows], dtype=float)
-    heading = np.radians(90.0 - arr[:, 2])
-    # SUMO positions are front-bumper centres: shift to the box centre.
-    cx = arr[:, 0] - 0.5 * arr[:, 3] * np.cos(heading)
-    cy = arr[:, 1] - 0.5 * arr[:, 3] * np.sin(heading)
+    cx, cy, heading = box_from_front_bumper(arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3])
     boxes = np.stack([cx, cy, heading, arr[:, 3], arr[:, 4]], axis=1)
     return VehicleBoxes(ids, boxes, arr[:, 5])

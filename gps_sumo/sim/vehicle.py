@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass(frozen=True)
@@ -93,6 +94,17 @@ def psi_to_navigation_deg(psi: float) -> float:
 def navigation_deg_to_psi(angle_deg: float) -> float:
     """SUMO's angle (deg, clockwise from north) to heading (rad, CCW from east) in (-pi, pi]."""
     return wrap_angle(np.radians(90.0 - angle_deg))
+
+
+def box_from_front_bumper(
+    x: ArrayLike, y: ArrayLike, angle_deg: ArrayLike, length: ArrayLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """SUMO's vehicle position (front-bumper centre) and angle (deg, clockwise from north) to the
+    box centre and heading (rad, CCW from east, not wrapped): ``(cx, cy, heading)``, each of the
+    inputs' broadcast shape (scalars give 0-d arrays)."""
+    heading = np.radians(90.0 - np.asarray(angle_deg, dtype=float))
+    half = 0.5 * np.asarray(length, dtype=float)
+    return x - half * np.cos(heading), y - half * np.sin(heading), heading
 
 
 def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
