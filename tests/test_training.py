@@ -108,6 +108,8 @@ def test_cem_runs_and_writes_the_metrics_contract(tmp_path: Path) -> None:
         (["train", "--set", "env.sim.not_a_key=1"], "sim.not_a_key"),
         (["train", "--steps", "0"], "steps: must be a positive integer"),
         (["train", "--set", "noequals"], "expected key=value"),
+        (["train", "--set", "gps.init_variance=0"], "gps.init_variance: must be > 0"),
+        (["train", "--set", "gps.global_hidden=[8,0]"], "gps.global_hidden: every width"),
         (["train", "--resume", "/nonexistent/run"], "/nonexistent/run"),
         (["eval", "/nonexistent/run"], "/nonexistent/run"),
     ],

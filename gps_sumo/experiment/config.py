@@ -228,11 +228,16 @@ def gps_config(config: Mapping[str, Any]) -> tuple[Any, GPSSettings]:
     own_values = {k: section.pop(k) for k in own}
     own_values["global_hidden"] = tuple(own_values["global_hidden"])
     settings = _typed("gps", GPSSettings, own_values)
-    if not (settings.init_variance > 0 and settings.global_epochs >= 1
-            and settings.global_buffer_iterations >= 1
-            and all(int(h) >= 1 for h in settings.global_hidden)):
-        raise ConfigError("gps: init_variance must be > 0; global_epochs, "
-                          "global_buffer_iterations and every global_hidden width >= 1")
+    checks = {
+        "init_variance": ("must be > 0", settings.init_variance > 0),
+        "global_epochs": ("must be >= 1", settings.global_epochs >= 1),
+        "global_buffer_iterations": ("must be >= 1", settings.global_buffer_iterations >= 1),
+        "global_hidden": ("every width must be >= 1",
+                          all(int(h) >= 1 for h in settings.global_hidden)),
+    }
+    for key, (rule, ok) in checks.items():
+        if not ok:
+            raise ConfigError(f"gps.{key}: {rule}, got {getattr(settings, key)!r}")
     section["seed"] = config["seed"]
     return _typed("gps", GPSConfig, section), settings
 
