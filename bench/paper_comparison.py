@@ -70,7 +70,7 @@ DEFAULT_STEPS = {"gps": 3000, "cem": 6000, "sac": 100_000}
 DEFAULT_SEEDS = {"gps": "0-4", "cem": "0-4", "sac": "0-2"}
 SMOKE_STEPS = {"gps": 100, "cem": 100, "sac": 300}
 SMOKE_SETS = {"sac": ("sac.learning_starts=100", "sac.eval_every=100", "sac.batch_size=32",
-                      "sac.buffer_size=1000", "sac.hidden=[32, 32]", "sac.checkpoint_every=300")}
+                      "sac.buffer_size=1000", "sac.hidden=[32, 32]")}
 PAPER_RATIO = {"cem": "≈ 2× (CEM takes roughly twice as much data, paper §V)",
                "sac": "≈ 100× (SAC > 100k steps vs GPS ≈ 1k, paper Fig. 5)"}
 REL_TOL = 0.10  # threshold: within 10% of the best final cost ...
@@ -81,7 +81,7 @@ FINAL_FRAC = 0.2  # final cost: evaluations in the last 20% of a run's env steps
 def sac_available() -> bool:
     """Whether the SAC trainer module exists (it is being written in parallel)."""
     try:
-        return importlib.util.find_spec("gps_sumo.baselines.sac_trainer") is not None
+        return importlib.util.find_spec("gps_sumo.learners.sac") is not None
     except ModuleNotFoundError:
         return False
 
@@ -540,7 +540,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.only_report:
         run_algos = algos
         if "sac" in algos and not sac_available():
-            log("SAC: gps_sumo.baselines.sac_trainer is not importable yet; skipping SAC jobs")
+            log("SAC: gps_sumo.learners.sac is not importable yet; skipping SAC jobs")
             run_algos = tuple(a for a in algos if a != "sac")
         run_plan = Plan(run_algos, plan.tasks, seeds, steps)
         jobs = make_jobs(run_plan, results_dir, runs_dir, sets, eval_episodes, args.timeout)

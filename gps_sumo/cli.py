@@ -15,8 +15,9 @@ from gps_sumo.errors import USER_ERROR_EXIT_CODE, GpsSumoError
 
 
 def _add_train(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("train", help="train GPS, CEM or SAC; prints the run folder last")
-    p.add_argument("--algo", choices=None, help="gps | cem | sac (default gps)")
+    p = sub.add_parser("train", help="train a learner; prints the run folder last")
+    p.add_argument("--algo", help="the learner: a name in gps_sumo.learners.TRAINERS "
+                   "(default: the config's algo)")
     p.add_argument("--scenario", help="straight | junction | roundabout | mixed | PATH")
     p.add_argument("--obstacle", action="store_true", default=None,
                    help="the front-vehicle variant")
@@ -25,7 +26,7 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, default=Path("runs"), help="root of run folders (runs/)")
     p.add_argument("--config", type=Path, help="YAML run configuration")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a config key, e.g. gps.kl_step=0.5 or env.sim.horizon=40")
+                   help="override a config key, e.g. pd.k_dy=0.4 or env.sim.horizon=40")
     p.add_argument("--resume", type=Path, metavar="RUN", help="continue an interrupted run")
     p.add_argument("--plot", action="store_true", help="write learning_curve.png into the run")
 
@@ -71,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _train(args: argparse.Namespace, argv: list[str]) -> int:
     from gps_sumo.experiment.config import load_config_file, parse_set, resolve_config
-    from gps_sumo.experiment.train import resume_run, start_run
+    from gps_sumo.experiment.loop import resume_run, start_run
 
     if args.resume is not None:
         ignored = [flag for flag in ("algo", "scenario", "obstacle", "seed", "config")
@@ -103,19 +104,18 @@ def _train(args: argparse.Namespace, argv: list[str]) -> int:
 
 def _oracle_reference(run_dir: Path) -> dict[str, dict[str, float]]:
     """``{panel: {"oracle (iLQR, exact model)": cost}}`` for a no-obstacle run, else ``{}``."""
-    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.config import load_run_config
     from gps_sumo.experiment.oracle import oracle_costs
-    from gps_sumo.experiment.run_folder import load_run_config
-    from gps_sumo.experiment.train import scenario_label
-    from gps_sumo.experiment.trainers import initial_policies
 
     config = load_run_config(run_dir)
-    if config["obstacle"]:
+    if config.obstacle:
         return {}
-    env = DrivingEnv(scenario=str(config["scenario"]), config=config["env"])
-    result = oracle_costs(env, config["eval"]["episodes"], config["eval"]["seed"],
-                          initial_policies(env, config))
-    return {scenario_label(config): {"oracle (iLQR, exact model)": result.cost_mean}}
+    env = config.make_env()
+    try:
+        result = oracle_costs(env, config.eval.episodes, config.eval.seed, config.pd)
+    finally:
+        env.close()
+    return {config.scenario_label: {"oracle (iLQR, exact model)": result.cost_mean}}
 
 
 def _eval(args: argparse.Namespace) -> int:
@@ -136,17 +136,18 @@ def _plot(args: argparse.Namespace) -> int:
 
 
 def _oracle(args: argparse.Namespace) -> int:
+    from gps_sumo.envs.controllers import PDGains
     from gps_sumo.envs.driving_env import DrivingEnv
-    from gps_sumo.experiment.config import parse_set, resolve_config
+    from gps_sumo.experiment.config import parse_set
     from gps_sumo.experiment.oracle import oracle_costs
-    from gps_sumo.experiment.trainers import initial_policies
 
     if args.episodes < 1:
         raise GpsSumoError(f"--episodes: must be >= 1, got {args.episodes}")
-    env_overrides = parse_set(args.sets)
-    env = DrivingEnv(scenario=args.scenario, config=env_overrides)
-    config = resolve_config(None, {"scenario": args.scenario})
-    result = oracle_costs(env, args.episodes, args.seed, initial_policies(env, config))
+    env = DrivingEnv(scenario=args.scenario, config=parse_set(args.sets))
+    try:
+        result = oracle_costs(env, args.episodes, args.seed, PDGains())
+    finally:
+        env.close()
     print(json.dumps({"scenario": args.scenario, **result.as_dict()}, indent=2))
     return 0
 

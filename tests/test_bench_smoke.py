@@ -24,7 +24,7 @@ pytestmark = [pytest.mark.sumo, pytest.mark.slow]
 
 def _sac_available() -> bool:
     try:
-        return importlib.util.find_spec("gps_sumo.baselines.sac_trainer") is not None
+        return importlib.util.find_spec("gps_sumo.learners.sac") is not None
     except ModuleNotFoundError:
         return False
 

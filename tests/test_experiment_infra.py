@@ -19,7 +19,7 @@ from gps_sumo.experiment.run_folder import (
     atomic_write_bytes,
     create_run_folder,
     load_pickle,
-    load_run_config,
+    read_run_config_file,
     write_run_files,
 )
 from gps_sumo.experiment.stats import (
@@ -67,7 +67,7 @@ def test_run_files_round_trip(tmp_path: Path) -> None:
     }
     argv = ["gps-sumo", "train", "--name", "a b"]
     write_run_files(run, cfg, argv)
-    loaded = load_run_config(run)
+    loaded = read_run_config_file(run)
     assert loaded["cem"] == {"population": 4, "std": 0.5}
     assert loaded["out"] == str(tmp_path) and loaded["dims"] == [3, 2]
     text = (run / "config.yaml").read_text()
@@ -77,15 +77,15 @@ def test_run_files_round_trip(tmp_path: Path) -> None:
 
 def test_load_run_config_errors(tmp_path: Path) -> None:
     with pytest.raises(GpsSumoError, match="does not exist"):
-        load_run_config(tmp_path / "nope")
+        read_run_config_file(tmp_path / "nope")
     with pytest.raises(GpsSumoError, match="not a run folder"):
-        load_run_config(tmp_path)
+        read_run_config_file(tmp_path)
     (tmp_path / "config.yaml").write_text("- a list\n")
     with pytest.raises(GpsSumoError, match="mapping"):
-        load_run_config(tmp_path)
+        read_run_config_file(tmp_path)
     (tmp_path / "config.yaml").write_text("a: [\n")
     with pytest.raises(GpsSumoError, match="invalid YAML"):
-        load_run_config(tmp_path)
+        read_run_config_file(tmp_path)
 
 
 def test_atomic_pickle_and_errors(tmp_path: Path) -> None:

@@ -12,29 +12,26 @@ import pickle
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import gymnasium as gym
 import numpy as np
 import pytest
 import yaml
 
-from gps_sumo.baselines.sac_trainer import (
-    BUFFER_FILE,
-    EXTRA_COLUMNS,
-    MODEL_FILE,
-    STATE_FILE,
-    actor_state,
-    make_policy,
-    sac_act_for,
-)
 from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
+from gps_sumo.experiment.loop import BASE_COLUMNS, CHECKPOINT_FILE
 from gps_sumo.experiment.metrics import read_metrics
-from gps_sumo.experiment.train import BASE_COLUMNS
+from gps_sumo.learners.sac import SACLearner, actor_state, make_policy
 
 FAST = ["--set", "sac.learning_starts=100", "--set", "sac.eval_every=150",
-        "--set", "sac.batch_size=64", "--set", "sac.buffer_size=5000",
-        "--set", "sac.checkpoint_every=200"]
+        "--set", "sac.batch_size=64", "--set", "sac.buffer_size=5000"]
+
+
+def _checkpoint_steps(run: Path) -> int:
+    with (run / CHECKPOINT_FILE).open("rb") as f:
+        return int(pickle.load(f)["env_steps"])
 
 
 def _cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
@@ -50,13 +47,12 @@ def test_sac_trains_writes_metrics_and_resumes(tmp_path: Path) -> None:
     out = _cli("train", "--algo", "sac", "--steps", "300", "--out", str(tmp_path), *FAST)
     run = Path(out.stdout.strip().splitlines()[-1])
     assert run.parent == tmp_path / "straight" / "sac" and run.name.startswith("seed0-")
-    for name in ("config.yaml", "command.txt", "metrics.csv", "policy.pkl", MODEL_FILE,
-                 BUFFER_FILE, STATE_FILE):
+    for name in ("config.yaml", "command.txt", "metrics.csv", "policy.pkl", CHECKPOINT_FILE):
         assert (run / name).is_file(), name
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["algo"] == "sac" and config["sac"]["batch_size"] == 64
     header = (run / "metrics.csv").read_text().splitlines()[0].split(",")
-    assert header == [*BASE_COLUMNS, *EXTRA_COLUMNS]
+    assert header == [*BASE_COLUMNS, *SACLearner.extra_columns]
     m = read_metrics(run / "metrics.csv")
     assert m["env_steps"].tolist() == [0, 150, 300]
     assert np.all(np.isfinite(m["cost_mean"])) and np.all(np.isfinite(m["cost_std"]))
@@ -65,11 +61,11 @@ def test_sac_trains_writes_metrics_and_resumes(tmp_path: Path) -> None:
     assert m["round"].tolist() == [0, 1, 2] and m["wall_s"][0] == 0 and m["wall_s"][2] > 0
     assert m["gradient_steps"].tolist() == [0, 50, 200]  # updates start after learning_starts
     assert math.isnan(m["actor_loss"][0]) and np.isfinite(m["actor_loss"][1:]).all()
-    assert json.loads((run / STATE_FILE).read_text())["env_steps"] == 300
+    assert _checkpoint_steps(run) == 300
     with (run / "policy.pkl").open("rb") as f:
         payload = pickle.load(f)
     assert payload["kind"] == "sac" and payload["env_steps"] == 300
-    assert payload["model_path"] == MODEL_FILE and payload["config"]["seed"] == 0
+    assert payload["algo"] == "sac" and payload["config"]["seed"] == 0
 
     # Extend the budget and resume: rows after the checkpoint continue, none are repeated.
     config["steps"] = 450
@@ -80,7 +76,7 @@ def test_sac_trains_writes_metrics_and_resumes(tmp_path: Path) -> None:
     assert np.array_equal(m2["cost_mean"][:3], m["cost_mean"])
     assert m2["gradient_steps"][-1] == 350  # the optimiser state went on from 200 updates
     assert np.all(np.diff(m2["episodes"]) >= 0) and np.all(np.diff(m2["wall_s"]) > 0)
-    assert json.loads((run / STATE_FILE).read_text())["env_steps"] == 450
+    assert _checkpoint_steps(run) == 450
 
     # The saved deterministic actor through `gps-sumo eval` (held-out starts).
     summary = json.loads(_cli("eval", str(run), "--episodes", "1").stdout)
@@ -94,7 +90,8 @@ def test_sac_act_clips_raw_observations_like_the_env() -> None:
     act_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
     policy = make_policy(obs_space, act_space, (8, 8))
     payload = {"kind": "sac", "hidden": [8, 8], "actor_state_dict": actor_state(policy)}
-    act = sac_act_for(payload, obs_space, act_space)(0)
+    env = SimpleNamespace(observation_space=obs_space, action_space=act_space)
+    act = SACLearner.act_for_payload(payload, env)(0)
     raw = np.array([35.0, 0.2, -3.0])  # outside the space: the env would clip it
     u = act(0, raw)
     assert u.shape == (2,) and np.all(np.abs(u) <= 1.0)
@@ -110,20 +107,19 @@ def test_sac_settings_are_validated(key: str, value: object) -> None:
         resolve_config(None, {"algo": "sac", key: value})
 
 
-def test_resume_without_the_whole_checkpoint_changes_nothing(
+def test_resume_without_a_checkpoint_changes_nothing(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """A SAC run whose replay buffer is gone: one line naming it, exit 2, config.yaml as was."""
+    """A run folder without its checkpoint: one line naming it, exit 2, config.yaml as was."""
     from gps_sumo.cli import main
     from gps_sumo.experiment.run_folder import write_run_files
 
     run = tmp_path / "run"
     run.mkdir()
-    write_run_files(run, resolve_config(None, {"algo": "sac", "steps": 300}), ["test"])
-    (run / STATE_FILE).write_text('{"env_steps": 300}\n')
-    (run / MODEL_FILE).write_bytes(b"")
+    config = resolve_config(None, {"algo": "sac", "steps": 300})
+    write_run_files(run, config.to_dict(), ["test"])
     before = (run / "config.yaml").read_text()
     assert main(["train", "--resume", str(run), "--steps", "600"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("gps-sumo: error:") and "\n" not in err
-    assert BUFFER_FILE in err and STATE_FILE not in err
+    assert CHECKPOINT_FILE in err
     assert (run / "config.yaml").read_text() == before

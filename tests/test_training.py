@@ -10,17 +10,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from gps_sumo.envs.controllers import initial_policies
 
 from gps_sumo.cli import main
 from gps_sumo.envs.driving_env import DrivingEnv
-from gps_sumo.experiment import trainers
-from gps_sumo.experiment.config import resolve_config
+from gps_sumo.experiment.config import RunConfig, resolve_config
+from gps_sumo.experiment.loop import resume_run, start_run
 from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.oracle import oracle_costs
-from gps_sumo.experiment.train import resume_run, start_run
+from gps_sumo.learners.base import RoundResult
+from gps_sumo.learners.gps import GPSLearner
 
 
-def _config(**overrides: object) -> dict:
+def _config(**overrides: object) -> RunConfig:
     return resolve_config(None, dict(overrides))
 
 
@@ -42,8 +44,7 @@ def test_gps_on_junction_beats_pd_init_and_approaches_the_oracle(tmp_path: Path)
     assert m["global_cost_mean"][-1] < 0.5 * initial
     env = DrivingEnv("junction")
     try:
-        oracle = oracle_costs(env, config["eval"]["episodes"], config["eval"]["seed"],
-                              trainers.initial_policies(env, config))
+        oracle = oracle_costs(env, config.eval.episodes, config.eval.seed, config.pd)
     finally:
         env.close()
     # Same evaluation starts: GPS after 700 steps is within 25% of the exact-model optimum.
@@ -64,17 +65,17 @@ def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
     for key in ("env_steps", "cost_mean", "kl", "eta", "global_cost_mean"):
         np.testing.assert_array_equal(a[key], b[key])
 
-    original = trainers.GPSTrainer.learn_round
+    original = GPSLearner.learn_round
 
-    def crash_in_round_two(self: trainers.GPSTrainer, round_index: int) -> trainers.RoundResult:
+    def crash_in_round_two(self: GPSLearner, round_index: int, *args: object) -> RoundResult:
         if round_index == 1:
             raise KeyboardInterrupt
-        return original(self, round_index)
+        return original(self, round_index, *args)
 
-    monkeypatch.setattr(trainers.GPSTrainer, "learn_round", crash_in_round_two)
+    monkeypatch.setattr(GPSLearner, "learn_round", crash_in_round_two)
     with pytest.raises(KeyboardInterrupt):
         start_run(config, tmp_path / "c", ["test"])
-    monkeypatch.setattr(trainers.GPSTrainer, "learn_round", original)
+    monkeypatch.setattr(GPSLearner, "learn_round", original)
     interrupted = next((tmp_path / "c").glob("*/gps/*"))
     assert len(_metrics(interrupted)["env_steps"]) == 2
     resume_run(interrupted)
@@ -84,7 +85,7 @@ def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
 
     # extending a finished run's budget continues exactly as a longer run would have
     resume_run(full, steps=900)
-    longer = start_run({**config, "steps": 900}, tmp_path / "d", ["test"])
+    longer = start_run(config.with_steps(900), tmp_path / "d", ["test"])
     e, f = _metrics(full), _metrics(longer)
     assert e["env_steps"][-1] >= 900
     for key in ("env_steps", "cost_mean", "kl", "eta"):
@@ -137,13 +138,13 @@ def test_console_script_reports_bad_config_file_without_traceback(tmp_path: Path
 def test_oracle_actions_replayed_in_the_env_cost_what_the_oracle_says() -> None:
     """The exact model is the env's ego: iLQR's open-loop actions, replayed from the same
     reset(seed) start in real SUMO, are charged the oracle's cost."""
+    from gps_sumo.envs.rollout import evaluation_starts, run_episode
     from gps_sumo.experiment.oracle import oracle_episode
-    from gps_sumo.experiment.rollout import evaluation_starts, run_episode
 
     env = DrivingEnv("junction")
     try:
         config = _config(scenario="junction")
-        init = trainers.initial_policies(env, config)
+        init = initial_policies(env, config.pd, config.settings().init_variance)
         for condition, seed in evaluation_starts(1, 2, 100_000):
             cost, W, U = oracle_episode(env, condition, seed, init[condition])
             episode = run_episode(env, lambda t, x, U=U: U[t], condition, seed)

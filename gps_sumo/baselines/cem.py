@@ -37,10 +37,13 @@ class CEMConfig:
 
     population: int = 4
     elite_frac: float = 0.5
-    init_std: float = 0.5
-    min_std: float = 0.05
+    # In the normalised search space of gps_sumo.learners.cem.CEMParameterisation a unit moves
+    # the action by ~1 (of [-1, 1]): start at 0.1, floor 0.02, and re-evaluate the best (4
+    # samples are few).
+    init_std: float = 0.1
+    min_std: float = 0.02
     smoothing: float = 0.8
-    keep_elite: bool = False
+    keep_elite: bool = True
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -140,11 +143,6 @@ class CEM:
     def std(self) -> np.ndarray:
         """Current per-parameter standard deviation ``(P,)`` (a copy), always >= ``min_std``."""
         return self._std.copy()
-
-    @property
-    def best_mean(self) -> np.ndarray:
-        """The parameters to deploy ``(P,)``: the current mean, CEM's point estimate (a copy)."""
-        return self._mean.copy()
 
     @property
     def best_params(self) -> np.ndarray | None:

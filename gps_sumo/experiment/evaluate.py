@@ -18,12 +18,13 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+from gps_sumo.envs.rollout import ActFn, evaluate, evaluation_starts
 from gps_sumo.errors import GpsSumoError
-from gps_sumo.experiment.rollout import ActFn, evaluate, evaluation_starts
-from gps_sumo.experiment.run_folder import POLICY_FILE, load_pickle, load_run_config
+from gps_sumo.experiment.config import RunConfig, load_run_config
+from gps_sumo.experiment.run_folder import POLICY_FILE, load_pickle
 
 
-def load_run_policy(run_dir: Path) -> tuple[dict[str, Any], dict[str, Any]]:
+def load_run_policy(run_dir: Path) -> tuple[RunConfig, dict[str, Any]]:
     """``(config, policy payload)`` of a run folder; GpsSumoError (one line) if it is not a run
     folder, has no policy yet, or the policy file is unreadable."""
     run_dir = Path(run_dir)
@@ -38,30 +39,13 @@ def load_run_policy(run_dir: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     return config, payload
 
 
-def policy_act_for(payload: Mapping[str, Any], env: Any) -> Callable[[int], ActFn]:
-    """``act_for(condition) -> act(t, x_raw) -> u`` of a policy payload on ``env``."""
-    kind = payload["kind"]
-    if kind == "linear_gaussian":
-        from gps_sumo.gps.policy import LinearGaussianPolicy
+def policy_act_for(config: RunConfig, payload: Mapping[str, Any], env: Any
+                   ) -> Callable[[int], ActFn]:
+    """``act_for(condition) -> act(t, x_raw) -> u`` of a run's policy payload on ``env`` (the
+    learner that wrote it reads it: ``TRAINERS[algo].act_for_payload``)."""
+    from gps_sumo.learners import TRAINERS
 
-        try:
-            policies = [LinearGaussianPolicy.from_arrays(a) for a in payload["policies"]]
-        except (KeyError, TypeError, ValueError) as exc:
-            raise GpsSumoError(f"policy file: bad linear-Gaussian policies ({exc})") from None
-        if len(policies) != env.num_conditions:
-            raise GpsSumoError(f"policy file: {len(policies)} policies for "
-                               f"{env.num_conditions} conditions")
-        for c, p in enumerate(policies):
-            if env.horizon(c) > p.T or p.dx != env.observation_space.shape[0]:
-                raise GpsSumoError(f"policy file: policy {c} (T={p.T}, dx={p.dx}) does not fit "
-                                   f"the env (horizon {env.horizon(c)}, "
-                                   f"dx={env.observation_space.shape[0]})")
-        return lambda condition: policies[condition].mean_action
-    if kind == "sac":
-        from gps_sumo.baselines.sac_trainer import sac_act_for
-
-        return sac_act_for(payload, env.observation_space, env.action_space)
-    raise GpsSumoError(f"policy file: unknown policy kind {kind!r} (linear_gaussian or sac)")
+    return TRAINERS[config.algo].act_for_payload(payload, env)
 
 
 def evaluate_run(run_dir: Path, episodes: int, seed: int) -> dict[str, Any]:
@@ -72,30 +56,27 @@ def evaluate_run(run_dir: Path, episodes: int, seed: int) -> dict[str, Any]:
     offroad_rate, per_condition_cost}`` (``episodes`` in total; ``env_steps`` of the saved
     policy when the file records it, else null).
     """
-    from gps_sumo.experiment.train import make_env
-
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise GpsSumoError(f"--episodes: must be a positive integer, got {episodes!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
     config, payload = load_run_policy(run_dir)
-    env = make_env(config)
+    env = config.make_env()
     try:
-        act_for = policy_act_for(payload, env)
+        act_for = policy_act_for(config, payload, env)
         starts = evaluation_starts(env.num_conditions, episodes, seed)
         summary, _ = evaluate(env, act_for, starts)
     finally:
         env.close()
-    train_seed = config.get("eval", {}).get("seed")
     env_steps = payload.get("env_steps")
     return {
         "run": str(run_dir),
-        "algo": config.get("algo"),
-        "scenario": str(config.get("scenario")),
-        "obstacle": bool(config.get("obstacle", False)),
+        "algo": config.algo,
+        "scenario": config.scenario,
+        "obstacle": config.obstacle,
         "env_steps": None if env_steps is None else int(env_steps),
         "eval_seed": seed,
-        "held_out": seed != train_seed,
+        "held_out": seed != config.eval.seed,
         "episodes_per_condition": episodes,
         **summary.as_dict(),
     }

@@ -14,10 +14,11 @@ from typing import Any
 import numpy as np
 from gymnasium.utils.seeding import np_random
 
+from gps_sumo.envs.controllers import PDGains, initial_policies
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.envs.exact_model import ExactEgoModel
+from gps_sumo.envs.rollout import evaluation_starts
 from gps_sumo.errors import ConfigError
-from gps_sumo.experiment.rollout import evaluation_starts
 from gps_sumo.gps.ilqr import ilqr
 from gps_sumo.gps.policy import LinearGaussianPolicy
 
@@ -77,11 +78,13 @@ def oracle_episode(env: DrivingEnv, condition: int, seed: int,
 
 
 def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
-                 init_policies: list[LinearGaussianPolicy] | None = None) -> OracleResult:
-    """Oracle cost on ``evaluation_starts(conditions, episodes, seed)``."""
+                 pd: PDGains | None = None) -> OracleResult:
+    """Oracle cost on ``evaluation_starts(conditions, episodes, seed)``; iLQR starts from the
+    open-loop actions of the PD controller with gains ``pd`` (None: from zero actions)."""
     if env.obstacle:
         raise ConfigError("oracle: defined for the no-obstacle tasks only (no traffic model)")
     starts = evaluation_starts(env.num_conditions, episodes, seed)
-    costs = [oracle_episode(env, c, s, init_policies[c] if init_policies else None)[0]
+    init = None if pd is None else initial_policies(env, pd, variance=1.0)  # means only
+    costs = [oracle_episode(env, c, s, None if init is None else init[c])[0]
              for c, s in starts]
     return OracleResult(tuple(costs), tuple(starts))

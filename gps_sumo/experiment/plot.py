@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.metrics import METRICS_FILE, read_metrics
-from gps_sumo.experiment.run_folder import CONFIG_FILE, load_run_config
+from gps_sumo.experiment.run_folder import CONFIG_FILE, read_run_config_file
 from gps_sumo.experiment.stats import bootstrap_ci, interpolate_curves, resolve_stat
 
 __all__ = ["CSV_COLUMNS", "RunInfo", "discover_runs", "plot_learning_curves"]
@@ -56,7 +56,7 @@ class RunInfo:
 
 
 def _run_info(run_dir: Path) -> RunInfo:
-    cfg = load_run_config(run_dir)
+    cfg = read_run_config_file(run_dir)
     where = run_dir / CONFIG_FILE
     for key in ("scenario", "algo", "seed"):
         if key not in cfg:

@@ -38,9 +38,9 @@ from pathlib import Path
 
 import numpy as np
 
+from gps_sumo.envs.rollout import ActFn, run_episode
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
-from gps_sumo.experiment.rollout import ActFn, run_episode
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.sumo import connection_lost_error
 
@@ -98,8 +98,6 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
     With ``fcd`` returns the written trace's path (and writes :func:`vtypes_path` beside it);
     otherwise (sumo-gui) a one-line summary of the episode.
     """
-    from gps_sumo.experiment.train import make_env
-
     config, payload = load_run_policy(run_dir)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
@@ -107,20 +105,20 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
         fcd = Path(fcd).resolve()
         if not fcd.parent.is_dir():
             raise GpsSumoError(f"--fcd {fcd}: folder {fcd.parent} does not exist")
-        env = make_env(config, sumo_args=fcd_args(fcd))
+        env = config.make_env(sumo_args=fcd_args(fcd))
     else:
         if not os.environ.get("DISPLAY"):
             raise GpsSumoError("replay: no display (DISPLAY is unset) for sumo-gui; run it as "
                                "'xvfb-run -a gps-sumo replay ...' or record a trace with "
                                "--fcd FILE")
-        env = make_env(config, render_mode="human",
+        env = config.make_env(render_mode="human",
                        sumo_args=["--start", "--quit-on-end", "--delay", "0"])
     try:
         if isinstance(condition, bool) or not isinstance(condition, int) or \
                 not 0 <= condition < env.num_conditions:
             raise GpsSumoError(f"--condition: must be in [0, {env.num_conditions}), "
                                f"got {condition!r}")
-        act = policy_act_for(payload, env)(condition)
+        act = policy_act_for(config, payload, env)(condition)
         if fcd is None:
             act = _paced(act, env.specs[env.conditions[condition].scenario_index].sim.step_length)
         try:

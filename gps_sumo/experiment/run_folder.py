@@ -36,7 +36,7 @@ __all__ = [
     "atomic_write_bytes",
     "create_run_folder",
     "load_pickle",
-    "load_run_config",
+    "read_run_config_file",
     "run_folder_name",
     "write_run_files",
 ]
@@ -113,8 +113,9 @@ def write_run_files(run_dir: Path, config: Mapping[str, Any], argv: list[str]) -
     atomic_write_bytes(run_dir / COMMAND_FILE, (shlex.join(argv) + "\n").encode("utf-8"))
 
 
-def load_run_config(run_dir: Path) -> dict[str, Any]:
-    """The ``config.yaml`` of a run folder as a dict; GpsSumoError if it is not a run folder."""
+def read_run_config_file(run_dir: Path) -> dict[str, Any]:
+    """The ``config.yaml`` of a run folder as a raw dict; GpsSumoError if it is not a run folder
+    (:func:`gps_sumo.experiment.config.load_run_config` validates it)."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise GpsSumoError(f"{run_dir}: run folder does not exist")

@@ -1,0 +1,192 @@
+"""GPS as a learner: sample N noisy trajectories per condition from the local linear-Gaussian
+controllers, fit the dynamics, optimise under the KL bound (:class:`gps_sumo.gps.algorithm.GPS`),
+and distil a global MLP from the local controllers (the paper's optional supervised step).
+
+Reset seeds derive from ``(seed, round, condition, sample)``, so a resumed run samples exactly
+what an uninterrupted one would have.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+
+from gps_sumo.envs.controllers import initial_policies
+from gps_sumo.envs.cost import DrivingCost
+from gps_sumo.envs.rollout import (
+    ActFn,
+    episode_seed,
+    evaluate,
+    evaluation_starts,
+    run_episode,
+    to_sample_batch,
+)
+from gps_sumo.gps.algorithm import GPS, GPSConfig
+from gps_sumo.gps.policy import LinearGaussianPolicy
+from gps_sumo.learners.base import (
+    Progress,
+    RoundResult,
+    linear_gaussian_act_for,
+    linear_gaussian_payload,
+)
+from gps_sumo.sections import check_range
+
+if TYPE_CHECKING:
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.config import RunConfig
+    from gps_sumo.nn.global_policy import GlobalPolicy
+
+
+@dataclass(frozen=True)
+class GPSSettings(GPSConfig):
+    """The ``gps`` section: :class:`GPSConfig` (the algorithm's hyper-parameters) plus what the
+    run adds. ``seed`` is the run's; the eta search keeps its defaults."""
+
+    HIDDEN: ClassVar[tuple[str, ...]] = ("seed", "eta_search")
+
+    init_variance: float = 0.1  # variance of the PD initialisation (normalised action units)
+    global_policy: bool = True  # distil a global MLP from the local controllers every iteration
+    global_epochs: int = 100
+    global_hidden: tuple[int, ...] = (64, 64)
+    global_buffer_iterations: int = 10  # iterations of visited states kept for re-labelling
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        check_range(np.isfinite(self.init_variance) and self.init_variance > 0,
+                    "gps.init_variance", "must be > 0", self.init_variance)
+        check_range(self.global_epochs >= 1, "gps.global_epochs", "must be >= 1",
+                    self.global_epochs)
+        check_range(self.global_buffer_iterations >= 1, "gps.global_buffer_iterations",
+                    "must be >= 1", self.global_buffer_iterations)
+        check_range(all(h >= 1 for h in self.global_hidden), "gps.global_hidden",
+                    "every width must be >= 1", self.global_hidden)
+
+
+class GPSLearner:
+    """GPS with one local controller per condition and a distilled global policy."""
+
+    Settings = GPSSettings
+    default_steps = 1500
+    extra_columns = ("sample_cost", "kl", "epsilon", "eta", "step_mult", "predicted_cost",
+                     "sample_s", "fit_s", "opt_s", "global_cost_mean", "global_fit_loss",
+                     "global_s")
+
+    def __init__(self, env: DrivingEnv, config: RunConfig) -> None:
+        self.env = env
+        self.seed = config.seed
+        self.settings: GPSSettings = replace(config.settings(), seed=config.seed)
+        self.costs = [DrivingCost(env.cost_params[env.conditions[c].scenario_index])
+                      for c in range(env.num_conditions)]
+        policies = initial_policies(env, config.pd, self.settings.init_variance)
+        self.gps = GPS(self.settings, env.num_conditions, policies, self.costs)
+        self.starts = evaluation_starts(env.num_conditions, config.eval.episodes,
+                                        config.eval.seed)
+        self.global_policy: GlobalPolicy | None = None
+        self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
+
+    def metrics_at_start(self) -> dict[str, float]:
+        return {}
+
+    def learn_round(self, round_index: int, max_steps: int, progress: Progress) -> RoundResult:
+        """One GPS iteration: N samples per condition (fixed-length episodes, so the last
+        round may overshoot ``max_steps``), the fits and the KL-bounded update."""
+        t0 = time.perf_counter()
+        batches, steps = [], 0
+        for c, policy in enumerate(self.gps.policies):
+            episodes = []
+            for j in range(self.settings.samples_per_condition):
+                rng = np.random.default_rng([self.seed, round_index, c, j, 1])
+                noise = policy.sample_noise(rng, 1)[0]
+
+                def act(t: int, x: np.ndarray, p: LinearGaussianPolicy = policy,
+                        n: np.ndarray = noise) -> np.ndarray:
+                    return p.act(t, x, n[t])
+
+                ep = run_episode(self.env, act, c, episode_seed(self.seed, round_index, c, j))
+                steps += ep.steps
+                progress(ep.steps)
+                episodes.append(ep)
+            batches.append(to_sample_batch(episodes, policy.T, self.costs[c]))
+        t1 = time.perf_counter()
+        logs = self.gps.iteration(batches).conditions
+        global_metrics = self._distil(batches) if self.settings.global_policy else {}
+        eval_seconds = global_metrics.pop("global_eval_s", 0.0)
+        return RoundResult(steps, eval_seconds=eval_seconds, metrics={
+            **global_metrics,
+            "sample_cost": float(np.mean([lg.mc_cost for lg in logs])),
+            "kl": float(np.mean([lg.kl for lg in logs])),
+            "epsilon": float(np.mean([lg.epsilon for lg in logs])),
+            "eta": float(np.mean([lg.eta for lg in logs])),
+            "step_mult": float(np.mean([lg.step_mult for lg in logs])),
+            "predicted_cost": float(np.mean([lg.predicted_cost for lg in logs])),
+            "sample_s": t1 - t0,
+            "fit_s": float(sum(lg.fit_seconds for lg in logs)),
+            "opt_s": float(sum(lg.opt_seconds for lg in logs)),
+        })
+
+    def _distil(self, batches: list[Any]) -> dict[str, float]:
+        """Fit the global MLP to the new local controllers on the buffered visited states and
+        evaluate it on the evaluation starts (those steps are not learning steps)."""
+        from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
+
+        t0 = time.perf_counter()
+        for c, batch in enumerate(batches):
+            self.visited.append((c, [batch.X[i, : batch.terminated_at[i]]
+                                     for i in range(batch.N)]))
+        keep = self.settings.global_buffer_iterations * len(batches)
+        self.visited = self.visited[-keep:]
+        xs, us, ps = [], [], []
+        for c, trajectories in self.visited:
+            policy = self.gps.policies[c]
+            for X in trajectories:
+                t = np.arange(len(X))
+                xs.append(X)
+                us.append(np.einsum("tij,tj->ti", policy.K[t], X) + policy.k[t])
+                ps.append(policy.inv_cov[t])
+        if self.global_policy is None:
+            self.global_policy = GlobalPolicy(self.env.observation_space.shape[0], 2,
+                                              GlobalPolicyConfig(
+                                                  hidden=self.settings.global_hidden,
+                                                  epochs=self.settings.global_epochs,
+                                                  seed=self.seed))
+        loss = self.global_policy.fit(np.concatenate(xs), np.concatenate(us), np.concatenate(ps))
+        t1 = time.perf_counter()
+        summary, _ = evaluate(self.env, self.global_act_for, self.starts)
+        return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
+                "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1}
+
+    def global_act_for(self, condition: int) -> ActFn:
+        """The global policy (ignores the condition and the time index)."""
+        policy = self.global_policy
+        if policy is None:
+            raise RuntimeError("the global policy is fitted after the first iteration")
+        return lambda t, x: policy.act(x)
+
+    def state_dict(self) -> Any:
+        return {"gps": self.gps.state_dict(), "visited": self.visited,
+                "global": None if self.global_policy is None else self.global_policy.state_dict()}
+
+    def load_state_dict(self, state: Any) -> None:
+        from gps_sumo.nn.global_policy import GlobalPolicy
+
+        self.gps = GPS.from_state(state["gps"], self.costs)
+        self.visited = list(state["visited"])
+        self.global_policy = (None if state["global"] is None
+                              else GlobalPolicy.from_state(state["global"]))
+
+    def policy_payload(self) -> dict[str, Any]:
+        payload = linear_gaussian_payload(self.gps.policies)
+        if self.global_policy is not None:
+            payload["global_policy"] = self.global_policy.state_dict()
+        return payload
+
+    def close(self) -> None:
+        pass
+
+    @staticmethod
+    def act_for_payload(payload: Mapping[str, Any], env: DrivingEnv) -> Callable[[int], ActFn]:
+        return linear_gaussian_act_for(payload, env)

@@ -1,0 +1,224 @@
+"""SAC as a learner: stable-baselines3 SAC as the paper configured it, learning in rounds.
+
+* Model: ``SAC("MlpPolicy")`` with two hidden layers of 256 units for the actor and each critic
+  (``sac.hidden``), batch 256, learning rate 3e-4, random initialisation, entropy coefficient
+  tuned automatically (SB3 default), seeded with the run's ``seed`` (``SAC(..., seed=seed)``
+  after :func:`stable_baselines3.common.utils.set_random_seed`). Settings: :class:`SACSettings`.
+* The env is the loop's (one libsumo simulation: ``Monitor`` + ``DummyVecEnv`` of one env; an
+  episode draws its start condition at random). The policy acts on the env's float32
+  observation, clipped to the observation space.
+* A round is ``sac.eval_every`` env steps: ``model.learn(n, reset_num_timesteps=False)``, which
+  continues the running episode, so a run learns exactly as one long ``learn`` call would; the
+  loop evaluates the deterministic actor (``tanh`` of the mean) in its worker process.
+* The state (for the loop's checkpoint) is the model as ``model.save`` writes it plus the SB3
+  replay buffer. SB3 does not save the env's state, so a resumed run starts a fresh episode (the
+  interrupted one counts as truncated, which SAC's bootstrapped targets handle) and reseeds
+  numpy/torch/the env from ``(seed, env_steps)``: a resumed run is reproducible, not
+  bit-identical to an uninterrupted one. Results are deterministic for a fixed seed AND
+  ``sac.torch_threads`` (default 1: float reductions depend on the thread count; more threads
+  were also much slower on a shared 2-core machine).
+* Policy payload: ``{"kind": "sac", "hidden", "actor_state_dict"}`` (numpy arrays of the actor);
+  :meth:`SACLearner.act_for_payload` rebuilds the deterministic actor from it (no SB3 model file).
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from gps_sumo.envs.rollout import ActFn, episode_seed
+from gps_sumo.errors import GpsSumoError
+from gps_sumo.learners.base import Progress, RoundResult
+from gps_sumo.sections import check_range
+
+if TYPE_CHECKING:
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.config import RunConfig
+
+
+@dataclass(frozen=True)
+class SACSettings:
+    """The ``sac`` section: stable-baselines3 SAC as the paper configured it."""
+
+    learning_rate: float = 3e-4
+    batch_size: int = 256
+    hidden: tuple[int, ...] = (256, 256)
+    buffer_size: int = 1_000_000
+    learning_starts: int = 1000
+    gamma: float = 0.99
+    train_freq: int = 1
+    eval_every: int = 2000  # env steps per round (an evaluation and a checkpoint after each)
+    torch_threads: int = 1  # intra-op threads of the training process (0: torch's default)
+
+    def __post_init__(self) -> None:
+        check_range(math.isfinite(self.learning_rate) and self.learning_rate > 0,
+                    "sac.learning_rate", "must be > 0", self.learning_rate)
+        for key, lowest in (("batch_size", 1), ("buffer_size", 1), ("learning_starts", 0),
+                            ("train_freq", 1), ("eval_every", 1), ("torch_threads", 0)):
+            value = getattr(self, key)
+            check_range(value >= lowest, f"sac.{key}", f"must be an integer >= {lowest}", value)
+        check_range(0.0 < self.gamma <= 1.0, "sac.gamma", "must be in (0, 1]", self.gamma)
+        check_range(bool(self.hidden) and all(h > 0 for h in self.hidden), "sac.hidden",
+                    "must be a list of positive layer sizes", list(self.hidden))
+
+
+# ---------------------------------------------------------------------------- the actor
+def make_policy(observation_space: Any, action_space: Any, hidden: tuple[int, ...]) -> Any:
+    """An SB3 ``SACPolicy`` with the architecture the learner uses (weights random)."""
+    from stable_baselines3.sac.policies import SACPolicy
+
+    arch = [int(h) for h in hidden]
+    return SACPolicy(observation_space, action_space, lr_schedule=lambda _: 0.0,
+                     net_arch={"pi": arch, "qf": arch})
+
+
+def actor_state(policy: Any) -> dict[str, np.ndarray]:
+    """The actor's weights as numpy arrays (picklable, independent of torch)."""
+    return {k: v.detach().cpu().numpy().copy() for k, v in policy.actor.state_dict().items()}
+
+
+def load_actor_state(policy: Any, state: Mapping[str, np.ndarray]) -> None:
+    """Load :func:`actor_state` arrays into ``policy.actor`` and switch to inference mode."""
+    import torch
+
+    policy.actor.load_state_dict({k: torch.as_tensor(np.asarray(v)) for k, v in state.items()})
+    policy.set_training_mode(False)
+
+
+def deterministic_act(policy: Any, observation_space: Any) -> ActFn:
+    """``(t, x_raw) -> u``: clip the raw observation to the space and cast it to float32 (what
+    the env returns), then the actor's deterministic action."""
+    low = np.asarray(observation_space.low, dtype=np.float64)
+    high = np.asarray(observation_space.high, dtype=np.float64)
+
+    def act(t: int, x: np.ndarray) -> np.ndarray:
+        obs = np.minimum(np.maximum(np.asarray(x, dtype=np.float64), low), high)
+        action, _ = policy.predict(obs.astype(np.float32), deterministic=True)
+        return np.asarray(action, dtype=float)
+
+    return act
+
+
+# ---------------------------------------------------------------------------- the learner
+class SACLearner:
+    """stable-baselines3 SAC, ``sac.eval_every`` env steps per round."""
+
+    Settings = SACSettings
+    default_steps = 100_000
+    extra_columns = ("episodes", "train_cost_mean", "fps", "gradient_steps", "actor_loss",
+                     "critic_loss", "ent_coef")
+
+    def __init__(self, env: DrivingEnv, config: RunConfig) -> None:
+        import torch
+        from stable_baselines3.common.logger import Logger
+        from stable_baselines3.common.monitor import Monitor
+        from stable_baselines3.common.vec_env import DummyVecEnv
+
+        self.settings: SACSettings = config.settings()
+        self.seed = config.seed
+        if self.settings.torch_threads > 0:
+            torch.set_num_threads(self.settings.torch_threads)
+        self.vec_env = DummyVecEnv([lambda: Monitor(env)])
+        self.model = self._new_model()
+        self._logger = Logger(folder=None, output_formats=[])  # losses in name_to_value
+        self.model.set_logger(self._logger)
+
+    def _new_model(self) -> Any:
+        from stable_baselines3 import SAC
+        from stable_baselines3.common.utils import set_random_seed
+
+        s = self.settings
+        set_random_seed(self.seed)
+        arch = list(s.hidden)
+        return SAC("MlpPolicy", self.vec_env, learning_rate=s.learning_rate,
+                   buffer_size=s.buffer_size, learning_starts=s.learning_starts,
+                   batch_size=s.batch_size, gamma=s.gamma, train_freq=s.train_freq,
+                   policy_kwargs={"net_arch": {"pi": arch, "qf": arch}}, seed=self.seed,
+                   device="cpu", verbose=0)
+
+    def metrics_at_start(self) -> dict[str, float]:
+        return {"episodes": self.model._episode_num, "gradient_steps": self.model._n_updates}
+
+    def learn_round(self, round_index: int, max_steps: int, progress: Progress) -> RoundResult:
+        """Learn up to the next multiple of ``sac.eval_every`` env steps (or ``max_steps``)."""
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        model = self.model
+        start = model.num_timesteps
+        n = min(self.settings.eval_every - start % self.settings.eval_every, max_steps)
+        returns: list[float] = []
+
+        class Hooks(BaseCallback):
+            def _on_step(self) -> bool:
+                for info in self.locals.get("infos", ()):
+                    if "episode" in info:
+                        returns.append(float(info["episode"]["r"]))
+                progress(1)
+                return True
+
+        t0 = time.perf_counter()
+        model.learn(total_timesteps=n, callback=Hooks(), reset_num_timesteps=False,
+                    log_interval=None)
+        wall = time.perf_counter() - t0
+        steps = model.num_timesteps - start
+        logged = model.logger.name_to_value
+        return RoundResult(steps, {
+            "episodes": model._episode_num,
+            "train_cost_mean": -float(np.mean(returns)) if returns else math.nan,
+            "fps": steps / wall if steps > 0 and wall > 0 else math.nan,
+            "gradient_steps": model._n_updates,
+            "actor_loss": float(logged.get("train/actor_loss", math.nan)),
+            "critic_loss": float(logged.get("train/critic_loss", math.nan)),
+            "ent_coef": float(logged.get("train/ent_coef", math.nan)),
+        })
+
+    def policy_payload(self) -> dict[str, Any]:
+        return {"kind": "sac", "hidden": list(self.settings.hidden),
+                "actor_state_dict": actor_state(self.model.policy)}
+
+    def state_dict(self) -> Any:
+        buf = io.BytesIO()
+        self.model.save(buf)
+        return {"model_zip": buf.getvalue(), "replay_buffer": self.model.replay_buffer}
+
+    def load_state_dict(self, state: Any) -> None:
+        from stable_baselines3 import SAC
+        from stable_baselines3.common.utils import set_random_seed
+
+        try:
+            model = SAC.load(io.BytesIO(state["model_zip"]), env=self.vec_env, device="cpu")
+        except Exception as exc:
+            raise GpsSumoError(f"cannot load the SAC checkpoint ({type(exc).__name__}: "
+                               f"{str(exc).splitlines()[0]})") from None
+        model.replay_buffer = state["replay_buffer"]
+        model.set_logger(self._logger)
+        seed = episode_seed(self.seed, model.num_timesteps, 3)
+        set_random_seed(seed)
+        model.action_space.seed(seed)
+        self.vec_env.seed(seed)
+        self.model = model
+
+    def close(self) -> None:
+        self.vec_env.close()
+
+    @staticmethod
+    def act_for_payload(payload: Mapping[str, Any], env: DrivingEnv) -> Callable[[int], ActFn]:
+        try:
+            hidden = tuple(int(h) for h in payload["hidden"])
+            state = payload["actor_state_dict"]
+        except (KeyError, TypeError, ValueError) as exc:
+            raise GpsSumoError(f"SAC policy payload: missing or bad field ({exc})") from None
+        policy = make_policy(env.observation_space, env.action_space, hidden)
+        try:
+            load_actor_state(policy, state)
+        except RuntimeError as exc:  # shape mismatch: another observation space or architecture
+            first = str(exc).splitlines()[0]
+            raise GpsSumoError(f"SAC policy payload does not fit this env ({first})") from None
+        act = deterministic_act(policy, env.observation_space)
+        return lambda condition: act
