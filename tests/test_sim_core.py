@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from gps_sumo.interp import interp_scalar
 from gps_sumo.sim.collision import box_corners, boxes_overlap, overlaps_any
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.vehicle import (
     VehicleParams,
     box_from_front_bumper,
     front_bumper,
-    navigation_deg_to_psi,
     psi_to_navigation_deg,
     rear_axle_from_front_bumper,
     step_bicycle,
@@ -56,14 +56,22 @@ def test_bicycle_clips_inputs_to_bounds() -> None:
     np.testing.assert_allclose(a, b)
 
 
-def test_navigation_angle_conversions_and_bumper_round_trip() -> None:
+def test_navigation_angle_and_bumper_round_trip() -> None:
     assert psi_to_navigation_deg(0.0) == pytest.approx(90.0)  # east
     assert psi_to_navigation_deg(np.pi / 2) == pytest.approx(0.0)  # north
-    assert navigation_deg_to_psi(180.0) == pytest.approx(-np.pi / 2)  # south
     state = np.array([3.0, -4.0, 0.7, 1.0])
     front = front_bumper(state, PARAMS)
     assert np.hypot(*(front - state[:2])) == pytest.approx(PARAMS.wheelbase + PARAMS.overhang)
     np.testing.assert_allclose(rear_axle_from_front_bumper(front, 0.7, PARAMS), state[:2])
+
+
+def test_interp_scalar_is_np_interp_to_the_bit() -> None:
+    rng = np.random.default_rng(3)
+    xs = np.cumsum(rng.uniform(0.1, 2.0, 12))
+    fs = rng.normal(0.0, 3.0, 12)
+    queries = [*rng.uniform(xs[0] - 1.0, xs[-1] + 1.0, 500), *xs]  # the knots and both ends too
+    for x in queries:
+        assert interp_scalar(float(x), xs.tolist(), fs.tolist()) == float(np.interp(x, xs, fs))
 
 
 def test_straight_path_signs() -> None:
@@ -72,8 +80,7 @@ def test_straight_path_signs() -> None:
     right = path.project(np.array([30.0, -1.5]))
     assert (left.s, left.d) == pytest.approx((30.0, 2.0))
     assert right.d == pytest.approx(-1.5)
-    _, dphi = path.frenet_errors(np.array([30.0, 0.0]), 0.1)
-    assert dphi == pytest.approx(0.1)
+    assert wrap_angle(0.1 - path.project(np.array([30.0, 0.0])).heading) == pytest.approx(0.1)
 
 
 def test_arc_path_lateral_and_heading_are_continuous() -> None:
@@ -98,7 +105,8 @@ def test_arc_path_lateral_and_heading_are_continuous() -> None:
         p = path.point_at(si)
         hd = float(path.heading_at(si))
         q = p + 0.7 * np.array([-np.sin(hd), np.cos(hd)])
-        proj, dphi = path.frenet_errors(q, hd + 0.05, s_hint)
+        proj = path.project(q, s_hint)
+        dphi = wrap_angle(hd + 0.05 - proj.heading)
         s_hint = proj.s
         ds.append(proj.s)
         dys.append(proj.d)
@@ -107,9 +115,6 @@ def test_arc_path_lateral_and_heading_are_continuous() -> None:
     assert np.max(np.abs(np.diff(dys))) < 0.05
     assert np.max(np.abs(np.diff(dphis))) < 0.02
     np.testing.assert_allclose(dys, 0.7, atol=0.05)
-    # curvature in the arc is 1/R
-    mid = path.s[np.argmin(np.hypot(*(path.points - arc[20]).T))]
-    assert path.curvature_at(mid) == pytest.approx(1 / radius, rel=0.05)
 
 
 def test_windowed_projection_stays_on_the_near_branch_of_a_loop() -> None:

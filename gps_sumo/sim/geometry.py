@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gps_sumo.sim.vehicle import wrap_angle
+from gps_sumo.interp import interp_scalar
 
 
 @dataclass(frozen=True)
@@ -64,21 +64,17 @@ class ReferencePath:
         self.left_margin = np.repeat(left, counts)
         # Plain-Python copies for the per-step scalar paths (numpy is slow on scalars).
         self._s_list = self.s.tolist()
-        self._px = self.points[:, 0].tolist()
-        self._py = self.points[:, 1].tolist()
-        self._dx = self.seg_dir[:, 0].tolist()
-        self._dy = self.seg_dir[:, 1].tolist()
         self._len = self.seg_len.tolist()
         self._right_list = self.right_margin.tolist()
         self._left_list = self.left_margin.tolist()
         self._mid_s_list = self._mid_s.tolist()
         self._mid_heading_list = self._mid_heading.tolist()
-        # The drawn (not densified) segments, the same geometry in fewer pieces:
-        # (start x, start y, dir x, dir y, start s, along from, along to) each.
+        # Segments as (start x, start y, dir x, dir y, start s, along from, along to) tuples (see
+        # _seg_foot): the densified ones, and the drawn ones (the same geometry in fewer pieces).
+        self._dense_segs = _segments(self.points[:-1], self.seg_dir, self.s[:-1], self.seg_len)
         self._raw_s = raw_s.tolist()
         self._dense_to_raw = np.repeat(np.arange(n_raw), counts).tolist()
-        self._raw_segs = [tuple(row) for row in np.column_stack([
-            raw[:-1], raw_seg / raw_len[:, None], raw_s[:-1], np.zeros(n_raw), raw_len]).tolist()]
+        self._raw_segs = _segments(raw[:-1], raw_seg / raw_len[:, None], raw_s[:-1], raw_len)
 
     @classmethod
     def from_segments(cls, parts: list[tuple[np.ndarray, float, float]],
@@ -109,24 +105,7 @@ class ReferencePath:
 
     def _heading_scalar(self, s: float) -> float:
         """:meth:`heading_at` of one float, in plain Python (same formula as ``np.interp``)."""
-        xs = self._mid_s_list
-        fs = self._mid_heading_list
-        j = bisect.bisect_right(xs, s)
-        if j == 0:
-            return fs[0]
-        if j == len(xs):
-            return fs[-1]
-        x0 = xs[j - 1]
-        slope = (fs[j] - fs[j - 1]) / (xs[j] - x0)
-        return slope * (s - x0) + fs[j - 1]
-
-    def curvature_at(self, s: float | np.ndarray) -> float | np.ndarray:
-        """Signed curvature (1/m, left turn +) at ``s``: slope of the interpolated heading."""
-        if len(self._mid_s) < 2:
-            return np.zeros_like(np.asarray(s, dtype=float))
-        slope = np.diff(self._mid_heading) / np.diff(self._mid_s)
-        idx = np.clip(np.searchsorted(self._mid_s, s) - 1, 0, len(slope) - 1)
-        return slope[idx]
+        return interp_scalar(s, self._mid_s_list, self._mid_heading_list)
 
     def point_at(self, s: float) -> np.ndarray:
         """Point ``(2,)`` on the path at arc length ``s`` (clamped to the path)."""
@@ -163,70 +142,34 @@ class ReferencePath:
         d = float(np.sign(cross) * np.sqrt(dist2[i])) if cross != 0 else 0.0
         return Projection(s=s, d=d, heading=self._heading_scalar(s))
 
-    def project_local(self, px: float, py: float, s_hint: float) -> Projection:
-        """Fast projection for a point that moved little since ``s_hint``: walk the segments
-        from the hint's segment while the distance decreases (pure Python, O(steps moved)).
-
-        Falls back to :meth:`project` with a window when the walk exceeds ``32`` segments.
-        """
-        return Projection(*self.project_local_values(px, py, s_hint))
-
     def project_local_values(self, px: float, py: float, s_hint: float
                              ) -> tuple[float, float, float]:
-        """:meth:`project_local` as a plain ``(s, d, heading)`` tuple."""
-        xs = self._px
-        ys = self._py
-        dxs = self._dx
-        dys = self._dy
-        lens = self._len
-        n = len(lens)
+        """Fast projection ``(s, d, heading)`` of a point that moved little since ``s_hint``:
+        walk the segments from the hint's segment while the distance decreases (pure Python,
+        O(steps moved)). Falls back to :meth:`project` with a window when the walk exceeds
+        ``32`` segments."""
+        segs = self._dense_segs
+        n = len(segs)
         i = min(max(bisect.bisect_left(self._s_list, s_hint) - 1, 0), n - 1)
-        best_i, best_along, best_d2 = i, *self._seg_foot(i, px, py)
+        best_i, (best_along, best_ex, best_ey, best_d2) = i, _seg_foot(segs[i], px, py)
         for step in (1, -1):
             j = best_i + step
             walked = 0
             while 0 <= j < n and walked < 32:
-                # the foot on segment j (inlined _seg_foot)
-                rx = px - xs[j]
-                ry = py - ys[j]
-                dx = dxs[j]
-                dy = dys[j]
-                along = rx * dx + ry * dy
-                if along < 0.0:
-                    along = 0.0
-                elif along > lens[j]:
-                    along = lens[j]
-                ex = rx - along * dx
-                ey = ry - along * dy
-                d2 = ex * ex + ey * ey
+                along, ex, ey, d2 = _seg_foot(segs[j], px, py)
                 if d2 > best_d2 + 1e-12:
                     break
-                best_i, best_along, best_d2 = j, along, d2
+                best_i, best_along, best_ex, best_ey, best_d2 = j, along, ex, ey, d2
                 j += step
                 walked += 1
             if walked >= 32:
                 proj = self.project(np.array([px, py]), s_hint)
                 return proj.s, proj.d, proj.heading
-        dx = dxs[best_i]
-        dy = dys[best_i]
-        cross = dx * (py - ys[best_i] - best_along * dy) - dy * (px - xs[best_i] - best_along * dx)
+        _, _, dx, dy, s0, _, _ = segs[best_i]
+        cross = dx * best_ey - dy * best_ex
         d = math.copysign(math.sqrt(best_d2), cross) if cross != 0 else 0.0
-        s = self._s_list[best_i] + best_along
+        s = s0 + best_along
         return s, d, self._heading_scalar(s)
-
-    def _seg_foot(self, i: int, px: float, py: float) -> tuple[float, float]:
-        sx = self._px[i]
-        sy = self._py[i]
-        dx = self._dx[i]
-        dy = self._dy[i]
-        along = (px - sx) * dx + (py - sy) * dy
-        if along < 0.0:
-            along = 0.0
-        elif along > self._len[i]:
-            along = self._len[i]
-        ex = px - sx - along * dx
-        ey = py - sy - along * dy
-        return along, ex * ex + ey * ey
 
     def project_many(self, points: np.ndarray, s_lo: float, s_hi: float
                      ) -> tuple[np.ndarray, np.ndarray]:
@@ -305,20 +248,11 @@ class ReferencePath:
                 for step in (1, -1):
                     k = k0 if step == 1 else k0 - 1
                     while 0 <= k < n:
-                        sx, sy, dx, dy, s0, a0, a1 = segs[k]
-                        rx = px - sx
-                        ry = py - sy
-                        along = rx * dx + ry * dy
-                        if along < a0:
-                            along = a0
-                        elif along > a1:
-                            along = a1
-                        ex = rx - along * dx
-                        ey = ry - along * dy
-                        d2 = ex * ex + ey * ey
+                        along, ex, ey, d2 = _seg_foot(segs[k], px, py)
                         if d2 > best:
                             break
                         if d2 < best or k < best_k:
+                            _, _, dx, dy, s0, _, _ = segs[k]
                             best, best_k = d2, k
                             best_s, best_cross = s0 + along, dx * ey - dy * ex
                         k += step
@@ -326,25 +260,17 @@ class ReferencePath:
             # metres of path are farther than the bound (a path is never shorter than a chord)
             k = 0
             while k < n:
-                sx, sy, dx, dy, s0, a0, a1 = segs[k]
-                rx = px - sx
-                ry = py - sy
+                seg = segs[k]
+                sx, sy, dx, dy, s0, a0, a1 = seg
                 if best < math.inf:
-                    qx = rx - a0 * dx
-                    qy = ry - a0 * dy
+                    qx = px - sx - a0 * dx
+                    qy = py - sy - a0 * dy
                     skip = sqrt(qx * qx + qy * qy) - sqrt(best) - 1e-9
                     if skip > a1 - a0:
                         # jump to the segment holding arc length s0 + a0 + skip
                         k = max(bisect.bisect_right(raw_s, s0 + a0 + skip) - 1 - r_lo, k + 1)
                         continue
-                along = rx * dx + ry * dy
-                if along < a0:
-                    along = a0
-                elif along > a1:
-                    along = a1
-                ex = rx - along * dx
-                ey = ry - along * dy
-                d2 = ex * ex + ey * ey
+                along, ex, ey, d2 = _seg_foot(seg, px, py)
                 if d2 < best or (d2 == best and k < best_k):
                     best, best_k = d2, k
                     best_s, best_cross = s0 + along, dx * ey - dy * ex
@@ -353,12 +279,6 @@ class ReferencePath:
             out.append((best_s, d))
         return out
 
-    def frenet_errors(self, p: np.ndarray, psi: float, s_hint: float | None = None
-                      ) -> tuple[Projection, float]:
-        """``(projection, dphi)`` of a point ``p (2,)`` with heading ``psi``."""
-        proj = self.project(p, s_hint)
-        return proj, float(wrap_angle(psi - proj.heading))
-
     def margins_at(self, s: float) -> tuple[float, float]:
         """``(right, left)`` road margins (m) at arc length ``s``."""
         idx = min(max(bisect.bisect_left(self._s_list, s) - 1, 0), len(self._len) - 1)
@@ -366,6 +286,32 @@ class ReferencePath:
 
 
 _DEDUPE_TOL = 1e-6
+Segment = tuple[float, float, float, float, float, float, float]
+
+
+def _segments(starts: np.ndarray, dirs: np.ndarray, s0: np.ndarray, length: np.ndarray
+              ) -> list[Segment]:
+    """Segments ``starts (k, 2)``, unit ``dirs (k, 2)``, start arc lengths ``s0 (k,)`` and
+    lengths ``length (k,)`` as plain tuples ``(sx, sy, dx, dy, s0, 0.0, length)``."""
+    return [tuple(row) for row in np.column_stack(
+        [starts, dirs, s0, np.zeros(len(s0)), length]).tolist()]
+
+
+def _seg_foot(seg: Segment, px: float, py: float) -> tuple[float, float, float, float]:
+    """The foot of point ``(px, py)`` on segment ``(sx, sy, dx, dy, s0, a0, a1)`` (clipped to
+    ``a0 <= along <= a1`` metres from its start): ``(along, ex, ey, d2)`` with ``(ex, ey)`` the
+    offset from the foot to the point and ``d2`` its squared length."""
+    sx, sy, dx, dy, _, a0, a1 = seg
+    rx = px - sx
+    ry = py - sy
+    along = rx * dx + ry * dy
+    if along < a0:
+        along = a0
+    elif along > a1:
+        along = a1
+    ex = rx - along * dx
+    ey = ry - along * dy
+    return along, ex, ey, ex * ex + ey * ey
 
 
 def _dedupe_mask(points: np.ndarray) -> np.ndarray:

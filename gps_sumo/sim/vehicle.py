@@ -91,11 +91,6 @@ def psi_to_navigation_deg(psi: float) -> float:
     return float((90.0 - np.degrees(psi)) % 360.0)
 
 
-def navigation_deg_to_psi(angle_deg: float) -> float:
-    """SUMO's angle (deg, clockwise from north) to heading (rad, CCW from east) in (-pi, pi]."""
-    return wrap_angle(np.radians(90.0 - angle_deg))
-
-
 def box_from_front_bumper(
     x: ArrayLike, y: ArrayLike, angle_deg: ArrayLike, length: ArrayLike
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
