@@ -318,6 +318,11 @@ def test_obstacle_speed_profile_is_piecewise_linear() -> None:
     assert obs.speed_at(0.0) == pytest.approx(4.0)
     assert obs.speed_at(3.5) == pytest.approx(3.0)
     assert obs.speed_at(100.0) == pytest.approx(2.0)
+    # a float (the co-simulation's per-step path) gives np.interp's float, an array its shape
+    times = np.linspace(-1.0, 6.0, 71)
+    assert [obs.speed_at(float(t)) for t in times] == obs.speed_at(times).tolist()
+    assert isinstance(obs.speed_at(1.0), float)
+    assert obs.speed_at(times[1:].reshape(7, 10)).shape == (7, 10)
 
 
 def test_netconvert_resolves() -> None:

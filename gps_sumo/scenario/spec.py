@@ -22,6 +22,7 @@ import yaml
 
 from gps_sumo.envs.cost import CostParams
 from gps_sumo.errors import ConfigError, ScenarioError
+from gps_sumo.interp import interp_scalar
 
 SCENARIO_FILE = "scenario.yaml"
 NETS_ENV_VAR = "GPS_SUMO_NETS"
@@ -90,10 +91,6 @@ class EgoSpec:
     conditions: int = 1
     condition_spacing: float = 10.0
 
-    def condition_positions(self) -> tuple[float, ...]:
-        """Front-bumper start position (m along the reference path) of each condition."""
-        return tuple(self.start_pos + i * self.condition_spacing for i in range(self.conditions))
-
 
 @dataclass(frozen=True)
 class SimSpec:
@@ -115,8 +112,12 @@ class ObstacleSpec:
     width: float = 1.8
 
     def speed_at(self, t: float | np.ndarray) -> float | np.ndarray:
-        """Piecewise-linear speed (m/s) at time ``t`` since ego insertion, held at the ends."""
+        """Piecewise-linear speed (m/s) at time ``t`` (s since the ego's insertion; a float or
+        an array of any shape), held at the ends. A float takes the plain-Python path (the
+        co-simulation calls it every step), with ``np.interp``'s formula."""
         times, speeds = zip(*self.speed_profile, strict=True)
+        if isinstance(t, float | int):
+            return interp_scalar(float(t), times, speeds)
         return np.interp(t, times, speeds)
 
 

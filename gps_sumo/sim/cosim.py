@@ -15,7 +15,6 @@ state size is fixed).
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -170,9 +169,6 @@ class Cosimulation:
         # Several scenarios (Mixed) share one simulation: libsumo allows one per process.
         self.sim = sim or SumoSimulation(backend=backend, gui=gui)
         self.extra_sumo_args = list(extra_sumo_args or [])
-        self._profile = np.asarray(spec.obstacle.speed_profile, dtype=float).reshape(-1, 2)
-        self._profile_t = self._profile[:, 0].tolist()
-        self._profile_v = self._profile[:, 1].tolist()
         self._state = np.zeros(4)
         self._xs = (0.0, 0.0, 0.0, 0.0)  # the same state as plain floats (the per-step path)
         self._s = 0.0
@@ -211,7 +207,7 @@ class Cosimulation:
             edges, lane, pos = self.geometry.route_position(s_obstacle_front, tuple(spec.ego.route))
             self.sim.add_vehicle(OBSTACLE_ID, edges, length=spec.obstacle.length,
                                  width=spec.obstacle.width, depart_lane=lane, depart_pos=pos,
-                                 depart_speed=self._obstacle_speed(0.0), color=OBSTACLE_COLOR)
+                                 depart_speed=spec.obstacle.speed_at(0.0), color=OBSTACLE_COLOR)
         self._obstacle_live = self.obstacle
         self._xs = tuple(float(v) for v in self._state)
         self._push_ego()
@@ -236,24 +232,12 @@ class Cosimulation:
         self._push_ego()
         # the obstacle's speed at the time of the last snapshot (= the sim time before the step)
         if self._obstacle_live and not self.sim.try_set_speed(
-                OBSTACLE_ID, self._obstacle_speed(self._time)):
+                OBSTACLE_ID, self.spec.obstacle.speed_at(self._time)):
             self._obstacle_live = False  # it left the network (end of its route)
         self.sim.step()
         return self._snapshot()
 
     # ---- internals --------------------------------------------------------------------------
-    def _obstacle_speed(self, t: float) -> float:
-        """The scripted speed profile at ``t`` (piecewise linear, held at the ends)."""
-        ts = self._profile_t
-        vs = self._profile_v
-        j = bisect.bisect_right(ts, t)
-        if j == 0:
-            return vs[0]
-        if j == len(ts):
-            return vs[-1]
-        slope = (vs[j] - vs[j - 1]) / (ts[j] - ts[j - 1])
-        return slope * (t - ts[j - 1]) + vs[j - 1]
-
     def _push_ego(self) -> None:
         x, y, psi, v = self._xs
         off = self._front_offset
