@@ -58,7 +58,7 @@ from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
 from gps_sumo.experiment.stats import (
     bootstrap_ci,
-    final_cost,
+    final_window_cost,
     iqm,
     steps_to_stay_below,
     steps_to_threshold,
@@ -148,18 +148,6 @@ def _find_key(data: Any, key: str) -> float | None:
     return None
 
 
-def final_window_cost(steps: np.ndarray, cost: np.ndarray, frac: float = FINAL_FRAC) -> float:
-    """Mean cost of the evaluations at ``env_steps >= (1 - frac) * last env_steps`` (at least
-    the last one). Comparable across algorithms whose evaluations are spaced differently (GPS:
-    every 200-440 steps, CEM: every ~25-50, SAC: every ``sac.eval_every``)."""
-    ok = np.isfinite(cost)
-    s, c = steps[ok], cost[ok]
-    if not c.size:
-        return math.nan
-    window = s >= (1.0 - frac) * s[-1]
-    return final_cost(c[window], n_final=int(window.sum()))
-
-
 def load_run(dest: Path) -> dict[str, Any]:
     """One stored run: its curve and per-run numbers."""
     m = read_metrics(dest / "metrics.csv")
@@ -173,10 +161,10 @@ def load_run(dest: Path) -> dict[str, Any]:
         "cost": cost,
         "budget": int(cfg.get("steps", 0)),
         "initial": float(cost[0]) if cost.size else math.nan,
-        "final": final_window_cost(m["env_steps"], cost),
+        "final": final_window_cost(m["env_steps"], cost, FINAL_FRAC),
         "last_steps": float(m["env_steps"][-1]) if cost.size else math.nan,
         "success": float(m["success_rate"][-1]) if "success_rate" in m and cost.size else math.nan,
-        "final_success": (final_window_cost(m["env_steps"], m["success_rate"])
+        "final_success": (final_window_cost(m["env_steps"], m["success_rate"], FINAL_FRAC)
                           if "success_rate" in m else math.nan),
         "collision": (float(m["collision_rate"][-1]) if "collision_rate" in m and cost.size
                       else math.nan),

@@ -25,6 +25,7 @@ from gps_sumo.experiment.run_folder import (
 from gps_sumo.experiment.stats import (
     bootstrap_ci,
     final_cost,
+    final_window_cost,
     interpolate_curves,
     iqm,
     nanmean,
@@ -248,6 +249,18 @@ def test_steps_to_stay_below() -> None:
     assert steps_to_stay_below(s, np.array([1.0, np.nan, 1.0, 1.0, 1.0]), 2.0) == 30.0
     assert np.isnan(steps_to_stay_below(s, np.array([1.0, 1.0, 1.0, 1.0, 2.5]), 2.0))
     assert np.isnan(steps_to_stay_below(s[:0], s[:0], 2.0))
+
+
+def test_final_window_cost_is_the_mean_of_the_last_fraction_of_env_steps() -> None:
+    s = np.array([0.0, 100.0, 200.0, 800.0, 900.0, 1000.0])
+    c = np.array([9.0, 5.0, 4.0, 3.0, 2.0, 1.0])
+    assert final_window_cost(s, c) == pytest.approx(2.0)  # steps >= 800: 3, 2, 1
+    assert final_window_cost(s, c, frac=0.05) == pytest.approx(1.0)  # at least the last one
+    assert final_window_cost(s, c, frac=1.0) == pytest.approx(c.mean())
+    # a non-finite evaluation is skipped, also as the last one (the window ends at 900)
+    assert final_window_cost(s, [9.0, 5.0, 4.0, 3.0, 2.0, np.nan]) == pytest.approx(2.5)
+    assert np.isnan(final_window_cost(s, np.full(6, np.nan)))
+    assert np.isnan(final_window_cost(s[:0], s[:0]))
 
 
 def test_steps_to_converge_exponential_decay() -> None:

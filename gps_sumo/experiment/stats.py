@@ -18,6 +18,7 @@ from gps_sumo.errors import GpsSumoError
 __all__ = [
     "bootstrap_ci",
     "final_cost",
+    "final_window_cost",
     "interpolate_curves",
     "iqm",
     "nanmean",
@@ -176,6 +177,21 @@ def final_cost(cost: np.ndarray, n_final: int = 3) -> float:
     c = np.asarray(cost, dtype=float).reshape(-1)
     c = c[~np.isnan(c)]
     return float(c[-n_final:].mean()) if c.size else float("nan")
+
+
+def final_window_cost(env_steps: np.ndarray, cost: np.ndarray, frac: float = 0.2) -> float:
+    """Mean of the non-NaN evaluations ``cost (n,)`` at ``env_steps (n,) >= (1 - frac) * the
+    last such env_steps`` (at least the last one; NaN if there are none). Unlike
+    :func:`final_cost`'s fixed count, comparable across algorithms whose evaluations are spaced
+    differently (GPS: every 200-440 steps, CEM: every ~25-50, SAC: every ``sac.eval_every``)."""
+    s = np.asarray(env_steps, dtype=float).reshape(-1)
+    c = np.asarray(cost, dtype=float).reshape(-1)
+    ok = np.isfinite(c)
+    s, c = s[ok], c[ok]
+    if not c.size:
+        return float("nan")
+    window = s >= (1.0 - frac) * s[-1]
+    return final_cost(c[window], n_final=int(window.sum()))
 
 
 def steps_to_converge(
