@@ -39,19 +39,16 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import (
-    REPO,
-    Job,
     add_backend_args,
-    cli_command,
     fmt,
     load_json,
-    log,
     markdown_table,
     parse_list,
     rel_to_repo,
     run_jobs,
     text_table,
 )
+from jobs import REPO, Job, cli_command, log
 
 from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.stats import final_cost, steps_to_converge

@@ -38,21 +38,16 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import (
-    EVAL_FILE,
-    REPO,
-    RUN_INFO_FILE,
-    Job,
     add_backend_args,
     fmt,
-    is_done,
     load_json,
-    log,
     markdown_table,
     parse_list,
     rel_to_repo,
     run_jobs,
     text_table,
 )
+from jobs import EVAL_FILE, REPO, RUN_INFO_FILE, Job, is_done, log
 
 from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.plot import discover_runs, plot_learning_curves

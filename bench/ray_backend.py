@@ -6,14 +6,14 @@ one simulation per process; ``num_cpus=1``) that runs the very command of the lo
 free CPU, with ``--out`` a temporary folder on that node. The task sends back the small result
 files' bytes, the run folder printed on stdout, the return code and the tail of stdout/stderr,
 removes the temporary folder, and the driver stores the files exactly as the local backend does
-(:func:`common.finish_job`: atomic rename, so an interrupted job never counts as done).
+(:func:`jobs.finish_job`: atomic rename, so an interrupted job never counts as done).
 Checkpoints and policies are not sent back: they go with the node's temporary folder.
 
 Code: the repository (without ``EXCLUDES``) is shipped to the nodes as Ray's ``working_dir``, the
 task runs in that copy and the training process imports ``gps_sumo`` from it; the nodes need only
 the dependencies (SUMO wheels, torch, ...), e.g. the same ``.venv`` from which ``ray start`` was
-run. This module and the parts of ``common`` the task uses are pickled by value, so the nodes
-never import ``bench/``.
+run. This module and ``jobs`` (what the task uses) are pickled by value, so the nodes never
+import ``bench/``. Neither imports ``common``, the pool that calls :func:`run_on_ray`.
 
 Ray is optional: it is imported only when this backend runs (:data:`RAY_MISSING` otherwise).
 """
@@ -32,8 +32,8 @@ import tempfile
 from collections.abc import Iterator, Sequence
 from typing import Any
 
-import common
-from common import REPO, Job, JobResult, finish_job, log, run_training, subprocess_env
+import jobs as jobs_module  # run_on_ray has a parameter named jobs
+from jobs import REPO, Job, JobResult, finish_job, log, run_training, subprocess_env
 
 RAY_MISSING = "--backend ray needs the 'ray' package: pip install 'gps-sumo[ray]'"
 # Not shipped to the nodes (gitignore syntax, relative to the repository; Ray also skips what the
@@ -112,7 +112,7 @@ def _clip(text: str) -> str:
 
 def job_task(spec: dict[str, Any]) -> dict[str, Any]:
     """The body of a Ray task (a fresh worker process on some node, its cwd the working_dir copy
-    of the repository): :func:`common.run_training` with ``--out`` a temporary folder, which is
+    of the repository): :func:`jobs.run_training` with ``--out`` a temporary folder, which is
     removed afterwards. Plain data in and out."""
     import ray  # in a Ray worker
 
@@ -167,7 +167,7 @@ def run_on_ray(jobs: Sequence[Job], n_jobs: int, address: str | None) -> Iterato
     still running; a Ray started here is shut down again."""
     ray = import_ray()
     cloudpickle = importlib.import_module("ray.cloudpickle")
-    for module in (common, sys.modules[__name__]):  # the nodes cannot import bench/
+    for module in (jobs_module, sys.modules[__name__]):  # the nodes cannot import bench/
         cloudpickle.register_pickle_by_value(module)
     task = ray.remote(max_calls=1, num_cpus=1)(job_task)
     queue = list(jobs)

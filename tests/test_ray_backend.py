@@ -17,14 +17,15 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO / "bench"))
 
 import common  # noqa: E402
+import jobs  # noqa: E402
 import ray_backend  # noqa: E402
 
 
-def _jobs(base: Path) -> list[common.Job]:
+def _jobs(base: Path) -> list[jobs.Job]:
     return [
-        common.Job("gps", "straight", False, 0, 100, base / "results" / "gps", base / "runs",
+        jobs.Job("gps", "straight", False, 0, 100, base / "results" / "gps", base / "runs",
                    ("eval.episodes=1",)),
-        common.Job("cem", "straight", False, 0, 100, base / "results" / "cem", base / "runs"),
+        jobs.Job("cem", "straight", False, 0, 100, base / "results" / "cem", base / "runs"),
     ]
 
 
@@ -66,7 +67,7 @@ def test_ray_backend_matches_local_backend(tmp_path: Path, ray_module, capsys) -
         lm, rm = (_metrics_without_timings(j.dest / "metrics.csv") for j in (lj, rj))
         assert len(lm) >= 2 and lm == rm, rj.label
         assert [r["cost_mean"] for r in lm] == [r["cost_mean"] for r in rm]
-        info = json.loads((rj.dest / common.RUN_INFO_FILE).read_text())
+        info = json.loads((rj.dest / jobs.RUN_INFO_FILE).read_text())
         assert info["backend"] == "ray" and info["command"][:2] == ["gps_sumo.cli", "train"]
         assert not Path(info["source_run"]).exists(), "the node's temporary run folder is removed"
         assert sorted(p.name for p in rj.dest.iterdir()) == sorted(
@@ -97,4 +98,4 @@ def test_bench_scripts_take_the_backend_options() -> None:
     assert paper_comparison.build_parser().parse_args([]).backend == "local"
     with pytest.raises(SystemExit):  # gps_benchmark builds its parser in main()
         gps_benchmark.main(["--backend", "nope"])
-    assert ray_backend.runtime_env()["working_dir"] == str(common.REPO)
+    assert ray_backend.runtime_env()["working_dir"] == str(jobs.REPO)
