@@ -6,7 +6,7 @@ libsumo allows one simulation per process, so every training run is its own
 whose result folder already holds ``metrics.csv`` and ``config.yaml`` is skipped, so re-running a
 benchmark resumes it.
 
-Two backends run the jobs (``--backend``, see :func:`add_backend_args`): ``local`` (default) runs
+Two backends run the jobs (``--backend``, see :func:`add_pool_args`): ``local`` (default) runs
 them as subprocesses of this machine; ``ray`` runs the same command as Ray tasks on whichever
 node of a Ray cluster has a free CPU, in a temporary run folder there, and sends the small files
 back (``bench/ray_backend.py``, ``docs/ray.md``). Either way the result folders come out the same.
@@ -71,14 +71,32 @@ def retry_eval(dest: Path, episodes: int, n_jobs: int) -> str:
 BACKENDS = ("local", "ray")
 
 
-def add_backend_args(parser: argparse.ArgumentParser) -> None:
-    """``--backend {local,ray}`` and ``--ray-address`` (the bench scripts' shared options)."""
+def add_pool_args(parser: argparse.ArgumentParser) -> None:
+    """The bench scripts' shared options: ``--jobs``, ``--only-report``, ``--force``,
+    ``--backend {local,ray}`` and ``--ray-address`` (see :func:`run_pool`)."""
+    parser.add_argument("--jobs", type=int, default=2, help="parallel training processes (2)")
+    parser.add_argument("--only-report", action="store_true",
+                        help="no training, only regenerate the report from the stored results")
+    parser.add_argument("--force", action="store_true",
+                        help="re-run runs that are already stored")
     parser.add_argument("--backend", choices=BACKENDS, default="local",
                         help="local: training processes on this machine (default); ray: Ray "
                              "tasks on a Ray cluster (docs/ray.md)")
     parser.add_argument("--ray-address", default=None, metavar="ADDRESS",
                         help="--backend ray: cluster to join, e.g. 'auto' or HOST:6379 (default: "
                              "$RAY_ADDRESS, else start a local Ray with --jobs CPUs)")
+
+
+def run_pool(jobs: Sequence[Job], args: argparse.Namespace, *,
+             retry_missing_eval: bool = False) -> list[JobResult]:
+    """:func:`run_jobs` with the options of :func:`add_pool_args`; logs each failed job and
+    returns the failed results."""
+    results = run_jobs(jobs, args.jobs, force=args.force, retry_missing_eval=retry_missing_eval,
+                       backend=args.backend, ray_address=args.ray_address)
+    failed = [r for r in results if r.status == "failed"]
+    for r in failed:
+        log(f"FAILED {r.job.label}: {r.message}")
+    return failed
 
 
 def _progress(i: int, n: int, t0: float, res: JobResult) -> None:
@@ -90,8 +108,7 @@ def run_jobs(jobs: Sequence[Job], n_jobs: int = 2, *, force: bool = False,
              retry_missing_eval: bool = False, backend: str = "local",
              ray_address: str | None = None) -> list[JobResult]:
     """Run ``jobs`` (started in the given order, at most ``n_jobs`` at once), skipping cached
-    ones, on the ``local`` or the ``ray`` backend (``ray_address``: see
-    :func:`add_backend_args`)."""
+    ones, on the ``local`` or the ``ray`` backend (``ray_address``: see :func:`add_pool_args`)."""
     if backend not in BACKENDS:
         raise ValueError(f"backend {backend!r}: not one of {BACKENDS}")
     results: list[JobResult] = []

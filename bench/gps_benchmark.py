@@ -39,13 +39,13 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import (
-    add_backend_args,
+    add_pool_args,
     fmt,
     load_json,
     markdown_table,
     parse_list,
     rel_to_repo,
-    run_jobs,
+    run_pool,
     text_table,
 )
 from jobs import REPO, Job, cli_command, log
@@ -245,29 +245,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scenarios", default="straight,junction,roundabout")
     p.add_argument("--seeds", default="0-2", help="e.g. 0-2 or 0,1,5")
     p.add_argument("--steps", type=int, default=1500, help="env-step budget per run")
-    p.add_argument("--jobs", type=int, default=2, help="parallel training processes")
     p.add_argument("--n-final", type=int, default=3, help="evaluations averaged as final cost")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                    help="passed to every gps-sumo train")
     p.add_argument("--runs-dir", type=Path, default=REPO / "bench/out/gps_benchmark")
     p.add_argument("--results-dir", type=Path, default=REPO / "docs/results/gps_benchmark")
     p.add_argument("--report-dir", type=Path, default=REPO / "docs/bench")
-    p.add_argument("--only-report", action="store_true", help="no training, just the report")
-    p.add_argument("--force", action="store_true", help="re-run runs that are already stored")
-    add_backend_args(p)
+    add_pool_args(p)
     args = p.parse_args(argv)
     scenarios = parse_list(args.scenarios)
     seeds = parse_list(args.seeds, int)
+    failed = []
     if not args.only_report:
         jobs = [Job("gps", scen, False, seed, args.steps, args.results_dir / scen / f"seed{seed}",
                     args.runs_dir, tuple(args.sets)) for seed in seeds for scen in scenarios]
-        results = run_jobs(jobs, args.jobs, force=args.force, backend=args.backend,
-                           ray_address=args.ray_address)
-        failed = [r for r in results if r.status == "failed"]
-        for r in failed:
-            log(f"FAILED {r.job.label}: {r.message}")
-    else:
-        failed = []
+        failed = run_pool(jobs, args)
     report(scenarios, seeds, args.results_dir, args.report_dir / "gps_benchmark.json",
            args.report_dir / "gps_benchmark.md", args.n_final, args.steps)
     return 1 if failed else 0

@@ -38,13 +38,13 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import (
-    add_backend_args,
+    add_pool_args,
     fmt,
     load_json,
     markdown_table,
     parse_list,
     rel_to_repo,
-    run_jobs,
+    run_pool,
     text_table,
 )
 from jobs import EVAL_FILE, REPO, RUN_INFO_FILE, Job, is_done, log
@@ -472,7 +472,6 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"env-step budget ({DEFAULT_STEPS[algo]:,})")
         p.add_argument(f"--set-{algo}", action="append", default=[], metavar="KEY=VALUE",
                        help=f"--set passed to gps-sumo train --algo {algo}")
-    p.add_argument("--jobs", type=int, default=2, help="parallel training processes (2)")
     p.add_argument("--eval-episodes", type=int, default=5,
                    help="gps-sumo eval RUN --episodes N after training (0: no eval)")
     p.add_argument("--timeout", type=float, default=None, help="seconds per training process")
@@ -482,11 +481,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="training run folders (bench/out/comparison)")
     p.add_argument("--report", type=Path, default=None, help="markdown report (docs/results.md)")
     p.add_argument("--fig-dir", type=Path, default=None, help="PNG folder (docs/figures)")
-    p.add_argument("--only-report", action="store_true", help="no training, regenerate report")
-    p.add_argument("--force", action="store_true", help="re-run runs that are already stored")
     p.add_argument("--smoke", action="store_true",
                    help="1 scenario, 1 seed, tiny budgets; needs --results-dir (a temp dir)")
-    add_backend_args(p)
+    add_pool_args(p)
     return p
 
 
@@ -527,12 +524,7 @@ def main(argv: list[str] | None = None) -> int:
             run_algos = tuple(a for a in algos if a != "sac")
         run_plan = Plan(run_algos, plan.tasks, seeds, steps)
         jobs = make_jobs(run_plan, results_dir, runs_dir, sets, eval_episodes, args.timeout)
-        results = run_jobs(jobs, args.jobs, force=args.force,
-                           retry_missing_eval=eval_episodes is not None,
-                           backend=args.backend, ray_address=args.ray_address)
-        failed = [r for r in results if r.status == "failed"]
-        for r in failed:
-            log(f"FAILED {r.job.label}: {r.message}")
+        failed = run_pool(jobs, args, retry_missing_eval=eval_episodes is not None)
 
     stored = collect(results_dir)
     summary = summarise(stored, plan)
