@@ -7,8 +7,9 @@
    libsumo; ``--condition``/``--seed`` as there) unless ``--fcd`` names an existing trace
    (its ``*.vtypes.xml`` must lie beside it).
 2. Replays the trace in ``sumo-gui`` (``--device.fcd-replay.files``, "real world" scheme)
-   through TraCI, with a fixed view framing the ego's whole path (``--view path``, default)
-   or one that follows the ego (``--view track``). A thin red line marks the path of the ego's
+   through TraCI (``gps_sumo.sim.sumo.SumoSimulation``, the one door to SUMO), with a fixed
+   view framing the ego's whole path (``--view path``, default) or one that follows the ego
+   (``--view track``). A thin red line marks the path of the ego's
    centre; ``--ghosts DT`` adds the ego's outline every DT seconds (shows the turn's arc).
 3. At each ``--at T`` (seconds since the ego's insertion; default three times spread over the
    episode) saves ``OUT/NAME_T.Ts.png``, or ``OUT/NAME.png`` for a single ``--at``
@@ -39,7 +40,6 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parent.parent
-VIEW = "View #0"
 CANVAS = (1500, 1100)  # sumo-gui window size under Xvfb; the canvas is a bit smaller
 XVFB_SCREEN = "1600x1200x24"
 TRAIL_COLOR = (255, 40, 40, 200)
@@ -219,9 +219,7 @@ def record(args: argparse.Namespace, workdir: Path) -> Path:
 
 
 def render(args: argparse.Namespace, trace: Trace, vtypes: Path, sizes: dict) -> list[Path]:
-    import traci
-
-    from gps_sumo.sim.sumo import sumo_binary
+    from gps_sumo.sim.sumo import SumoSimulation
 
     ego = trace.ego
     t_first, t_last = float(ego[0, 0]), float(ego[-1, 0])
@@ -231,50 +229,49 @@ def render(args: argparse.Namespace, trace: Trace, vtypes: Path, sizes: dict) ->
         if not 0.0 <= t <= duration:
             sys.exit(f"--at {t}: outside the ego's {duration:.1f} s in the trace")
     begin = max(t_first - 1.0, 0.0)
-    cmd = [sumo_binary(gui=True), "-n", str(trace.net_file), "-a", str(vtypes),
-           "--device.fcd-replay.files", str(trace.path), "--step-length", repr(trace.step_length),
-           "--begin", repr(begin), "--end", repr(t_last + 1.0),
-           "--start", "--quit-on-end", "--delay", "0", "--no-step-log", "true",
-           "--no-warnings", "true", "--window-size", f"{CANVAS[0]},{CANVAS[1]}"]
-    traci.start(cmd, numRetries=20)
+    options = ["-n", str(trace.net_file), "-a", str(vtypes),
+               "--device.fcd-replay.files", str(trace.path), "--step-length",
+               repr(trace.step_length), "--begin", repr(begin), "--end", repr(t_last + 1.0),
+               "--start", "--quit-on-end", "--delay", "0", "--no-step-log", "true",
+               "--no-warnings", "true", "--window-size", f"{CANVAS[0]},{CANVAS[1]}"]
+    sim = SumoSimulation(backend="traci", gui=True)
+    sim.start_with_options(options, str(trace.path))
     written = []
     try:
-        traci.gui.setSchema(VIEW, args.scheme)
+        sim.gui_scheme(args.scheme)
         aspect = args.aspect
         rect = framing(trace, args.margin, aspect, args.frame)
         if not args.no_trail:
             length = sizes[trace.types["ego"]][0]
             centres = [box_of(x, y, a, length, 1.0)[:2] for _, x, y, a in ego]
-            traci.polygon.add("ego_trail", centres, TRAIL_COLOR, fill=False, layer=10,
-                              lineWidth=0.25)
+            sim.add_polygon("ego_trail", centres, TRAIL_COLOR, line_width=0.25)
         if args.ghosts > 0:
             size = sizes[trace.types["ego"]]
             every = max(1, round(args.ghosts / trace.step_length))
             for k in range(0, len(ego), every):
                 _, x, y, a = ego[k]
-                traci.polygon.add(f"ego_ghost_{k}", outline(box_of(x, y, a, *size)),
-                                  GHOST_COLOR, fill=False, layer=10, lineWidth=0.12)
+                sim.add_polygon(f"ego_ghost_{k}", outline(box_of(x, y, a, *size)), GHOST_COLOR,
+                                line_width=0.12)
         for t in sorted(times):
             target = round(t_first + t, 6)
             # the view shows the trace row of the previous step, and the picture is taken at
             # the next step: request it when the replayed ego is one row before the target
             while True:
-                traci.simulationStep()
-                now = round(traci.simulation.getTime(), 6)
-                if now >= target - 1e-6:
+                sim.step()
+                if round(sim.time, 6) >= target - 1e-6:
                     break
-            pos = traci.vehicle.getPosition("ego") if "ego" in traci.vehicle.getIDList() else None
+            pos = sim.front_position("ego") if sim.has_vehicle("ego") else None
             if args.view == "track":
                 x, y = pos if pos else trace.at("ego", target)[:2]
                 half_w = args.radius
                 rect = (x - half_w, y - half_w / aspect, x + half_w, y + half_w / aspect)
-            traci.gui.setBoundary(VIEW, *rect)
+            sim.gui_set_boundary(*rect)
             raw = Path(args.tmp) / f"raw_{t:.1f}.png"
-            traci.gui.screenshot(VIEW, str(raw))
-            traci.simulationStep()  # the screenshot is taken now
-            shown = traci.vehicle.getPosition("ego") if "ego" in traci.vehicle.getIDList() else None
-            visible = traci.gui.getBoundary(VIEW)
-            traci.simulationStep()  # make sure the file is flushed
+            sim.screenshot(raw)
+            sim.step()  # the screenshot is taken now
+            shown = sim.front_position("ego") if sim.has_vehicle("ego") else None
+            visible = sim.gui_boundary()
+            sim.step()  # make sure the file is flushed
             out = args.out / (f"{args.name}.png" if len(times) == 1 else
                               f"{args.name}_{t:.1f}s.png")
             crop_to(raw, visible, rect, args.width, out)
@@ -283,7 +280,7 @@ def render(args: argparse.Namespace, trace: Trace, vtypes: Path, sizes: dict) ->
                   f"at {shown} = trace row t={match}; {out.stat().st_size // 1000} KB", flush=True)
             written.append(out)
     finally:
-        traci.close()
+        sim.close()
     return written
 
 

@@ -126,8 +126,14 @@ class SumoSimulation:
     def start(self, net_file: Path, route_files: list[Path], step_length: float, seed: int,
               extra_args: list[str] | None = None) -> None:
         """Start (or reload, when already live) SUMO with a deterministic ``--seed``."""
+        self.start_with_options(sumo_args(net_file, route_files, step_length, seed, extra_args),
+                                str(net_file))
+
+    def start_with_options(self, args: list[str], what: str = "its options") -> None:
+        """Start (or reload, when already live) SUMO with exactly the options ``args`` (without
+        the binary) instead of :func:`sumo_args`' (e.g. an FCD replay in sumo-gui); ``what``
+        names the input in the error message."""
         global _live_libsumo_owner
-        args = sumo_args(net_file, route_files, step_length, seed, extra_args)
         if self.backend == "libsumo":
             owner = _live_libsumo_owner
             if owner is not None and owner is not self and owner.live:
@@ -137,7 +143,7 @@ class SumoSimulation:
         reload = self._live
         try:
             if reload:
-                self._api.load(args)
+                self._api.load(list(args))
             elif self.gui:
                 self._api.start([sumo_binary(True), *args], numRetries=GUI_CONNECT_RETRIES)
             else:
@@ -146,7 +152,7 @@ class SumoSimulation:
             self._live = False
             hint = (f" (sumo-gui needs a working X display, DISPLAY={os.environ.get('DISPLAY')!r}"
                     "; on a headless machine use 'xvfb-run -a')") if self.gui and not reload else ""
-            raise SimulationError(f"SUMO failed to start on {net_file}: {exc}{hint}") from exc
+            raise SimulationError(f"SUMO failed to start on {what}: {exc}{hint}") from exc
         self._live = True
         self._subscribed.clear()
         self._dims.clear()
@@ -224,6 +230,11 @@ class SumoSimulation:
             return False
         return True
 
+    def front_position(self, veh_id: str) -> tuple[float, float]:
+        """SUMO's position of ``veh_id``: its front bumper's centre ``(x, y)``."""
+        x, y = self._api.vehicle.getPosition(veh_id)
+        return float(x), float(y)
+
     def has_vehicle(self, veh_id: str) -> bool:
         """Whether ``veh_id`` is in the network now."""
         return veh_id in self._api.vehicle.getIDList()
@@ -292,20 +303,41 @@ class SumoSimulation:
         return VehicleBoxes(tuple(everything.ids[k] for k in keep), everything.boxes[keep],
                             everything.speeds[keep])
 
+    # ---- sumo-gui (backend "traci", gui=True) ------------------------------------------------
     def screenshot(self, path: Path) -> None:
-        """sumo-gui only: save the view at the next step."""
+        """Save the view to ``path`` at the next step (the canvas as it is: see docs/replay.md)."""
         self._api.gui.screenshot(GUI_VIEW, str(path))
 
+    def gui_scheme(self, scheme: str) -> None:
+        """Draw in sumo-gui's colour scheme ``scheme`` (e.g. "real world": cars as cars)."""
+        self._api.gui.setSchema(GUI_VIEW, scheme)
+
+    def gui_boundary(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The world rectangle the view shows: ``((x0, y0), (x1, y1))``."""
+        (x0, y0), (x1, y1) = self._api.gui.getBoundary(GUI_VIEW)
+        return (float(x0), float(y0)), (float(x1), float(y1))
+
+    def gui_set_boundary(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        """Show (at least) the world rectangle ``(x0, y0)``-``(x1, y1)``."""
+        self._api.gui.setBoundary(GUI_VIEW, x0, y0, x1, y1)
+
+    def add_polygon(self, poly_id: str, shape: list[tuple[float, float]],
+                    color: tuple[int, int, int, int], *, fill: bool = False, layer: int = 10,
+                    line_width: float = 1.0) -> None:
+        """A drawn polygon (world points ``shape``); ``layer`` 10 is above the road (0) and
+        under the vehicles (256)."""
+        self._api.polygon.add(poly_id, list(shape), color, fill=fill, layer=layer,
+                              lineWidth=line_width)
+
     def gui_follow(self, veh_id: str, radius: float = 40.0, scheme: str = "real world") -> None:
-        """sumo-gui only: show ``radius`` metres around ``veh_id`` and keep it centred (the
-        default view shows the whole net, where a car is a few pixels), in ``scheme``
-        (sumo-gui's "real world" draws cars as cars, in their vType colours)."""
-        gui = self._api.gui
-        x, y = self._api.vehicle.getPosition(veh_id)
+        """Show ``radius`` metres around ``veh_id`` and keep it centred (the default view shows
+        the whole net, where a car is a few pixels), in ``scheme`` (sumo-gui's "real world"
+        draws cars as cars, in their vType colours)."""
+        x, y = self.front_position(veh_id)
         with contextlib.suppress(self._traci_exception):  # an unknown scheme name
-            gui.setSchema(GUI_VIEW, scheme)
-        gui.setBoundary(GUI_VIEW, x - radius, y - radius, x + radius, y + radius)
-        gui.trackVehicle(GUI_VIEW, veh_id)
+            self.gui_scheme(scheme)
+        self.gui_set_boundary(x - radius, y - radius, x + radius, y + radius)
+        self._api.gui.trackVehicle(GUI_VIEW, veh_id)
 
 
 def connection_lost_error() -> type[Exception]:
