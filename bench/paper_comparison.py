@@ -38,27 +38,22 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import (
-    EVAL_FILE,
-    REPO,
-    RUN_INFO_FILE,
-    Job,
-    add_backend_args,
+    add_pool_args,
     fmt,
-    is_done,
     load_json,
-    log,
     markdown_table,
     parse_list,
     rel_to_repo,
-    run_jobs,
+    run_pool,
     text_table,
 )
+from jobs import EVAL_FILE, REPO, RUN_INFO_FILE, Job, is_done, log
 
 from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
 from gps_sumo.experiment.stats import (
     bootstrap_ci,
-    final_cost,
+    final_window_cost,
     iqm,
     steps_to_stay_below,
     steps_to_threshold,
@@ -148,18 +143,6 @@ def _find_key(data: Any, key: str) -> float | None:
     return None
 
 
-def final_window_cost(steps: np.ndarray, cost: np.ndarray, frac: float = FINAL_FRAC) -> float:
-    """Mean cost of the evaluations at ``env_steps >= (1 - frac) * last env_steps`` (at least
-    the last one). Comparable across algorithms whose evaluations are spaced differently (GPS:
-    every 200-440 steps, CEM: every ~25-50, SAC: every ``sac.eval_every``)."""
-    ok = np.isfinite(cost)
-    s, c = steps[ok], cost[ok]
-    if not c.size:
-        return math.nan
-    window = s >= (1.0 - frac) * s[-1]
-    return final_cost(c[window], n_final=int(window.sum()))
-
-
 def load_run(dest: Path) -> dict[str, Any]:
     """One stored run: its curve and per-run numbers."""
     m = read_metrics(dest / "metrics.csv")
@@ -173,10 +156,10 @@ def load_run(dest: Path) -> dict[str, Any]:
         "cost": cost,
         "budget": int(cfg.get("steps", 0)),
         "initial": float(cost[0]) if cost.size else math.nan,
-        "final": final_window_cost(m["env_steps"], cost),
+        "final": final_window_cost(m["env_steps"], cost, FINAL_FRAC),
         "last_steps": float(m["env_steps"][-1]) if cost.size else math.nan,
         "success": float(m["success_rate"][-1]) if "success_rate" in m and cost.size else math.nan,
-        "final_success": (final_window_cost(m["env_steps"], m["success_rate"])
+        "final_success": (final_window_cost(m["env_steps"], m["success_rate"], FINAL_FRAC)
                           if "success_rate" in m else math.nan),
         "collision": (float(m["collision_rate"][-1]) if "collision_rate" in m and cost.size
                       else math.nan),
@@ -489,7 +472,6 @@ def build_parser() -> argparse.ArgumentParser:
                        help=f"env-step budget ({DEFAULT_STEPS[algo]:,})")
         p.add_argument(f"--set-{algo}", action="append", default=[], metavar="KEY=VALUE",
                        help=f"--set passed to gps-sumo train --algo {algo}")
-    p.add_argument("--jobs", type=int, default=2, help="parallel training processes (2)")
     p.add_argument("--eval-episodes", type=int, default=5,
                    help="gps-sumo eval RUN --episodes N after training (0: no eval)")
     p.add_argument("--timeout", type=float, default=None, help="seconds per training process")
@@ -499,11 +481,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="training run folders (bench/out/comparison)")
     p.add_argument("--report", type=Path, default=None, help="markdown report (docs/results.md)")
     p.add_argument("--fig-dir", type=Path, default=None, help="PNG folder (docs/figures)")
-    p.add_argument("--only-report", action="store_true", help="no training, regenerate report")
-    p.add_argument("--force", action="store_true", help="re-run runs that are already stored")
     p.add_argument("--smoke", action="store_true",
                    help="1 scenario, 1 seed, tiny budgets; needs --results-dir (a temp dir)")
-    add_backend_args(p)
+    add_pool_args(p)
     return p
 
 
@@ -544,12 +524,7 @@ def main(argv: list[str] | None = None) -> int:
             run_algos = tuple(a for a in algos if a != "sac")
         run_plan = Plan(run_algos, plan.tasks, seeds, steps)
         jobs = make_jobs(run_plan, results_dir, runs_dir, sets, eval_episodes, args.timeout)
-        results = run_jobs(jobs, args.jobs, force=args.force,
-                           retry_missing_eval=eval_episodes is not None,
-                           backend=args.backend, ray_address=args.ray_address)
-        failed = [r for r in results if r.status == "failed"]
-        for r in failed:
-            log(f"FAILED {r.job.label}: {r.message}")
+        failed = run_pool(jobs, args, retry_missing_eval=eval_episodes is not None)
 
     stored = collect(results_dir)
     summary = summarise(stored, plan)
