@@ -26,6 +26,7 @@ from gps_sumo.scenario.build import scenario_reference
 from gps_sumo.scenario.reference import load_net
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.collision import overlaps_any
+from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE  # re-exported
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.sumo import SumoSimulation
 from gps_sumo.sim.vehicle import (
@@ -38,11 +39,6 @@ from gps_sumo.sim.vehicle import (
 
 EGO_ID = "ego"
 OBSTACLE_ID = "obstacle"
-FRONT_RANGE = 50.0  # m, bumper to bumper; also the "no front vehicle" default gap
-# m, |lateral offset| between centres for a vehicle to count as in front: the cost's default
-# lane_corridor, less than a lane width (3.2 m) minus the ego's start offsets (0.4 m), so a car
-# in the next lane is not the front vehicle (with 4.0 it often was, hiding the obstacle).
-FRONT_CORRIDOR = 2.6
 ONCOMING_ANGLE = 2.0 * math.pi / 3.0  # rad; a vehicle heading further from the path is oncoming
 NEIGHBOUR_RADIUS = 70.0  # m, context-subscription radius around the ego
 INTERNAL_LANE_EXTRA_MARGIN = 1.5  # m, junction areas are wider than their internal lanes
