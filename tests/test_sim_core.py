@@ -18,7 +18,7 @@ from gps_sumo.sim.vehicle import (
     wrap_angle,
 )
 
-PARAMS = VehicleParams()
+PARAMS = VehicleParams(length=4.5, width=1.8, wheelbase=2.7, accel_limit=4.0, steer_limit=0.5)
 
 
 def test_bicycle_constant_steer_follows_closed_form_circle() -> None:

@@ -75,7 +75,13 @@ class Randomization:
 
 @dataclass(frozen=True)
 class EgoSpec:
-    """The ego's route, start, reference speed, dimensions and actuator limits."""
+    """The ego's route, start, reference speed, dimensions and actuator limits.
+
+    The one owner (and default) of ``v_ref``, the dimensions and ``accel_limit`` /
+    ``steer_limit``: :class:`gps_sumo.envs.cost.CostParams` (via
+    :meth:`ScenarioSpec.cost_params`) and :class:`gps_sumo.sim.vehicle.VehicleParams` take them
+    from here.
+    """
 
     route: tuple[str, ...]
     lane: int = 0

@@ -20,13 +20,15 @@ from numpy.typing import ArrayLike
 
 @dataclass(frozen=True)
 class VehicleParams:
-    """Geometry and input bounds of the ego. Overhangs are symmetric front/rear."""
+    """Geometry and input bounds of the ego (m, m, m, m/s^2, rad). Overhangs are symmetric
+    front/rear. No defaults: the scenario's ego (:class:`gps_sumo.scenario.spec.EgoSpec`) owns
+    them."""
 
-    length: float = 4.5
-    width: float = 1.8
-    wheelbase: float = 2.7
-    accel_limit: float = 4.0
-    steer_limit: float = 0.5
+    length: float
+    width: float
+    wheelbase: float
+    accel_limit: float
+    steer_limit: float
 
     @property
     def overhang(self) -> float:
