@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 import gps_sumo  # noqa: F401  (registers the gymnasium ids)
-from gps_sumo.envs.cost import CostParams, tracking_terms, tracking_terms_floats
+from gps_sumo.envs.cost import CostParams, DrivingCost
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.errors import ActionError, ConfigError, SimulationError
 from gps_sumo.scenario.spec import load_scenario
@@ -267,15 +267,39 @@ def test_reward_adds_eq12_only_when_the_front_vehicle_is_close_and_in_lane() -> 
         assert info["cost_terms"]["front_gap"] == 0.0
 
 
+def test_env_step_cost_is_driving_cost_value_of_the_same_x_and_u() -> None:
+    """The env's per-step cost (plain floats) equals DrivingCost.value (numpy) exactly, with and
+    without the obstacle, eq. 12 active included."""
+    rng = np.random.default_rng(11)
+    for obstacle, config in ((False, None), (True, pinned(obstacle={"gap": 12.0}))):
+        with running("straight", obstacle=obstacle, config=config) as env:
+            cost = env.costs[0]
+            _, info = env.reset(seed=3)
+            active = 0
+            for _ in range(25):
+                x_prev = info["obs_raw"]
+                u = lane_keeping(x_prev) + rng.normal(0, 0.1, 2)
+                _, r, term, trunc, info = env.step(u)
+                u_applied = np.clip(u, -1, 1)
+                assert -r == float(cost.value(x_prev, u_applied))
+                terms = cost.terms(x_prev, u_applied)
+                assert {k: info["cost_terms"][k] for k in terms} == {
+                    k: float(v) for k, v in terms.items()}
+                active += info["cost_terms"]["front_gap"] != 0.0
+                if term or trunc:
+                    break
+            assert (active > 0) == obstacle
+
+
 def test_plain_python_fast_paths_match_their_numpy_references() -> None:
     rng = np.random.default_rng(5)
-    p = CostParams()
+    cost = DrivingCost(CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5))
     for _ in range(300):
         x = rng.normal(0, [1, 0.3, 4, 15, 3, 2]) + np.array([0, 0, 8, 20, 0, 0])
         u = rng.uniform(-1, 1, 2)
         for dx in (3, 6):
-            ref = {k: float(v) for k, v in tracking_terms(x[:dx], u, p).items()}
-            assert tracking_terms_floats(x[:dx].tolist(), float(u[0]), float(u[1]), p) == ref
+            ref = {k: float(v) for k, v in cost.terms(x[:dx], u).items()}
+            assert cost.terms_floats(x[:dx].tolist(), u.tolist()) == ref
         angle = float(rng.uniform(-20, 20))
         assert wrap_angle(angle) == pytest.approx(float(wrap_angle(np.array(angle))), abs=1e-12)
     # the plain SAT prefilter never calls overlapping boxes separated

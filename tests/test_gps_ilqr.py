@@ -1,5 +1,5 @@
-"""iLQR against LQR and an independent optimiser; the driving cost expansion against finite
-differences."""
+"""iLQR against LQR and an independent optimiser (the driving cost's derivatives are tested
+in tests/test_cost.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
-from gps_sumo.envs.cost import CostExpansion, CostParams, cost_expansion, step_cost
 from gps_sumo.gps.ilqr import finite_difference_jacobian, ilqr, lqr_finite_horizon
 from gps_sumo.gps.synthetic import QuadraticCost
 
@@ -91,46 +90,3 @@ def test_finite_difference_jacobian() -> None:
     )
     np.testing.assert_allclose(B, [[dt * dt], [dt]], atol=1e-8)
 
-
-def _fd_expansion(x: np.ndarray, u: np.ndarray, params: CostParams, h: float = 1e-4):
-    z = np.concatenate([x, u])
-    dx = len(x)
-
-    def f(zz: np.ndarray) -> float:
-        return float(step_cost(zz[:dx], zz[dx:], params))
-
-    n = len(z)
-    g = np.zeros(n)
-    H = np.zeros((n, n))
-    for i in range(n):
-        e = np.zeros(n)
-        e[i] = h
-        g[i] = (f(z + e) - f(z - e)) / (2 * h)
-        for j in range(n):
-            e2 = np.zeros(n)
-            e2[j] = h
-            H[i, j] = (f(z + e + e2) - f(z + e - e2) - f(z - e + e2) + f(z - e - e2)) / (4 * h * h)
-    return g, H
-
-
-@pytest.mark.parametrize(
-    "x",
-    [
-        np.array([0.4, -0.1, 6.0]),
-        np.array([-0.3, 0.05, 9.0, 12.0, -1.5, 0.4]),  # eq. 12 active (gap < 20, same lane)
-        np.array([-0.3, 0.05, 9.0, 30.0, -1.5, 0.4]),  # too far: inactive
-        np.array([-0.3, 0.05, 9.0, 12.0, -1.5, 3.5]),  # other lane: inactive
-    ],
-)
-def test_driving_cost_expansion_matches_finite_differences(x: np.ndarray) -> None:
-    params = CostParams()
-    u = np.array([0.3, -0.4])
-    e: CostExpansion = cost_expansion(x[None], u[None], params)
-    g, H = _fd_expansion(x, u, params)
-    dx = len(x)
-    assert e.l[0] == pytest.approx(float(step_cost(x, u, params)))
-    np.testing.assert_allclose(e.lx[0], g[:dx], atol=1e-6)
-    np.testing.assert_allclose(e.lu[0], g[dx:], atol=1e-6)
-    np.testing.assert_allclose(e.lxx[0], H[:dx, :dx], atol=1e-4)
-    np.testing.assert_allclose(e.luu[0], H[dx:, dx:], atol=1e-4)
-    np.testing.assert_allclose(e.lux[0], H[dx:, :dx], atol=1e-4)

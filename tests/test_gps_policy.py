@@ -1,4 +1,5 @@
-"""Linear-Gaussian policy container and PD initialisation."""
+"""Linear-Gaussian policy container and the generic PD initialisation (the driving one:
+tests/test_controllers.py)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import numpy as np
 import pytest
 
 from gps_sumo.errors import ConfigError
-from gps_sumo.gps.policy import LinearGaussianPolicy, driving_pd_policy, pd_init
+from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
 
 
 def test_act_and_noise() -> None:
@@ -53,27 +54,6 @@ def test_pd_init_is_a_pd_controller_around_the_target() -> None:
         pd_init(10, 3, 2, gains, -1.0)
     with pytest.raises(ConfigError):
         pd_init(10, 3, 2, gains.T, 1.0)
-
-
-@pytest.mark.parametrize("dx", [3, 6])
-def test_driving_pd_policy_signs(dx: int) -> None:
-    pol = driving_pd_policy(20, dx, v_ref=8.0)
-    x = np.zeros(dx)
-    x[2] = 8.0
-    np.testing.assert_allclose(pol.mean_action(0, x), 0.0, atol=1e-12)  # on the lane at v_ref
-    slow = x.copy()
-    slow[2] = 5.0
-    assert pol.mean_action(0, slow)[0] > 0  # accelerate
-    left = x.copy()
-    left[0] = 1.0
-    assert pol.mean_action(0, left)[1] < 0  # steer back (right)
-    yaw = x.copy()
-    yaw[1] = 0.2
-    assert pol.mean_action(0, yaw)[1] < 0
-    if dx == 6:
-        far = x.copy()
-        far[3:] = [5.0, -2.0, 0.1]
-        np.testing.assert_allclose(pol.mean_action(0, far), 0.0, atol=1e-12)
 
 
 def test_rejects_bad_covariance() -> None:

@@ -1,43 +1,50 @@
-"""The paper's driving cost (eq. 11 and 12) as pure numpy, with analytic derivatives.
+"""The paper's driving cost (eq. 11 and 12), defined once: each term gives its value (on arrays
+and on plain floats) and its first and second derivatives.
 
-State layout (the environment's observation, see :mod:`gps_sumo.envs.observation`):
-
-* without obstacle, ``dx = 3``: ``x = [dy, dphi, v]``
-* with obstacle, ``dx = 6``: ``x = [dy, dphi, v, gap, dv_front, dlat_front]`` where ``gap`` is the
-  bumper-to-bumper distance to the front vehicle along the reference path (m), ``dv_front =
-  v_front - v`` (m/s) and ``dlat_front`` the front vehicle's lateral offset minus the ego's (m).
-
-Action layout, ``du = 2``: ``u = [u_acc, u_steer]`` in the environment's normalised units
-([-1, 1] each); the physical acceleration ``a = u_acc * accel_limit`` and steering angle
-``sigma = u_steer * steer_limit`` are what eq. 11 penalises.
+State and action layouts: :mod:`gps_sumo.envs.observation` (``x = [dy, dphi, v]``, with obstacle
+``[dy, dphi, v, gap, dv_front, dlat_front]``; ``u = [u_acc, u_steer]`` in [-1, 1] each). The
+physical acceleration ``a = u_acc * accel_limit`` and steering angle ``sigma = u_steer *
+steer_limit`` are what eq. 11 penalises.
 
 Eq. 11: ``alpha_lat dy^2 + alpha_yaw dphi^2 + alpha_v (v - v_ref)^2 + alpha_acc a^2 +
 alpha_steer sigma^2``.
 Eq. 12 (only when ``gap < gap_threshold`` and ``|dlat_front| < lane_corridor``):
 ``beta_gap (gap_threshold - gap) + beta_dv (v - v_front)``; ``v - v_front = -dv_front``.
 Eq. 12 is piecewise linear: its derivatives are those of the active piece.
+
+Users: the environment's per-step cost (:meth:`DrivingCost.terms_floats`), the GPS trajectory
+cost (:class:`DrivingCost` is a :class:`gps_sumo.gps.cost.CostFunction`) and the oracle's exact
+model (:mod:`gps_sumo.envs.exact_model`). A new term is one entry in :func:`driving_terms`.
+Terms on a feature the state does not have (the front vehicle's without obstacle) are zero.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Literal, Protocol
 
 import numpy as np
 
+from gps_sumo.envs.observation import U_ACC, U_STEER, observation_layout
 from gps_sumo.errors import ConfigError
+from gps_sumo.gps.cost import CostExpansion
 
-# Observation indices.
-DY, DPHI, V, GAP, DV_FRONT, DLAT_FRONT = range(6)
-DX_FREE = 3
-DX_OBSTACLE = 6
-DU = 2
+# Every term indexes the obstacle layout; the obstacle-free layout is its prefix.
+_LAYOUT = observation_layout(obstacle=True)
 
 
 @dataclass(frozen=True)
 class CostParams:
-    """Weights of eq. 11/12 plus the scalings that tie the cost to the environment."""
+    """Weights of eq. 11/12 plus the scalings that tie the cost to the environment.
 
-    v_ref: float = 8.0
+    ``v_ref``, ``accel_limit`` and ``steer_limit`` have no defaults here: the scenario's ego
+    (:class:`gps_sumo.scenario.spec.EgoSpec`) owns them.
+    """
+
+    v_ref: float
+    accel_limit: float
+    steer_limit: float
     alpha_lat: float = 1.0
     alpha_yaw: float = 2.0
     alpha_v: float = 0.2
@@ -47,8 +54,6 @@ class CostParams:
     beta_dv: float = 1.0
     gap_threshold: float = 20.0
     lane_corridor: float = 2.6
-    accel_limit: float = 4.0
-    steer_limit: float = 0.5
     collision_cost: float = 1000.0
     offroad_cost: float = 1000.0
 
@@ -61,107 +66,213 @@ class CostParams:
                 raise ConfigError(f"cost.{name}: must be positive, got {getattr(self, name)!r}")
 
 
-@dataclass(frozen=True)
-class CostExpansion:
-    """Second-order expansion of the cost along a trajectory of T steps.
+@dataclass
+class Derivatives:
+    """Accumulators a term adds its derivatives to: ``lx (T, dx)``, ``lu (T, du)``,
+    ``lxx (T, dx, dx)``, ``luu (T, du, du)``, ``lux (T, du, dx)``."""
 
-    Shapes: ``l (T,)``, ``lx (T, dx)``, ``lu (T, du)``, ``lxx (T, dx, dx)``,
-    ``luu (T, du, du)``, ``lux (T, du, dx)``.
-    """
-
-    l: np.ndarray
     lx: np.ndarray
     lu: np.ndarray
     lxx: np.ndarray
     luu: np.ndarray
     lux: np.ndarray
+    _touched: set[tuple[str, tuple[int, ...]]] = field(default_factory=set, repr=False)
+
+    @classmethod
+    def zeros(cls, T: int, dx: int, du: int) -> Derivatives:
+        """All-zero accumulators for T steps."""
+        return cls(np.zeros((T, dx)), np.zeros((T, du)), np.zeros((T, dx, dx)),
+                   np.zeros((T, du, du)), np.zeros((T, du, dx)))
+
+    def add(self, which: str, index: tuple[int, ...], value: np.ndarray | float) -> None:
+        """Add ``value`` (``(T,)`` or a scalar) to ``getattr(self, which)[:, *index]``.
+
+        The first contribution to an entry is stored as is (not added to 0.0, which would turn
+        a -0.0 into 0.0), so a single term's derivative is exactly its formula's value.
+        """
+        target = getattr(self, which)
+        key = (slice(None), *index)
+        if (which, index) in self._touched:
+            target[key] += value
+        else:
+            target[key] = value
+            self._touched.add((which, index))
 
 
-def obstacle_active(x: np.ndarray, params: CostParams) -> np.ndarray:
-    """Whether eq. 12 applies: ``x (..., dx)`` -> bool ``(...)``; always False for dx = 3."""
-    x = np.asarray(x, dtype=float)
-    if x.shape[-1] < DX_OBSTACLE:
-        return np.zeros(x.shape[:-1], dtype=bool)
-    in_lane = np.abs(x[..., DLAT_FRONT]) < params.lane_corridor
-    return (x[..., GAP] < params.gap_threshold) & in_lane
+class CostTerm(Protocol):
+    """One named term of a per-step cost ``c(x, u)``."""
+
+    name: str
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """``x (..., dx)``, ``u (..., du)`` -> ``(...)``."""
+        ...
+
+    def value_floats(self, x: Sequence[float], u: Sequence[float]) -> float:
+        """:meth:`value` of one state and action on plain floats (the same operations in the
+        same order, so the same number)."""
+        ...
+
+    def add_derivatives(self, x: np.ndarray, u: np.ndarray, d: Derivatives) -> None:
+        """Add the term's derivatives at ``x (T, dx)``, ``u (T, du)`` to ``d``."""
+        ...
 
 
-def tracking_terms(x: np.ndarray, u: np.ndarray, params: CostParams) -> dict[str, np.ndarray]:
-    """Each term of eq. 11 and eq. 12: ``x (..., dx)``, ``u (..., 2)`` -> ``(...)`` each."""
-    x = np.asarray(x, dtype=float)
-    u = np.asarray(u, dtype=float)
-    accel = u[..., 0] * params.accel_limit
-    steer = u[..., 1] * params.steer_limit
-    terms = {
-        "lateral": params.alpha_lat * x[..., DY] ** 2,
-        "yaw": params.alpha_yaw * x[..., DPHI] ** 2,
-        "speed": params.alpha_v * (x[..., V] - params.v_ref) ** 2,
-        "accel": params.alpha_acc * accel**2,
-        "steer": params.alpha_steer * steer**2,
-    }
-    active = obstacle_active(x, params)
-    if x.shape[-1] >= DX_OBSTACLE:
-        gap_term = params.beta_gap * (params.gap_threshold - x[..., GAP])
-        dv_term = -params.beta_dv * x[..., DV_FRONT]
-        terms["front_gap"] = np.where(active, gap_term, 0.0)
-        terms["front_speed"] = np.where(active, dv_term, 0.0)
-    else:
-        terms["front_gap"] = np.zeros(x.shape[:-1])
-        terms["front_speed"] = np.zeros(x.shape[:-1])
-    return terms
+@dataclass(frozen=True)
+class QuadraticTerm:
+    """``weight * e^2`` with ``e = (z[index] - target) * scale``, ``z = x`` or ``u`` (``on``).
+
+    Zero when ``z`` has no entry ``index``. Gradient ``2 weight scale^2 (z - target)``, Hessian
+    ``2 weight scale^2`` on the diagonal entry ``(index, index)``.
+    """
+
+    name: str
+    weight: float
+    on: Literal["x", "u"]
+    index: int
+    target: float = 0.0
+    scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.on not in ("x", "u"):
+            raise ConfigError(f"cost term {self.name}: 'on' must be 'x' or 'u', got {self.on!r}")
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        z = x if self.on == "x" else u
+        if self.index >= z.shape[-1]:
+            return np.zeros(z.shape[:-1])
+        e = (z[..., self.index] - self.target) * self.scale
+        return self.weight * (e * e)
+
+    def value_floats(self, x: Sequence[float], u: Sequence[float]) -> float:
+        z = x if self.on == "x" else u
+        if self.index >= len(z):
+            return 0.0
+        e = (z[self.index] - self.target) * self.scale
+        return self.weight * (e * e)
+
+    def add_derivatives(self, x: np.ndarray, u: np.ndarray, d: Derivatives) -> None:
+        z = x if self.on == "x" else u
+        i = self.index
+        if i >= z.shape[-1]:
+            return
+        c = 2 * self.weight * (self.scale * self.scale)
+        d.add(f"l{self.on}", (i,), c * (z[:, i] - self.target))
+        d.add(f"l{self.on}{self.on}", (i, i), c)
 
 
-def tracking_terms_floats(x: list[float], u_acc: float, u_steer: float, p: CostParams
-                          ) -> dict[str, float]:
-    """:func:`tracking_terms` of one state and action, on plain floats
-    (the same formulas in the same order, so the same numbers; a test keeps them in step)."""
-    accel = u_acc * p.accel_limit
-    steer = u_steer * p.steer_limit
-    dy, dphi, dv = x[0], x[1], x[2] - p.v_ref
-    terms = {  # numpy squares arrays as x * x
-        "lateral": p.alpha_lat * (dy * dy),
-        "yaw": p.alpha_yaw * (dphi * dphi),
-        "speed": p.alpha_v * (dv * dv),
-        "accel": p.alpha_acc * (accel * accel),
-        "steer": p.alpha_steer * (steer * steer),
-        "front_gap": 0.0,
-        "front_speed": 0.0,
-    }
-    if len(x) >= DX_OBSTACLE and x[3] < p.gap_threshold and abs(x[5]) < p.lane_corridor:
-        terms["front_gap"] = p.beta_gap * (p.gap_threshold - x[3])
-        terms["front_speed"] = -p.beta_dv * x[4]
-    return terms
+@dataclass(frozen=True)
+class FrontVehicleGate:
+    """Where eq. 12 applies: ``x[gap] < gap_threshold`` and ``|x[dlat]| < lane_corridor``
+    (never when the state has no front-vehicle features)."""
+
+    gap_index: int
+    dlat_index: int
+    gap_threshold: float
+    lane_corridor: float
+
+    def active(self, x: np.ndarray) -> np.ndarray:
+        """``x (..., dx)`` -> bool ``(...)``."""
+        if max(self.gap_index, self.dlat_index) >= x.shape[-1]:
+            return np.zeros(x.shape[:-1], dtype=bool)
+        in_lane = np.abs(x[..., self.dlat_index]) < self.lane_corridor
+        return (x[..., self.gap_index] < self.gap_threshold) & in_lane
+
+    def active_floats(self, x: Sequence[float]) -> bool:
+        """:meth:`active` of one state on plain floats."""
+        gap, dlat = self.gap_index, self.dlat_index
+        return (gap < len(x) and dlat < len(x) and x[gap] < self.gap_threshold
+                and abs(x[dlat]) < self.lane_corridor)
 
 
-def step_cost(x: np.ndarray, u: np.ndarray, params: CostParams) -> np.ndarray:
-    """Eq. 11 + eq. 12. ``x (..., dx)``, ``u (..., 2)`` -> ``(...)``."""
-    return sum(tracking_terms(x, u, params).values())
+@dataclass(frozen=True)
+class GatedLinearTerm:
+    """``weight * slope * (x[index] - target)`` where ``gate`` is active, else 0.
+
+    Gradient ``weight * slope`` on ``index`` where active; no curvature.
+    """
+
+    name: str
+    weight: float
+    index: int
+    slope: float
+    target: float
+    gate: FrontVehicleGate
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        active = self.gate.active(x)
+        if self.index >= x.shape[-1]:
+            return np.zeros(x.shape[:-1])
+        c = self.weight * self.slope
+        return np.where(active, c * (x[..., self.index] - self.target), 0.0)
+
+    def value_floats(self, x: Sequence[float], u: Sequence[float]) -> float:
+        if self.index >= len(x) or not self.gate.active_floats(x):
+            return 0.0
+        return self.weight * self.slope * (x[self.index] - self.target)
+
+    def add_derivatives(self, x: np.ndarray, u: np.ndarray, d: Derivatives) -> None:
+        if self.index >= x.shape[-1]:
+            return
+        d.add("lx", (self.index,), np.where(self.gate.active(x), self.weight * self.slope, 0.0))
 
 
-def cost_expansion(x: np.ndarray, u: np.ndarray, params: CostParams) -> CostExpansion:
-    """Analytic value, gradient and Hessian of :func:`step_cost` at ``x (T, dx)``, ``u (T, 2)``."""
-    x = np.asarray(x, dtype=float)
-    u = np.asarray(u, dtype=float)
-    T, dx = x.shape
-    du = u.shape[1]
-    l = step_cost(x, u, params)
-    lx = np.zeros((T, dx))
-    lxx = np.zeros((T, dx, dx))
-    lx[:, DY] = 2 * params.alpha_lat * x[:, DY]
-    lx[:, DPHI] = 2 * params.alpha_yaw * x[:, DPHI]
-    lx[:, V] = 2 * params.alpha_v * (x[:, V] - params.v_ref)
-    lxx[:, DY, DY] = 2 * params.alpha_lat
-    lxx[:, DPHI, DPHI] = 2 * params.alpha_yaw
-    lxx[:, V, V] = 2 * params.alpha_v
-    if dx >= DX_OBSTACLE:
-        active = obstacle_active(x, params)
-        lx[:, GAP] = np.where(active, -params.beta_gap, 0.0)
-        lx[:, DV_FRONT] = np.where(active, -params.beta_dv, 0.0)
-    scale = np.array([params.accel_limit, params.steer_limit])
-    weights = np.array([params.alpha_acc, params.alpha_steer])
-    lu = 2 * weights * scale**2 * u
-    luu = np.zeros((T, du, du))
-    luu[:, 0, 0] = 2 * weights[0] * scale[0] ** 2
-    luu[:, 1, 1] = 2 * weights[1] * scale[1] ** 2
-    lux = np.zeros((T, du, dx))
-    return CostExpansion(l=l, lx=lx, lu=lu, lxx=lxx, luu=luu, lux=lux)
+def driving_terms(params: CostParams) -> tuple[CostTerm, ...]:
+    """The terms of eq. 11 and eq. 12, in the order they are summed."""
+    idx = _LAYOUT.index
+    gate = FrontVehicleGate(idx("gap"), idx("dlat_front"), params.gap_threshold,
+                            params.lane_corridor)
+    return (
+        QuadraticTerm("lateral", params.alpha_lat, "x", idx("dy")),
+        QuadraticTerm("yaw", params.alpha_yaw, "x", idx("dphi")),
+        QuadraticTerm("speed", params.alpha_v, "x", idx("v"), target=params.v_ref),
+        QuadraticTerm("accel", params.alpha_acc, "u", U_ACC, scale=params.accel_limit),
+        QuadraticTerm("steer", params.alpha_steer, "u", U_STEER, scale=params.steer_limit),
+        # beta_gap (gap_threshold - gap) and beta_dv (v - v_front) = -beta_dv dv_front
+        GatedLinearTerm("front_gap", params.beta_gap, idx("gap"), -1.0, params.gap_threshold,
+                        gate),
+        GatedLinearTerm("front_speed", params.beta_dv, idx("dv_front"), -1.0, 0.0, gate),
+    )
+
+
+@dataclass(frozen=True)
+class DrivingCost:
+    """Eq. 11 + eq. 12 with fixed ``params``: per-term values, their sum, and (as a
+    :class:`gps_sumo.gps.cost.CostFunction`) the second-order expansion along a trajectory.
+    ``cost_terms`` is :func:`driving_terms` of ``params``."""
+
+    params: CostParams
+    cost_terms: tuple[CostTerm, ...] = field(init=False, repr=False, compare=False)
+    _floats: tuple[tuple[str, Callable[[Sequence[float], Sequence[float]], float]], ...] = field(
+        init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        terms = driving_terms(self.params)
+        object.__setattr__(self, "cost_terms", terms)
+        object.__setattr__(self, "_floats", tuple((t.name, t.value_floats) for t in terms))
+
+    def terms(self, x: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
+        """Each term: ``x (..., dx)``, ``u (..., du)`` -> ``{name: (...)}``."""
+        x = np.asarray(x, dtype=float)
+        u = np.asarray(u, dtype=float)
+        return {t.name: t.value(x, u) for t in self.cost_terms}
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The per-step cost ``(...)`` (the terms summed in order)."""
+        return sum(self.terms(x, u).values())
+
+    def terms_floats(self, x: Sequence[float], u: Sequence[float]) -> dict[str, float]:
+        """:meth:`terms` of one state ``x (dx,)`` and action ``u (du,)`` as plain floats (the
+        environment's per-step path; the same numbers as :meth:`terms`)."""
+        return {name: value(x, u) for name, value in self._floats}
+
+    def __call__(self, X: np.ndarray, U: np.ndarray) -> CostExpansion:
+        """Value, gradient and Hessian at ``X (T, dx)``, ``U (T, du)`` (see CostExpansion)."""
+        X = np.asarray(X, dtype=float)
+        U = np.asarray(U, dtype=float)
+        T, dx = X.shape
+        d = Derivatives.zeros(T, dx, U.shape[1])
+        for term in self.cost_terms:
+            term.add_derivatives(X, U, d)
+        return CostExpansion(l=self.value(X, U), lx=d.lx, lu=d.lu, lxx=d.lxx, luu=d.luu,
+                             lux=d.lux)

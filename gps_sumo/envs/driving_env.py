@@ -1,12 +1,14 @@
 """The gymnasium environment: the paper's state, action and cost on a SUMO co-simulation.
 
 * Observation ``float32 (3,)`` ``[dy, dphi, v]``, with ``obstacle=True`` ``(6,)`` adding
-  ``[gap, dv_front, dlat_front]`` (see :mod:`gps_sumo.envs.cost`), clipped to the space.
+  ``[gap, dv_front, dlat_front]`` (the layout: :mod:`gps_sumo.envs.observation`), clipped to the
+  space.
 * Action ``float32 (2,)`` in ``[-1, 1]``: ``[acceleration, steering]`` scaled by the scenario's
   ``ego.accel_limit`` and ``ego.steer_limit``; values outside are clipped, NaN/inf are errors.
-* Cost of a step: eq. 11 (+ eq. 12 with the obstacle) of the state before the action and the
-  action, plus ``cost.collision_cost`` on a collision and ``cost.offroad_cost`` when the ego's
-  centre leaves the road, both charged once at the terminating step. ``reward = -cost``.
+* Cost of a step: eq. 11 (+ eq. 12 with the obstacle, :class:`gps_sumo.envs.cost.DrivingCost`)
+  of the state before the action and the action, plus ``cost.collision_cost`` on a collision
+  and ``cost.offroad_cost`` when the ego's centre leaves the road, both charged once at the
+  terminating step. ``reward = -cost``.
 * ``terminated`` on collision, leaving the road or reaching the end of the route; ``truncated``
   after the scenario's horizon ``sim.horizon`` steps.
 * Conditions: each scenario has ``ego.conditions`` start conditions (GPS trains one controller
@@ -24,11 +26,12 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from gps_sumo.envs.cost import CostParams, tracking_terms_floats
-from gps_sumo.envs.observation import obs_dim, observation_bounds, observe, observe_values
+from gps_sumo.envs.cost import CostParams, DrivingCost
+from gps_sumo.envs.observation import DU, observation_layout, observe, observe_values
 from gps_sumo.errors import ActionError, ConfigError
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
-from gps_sumo.sim.cosim import EGO_ID, FRONT_CORRIDOR, FRONT_RANGE, Cosimulation, EgoStart, Snapshot
+from gps_sumo.sim.cosim import EGO_ID, Cosimulation, EgoStart, Snapshot
+from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.sumo import SumoSimulation
 
 MIXED = ("straight", "junction", "roundabout")
@@ -86,11 +89,13 @@ class DrivingEnv(gym.Env):
         self.cost_params = [spec.cost_params() for spec in self.specs]
         for spec, params in zip(self.specs, self.cost_params, strict=True):
             _check_front_detection(spec, params)
-        low, high = observation_bounds(self.obstacle)
+        self.costs = [DrivingCost(params) for params in self.cost_params]
+        self.layout = observation_layout(self.obstacle)
+        low, high = self.layout.low, self.layout.high
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self._low, self._high = low.astype(float), high.astype(float)
         self._bounds = list(zip(self._low.tolist(), self._high.tolist(), strict=True))
-        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(DU,), dtype=np.float32)
         self.conditions = [Condition(k, spec.ego.start_pos + i * spec.ego.condition_spacing)
                            for k, spec in enumerate(self.specs) for i in range(spec.ego.conditions)]
         self._backend = "traci" if render_mode == "human" else backend
@@ -98,7 +103,7 @@ class DrivingEnv(gym.Env):
         self._sim: SumoSimulation | None = None
         self._cosims: list[Cosimulation | None] = [None] * len(self.specs)
         self._active: int | None = None
-        self._last_obs = np.zeros(obs_dim(self.obstacle))
+        self._last_obs = np.zeros(self.layout.dim)
         self._last_x: list[float] = self._last_obs.tolist()
         self._horizon = 0
         self._scenario_name = ""
@@ -180,7 +185,7 @@ class DrivingEnv(gym.Env):
             raise RuntimeError("step() called before reset() or after the episode ended")
         u_acc, u_steer = self._validate_action(action)
         params = self.cost_params[self._active]
-        terms = tracking_terms_floats(self._last_x, u_acc, u_steer, params)
+        terms = self.costs[self._active].terms_floats(self._last_x, (u_acc, u_steer))
         cost = sum(terms.values())
         snap = self._cosims[self._active].step(u_acc * params.accel_limit,
                                                u_steer * params.steer_limit)

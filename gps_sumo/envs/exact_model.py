@@ -2,15 +2,16 @@
 
 For planners (the iLQR oracle): the state is the ego's world state ``w = [x, y, psi, v]``
 (rear axle), the action the environment's normalised ``u = [u_acc, u_steer]``. The observation
-``x = [dy, dphi, v]`` and the cost are the environment's own functions, so the oracle's cost is
-the environment's cost on an empty road (no traffic, no obstacle).
+``x = [dy, dphi, v]`` and the cost (:class:`gps_sumo.envs.cost.DrivingCost`) are the environment's
+own, so the oracle's cost is the environment's cost on an empty road (no traffic, no obstacle).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from gps_sumo.envs.cost import CostExpansion, CostParams, cost_expansion, step_cost
+from gps_sumo.envs.cost import CostParams, DrivingCost
+from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.vehicle import VehicleParams, centre_point, step_bicycle, wrap_angle
 
@@ -25,6 +26,7 @@ class ExactEgoModel:
         self.path = path
         self.vehicle = vehicle
         self.cost = cost
+        self.cost_fn = DrivingCost(cost)
         self.dt = dt
 
     def step(self, w: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -59,14 +61,14 @@ class ExactEgoModel:
     def trajectory_cost(self, W: np.ndarray, U: np.ndarray) -> float:
         """Sum of eq. 11 over ``W[:T] (T, 4)`` and ``U (T, 2)`` (the environment's cost)."""
         X, _ = self.observe_trajectory(W[: len(U)])
-        return float(np.sum(step_cost(X, np.clip(U, -1, 1), self.cost)))
+        return float(np.sum(self.cost_fn.value(X, np.clip(U, -1, 1))))
 
     def cost_expansion_world(self, W: np.ndarray, U: np.ndarray) -> CostExpansion:
         """Gauss-Newton expansion in world coordinates: ``lx = J^T l_x``, ``lxx = J^T l_xx J``
         with ``J (T, 3, 4)`` the finite-difference Jacobian of the observation."""
         W = np.asarray(W, dtype=float)[: len(U)]
         X, S = self.observe_trajectory(W)
-        exp = cost_expansion(X, np.clip(U, -1, 1), self.cost)
+        exp = self.cost_fn(X, np.clip(U, -1, 1))
         J = np.zeros((len(W), 3, 4))
         for t, (w, s) in enumerate(zip(W, S, strict=True)):
             for j in range(4):

@@ -24,6 +24,7 @@ from typing import Any
 
 import yaml
 
+from gps_sumo.envs.controllers import PDGains
 from gps_sumo.envs.driving_env import flatten_config
 from gps_sumo.errors import ConfigError
 
@@ -45,11 +46,10 @@ class GPSSettings:
     """GPS run settings on top of :class:`gps_sumo.gps.algorithm.GPSConfig`."""
 
     init_variance: float = 0.1  # variance of the PD initialisation (normalised action units)
-    # PD gains of the initialisation (normalised steer per m / per rad): they keep the car on the
-    # road through the junction and roundabout but track loosely (cost ~6x the oracle's).
-    k_dy: float = 0.3
-    k_dphi: float = 1.5
-    k_v: float = 0.25
+    # PD gains of the initialisation (gps_sumo.envs.controllers.PDGains owns the defaults)
+    k_dy: float = PDGains.k_dy
+    k_dphi: float = PDGains.k_dphi
+    k_v: float = PDGains.k_v
     global_policy: bool = True  # distil a global MLP from the local controllers every iteration
     global_epochs: int = 100
     global_hidden: tuple[int, ...] = (64, 64)

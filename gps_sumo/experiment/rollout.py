@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from gps_sumo.envs.cost import CostParams, step_cost
+from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.gps.samples import SampleBatch
 
 ActFn = Callable[[int, np.ndarray], np.ndarray]  # (t, x (dx,)) -> u (du,)
@@ -73,11 +73,11 @@ def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
                    bool(info["collision"]), bool(info["offroad"]), bool(info["route_end"]))
 
 
-def to_sample_batch(episodes: Sequence[Episode], T: int, params: CostParams) -> SampleBatch:
+def to_sample_batch(episodes: Sequence[Episode], T: int, cost: DrivingCost) -> SampleBatch:
     """Stack episodes into a fixed-length batch ``X (N, T+1, dx)``, ``U (N, T, du)``.
 
     An episode that ended before ``T`` steps is padded: the terminal state is held, the action is
-    zero and each padded step is charged the tracking cost of the held state (the penalty of the
+    zero and each padded step is charged ``cost`` (eq. 11/12) of the held state (the penalty of the
     terminating step was charged once already). ``terminated_at`` records the real length.
     """
     N = len(episodes)
@@ -94,8 +94,7 @@ def to_sample_batch(episodes: Sequence[Episode], T: int, params: CostParams) -> 
         C[i, :n] = ep.costs[:n]
         if n < T:
             X[i, n + 1:] = ep.X[n]
-            C[i, n:] = step_cost(np.broadcast_to(ep.X[n], (T - n, dx)), np.zeros((T - n, du)),
-                                 params)
+            C[i, n:] = cost.value(np.broadcast_to(ep.X[n], (T - n, dx)), np.zeros((T - n, du)))
         ends[i] = n
     return SampleBatch(X=X, U=U, costs=C, terminated_at=ends)
 

@@ -16,6 +16,8 @@ from typing import Any, Protocol
 import numpy as np
 
 from gps_sumo.baselines.cem import CEM
+from gps_sumo.envs.controllers import PDGains, driving_pd_policy, set_point
+from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.experiment.config import cem_config, gps_config
 from gps_sumo.experiment.rollout import (
@@ -27,8 +29,7 @@ from gps_sumo.experiment.rollout import (
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS
-from gps_sumo.gps.policy import LinearGaussianPolicy, driving_pd_policy
-from gps_sumo.gps.samples import DrivingCost
+from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
 
@@ -65,13 +66,12 @@ def mean_policy_act(policy: LinearGaussianPolicy) -> ActFn:
 def initial_policies(env: DrivingEnv, config: dict[str, Any]) -> list[LinearGaussianPolicy]:
     """The paper's PD initialisation, one per condition (shared by GPS and CEM)."""
     _, settings = gps_config(config)
-    dx = env.observation_space.shape[0]
+    gains = PDGains(k_dy=settings.k_dy, k_dphi=settings.k_dphi, k_v=settings.k_v)
     policies = []
     for c in range(env.num_conditions):
         params = env.cost_params[env.conditions[c].scenario_index]
-        policies.append(driving_pd_policy(env.horizon(c), dx, params.v_ref,
-                                          variance=settings.init_variance, k_dy=settings.k_dy,
-                                          k_dphi=settings.k_dphi, k_v=settings.k_v))
+        policies.append(driving_pd_policy(env.horizon(c), env.layout, params.v_ref, gains,
+                                          settings.init_variance))
     return policies
 
 
@@ -116,7 +116,7 @@ class GPSTrainer:
                 ep = run_episode(self.env, act, c, episode_seed(self.seed, round_index, c, j))
                 steps += ep.steps
                 episodes.append(ep)
-            batches.append(to_sample_batch(episodes, policy.T, self.costs[c].params))
+            batches.append(to_sample_batch(episodes, policy.T, self.costs[c]))
         t1 = time.perf_counter()
         log = self.gps.iteration(batches)
         logs = log.conditions
@@ -191,24 +191,22 @@ class GPSTrainer:
         return payload
 
 
-# Typical magnitude of each observation's deviation from its set point: CEM perturbs the gain on
-# state j by ``scale / STATE_SCALE[j]`` so every gain moves the action by about the same amount.
-STATE_SCALE = np.array([0.5, 0.1, 2.0, 10.0, 2.0, 1.0])  # dy, dphi, v, gap, dv_front, dlat_front
-
-
 @dataclass(frozen=True)
 class CEMParameterisation:
     """Maps CEM's search variable ``z (P,)`` to a linear policy ``u_t = K_t (x - x_c) + k_t``.
 
     ``theta = theta0 + scale * z`` where ``theta0`` is the PD initialisation in this centred
     form (``x_c`` = the set point: zero errors, ``v_ref``, the eq. 12 gap threshold), so a unit of
-    ``z`` is a comparable change of the action whatever the state's units. ``time_varying``
-    searches ``(K_t, k_t)`` for every t (the GPS policy class); otherwise one ``(K, k)``.
+    ``z`` is a comparable change of the action whatever the state's units: the gain on state j
+    moves by ``1 / state_scale[j]`` (``state_scale (dx,)``: the layout's typical deviations).
+    ``time_varying`` searches ``(K_t, k_t)`` for every t (the GPS policy class); otherwise one
+    ``(K, k)``.
     """
 
     template: LinearGaussianPolicy
     centre: np.ndarray
     time_varying: bool
+    state_scale: np.ndarray
 
     @property
     def theta0(self) -> np.ndarray:
@@ -224,7 +222,7 @@ class CEMParameterisation:
         """Per-parameter step scale ``(P,)``."""
         T, du, dx = self.template.K.shape
         steps = T if self.time_varying else 1
-        gains = np.broadcast_to(1.0 / STATE_SCALE[:dx], (steps, du, dx)).ravel()
+        gains = np.broadcast_to(1.0 / self.state_scale, (steps, du, dx)).ravel()
         return np.concatenate([gains, np.ones(steps * du)])
 
     def policy(self, z: np.ndarray) -> LinearGaussianPolicy:
@@ -254,9 +252,8 @@ class CEMTrainer:
         self.maps = []
         for c, template in enumerate(initial_policies(env, config)):
             params = env.cost_params[env.conditions[c].scenario_index]
-            centre = np.array([0.0, 0.0, params.v_ref, params.gap_threshold, 0.0, 0.0])
-            self.maps.append(CEMParameterisation(template, centre[: template.dx],
-                                                 settings.time_varying))
+            self.maps.append(CEMParameterisation(template, set_point(env.layout, params),
+                                                 settings.time_varying, env.layout.scales))
         self.cems = [CEM(self.cfg, np.zeros(len(m.theta0))) for m in self.maps]
 
     def learn_round(self, round_index: int) -> RoundResult:

@@ -13,10 +13,11 @@ from typing import Any, Literal
 import numpy as np
 
 from gps_sumo.errors import ConfigError
+from gps_sumo.gps.cost import CostFunction
 from gps_sumo.gps.dynamics import LinearGaussianDynamics, fit_dynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
-from gps_sumo.gps.samples import CostFunction, SampleBatch
+from gps_sumo.gps.samples import SampleBatch
 from gps_sumo.gps.step_adjust import laplace_step_adjust
 from gps_sumo.gps.traj_opt import (
     CostQuadratic,

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
-from gps_sumo.envs.cost import CostExpansion
 from gps_sumo.errors import ConfigError
+from gps_sumo.gps.cost import CostExpansion
 
 DynamicsFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 JacobianFn = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]

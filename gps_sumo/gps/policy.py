@@ -1,4 +1,5 @@
-"""Time-varying linear-Gaussian policy ``u_t ~ N(K_t x_t + k_t, cov_t)`` and PD initialisation."""
+"""Time-varying linear-Gaussian policy ``u_t ~ N(K_t x_t + k_t, cov_t)`` and a generic PD
+initialisation (the driving one is :func:`gps_sumo.envs.controllers.driving_pd_policy`)."""
 
 from __future__ import annotations
 
@@ -124,32 +125,3 @@ def pd_init(
     cov = np.broadcast_to(variance * np.eye(du), (T, du, du))
     return LinearGaussianPolicy(K=K, k=k, cov=cov)
 
-
-def driving_pd_policy(
-    T: int,
-    dx: int,
-    v_ref: float,
-    variance: float = 0.1,
-    k_dy: float = 0.3,
-    k_dphi: float = 1.5,
-    k_v: float = 0.25,
-) -> LinearGaussianPolicy:
-    """PD initialisation for the driving state ``x = [dy, dphi, v, (gap, dv_front, dlat_front)]``.
-
-    Normalised actions ``u = [u_acc, u_steer]``: ``u_acc = -k_v (v - v_ref)``,
-    ``u_steer = -k_dy dy - k_dphi dphi`` (obstacle dims get zero gain). Defaults assume
-    ``accel_limit = 4 m/s^2`` (k_v = 0.25 -> 1 m/s^2 per m/s of speed error) and
-    ``steer_limit = 0.5 rad`` with a ~2.7 m wheelbase at ~8 m/s (closed loop lateral mode
-    ~1.1 rad/s, damping ~0.7); positive dy / dphi = left of / rotated left of the lane, positive
-    steer = left. The policy is linear and unclipped: the environment clips to [-1, 1].
-    ``variance = 0.1`` (std ~0.32 per normalised action) is the "large" exploration noise.
-    """
-    if dx not in (3, 6):
-        raise ConfigError(f"driving_pd_policy: dx must be 3 or 6, got {dx}")
-    gains = np.zeros((2, dx))
-    gains[0, 2] = k_v
-    gains[1, 0] = k_dy
-    gains[1, 1] = k_dphi
-    x_target = np.zeros(dx)
-    x_target[2] = v_ref
-    return pd_init(T, dx, 2, gains, variance, x_target)

@@ -1,30 +1,12 @@
-"""Fixed-length trajectory batches (sampler -> GPS data contract) and the cost protocol."""
+"""Fixed-length trajectory batches (the sampler -> GPS data contract)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 
-from gps_sumo.envs.cost import CostExpansion, CostParams, cost_expansion
 from gps_sumo.errors import ConfigError
-
-
-class CostFunction(Protocol):
-    """Second-order cost expansion along one trajectory: ``X (T, dx)``, ``U (T, du)``."""
-
-    def __call__(self, X: np.ndarray, U: np.ndarray) -> CostExpansion: ...
-
-
-@dataclass(frozen=True)
-class DrivingCost:
-    """:class:`CostFunction` of the paper's driving cost (eq. 11/12) with fixed ``params``."""
-
-    params: CostParams
-
-    def __call__(self, X: np.ndarray, U: np.ndarray) -> CostExpansion:
-        return cost_expansion(X, U, self.params)
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gps_sumo.envs.cost import CostExpansion
+from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.gps.dynamics import LinearGaussianDynamics
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.gps.samples import SampleBatch

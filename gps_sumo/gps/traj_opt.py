@@ -1,4 +1,5 @@
-"""LQG trajectory optimisation under a KL bound (cbfinn-style, described in NOTES.md §2).
+"""LQG trajectory optimisation under a KL bound (cbfinn-style, described in
+../shared/reference/NOTES.md §2).
 
 The backward pass minimises ``E[c/eta - log p_hat(u|x)] - H(p)`` (the Lagrangian of
 ``min E[c]`` s.t. ``KL(p(tau) || p_hat(tau)) <= eps`` divided by ``eta``) under the fitted
@@ -14,9 +15,10 @@ import numpy as np
 from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
 from gps_sumo.errors import ConfigError
+from gps_sumo.gps.cost import CostFunction
 from gps_sumo.gps.dynamics import LinearGaussianDynamics
 from gps_sumo.gps.policy import LinearGaussianPolicy
-from gps_sumo.gps.samples import CostFunction, SampleBatch
+from gps_sumo.gps.samples import SampleBatch
 
 
 class NonPDError(ArithmeticError):

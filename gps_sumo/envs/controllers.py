@@ -1,0 +1,68 @@
+"""The driving PD controller the paper initialises GPS and CEM with, and its set point.
+
+States and actions follow :mod:`gps_sumo.envs.observation`; gains are looked up there by feature
+name, so features without a gain here (the front vehicle's) get zero gain.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from gps_sumo.envs.cost import CostParams
+from gps_sumo.envs.observation import DU, U_ACC, U_STEER, ObservationLayout
+from gps_sumo.errors import ConfigError
+from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
+
+
+@dataclass(frozen=True)
+class PDGains:
+    """Gains of :func:`driving_pd_policy` (normalised action per unit of error).
+
+    ``k_v = 0.25`` gives 1 m/s^2 per m/s of speed error with ``accel_limit = 4 m/s^2``;
+    ``k_dy = 0.3`` (per m) and ``k_dphi = 1.5`` (per rad) of steer with ``steer_limit = 0.5 rad``
+    and a ~2.7 m wheelbase at ~8 m/s give a closed-loop lateral mode of ~1.1 rad/s with damping
+    ~0.7. They keep the car on the road through the junction and roundabout but track loosely
+    (cost ~6x the oracle's).
+    """
+
+    k_dy: float = 0.3
+    k_dphi: float = 1.5
+    k_v: float = 0.25
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if (isinstance(value, bool) or not isinstance(value, int | float)
+                    or not math.isfinite(value)):
+                raise ConfigError(f"pd.{f.name}: must be a finite number, got {value!r}")
+
+
+def set_point(layout: ObservationLayout, params: CostParams) -> np.ndarray:
+    """The state ``(dx,)`` the controller regulates to: zero lateral and yaw error, ``v = v_ref``,
+    and for the front vehicle ``gap = gap_threshold`` (where eq. 12 starts), ``dv_front = 0``,
+    ``dlat_front = 0``. Any other feature: 0."""
+    targets = {"v": params.v_ref, "gap": params.gap_threshold}
+    return np.array([float(targets.get(name, 0.0)) for name in layout.names])
+
+
+def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PDGains,
+                      variance: float) -> LinearGaussianPolicy:
+    """PD initialisation ``u_acc = -k_v (v - v_ref)``, ``u_steer = -k_dy dy - k_dphi dphi``.
+
+    ``T`` steps, states of ``layout`` (``dx = layout.dim``), actions ``u = [u_acc, u_steer]``
+    (normalised); every other feature gets zero gain. Positive dy / dphi = left of / rotated left
+    of the lane, positive steer = left, so steering opposes both. The policy is linear and
+    unclipped (the environment clips to [-1, 1]); ``variance`` (normalised action units, e.g.
+    0.1: std ~0.32) is the paper's "large" exploration noise.
+    """
+    dx = layout.dim
+    K = np.zeros((DU, dx))
+    K[U_ACC, layout.index("v")] = gains.k_v
+    K[U_STEER, layout.index("dy")] = gains.k_dy
+    K[U_STEER, layout.index("dphi")] = gains.k_dphi
+    x_target = np.zeros(dx)
+    x_target[layout.index("v")] = v_ref
+    return pd_init(T, dx, DU, K, variance, x_target)

@@ -1,0 +1,63 @@
+"""The driving PD controller (initial policy of GPS and CEM) and its set point."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gps_sumo.envs.controllers import PDGains, driving_pd_policy, set_point
+from gps_sumo.envs.cost import CostParams
+from gps_sumo.envs.observation import U_ACC, U_STEER, observation_layout
+from gps_sumo.errors import ConfigError
+
+PARAMS = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5, gap_threshold=20.0)
+
+
+@pytest.mark.parametrize("obstacle", [False, True])
+def test_pd_closes_the_loop_with_the_right_signs(obstacle: bool) -> None:
+    layout = observation_layout(obstacle)
+    pol = driving_pd_policy(20, layout, PARAMS.v_ref, PDGains(), variance=0.1)
+    assert (pol.T, pol.dx, pol.du) == (20, layout.dim, 2)
+    np.testing.assert_allclose(pol.cov, np.broadcast_to(0.1 * np.eye(2), (20, 2, 2)))
+    x0 = set_point(layout, PARAMS)
+    np.testing.assert_array_equal(pol.mean_action(0, x0), 0.0)  # zero action at the set point
+
+    def action(name: str, delta: float) -> np.ndarray:
+        x = x0.copy()
+        x[layout.index(name)] += delta
+        return pol.mean_action(5, x)
+
+    # left of the lane (dy > 0) or rotated left (dphi > 0): steer right (negative), and back
+    for name in ("dy", "dphi"):
+        assert action(name, 0.2)[U_STEER] < 0 < action(name, -0.2)[U_STEER]
+        assert action(name, 0.2)[U_ACC] == 0.0
+    assert action("v", -3.0)[U_ACC] == pytest.approx(0.25 * 3.0)  # too slow: accelerate
+    assert action("v", 3.0)[U_ACC] < 0
+    assert action("v", 3.0)[U_STEER] == 0.0
+    if obstacle:  # no gain on the front vehicle's features
+        for name in ("gap", "dv_front", "dlat_front"):
+            assert np.all(pol.K[:, :, layout.index(name)] == 0.0)
+            np.testing.assert_array_equal(action(name, 3.0), 0.0)
+
+
+def test_gains_are_read_by_feature_name() -> None:
+    layout = observation_layout(True)
+    pol = driving_pd_policy(3, layout, 7.0, PDGains(k_dy=0.1, k_dphi=0.2, k_v=0.3), 0.5)
+    assert pol.K[0, U_STEER, layout.index("dy")] == -0.1
+    assert pol.K[0, U_STEER, layout.index("dphi")] == -0.2
+    assert pol.K[0, U_ACC, layout.index("v")] == -0.3
+    assert pol.k[0, U_ACC] == pytest.approx(0.3 * 7.0)
+
+
+def test_set_point() -> None:
+    params = CostParams(v_ref=6.5, accel_limit=4.0, steer_limit=0.5, gap_threshold=15.0)
+    np.testing.assert_array_equal(set_point(observation_layout(False), params), [0, 0, 6.5])
+    np.testing.assert_array_equal(set_point(observation_layout(True), params),
+                                  [0, 0, 6.5, 15.0, 0, 0])
+
+
+@pytest.mark.parametrize("bad", ["x", float("nan"), float("inf"), None, True])
+def test_gains_must_be_finite_numbers(bad: object) -> None:
+    with pytest.raises(ConfigError, match=r"pd\.k_dy: must be a finite number"):
+        PDGains(k_dy=bad)  # type: ignore[arg-type]
+    assert PDGains(k_v=1) == PDGains(k_v=1.0)
