@@ -77,7 +77,7 @@ def to_sample_batch(episodes: Sequence[Episode], T: int, cost: DrivingCost) -> S
     """Stack episodes into a fixed-length batch ``X (N, T+1, dx)``, ``U (N, T, du)``.
 
     An episode that ended before ``T`` steps is padded: the terminal state is held, the action is
-    zero and each padded step is charged the tracking cost of the held state (the penalty of the
+    zero and each padded step is charged ``cost`` (eq. 11/12) of the held state (the penalty of the
     terminating step was charged once already). ``terminated_at`` records the real length.
     """
     N = len(episodes)

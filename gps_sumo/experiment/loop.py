@@ -4,9 +4,11 @@ rows, progress bar, checkpoint / resume and policy export.
 Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
 
 1. the policy export ``policy.pkl`` (``{"config", "algo", "env_steps", **policy_payload}``),
-2. its evaluation on the run's fixed, seeded starts in a worker process
-   (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`; those steps are not counted in
-   ``env_steps`` and their time is not in ``wall_s``),
+2. its evaluation (deterministic actions) on the run's fixed, seeded starts: on the learner's
+   env, or, for a learner whose env must not be reset between rounds (``evaluate_in_worker``),
+   of the exported payload in a worker process
+   (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`); those steps are not counted in
+   ``env_steps`` and their time is ``eval_s``, not ``wall_s``,
 3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns``,
 4. an atomic ``checkpoint.pkl`` (learner state + loop counters),
 
@@ -25,7 +27,7 @@ from typing import Any
 from tqdm import tqdm
 
 from gps_sumo.envs.driving_env import DrivingEnv
-from gps_sumo.envs.rollout import EvalSummary
+from gps_sumo.envs.rollout import EvalSummary, evaluate, evaluation_starts
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.config import RunConfig, load_run_config
 from gps_sumo.experiment.evaluator import PolicyEvaluator
@@ -120,7 +122,9 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
         if state is not None:
             learner.load_state_dict(state["trainer"])
             env_steps, round_index, wall = state["env_steps"], state["round"], state["wall_s"]
-        evaluator = PolicyEvaluator(config, type(learner))
+        if learner.evaluate_in_worker:
+            evaluator = PolicyEvaluator(config, type(learner))
+        starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
         writer = MetricsWriter(run_dir / METRICS_FILE, list(BASE_COLUMNS + extra))
 
         def export_and_evaluate() -> tuple[EvalSummary, float]:
@@ -128,7 +132,10 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
                        **learner.policy_payload()}
             atomic_pickle(run_dir / POLICY_FILE, payload)
             t0 = time.perf_counter()
-            summary = evaluator.evaluate(payload)
+            if evaluator is not None:
+                summary = evaluator.evaluate(payload)
+            else:
+                summary, _ = evaluate(env, learner.act_for, starts)
             return summary, time.perf_counter() - t0
 
         if state is None:

@@ -1,9 +1,9 @@
 """The learner protocol: what the training loop (:mod:`gps_sumo.experiment.loop`) drives.
 
 A learner learns in *rounds* (a GPS iteration, a CEM generation, ``sac.eval_every`` SAC steps).
-The loop owns everything around a round: the budget, evaluation of the exported policy on fixed
-starts, the ``metrics.csv`` row, the progress bar, the checkpoint and resume, and the policy
-file. A learner only learns, reports what a round used, and saves / restores its own state.
+The loop owns everything around a round: the budget, evaluation of the policy on fixed starts,
+the ``metrics.csv`` row, the progress bar, the checkpoint and resume, and the policy file. A
+learner only learns, reports what a round used, and saves / restores its own state.
 
 A new learner is one module in :mod:`gps_sumo.learners` implementing :class:`Learner` plus one
 line in :data:`gps_sumo.learners.TRAINERS`; its config section is its ``Settings`` dataclass
@@ -42,12 +42,20 @@ class Learner(Protocol):
     SUMO simulation per process) and is closed by the loop."""
 
     Settings: ClassVar[type]  # frozen dataclass: the learner's config section
+    # False: the loop evaluates act_for() on the learner's own env between rounds. True: the
+    # env must not be reset behind the learner's back (SB3 keeps the running episode), so the
+    # loop evaluates the exported payload in a worker process with its own SUMO.
+    evaluate_in_worker: ClassVar[bool]
     default_steps: ClassVar[int]  # env-step budget when the run sets none
     extra_columns: ClassVar[tuple[str, ...]]  # metrics.csv columns after the loop's own
 
     def learn_round(self, round_index: int, max_steps: int, progress: Progress) -> RoundResult:
         """Learn for one round of at most about ``max_steps`` env steps (the budget left; a
         round of fixed-length episodes may overshoot it)."""
+        ...
+
+    def act_for(self, condition: int) -> ActFn:
+        """The deterministic action of the current policy for ``condition``."""
         ...
 
     def metrics_at_start(self) -> dict[str, float]:

@@ -14,7 +14,6 @@ import numpy as np
 
 from gps_sumo.baselines.cem import CEM, CEMConfig
 from gps_sumo.envs.controllers import initial_policies, set_point
-from gps_sumo.envs.observation import observation_layout
 from gps_sumo.envs.rollout import ActFn, episode_seed, run_episode
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
@@ -99,6 +98,7 @@ class CEMLearner:
     """CEM over the linear policy's ``(K_t, k_t)`` (see :class:`CEMParameterisation`)."""
 
     Settings = CEMSettings
+    evaluate_in_worker = False
     default_steps = 3000
     extra_columns = ("sample_cost", "best_sample_cost", "param_std", "sample_s")
 
@@ -108,7 +108,7 @@ class CEMLearner:
         settings: CEMSettings = config.settings()
         self.cfg = replace(settings, seed=config.seed)
         self.paired = settings.paired_starts
-        layout = observation_layout(env.obstacle)
+        layout = env.layout
         self.maps = []
         templates = initial_policies(env, config.pd, EXPORT_VARIANCE)
         for c, template in enumerate(templates):
@@ -116,6 +116,9 @@ class CEMLearner:
             self.maps.append(CEMParameterisation(template, set_point(layout, params),
                                                  layout.scales, settings.time_varying))
         self.cems = [CEM(self.cfg, np.zeros(len(m.theta0))) for m in self.maps]
+
+    def act_for(self, condition: int) -> ActFn:
+        return self.policy(condition).mean_action
 
     def metrics_at_start(self) -> dict[str, float]:
         return {}

@@ -70,6 +70,7 @@ class GPSLearner:
     """GPS with one local controller per condition and a distilled global policy."""
 
     Settings = GPSSettings
+    evaluate_in_worker = False
     default_steps = 1500
     extra_columns = ("sample_cost", "kl", "epsilon", "eta", "step_mult", "predicted_cost",
                      "sample_s", "fit_s", "opt_s", "global_cost_mean", "global_fit_loss",
@@ -87,6 +88,9 @@ class GPSLearner:
                                         config.eval.seed)
         self.global_policy: GlobalPolicy | None = None
         self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
+
+    def act_for(self, condition: int) -> ActFn:
+        return self.gps.policies[condition].mean_action
 
     def metrics_at_start(self) -> dict[str, float]:
         return {}

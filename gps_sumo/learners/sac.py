@@ -110,6 +110,7 @@ class SACLearner:
     """stable-baselines3 SAC, ``sac.eval_every`` env steps per round."""
 
     Settings = SACSettings
+    evaluate_in_worker = True
     default_steps = 100_000
     extra_columns = ("episodes", "train_cost_mean", "fps", "gradient_steps", "actor_loss",
                      "critic_loss", "ent_coef")
@@ -141,6 +142,9 @@ class SACLearner:
                    batch_size=s.batch_size, gamma=s.gamma, train_freq=s.train_freq,
                    policy_kwargs={"net_arch": {"pi": arch, "qf": arch}}, seed=self.seed,
                    device="cpu", verbose=0)
+
+    def act_for(self, condition: int) -> ActFn:
+        return deterministic_act(self.model.policy, self.vec_env.observation_space)
 
     def metrics_at_start(self) -> dict[str, float]:
         return {"episodes": self.model._episode_num, "gradient_steps": self.model._n_updates}
