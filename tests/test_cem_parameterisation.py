@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from gps_sumo.envs.controllers import PDGains, driving_pd_policy, set_point
-from gps_sumo.envs.cost import CostParams
 from gps_sumo.envs.observation import observation_layout
 from gps_sumo.learners.cem import CEMParameterisation
+from gps_sumo.scenario.cost_params import CostParams
 
 T = 12
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from gps_sumo.envs.controllers import PDGains, driving_pd_policy, set_point
-from gps_sumo.envs.cost import CostParams
 from gps_sumo.envs.observation import U_ACC, U_STEER, observation_layout
 from gps_sumo.errors import ConfigError
+from gps_sumo.scenario.cost_params import CostParams
 
 PARAMS = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5, gap_threshold=20.0)
 

@@ -6,10 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gps_sumo.envs.cost import CostParams, DrivingCost, QuadraticTerm, driving_terms
+from gps_sumo.envs.cost import DrivingCost, QuadraticTerm, driving_terms
 from gps_sumo.envs.observation import Feature, ObservationLayout, observation_layout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostExpansion, CostFunction
+from gps_sumo.scenario.cost_params import CostParams
 
 PARAMS = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5)
 TERM_NAMES = ["lateral", "yaw", "speed", "accel", "steer", "front_gap", "front_speed"]

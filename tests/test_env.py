@@ -20,9 +20,10 @@ import numpy as np
 import pytest
 
 import gps_sumo  # noqa: F401  (registers the gymnasium ids)
-from gps_sumo.envs.cost import CostParams, DrivingCost
+from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.errors import ActionError, ConfigError, SimulationError
+from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.spec import load_scenario
 from gps_sumo.sim import cosim as cosim_module
 from gps_sumo.sim.collision import overlaps_any

@@ -12,10 +12,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from gps_sumo.envs.cost import CostParams
 from gps_sumo.envs.observation import DU, U_ACC, U_STEER, ObservationLayout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
+from gps_sumo.scenario.cost_params import CostParams
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv

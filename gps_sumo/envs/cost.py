@@ -29,41 +29,10 @@ import numpy as np
 from gps_sumo.envs.observation import U_ACC, U_STEER, observation_layout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostExpansion
+from gps_sumo.scenario.cost_params import CostParams
 
 # Every term indexes the obstacle layout; the obstacle-free layout is its prefix.
 _LAYOUT = observation_layout(obstacle=True)
-
-
-@dataclass(frozen=True)
-class CostParams:
-    """Weights of eq. 11/12 plus the scalings that tie the cost to the environment.
-
-    ``v_ref``, ``accel_limit`` and ``steer_limit`` have no defaults here: the scenario's ego
-    (:class:`gps_sumo.scenario.spec.EgoSpec`) owns them.
-    """
-
-    v_ref: float
-    accel_limit: float
-    steer_limit: float
-    alpha_lat: float = 1.0
-    alpha_yaw: float = 2.0
-    alpha_v: float = 0.2
-    alpha_acc: float = 0.05
-    alpha_steer: float = 2.0
-    beta_gap: float = 1.0
-    beta_dv: float = 1.0
-    gap_threshold: float = 20.0
-    lane_corridor: float = 2.6
-    collision_cost: float = 1000.0
-    offroad_cost: float = 1000.0
-
-    def __post_init__(self) -> None:
-        for name, value in self.__dict__.items():
-            if not np.isfinite(value):
-                raise ConfigError(f"cost.{name}: must be a finite number, got {value!r}")
-        for name in ("accel_limit", "steer_limit", "gap_threshold", "lane_corridor"):
-            if getattr(self, name) <= 0:
-                raise ConfigError(f"cost.{name}: must be positive, got {getattr(self, name)!r}")
 
 
 @dataclass

@@ -26,9 +26,10 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from gps_sumo.envs.cost import CostParams, DrivingCost
+from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.observation import DU, observation_layout, observe, observe_values
 from gps_sumo.errors import ActionError, ConfigError
+from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
 from gps_sumo.sim.cosim import EGO_ID, Cosimulation, EgoStart, Snapshot
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from gps_sumo.envs.cost import CostParams, DrivingCost
+from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.gps.cost import CostExpansion
+from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.vehicle import VehicleParams, centre_point, step_bicycle, wrap_angle
 

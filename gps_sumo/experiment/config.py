@@ -1,5 +1,5 @@
 """The run configuration: defaults, a YAML file and ``--set key=value`` merged and validated once
-into a frozen :class:`RunConfig`, which is what every consumer receives.
+into a frozen :class:`~gps_sumo.run_config.RunConfig`, which is what every consumer receives.
 
 Layout (every key is checked; unknown keys are errors naming the key and the source)::
 
@@ -22,21 +22,20 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import yaml
 
 from gps_sumo.envs.controllers import PDGains
 from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.run_folder import read_run_config_file
-from gps_sumo.sections import check_range, convert, parse_section, section_dict
+from gps_sumo.learners import TRAINERS
+from gps_sumo.run_config import EvalSettings, RunConfig
+from gps_sumo.sections import check_range, convert, parse_section
 
-if TYPE_CHECKING:
-    from gps_sumo.envs.driving_env import DrivingEnv
+__all__ = ["EvalSettings", "RunConfig", "config_from_dict", "load_run_config", "resolve_config"]
 
-TOP_LEVEL = ("algo", "scenario", "obstacle", "seed", "steps", "eval", "env", "pd")
 # keys of config.yaml files written before the architecture change -> their new place (None: gone)
 LEGACY_KEYS: dict[tuple[str, str], tuple[str, str] | None] = {
     ("gps", "k_dy"): ("pd", "k_dy"),
@@ -46,78 +45,10 @@ LEGACY_KEYS: dict[tuple[str, str], tuple[str, str] | None] = {
 }
 
 
-@dataclass(frozen=True)
-class EvalSettings:
-    """Evaluation starts: ``episodes`` per condition, reset seeds derived from
-    ``(seed, condition, k)`` (:func:`gps_sumo.envs.rollout.evaluation_starts`)."""
-
-    episodes: int = 2
-    seed: int = 100_000
-
-    def __post_init__(self) -> None:
-        check_range(self.episodes >= 1, "eval.episodes", "must be an integer >= 1", self.episodes)
-        check_range(self.seed >= 0, "eval.seed", "must be an integer >= 0", self.seed)
-
-
-def _trainers() -> Mapping[str, Any]:
-    from gps_sumo.learners import TRAINERS
-
-    return TRAINERS
-
-
-@dataclass(frozen=True)
-class RunConfig:
-    """A validated run configuration (build it with :func:`resolve_config`)."""
-
-    algo: str
-    scenario: str
-    obstacle: bool
-    seed: int
-    steps: int
-    eval: EvalSettings
-    pd: PDGains
-    env: tuple[tuple[str, Any], ...]  # scenario.yaml overrides, (dotted key, value)
-    learners: tuple[tuple[str, Any], ...]  # (learner name, its Settings), every learner
-
-    @property
-    def env_overrides(self) -> dict[str, Any]:
-        """The scenario overrides as ``{dotted key: value}``."""
-        return dict(self.env)
-
-    def settings(self, learner: str | None = None) -> Any:
-        """The typed section of ``learner`` (default: this run's ``algo``)."""
-        return dict(self.learners)[learner or self.algo]
-
-    @property
-    def scenario_label(self) -> str:
-        """Scenario name for folders and plots (a path's last component)."""
-        return Path(self.scenario).name
-
-    def make_env(self, **kwargs: Any) -> DrivingEnv:
-        """The environment this run trains on (validates the scenario and its overrides)."""
-        from gps_sumo.envs.driving_env import DrivingEnv
-
-        return DrivingEnv(scenario=self.scenario, obstacle=self.obstacle,
-                          config=self.env_overrides, **kwargs)
-
-    def to_dict(self) -> dict[str, Any]:
-        """The YAML tree of ``config.yaml`` (:func:`config_from_dict` reads it back)."""
-        return {"algo": self.algo, "scenario": self.scenario, "obstacle": self.obstacle,
-                "seed": self.seed, "steps": self.steps, "eval": section_dict(self.eval),
-                "env": self.env_overrides, "pd": section_dict(self.pd),
-                **{name: section_dict(s) for name, s in self.learners}}
-
-    def with_steps(self, steps: int) -> RunConfig:
-        """The same run with another budget."""
-        from dataclasses import replace
-
-        return replace(self, steps=steps)
-
-
 def default_tree() -> dict[str, Any]:
     """The default YAML tree: top-level values and one empty mapping per section."""
     return {"algo": "gps", "scenario": "straight", "obstacle": False, "seed": 0, "steps": None,
-            "eval": {}, "env": {}, "pd": {}, **{name: {} for name in _trainers()}}
+            "eval": {}, "env": {}, "pd": {}, **{name: {} for name in TRAINERS}}
 
 
 def parse_set(items: Sequence[str]) -> dict[str, Any]:
@@ -208,10 +139,9 @@ def resolve_config(file_config: Mapping[str, Any] | None = None,
 
 def build_config(tree: Mapping[str, Any]) -> RunConfig:
     """Validate a full tree (as :func:`default_tree` shaped) into a :class:`RunConfig`."""
-    trainers = _trainers()
     algo = tree["algo"]
-    if algo not in trainers:
-        raise ConfigError(f"algo: unknown algorithm {algo!r} (valid: {', '.join(trainers)})")
+    if algo not in TRAINERS:
+        raise ConfigError(f"algo: unknown algorithm {algo!r} (valid: {', '.join(TRAINERS)})")
     seed = convert(tree["seed"], int, "seed")
     check_range(seed >= 0, "seed", "must be a non-negative integer", seed)
     steps = convert(tree["steps"], int | None, "steps")
@@ -221,10 +151,10 @@ def build_config(tree: Mapping[str, Any]) -> RunConfig:
     if not isinstance(scenario, str | Path):
         raise ConfigError(f"scenario: must be a name or a path, got {scenario!r}")
     learners = tuple((name, parse_section(cls.Settings, tree[name], name))
-                     for name, cls in trainers.items())
+                     for name, cls in TRAINERS.items())
     return RunConfig(
         algo=algo, scenario=str(scenario), obstacle=obstacle, seed=seed,
-        steps=trainers[algo].default_steps if steps is None else steps,
+        steps=TRAINERS[algo].default_steps if steps is None else steps,
         eval=parse_section(EvalSettings, tree["eval"], "eval"),
         pd=parse_section(PDGains, tree["pd"], "pd"),
         env=tuple(sorted(dict(tree["env"]).items())), learners=learners)

@@ -104,7 +104,8 @@ class GMMPrior:
 
         Cluster weights are the points' responsibilities averaged; ``mu0`` and ``Phi`` are the
         moments of the mixture under those weights (within- plus between-cluster spread);
-        ``m = n0 = strength`` pseudo-samples and ``Phi`` is scaled by ``m`` (NOTES.md §2).
+        ``m = n0 = strength`` pseudo-samples and ``Phi`` is scaled by ``m``
+        (../shared/reference/NOTES.md §2).
         """
         if self._gmm is None:
             raise ConfigError("GMMPrior.eval: the prior has no data yet (call update first)")

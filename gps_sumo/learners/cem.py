@@ -25,7 +25,7 @@ from gps_sumo.learners.base import (
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
-    from gps_sumo.experiment.config import RunConfig
+    from gps_sumo.run_config import RunConfig
 
 # The exported CEM policy acts with its mean; this tiny covariance only makes it a valid
 # linear-Gaussian policy file.

@@ -37,8 +37,8 @@ from gps_sumo.sections import check_range
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
-    from gps_sumo.experiment.config import RunConfig
     from gps_sumo.nn.global_policy import GlobalPolicy
+    from gps_sumo.run_config import RunConfig
 
 
 @dataclass(frozen=True)

@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from gps_sumo.envs.cost import CostParams
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.interp import interp_scalar
+from gps_sumo.scenario.cost_params import CostParams
 
 SCENARIO_FILE = "scenario.yaml"
 NETS_ENV_VAR = "GPS_SUMO_NETS"

@@ -1,0 +1,74 @@
+"""The validated run configuration every stage receives (built by
+:func:`gps_sumo.experiment.config.resolve_config`; frozen, picklable)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from gps_sumo.envs.controllers import PDGains
+from gps_sumo.sections import check_range, section_dict
+
+if TYPE_CHECKING:
+    from gps_sumo.envs.driving_env import DrivingEnv
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    """Evaluation starts: ``episodes`` per condition, reset seeds derived from
+    ``(seed, condition, k)`` (:func:`gps_sumo.envs.rollout.evaluation_starts`)."""
+
+    episodes: int = 2
+    seed: int = 100_000
+
+    def __post_init__(self) -> None:
+        check_range(self.episodes >= 1, "eval.episodes", "must be an integer >= 1", self.episodes)
+        check_range(self.seed >= 0, "eval.seed", "must be an integer >= 0", self.seed)
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """A validated run configuration (build it with :func:`resolve_config`)."""
+
+    algo: str
+    scenario: str
+    obstacle: bool
+    seed: int
+    steps: int
+    eval: EvalSettings
+    pd: PDGains
+    env: tuple[tuple[str, Any], ...]  # scenario.yaml overrides, (dotted key, value)
+    learners: tuple[tuple[str, Any], ...]  # (learner name, its Settings), every learner
+
+    @property
+    def env_overrides(self) -> dict[str, Any]:
+        """The scenario overrides as ``{dotted key: value}``."""
+        return dict(self.env)
+
+    def settings(self, learner: str | None = None) -> Any:
+        """The typed section of ``learner`` (default: this run's ``algo``)."""
+        return dict(self.learners)[learner or self.algo]
+
+    @property
+    def scenario_label(self) -> str:
+        """Scenario name for folders and plots (a path's last component)."""
+        return Path(self.scenario).name
+
+    def make_env(self, **kwargs: Any) -> DrivingEnv:
+        """The environment this run trains on (validates the scenario and its overrides)."""
+        from gps_sumo.envs.driving_env import DrivingEnv
+
+        return DrivingEnv(scenario=self.scenario, obstacle=self.obstacle,
+                          config=self.env_overrides, **kwargs)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The YAML tree of ``config.yaml`` (:func:`config_from_dict` reads it back)."""
+        return {"algo": self.algo, "scenario": self.scenario, "obstacle": self.obstacle,
+                "seed": self.seed, "steps": self.steps, "eval": section_dict(self.eval),
+                "env": self.env_overrides, "pd": section_dict(self.pd),
+                **{name: section_dict(s) for name, s in self.learners}}
+
+    def with_steps(self, steps: int) -> RunConfig:
+        """The same run with another budget."""
+        return replace(self, steps=steps)
