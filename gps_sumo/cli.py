@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -54,11 +55,21 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("build-nets", help="build and validate every scenario under DIR")
     p.add_argument("dir", type=Path, nargs="?", default=None)
 
-    p = sub.add_parser("replay", help="replay a run's policy in sumo-gui (or record FCD)")
+    p = sub.add_parser("replay", help="replay a run's policy in sumo-gui, record it, or "
+                       "screenshot it")
     p.add_argument("run", type=Path)
     p.add_argument("--condition", type=int, default=0)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", type=Path, help="record an FCD trace to this file instead of a GUI")
+    p.add_argument("--record", action="store_true",
+                   help="record every evaluation episode into RUN/replay/episode<K>/ "
+                   "(self-contained: sumo-gui -c RUN/replay/episode<K>/replay.sumocfg)")
+    p.add_argument("--episode", type=int, metavar="K",
+                   help="play recording K in sumo-gui (recorded first if missing)")
+    p.add_argument("--screenshot", type=Path, metavar="PNG",
+                   help="render one frame of recording K (default 0) headless and exit")
+    p.add_argument("--at", type=float, metavar="SECONDS",
+                   help="with --screenshot: seconds after the ego's insertion (default: mid)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -161,9 +172,24 @@ def _build_nets(args: argparse.Namespace) -> int:
 
 
 def _replay(args: argparse.Namespace) -> int:
-    from gps_sumo.experiment.replay import replay_run
+    from gps_sumo.experiment import replay
 
-    print(replay_run(args.run, args.condition, args.seed, args.fcd))
+    if args.record:
+        for recording in replay.record_run(args.run):
+            print(recording.config)
+        return 0
+    if args.episode is None and args.screenshot is None:
+        print(replay.replay_run(args.run, args.condition, args.seed, args.fcd))
+        return 0
+    recording = replay.recording_of(args.run, args.episode or 0)
+    if args.screenshot is None:
+        return replay.open_in_gui(recording)
+    if not os.environ.get("DISPLAY"):
+        return replay.rerun_under_xvfb(["replay", str(args.run), "--episode",
+                                        str(args.episode or 0), "--screenshot",
+                                        str(args.screenshot), *(["--at", str(args.at)]
+                                                                if args.at is not None else [])])
+    print(replay.screenshot_recording(recording, args.screenshot, args.at))
     return 0
 
 

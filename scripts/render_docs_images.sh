@@ -27,4 +27,7 @@ render "$junction" --name junction_view --at 3.8 --view track --radius 22 --no-t
 render "$roundabout" --name roundabout --at 7.0 --ghosts 1.0 --margin 8
 # the slow obstacle (blue) ahead in the ego's lane, background traffic in the other lanes
 render "$straight" --name straight_obstacle --at 4.5 --ghosts 1.0 --frame 24,-8,90,8 --aspect 3
+# the CLI's own headless frame of a self-contained recording (gps-sumo replay --screenshot)
+"$PY" -m gps_sumo.cli replay "$roundabout" --record > /dev/null
+"$PY" -m gps_sumo.cli replay "$roundabout" --episode 0 --screenshot "$OUT/replay_screenshot.png" --at 7.0
 ls -l "$OUT"

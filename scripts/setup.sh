@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need=()
-for pkg in libgl1 libx11-6 libxext6 libxrender1 libexpat1 libatomic1; do
+for pkg in libgl1 libx11-6 libxext6 libxrender1 libexpat1 libatomic1 xvfb xauth; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then

@@ -89,5 +89,7 @@ def test_replay_errors(gps_run: Path, tmp_path: Path, monkeypatch: pytest.Monkey
     _one_line_error(capsys, ["replay", str(gps_run)], "xvfb-run -a")
     _one_line_error(capsys, ["replay", str(gps_run), "--condition", "3", "--fcd",
                              str(tmp_path / "t.xml")], "--condition")
-    _one_line_error(capsys, ["replay", str(gps_run), "--fcd", str(tmp_path / "no" / "t.xml")],
-                    "does not exist")
+    # --fcd into a folder that does not exist yet creates it
+    assert main(["replay", str(gps_run), "--fcd", str(tmp_path / "new" / "t.xml")]) == 0
+    assert (tmp_path / "new" / "t.xml").is_file()
+    assert (tmp_path / "new" / "t.vtypes.xml").is_file()

@@ -33,19 +33,33 @@ step). ``sumo-gui`` comes with the eclipse-sumo wheel (``.venv/bin/sumo-gui``).
 from __future__ import annotations
 
 import os
+import shutil
+import subprocess
+import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from gps_sumo.envs.rollout import ActFn, run_episode
+from gps_sumo.envs.rollout import ActFn, Episode, run_episode
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
+from gps_sumo.experiment.recording import (
+    RECORDINGS_DIR,
+    WINDOW_SIZE,
+    Recording,
+    find_recording,
+    package_recording,
+)
+from gps_sumo.run_config import RunConfig
 from gps_sumo.scenario.spec import ScenarioSpec
-from gps_sumo.sim.sumo import connection_lost_error
+from gps_sumo.sim.cosim import EGO_ID
+from gps_sumo.sim.sumo import SumoSimulation, connection_lost_error, sumo_binary
 
 FCD_ATTRIBUTES = "x,y,angle,speed,lane,pos,posLat,type"
 VTYPES_SUFFIX = ".vtypes.xml"
+XVFB_SCREEN = "1600x1200x24"  # larger than the recordings' sumo-gui window
 
 
 def vtypes_path(fcd: Path) -> Path:
@@ -98,21 +112,36 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
     With ``fcd`` returns the written trace's path (and writes :func:`vtypes_path` beside it);
     otherwise (sumo-gui) a one-line summary of the episode.
     """
-    config, payload = load_run_policy(run_dir)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
+    config, payload = load_run_policy(run_dir)
     if fcd is not None:
         fcd = Path(fcd).resolve()
-        if not fcd.parent.is_dir():
-            raise GpsSumoError(f"--fcd {fcd}: folder {fcd.parent} does not exist")
+        fcd.parent.mkdir(parents=True, exist_ok=True)
+        _run_policy_episode(config, payload, condition, seed, fcd)
+        return fcd
+    if not os.environ.get("DISPLAY"):
+        raise GpsSumoError("replay: no display (DISPLAY is unset) for sumo-gui; run it as "
+                           "'xvfb-run -a gps-sumo replay ...' or record the episodes with "
+                           "--record")
+    episode = _run_policy_episode(config, payload, condition, seed, None)
+    return (f"condition {condition}, seed {seed}: {episode.steps} steps, cost "
+            f"{episode.total_cost:.3f}, {_outcome(episode)}")
+
+
+def _outcome(episode: Episode) -> str:
+    return "collision" if episode.collision else "off-road" if episode.offroad else "no incident"
+
+
+def _run_policy_episode(config: RunConfig, payload: dict[str, Any], condition: int, seed: int,
+                        fcd: Path | None) -> Episode:
+    """One episode of ``payload`` recorded to ``fcd`` (headless) or shown live in sumo-gui."""
+    if fcd is not None:
         env = config.make_env(sumo_args=fcd_args(fcd))
     else:
-        if not os.environ.get("DISPLAY"):
-            raise GpsSumoError("replay: no display (DISPLAY is unset) for sumo-gui; run it as "
-                               "'xvfb-run -a gps-sumo replay ...' or record a trace with "
-                               "--fcd FILE")
         env = config.make_env(render_mode="human",
-                       sumo_args=["--start", "--quit-on-end", "--delay", "0"])
+                              sumo_args=["--start", "--quit-on-end", "--delay", "0",
+                                         "--window-size", ",".join(map(str, WINDOW_SIZE))])
     try:
         if isinstance(condition, bool) or not isinstance(condition, int) or \
                 not 0 <= condition < env.num_conditions:
@@ -132,11 +161,7 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
         if not fcd.is_file():
             raise GpsSumoError(f"--fcd {fcd}: SUMO wrote no trace")
         write_vtypes(env.specs, env.obstacle, vtypes_path(fcd))
-        return fcd
-    outcome = ("collision" if episode.collision else "off-road" if episode.offroad
-               else "no incident")
-    return (f"condition {condition}, seed {seed}: {episode.steps} steps, cost "
-            f"{episode.total_cost:.3f}, {outcome}")
+    return episode
 
 
 def _paced(act: ActFn, step_length: float) -> ActFn:
@@ -151,3 +176,88 @@ def _paced(act: ActFn, step_length: float) -> ActFn:
         return act(t, x)
 
     return paced
+
+
+# ---------------------------------------------------------------- self-contained recordings
+def record_run(run_dir: Path) -> list[Recording]:
+    """Record every evaluation episode of a run (``eval.episodes`` per condition from the run's
+    ``eval.seed``) into ``RUN/replay/episode<K>/`` (:mod:`gps_sumo.experiment.recording`)."""
+    from gps_sumo.envs.rollout import evaluation_starts
+
+    run_dir = Path(run_dir)
+    config, payload = load_run_policy(run_dir)
+    env = config.make_env()
+    try:
+        starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
+        steps = [env.specs[env.conditions[c].scenario_index].sim.step_length for c, _ in starts]
+    finally:
+        env.close()
+    recordings = []
+    for k, ((condition, seed), step_length) in enumerate(zip(starts, steps, strict=True)):
+        folder = run_dir / RECORDINGS_DIR / f"episode{k}"
+        if folder.exists():
+            shutil.rmtree(folder)
+        folder.mkdir(parents=True)
+        trace = folder / "trace.xml"
+        episode = _run_policy_episode(config, payload, condition, seed, trace)
+        recordings.append(package_recording(folder, trace, vtypes_path(trace), step_length, {
+            "episode": k, "condition": condition, "seed": seed, "scenario": config.scenario,
+            "obstacle": config.obstacle, "steps": episode.steps, "cost": episode.total_cost,
+            "outcome": _outcome(episode)}))
+    return recordings
+
+
+def screenshot_recording(recording: Recording, png: Path, at: float | None = None,
+                         radius: float = 30.0) -> Path:
+    """Render one frame of a recording in sumo-gui (needs a display: the CLI starts Xvfb):
+    ``at`` seconds after the ego's insertion (default: the middle of the episode), the view
+    following the ego, ``radius`` metres around it."""
+    t_end = recording.end - recording.begin
+    at = t_end / 2 if at is None else float(at)
+    if not 0.0 <= at <= t_end:
+        raise GpsSumoError(f"--at {at}: the episode lasts {t_end:.1f} s after the ego's "
+                           "insertion")
+    png = Path(png).resolve()
+    png.parent.mkdir(parents=True, exist_ok=True)
+    sim = SumoSimulation(backend="traci", gui=True)
+    sim.start_with_options(["-c", str(recording.config), "--start", "--quit-on-end"],
+                           str(recording.config))
+    try:
+        while sim.time < recording.begin + at - 1e-6:
+            sim.step()
+        sim.gui_follow(EGO_ID, radius)
+        sim.screenshot(png)
+        sim.step()  # sumo-gui writes the screenshot at the next step
+    finally:
+        sim.close()
+    if not png.is_file():
+        raise GpsSumoError(f"{png}: sumo-gui wrote no screenshot")
+    return png
+
+
+def recording_of(run_dir: Path, episode: int) -> Recording:
+    """Recording ``episode`` of a run, recording the run's episodes first if there are none."""
+    if not (Path(run_dir) / RECORDINGS_DIR).is_dir():
+        print(f"replay: recording the evaluation episodes into {Path(run_dir) / RECORDINGS_DIR}",
+              file=sys.stderr)
+        record_run(run_dir)
+    return find_recording(run_dir, episode)
+
+
+def open_in_gui(recording: Recording) -> int:
+    """Play a recording in sumo-gui (blocks until the window is closed); its exit code."""
+    if not os.environ.get("DISPLAY"):
+        raise GpsSumoError("replay: no display (DISPLAY is unset) for sumo-gui; use "
+                           "--screenshot PNG (headless), or 'xvfb-run -a'")
+    return subprocess.run([sumo_binary(gui=True), "-c", str(recording.config)],
+                          check=False).returncode
+
+
+def rerun_under_xvfb(cli_args: list[str]) -> int:
+    """Run ``gps-sumo CLI_ARGS`` again on a virtual screen (``xvfb-run``); its exit code."""
+    if shutil.which("xvfb-run") is None:
+        raise GpsSumoError("replay --screenshot: no display and no xvfb-run (apt-get install "
+                           "xvfb)")
+    cmd = ["xvfb-run", "-a", "-s", f"-screen 0 {XVFB_SCREEN}", sys.executable, "-m",
+           "gps_sumo.cli", *cli_args]
+    return subprocess.run(cmd, check=False).returncode

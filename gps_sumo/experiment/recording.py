@@ -1,0 +1,148 @@
+"""Self-contained recordings of a run's evaluation episodes, for sumo-gui without gps-sumo.
+
+``gps-sumo replay RUN --record`` runs the saved policy from every evaluation start of the run
+(``eval.episodes`` per condition, the run's ``eval.seed``: the starts of its metrics rows) and
+writes, per episode K::
+
+    RUN/replay/episode<K>/
+        trace.xml        FCD trace of every vehicle (the ego is ``ego``)
+        net.xml          a copy of the net the episode ran on
+        vtypes.xml       every vehicle type of the trace (the ego red, the obstacle blue)
+        view.xml         sumo-gui view settings: "real world" scheme, framed on the ego's path
+        replay.sumocfg   sumo-gui configuration referencing only the files above
+        episode.json     condition, seed, steps, cost, outcome, scenario
+
+so ``sumo-gui -c RUN/replay/episode0/replay.sumocfg`` plays it anywhere (the folder can be
+copied to another machine), after the scenario sources are edited too. The replay starts at
+the ego's insertion (after ``sim.warmup``) at real time.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+from gps_sumo.errors import GpsSumoError
+
+RECORDINGS_DIR = "replay"
+CONFIG_NAME = "replay.sumocfg"
+WINDOW_SIZE = (1280, 800)
+VIEW_MARGIN_M = 15.0  # around the ego's path in the initial view
+
+
+@dataclass(frozen=True)
+class Recording:
+    """One recorded episode folder and what it holds."""
+
+    folder: Path
+    begin: float  # the ego's insertion time (s)
+    end: float  # the trace's last time (s)
+
+    @property
+    def config(self) -> Path:
+        """The sumo-gui configuration file."""
+        return self.folder / CONFIG_NAME
+
+
+def trace_net_file(trace: Path) -> Path:
+    """The net named in an FCD trace's header comment."""
+    head = trace.read_text(encoding="utf-8", errors="replace")[:8000]
+    match = re.search(r'<net-file value="([^"]+)"', head)
+    if match is None:
+        raise GpsSumoError(f"{trace}: no <net-file> in the header (not a SUMO FCD trace?)")
+    return Path(match.group(1))
+
+
+def ego_rows(trace: Path, ego_id: str = "ego") -> list[tuple[float, float, float]]:
+    """``[(t, x, y), ...]`` of the ego in an FCD trace."""
+    rows = []
+    for ts in ET.parse(trace).getroot().iter("timestep"):
+        t = float(ts.get("time", "0"))
+        for veh in ts.iter("vehicle"):
+            if veh.get("id") == ego_id:
+                rows.append((t, float(veh.get("x", "0")), float(veh.get("y", "0"))))
+    if not rows:
+        raise GpsSumoError(f"{trace}: the trace has no vehicle {ego_id!r}")
+    return rows
+
+
+def _net_extent(net: Path) -> tuple[float, float]:
+    loc = ET.parse(net).getroot().find("location")
+    if loc is None:
+        return 200.0, 200.0
+    x0, y0, x1, y1 = (float(v) for v in loc.get("convBoundary", "0,0,200,200").split(","))
+    return max(x1 - x0, 1.0), max(y1 - y0, 1.0)
+
+
+def write_view(path: Path, rows: list[tuple[float, float, float]], net: Path) -> Path:
+    """sumo-gui view settings framing the ego's path (``rows`` from :func:`ego_rows`)."""
+    xs, ys = [r[1] for r in rows], [r[2] for r in rows]
+    width = max(xs) - min(xs) + 2 * VIEW_MARGIN_M
+    height = max(ys) - min(ys) + 2 * VIEW_MARGIN_M
+    net_w, net_h = _net_extent(net)
+    # zoom 100 fits the whole net; the view keeps the window's aspect
+    zoom = 100.0 * min(net_w / width, net_h / height)
+    root = ET.Element("viewsettings")
+    ET.SubElement(root, "scheme", name="real world")
+    ET.SubElement(root, "viewport", zoom=f"{max(zoom, 100.0):.1f}",
+                  x=f"{(max(xs) + min(xs)) / 2:.2f}", y=f"{(max(ys) + min(ys)) / 2:.2f}",
+                  angle="0.00")
+    ET.SubElement(root, "delay", value="100")  # ms per simulated step of 0.1 s: real time
+    ET.indent(root)
+    ET.ElementTree(root).write(path, encoding="UTF-8", xml_declaration=True)
+    return path
+
+
+def write_config(folder: Path, begin: float, end: float, step_length: float) -> Path:
+    """``replay.sumocfg`` referencing the folder's own files (relative paths)."""
+    root = ET.Element("configuration")
+    inputs = ET.SubElement(root, "input")
+    ET.SubElement(inputs, "net-file", value="net.xml")
+    ET.SubElement(inputs, "additional-files", value="vtypes.xml")
+    time = ET.SubElement(root, "time")
+    ET.SubElement(time, "begin", value=repr(begin))
+    ET.SubElement(time, "end", value=repr(end))
+    ET.SubElement(time, "step-length", value=repr(step_length))
+    ET.SubElement(root, "device.fcd-replay.files", value="trace.xml")
+    gui = ET.SubElement(root, "gui_only")
+    ET.SubElement(gui, "gui-settings-file", value="view.xml")
+    ET.SubElement(gui, "window-size", value=f"{WINDOW_SIZE[0]},{WINDOW_SIZE[1]}")
+    report = ET.SubElement(root, "report")
+    ET.SubElement(report, "no-step-log", value="true")
+    ET.indent(root)
+    path = folder / CONFIG_NAME
+    ET.ElementTree(root).write(path, encoding="UTF-8", xml_declaration=True)
+    return path
+
+
+def package_recording(folder: Path, trace: Path, vtypes: Path, step_length: float,
+                      summary: dict[str, object]) -> Recording:
+    """Turn a trace (and its vtypes file) in ``folder`` into a self-contained recording."""
+    net = trace_net_file(trace)
+    if not net.is_file():
+        raise GpsSumoError(f"{trace}: its net {net} is gone")
+    shutil.copyfile(net, folder / "net.xml")
+    if trace != folder / "trace.xml":
+        shutil.move(trace, folder / "trace.xml")
+    if vtypes != folder / "vtypes.xml":
+        shutil.move(vtypes, folder / "vtypes.xml")
+    rows = ego_rows(folder / "trace.xml")
+    begin, end = rows[0][0], rows[-1][0]
+    write_view(folder / "view.xml", rows, folder / "net.xml")
+    write_config(folder, begin, end, step_length)
+    (folder / "episode.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return Recording(folder, begin, end)
+
+
+def find_recording(run_dir: Path, episode: int) -> Recording:
+    """The recording ``episode`` of a run (GpsSumoError naming what to run if absent)."""
+    folder = Path(run_dir) / RECORDINGS_DIR / f"episode{episode}"
+    if not (folder / CONFIG_NAME).is_file():
+        raise GpsSumoError(f"{folder}: no recording (record them with 'gps-sumo replay "
+                           f"{run_dir} --record')")
+    rows = ego_rows(folder / "trace.xml")
+    return Recording(folder, rows[0][0], rows[-1][0])

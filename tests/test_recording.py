@@ -1,0 +1,82 @@
+"""Self-contained recordings (gps-sumo replay RUN --record): a copied folder replays in plain
+SUMO with no other file, the ego where the trace says; and a headless screenshot shows it."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gps_sumo.experiment.recording import CONFIG_NAME, ego_rows
+from gps_sumo.sim.cosim import EGO_COLOR
+from gps_sumo.sim.sumo import sumo_binary
+
+pytestmark = pytest.mark.sumo
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    out = subprocess.run([sys.executable, "-m", "gps_sumo.cli", *args], capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return out
+
+
+@pytest.fixture(scope="module")
+def recorded_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("rec")
+    out = _cli("train", "--algo", "gps", "--scenario", "junction", "--steps", "100",
+               "--set", "gps.global_policy=false", "--set", "eval.episodes=1",
+               "--out", str(root))
+    run = Path(out.stdout.strip().splitlines()[-1])
+    configs = _cli("replay", str(run), "--record").stdout.split()
+    assert configs == [str(run / "replay" / "episode0" / CONFIG_NAME)]
+    return run
+
+
+def test_a_copied_recording_replays_on_its_own(recorded_run: Path, tmp_path: Path) -> None:
+    moved = tmp_path / "elsewhere"
+    shutil.copytree(recorded_run / "replay" / "episode0", moved)
+    config = ET.parse(moved / CONFIG_NAME).getroot()
+    for element in config.iter():
+        value = element.get("value", "")
+        if value.endswith(".xml"):  # every file it names is inside the folder
+            assert "/" not in value and (moved / value).is_file(), value
+    summary = json.loads((moved / "episode.json").read_text())
+    assert summary["condition"] == 0 and summary["steps"] > 0 and summary["outcome"]
+    fcd = tmp_path / "again.xml"
+    proc = subprocess.run([sumo_binary(), "-c", str(moved / CONFIG_NAME), "--fcd-output",
+                           str(fcd)], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    recorded = {round(t, 1): (x, y) for t, x, y in ego_rows(moved / "trace.xml")}
+    replayed = ego_rows(fcd)
+    assert len(replayed) >= summary["steps"] - 1
+    # from the step after its insertion (SUMO inserts a replayed vehicle on its lane, then
+    # places it: docs/replay.md) the replayed ego is where the recording put it
+    for t, x, y in replayed[1:]:
+        rx, ry = recorded[round(t, 1)]
+        assert abs(x - rx) < 0.05 and abs(y - ry) < 0.05
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="needs xvfb (scripts/setup.sh)")
+def test_screenshot_shows_the_ego(recorded_run: Path, tmp_path: Path) -> None:
+    from PIL import Image
+
+    png = tmp_path / "frame.png"
+    out = _cli("replay", str(recorded_run), "--episode", "0", "--screenshot", str(png),
+               "--at", "2.0")
+    assert Path(out.stdout.strip().splitlines()[-1]) == png
+    rgb = np.asarray(Image.open(png).convert("RGB")).astype(int)
+    r, g, b = EGO_COLOR[:3]
+    ego = ((np.abs(rgb[..., 0] - r) < 40) & (np.abs(rgb[..., 1] - g) < 50)
+           & (np.abs(rgb[..., 2] - b) < 50))
+    assert rgb.shape[1] >= 1000  # the recording's window, not sumo-gui's small default
+    assert ego.sum() > 200  # a car-sized red patch: the view follows the ego, zoomed in
+    ys, xs = np.nonzero(ego)
+    h, w = ego.shape
+    assert abs(xs.mean() - w / 2) < w / 4 and abs(ys.mean() - h / 2) < h / 4  # near the centre
