@@ -52,6 +52,15 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                    help="scenario override, e.g. sim.horizon=40")
 
+    p = sub.add_parser("sweep", help="many training runs from a sweep file (grid or list), on "
+                       "a local process pool or Ray; re-running skips finished runs and "
+                       "resumes interrupted ones")
+    p.add_argument("file", type=Path, metavar="SWEEP.yaml")
+    p.add_argument("--workers", type=int, default=2, help="runs at once (2)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local")
+    p.add_argument("--address", help="Ray cluster address (default: a local Ray)")
+    p.add_argument("--out", type=Path, help="root of the run folders (default: the file's out)")
+
     p = sub.add_parser("build-nets", help="build and validate every scenario under DIR")
     p.add_argument("dir", type=Path, nargs="?", default=None)
 
@@ -163,6 +172,16 @@ def _oracle(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    from gps_sumo.experiment.sweep import run_sweep
+
+    outcomes = run_sweep(args.file, args.workers, args.backend, args.address, args.out)
+    for outcome in outcomes:
+        if outcome.status != "failed":
+            print(outcome.job.run_dir)
+    return 1 if any(o.status == "failed" for o in outcomes) else 0
+
+
 def _build_nets(args: argparse.Namespace) -> int:
     from gps_sumo.scenario.build import build_all
 
@@ -201,7 +220,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "train":
             return _train(args, argv)
         handlers = {"eval": _eval, "plot": _plot, "oracle": _oracle,
-                    "build-nets": _build_nets, "replay": _replay}
+                    "build-nets": _build_nets, "sweep": _sweep, "replay": _replay}
         return handlers[args.command](args)
     except GpsSumoError as exc:
         print(f"gps-sumo: error: {exc}", file=sys.stderr)

@@ -53,8 +53,10 @@ def make_learner(env: DrivingEnv, config: RunConfig) -> Learner:
     return TRAINERS[config.algo](env, config)
 
 
-def start_run(config: RunConfig, out_root: Path, argv: list[str]) -> Path:
-    """Validate everything, then create the run folder and train. Returns the run folder."""
+def start_run(config: RunConfig, out_root: Path, argv: list[str],
+              run_dir: Path | None = None) -> Path:
+    """Validate everything, then create the run folder (a new timestamped one under
+    ``out_root``, or exactly ``run_dir``, which must not exist yet) and train. Returns it."""
     from gps_sumo.scenario.build import validate_scenario
 
     env = config.make_env()  # scenario/override errors surface before anything is written
@@ -65,8 +67,15 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str]) -> Path:
     except BaseException:
         env.close()
         raise
-    run_dir = create_run_folder(out_root, config.scenario_label, config.algo, config.seed,
-                                config.obstacle)
+    if run_dir is None:
+        run_dir = create_run_folder(out_root, config.scenario_label, config.algo, config.seed,
+                                    config.obstacle)
+    else:
+        try:
+            Path(run_dir).mkdir(parents=True)
+        except FileExistsError:
+            env.close()
+            raise GpsSumoError(f"{run_dir}: already exists (resume it with --resume)") from None
     write_run_files(run_dir, config.to_dict(), argv)
     return _loop(env, learner, config, run_dir, state=None)
 

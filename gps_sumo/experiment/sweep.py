@@ -1,0 +1,309 @@
+"""``gps-sumo sweep SWEEP.yaml``: many ``gps-sumo train`` runs, on a local process pool or Ray.
+
+A sweep file (every key checked)::
+
+    out: runs/sweeps/paper          # root of the run folders (default: runs/sweeps/<file stem>)
+    set: {eval.episodes: 2}         # config keys applied to every run
+    grid:                           # the product of the lists ...
+      algo: [gps, cem]
+      scenario: [straight, junction]
+      seed: [0, 1, 2]
+    grids: [{...}, {...}]           # ... or several grids (e.g. one budget per algorithm)
+    runs:                           # ... and/or an explicit list
+      - {algo: sac, scenario: junction, seed: 0, steps: 100000}
+
+A grid or run entry takes ``algo``, ``scenario``, ``obstacle``, ``seed``, ``steps`` and any
+dotted config key (``gps.kl_step``, ``env.sim.horizon``). Every run is validated before any
+starts (a bad one is reported, the others go on). Each run gets a FIXED folder
+``<out>/<scenario>[-obstacle]/<algo>/seed<seed>[-<hash of its other keys>]``, so
+
+* re-running a sweep skips finished runs and resumes interrupted ones from their checkpoint
+  (:func:`gps_sumo.experiment.loop.resume_run`), which is also what a retried Ray task does;
+* one process per run (libsumo: one simulation per process); the training runs in the pool's
+  or Ray's worker process itself, so it dies with that worker (its evaluation worker with it);
+* a failure is reported at the end with its one-line error and does not stop the others.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import multiprocessing as mp
+import os
+import shutil
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from gps_sumo.errors import ConfigError, GpsSumoError
+from gps_sumo.experiment.config import resolve_config
+
+SWEEP_KEYS = ("out", "set", "grid", "grids", "runs")
+NAMED_KEYS = ("algo", "scenario", "obstacle", "seed", "steps")
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GPS_SUMO_THREADS")
+
+
+@dataclass(frozen=True)
+class SweepJob:
+    """One run of a sweep: its ``overrides`` (dotted config keys) and its fixed folder."""
+
+    index: int
+    overrides: tuple[tuple[str, Any], ...]
+    run_dir: Path
+
+    @property
+    def label(self) -> str:
+        """``algo scenario[-obstacle] seedN`` plus the other keys."""
+        o = dict(self.overrides)
+        extra = " ".join(f"{k}={v}" for k, v in self.overrides if k not in NAMED_KEYS)
+        scen = Path(str(o.get("scenario", "straight"))).name
+        head = (f"{o.get('algo', 'gps')} {scen}{'-obstacle' if o.get('obstacle') else ''} "
+                f"seed{o.get('seed', 0)}")
+        return f"{head} {extra}".strip()
+
+
+@dataclass(frozen=True)
+class JobOutcome:
+    """What happened to a job: ``status`` is done, resumed, skipped or failed."""
+
+    job: SweepJob
+    status: str
+    seconds: float = 0.0
+    final_cost: float | None = None
+    error: str = ""
+
+
+def _mapping(value: Any, where: str) -> dict[str, Any]:
+    if value is None:
+        return {}
+    if not isinstance(value, Mapping):
+        raise ConfigError(f"{where}: must be a mapping")
+    return dict(value)
+
+
+def _grid_jobs(grid: Mapping[str, Any], where: str) -> list[dict[str, Any]]:
+    grid = _mapping(grid, where)
+    keys, values = [], []
+    for key, value in grid.items():
+        options = value if isinstance(value, list) else [value]
+        if not options:
+            raise ConfigError(f"{where}.{key}: an empty list gives no runs")
+        keys.append(str(key))
+        values.append(options)
+    return [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*values)]
+
+
+def load_sweep(path: Path) -> tuple[Path, dict[str, Any], list[dict[str, Any]]]:
+    """``(out root, the keys of every run (set), [the keys of each run])`` of a sweep file
+    (ConfigError naming the file)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: sweep file not found")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: invalid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: must be a mapping (keys: {', '.join(SWEEP_KEYS)})")
+    unknown = sorted(set(data) - set(SWEEP_KEYS))
+    if unknown:
+        raise ConfigError(f"{path}: unknown key '{unknown[0]}' (valid: {', '.join(SWEEP_KEYS)})")
+    common = _mapping(data.get("set"), f"{path}: set")
+    entries: list[dict[str, Any]] = []
+    if "grid" in data:
+        entries += _grid_jobs(data["grid"], f"{path}: grid")
+    grids = data.get("grids") or []
+    if not isinstance(grids, list):
+        raise ConfigError(f"{path}: grids must be a list of grids")
+    for i, grid in enumerate(grids):
+        entries += _grid_jobs(grid, f"{path}: grids[{i}]")
+    runs = data.get("runs") or []
+    if not isinstance(runs, list):
+        raise ConfigError(f"{path}: runs must be a list of mappings")
+    entries += [_mapping(run, f"{path}: runs[{i}]") for i, run in enumerate(runs)]
+    if not entries:
+        raise ConfigError(f"{path}: no runs (give a grid, grids or runs)")
+    out = Path(data.get("out") or Path("runs") / "sweeps" / path.stem)
+    return out, common, entries
+
+
+def run_folder_of(out: Path, overrides: Mapping[str, Any], own: Mapping[str, Any]) -> Path:
+    """The fixed folder of a run: ``<out>/<scenario>[-obstacle]/<algo>/seed<seed>[-<hash>]``,
+    the hash over the run's ``own`` keys beyond the named ones (not the sweep's ``set``)."""
+    config = resolve_config(None, dict(overrides))
+    extra = {k: v for k, v in sorted(own.items()) if k not in NAMED_KEYS}
+    name = f"seed{config.seed}"
+    if extra:
+        digest = hashlib.sha1(json.dumps(extra, sort_keys=True, default=str).encode())
+        name += f"-{digest.hexdigest()[:8]}"
+    scen = f"{config.scenario_label}-obstacle" if config.obstacle else config.scenario_label
+    return Path(out) / scen / config.algo / name
+
+
+def plan(path: Path, out: Path | None = None
+         ) -> tuple[list[SweepJob], list[JobOutcome]]:
+    """The valid jobs of a sweep file and the invalid ones as failed outcomes."""
+    root, common, entries = load_sweep(path)
+    root = Path(out) if out is not None else root
+    jobs, invalid = [], []
+    seen: dict[Path, int] = {}
+    for i, entry in enumerate(entries):
+        overrides = {**common, **entry}
+        job = SweepJob(i, tuple(overrides.items()), root)
+        try:
+            run_dir = run_folder_of(root, overrides, entry)
+        except GpsSumoError as exc:
+            invalid.append(JobOutcome(job, "failed", error=str(exc)))
+            continue
+        if run_dir in seen:
+            raise ConfigError(f"{path}: runs {seen[run_dir]} and {i} are the same run "
+                              f"({run_dir})")
+        seen[run_dir] = i
+        jobs.append(SweepJob(i, tuple(overrides.items()), run_dir))
+    return jobs, invalid
+
+
+def _finished(run_dir: Path, steps: int) -> bool:
+    from gps_sumo.experiment.metrics import read_metrics
+
+    try:
+        metrics = read_metrics(run_dir / "metrics.csv")
+    except GpsSumoError:
+        return False
+    return len(metrics["env_steps"]) > 0 and metrics["env_steps"][-1] >= steps
+
+
+def run_job(job: SweepJob) -> JobOutcome:
+    """Run (or skip, or resume) one job in THIS process; never raises for the job's own errors."""
+    from gps_sumo.experiment.loop import CHECKPOINT_FILE, resume_run, start_run
+    from gps_sumo.experiment.metrics import read_metrics
+
+    t0 = time.perf_counter()
+    try:
+        config = resolve_config(None, dict(job.overrides))
+        run_dir = job.run_dir
+        if _finished(run_dir, config.steps):
+            status = "skipped"
+        elif (run_dir / CHECKPOINT_FILE).is_file():
+            resume_run(run_dir)
+            status = "resumed"
+        else:
+            if run_dir.exists():  # started but stopped before its first checkpoint
+                shutil.rmtree(run_dir)
+            argv = ["gps-sumo", "train", *[f"--set={k}={v}" for k, v in job.overrides]]
+            start_run(config, run_dir.parent, argv, run_dir=run_dir)
+            status = "done"
+        cost = float(read_metrics(run_dir / "metrics.csv")["cost_mean"][-1])
+        return JobOutcome(job, status, time.perf_counter() - t0, cost)
+    except GpsSumoError as exc:
+        return JobOutcome(job, "failed", time.perf_counter() - t0, error=str(exc))
+    except Exception as exc:  # a bug or a crash: one line, the others go on
+        line = str(exc).splitlines()[0] if str(exc) else ""
+        return JobOutcome(job, "failed", time.perf_counter() - t0,
+                          error=f"{type(exc).__name__}: {line}")
+
+
+def _single_thread_env() -> dict[str, str]:
+    """Runs share the cores: one BLAS/OpenMP/torch thread each (results do not change)."""
+    return {name: os.environ.get(name, "1") for name in THREAD_VARS}
+
+
+def run_local(jobs: Sequence[SweepJob], workers: int,
+              report: Callable[[JobOutcome], None]) -> list[JobOutcome]:
+    """Each job in its own fresh process (``max_tasks_per_child=1``), ``workers`` at once."""
+    os.environ.update(_single_thread_env())  # inherited by the spawned workers
+    outcomes = []
+    ctx = mp.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
+                             max_tasks_per_child=1) as pool:
+        futures = {pool.submit(run_job, job): job for job in jobs}
+        for future in as_completed(futures):
+            try:
+                outcome = future.result()
+            except BrokenProcessPool:
+                outcome = JobOutcome(futures[future], "failed",
+                                     error="its worker process died (killed?); re-run the "
+                                     "sweep to resume it")
+            outcomes.append(outcome)
+            report(outcome)
+    return outcomes
+
+
+def run_ray(jobs: Sequence[SweepJob], workers: int, address: str | None,
+            report: Callable[[JobOutcome], None], retries: int = 2) -> list[JobOutcome]:
+    """One Ray task per job (``max_calls=1``: a fresh worker process each, ``num_cpus=1``); a
+    task retried after its worker died resumes from the run's checkpoint."""
+    try:
+        import ray
+    except ImportError:
+        raise GpsSumoError("--backend ray needs the 'ray' package: pip install "
+                           "'gps-sumo[ray]'") from None
+    started = not ray.is_initialized()
+    if started:
+        env = {"env_vars": _single_thread_env()}
+        if address:
+            ray.init(address=address, runtime_env=env, logging_level="ERROR")
+        else:
+            ray.init(num_cpus=workers, runtime_env=env, logging_level="ERROR",
+                     include_dashboard=False)
+    try:
+        task = ray.remote(num_cpus=1, max_calls=1, max_retries=retries)(run_job)
+        refs = {task.remote(job): job for job in jobs}
+        outcomes = []
+        pending = list(refs)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            try:
+                outcome = ray.get(done[0])
+            except Exception as exc:  # the task failed past its retries
+                outcome = JobOutcome(refs[done[0]], "failed",
+                                     error=f"Ray: {type(exc).__name__}: "
+                                     f"{str(exc).splitlines()[0] if str(exc) else ''}")
+            outcomes.append(outcome)
+            report(outcome)
+        return outcomes
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def run_sweep(path: Path, workers: int = 2, backend: str = "local",
+              address: str | None = None, out: Path | None = None) -> list[JobOutcome]:
+    """Plan and run a sweep; prints one line per finished job and a summary to stderr."""
+    if workers < 1:
+        raise ConfigError(f"--workers: must be >= 1, got {workers}")
+    if backend not in ("local", "ray"):
+        raise ConfigError(f"--backend: 'local' or 'ray', got {backend!r}")
+    jobs, invalid = plan(path, out)
+    total = len(jobs) + len(invalid)
+    count = [0]
+
+    def report(outcome: JobOutcome) -> None:
+        count[0] += 1
+        what = (f"cost {outcome.final_cost:.3f}" if outcome.final_cost is not None
+                else outcome.error)
+        print(f"[{count[0]}/{total}] {outcome.status:8s} {outcome.job.label}: {what} "
+              f"({outcome.seconds:.0f} s) {outcome.job.run_dir}", file=sys.stderr, flush=True)
+
+    for outcome in invalid:
+        report(outcome)
+    if not jobs:
+        outcomes: list[JobOutcome] = []
+    elif backend == "local":
+        outcomes = run_local(jobs, min(workers, len(jobs)), report)
+    else:
+        outcomes = run_ray(jobs, workers, address, report)
+    results = sorted([*invalid, *outcomes], key=lambda o: o.job.index)
+    failed = [o for o in results if o.status == "failed"]
+    print(f"sweep: {len(results) - len(failed)} of {total} runs ok"
+          + (f"; failed: {', '.join(f'#{o.job.index} ({o.error})' for o in failed)}"
+             if failed else ""), file=sys.stderr)
+    return results
