@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from gps_sumo.envs.controllers import PDGains
-from gps_sumo.sections import check_range, section_dict
+from gps_sumo.sections import check_in, section_dict
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -23,8 +23,8 @@ class EvalSettings:
     seed: int = 100_000
 
     def __post_init__(self) -> None:
-        check_range(self.episodes >= 1, "eval.episodes", "must be an integer >= 1", self.episodes)
-        check_range(self.seed >= 0, "eval.seed", "must be an integer >= 0", self.seed)
+        check_in("eval.episodes", self.episodes, 1, 1000)
+        check_in("eval.seed", self.seed, 0, 2**31 - 1)  # SUMO's --seed is a C int
 
 
 @dataclass(frozen=True)

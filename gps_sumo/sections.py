@@ -97,3 +97,16 @@ def check_range(ok: bool, key: str, rule: str, value: Any) -> None:
     """ConfigError ``"key: rule, got value"`` unless ``ok``."""
     if not ok:
         raise ConfigError(f"{key}: {rule}, got {value!r}")
+
+
+def check_in(key: str, value: Any, lo: float, hi: float, *, lo_open: bool = False,
+             hi_open: bool = False) -> None:
+    """ConfigError ``"key: must be in [lo, hi], got value"`` unless ``value`` lies in the
+    range (NaN never does); ``lo_open`` / ``hi_open`` exclude the bound."""
+    try:
+        ok = (lo < value if lo_open else lo <= value) and (value < hi if hi_open else value <= hi)
+    except TypeError:
+        ok = False
+    if not ok:
+        left, right = "(" if lo_open else "[", ")" if hi_open else "]"
+        raise ConfigError(f"{key}: must be in {left}{lo:g}, {hi:g}{right}, got {value!r}")

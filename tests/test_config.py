@@ -58,7 +58,7 @@ def test_a_config_yaml_written_before_the_typed_config_still_loads() -> None:
     ({"gps.global_hidden": 5}, "gps.global_hidden: must be a list of integers, got 5"),
     ({"gps.step_actual": "exact"}, "gps.step_actual: must be 'laplace' | 'mc'"),
     ({"cem.population": 0}, "cem.population"),
-    ({"eval.episodes": 0}, "eval.episodes: must be an integer >= 1"),
+    ({"eval.episodes": 0}, "eval.episodes: must be in [1, 1000], got 0"),
     ({"pd.k_dy": "x"}, "pd.k_dy: must be a number"),
     ({"gps.k_dy": 0.3}, "'gps.k_dy' was renamed or removed (use 'pd.k_dy')"),
     ({"sac.checkpoint_every": 5}, "'sac.checkpoint_every' was renamed or removed (it is gone)"),

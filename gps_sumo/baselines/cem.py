@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from gps_sumo.errors import ConfigError
+from gps_sumo.sections import check_in
 
 __all__ = ["CEM", "CEMConfig", "CEMHistory", "rank_costs", "run_cem"]
 
@@ -47,16 +48,14 @@ class CEMConfig:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if not isinstance(self.population, int | np.integer) or self.population < 1:
-            raise ConfigError(f"cem.population: must be an integer >= 1, got {self.population!r}")
-        if not 0.0 < self.elite_frac <= 1.0:
-            raise ConfigError(f"cem.elite_frac: must be in (0, 1], got {self.elite_frac!r}")
-        if not (np.isfinite(self.init_std) and self.init_std > 0):
-            raise ConfigError(f"cem.init_std: must be a positive number, got {self.init_std!r}")
-        if not (np.isfinite(self.min_std) and self.min_std >= 0):
-            raise ConfigError(f"cem.min_std: must be a number >= 0, got {self.min_std!r}")
-        if not 0.0 < self.smoothing <= 1.0:
-            raise ConfigError(f"cem.smoothing: must be in (0, 1], got {self.smoothing!r}")
+        if not isinstance(self.population, int | np.integer):
+            raise ConfigError(f"cem.population: must be an integer, got {self.population!r}")
+        check_in("cem.population", self.population, 1, 100_000)
+        check_in("cem.elite_frac", self.elite_frac, 0.0, 1.0, lo_open=True)
+        # the search space is normalised: a unit of z moves the action by ~1 of [-1, 1]
+        check_in("cem.init_std", self.init_std, 0.0, 100.0, lo_open=True)
+        check_in("cem.min_std", self.min_std, 0.0, 100.0)
+        check_in("cem.smoothing", self.smoothing, 0.0, 1.0, lo_open=True)
         if self.keep_elite and self.population < 2:
             raise ConfigError("cem.keep_elite: needs cem.population >= 2")
 

@@ -16,6 +16,7 @@ from gps_sumo.envs.observation import DU, U_ACC, U_STEER, ObservationLayout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.sections import check_in
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -42,6 +43,8 @@ class PDGains:
             if (isinstance(value, bool) or not isinstance(value, int | float)
                     or not math.isfinite(value)):
                 raise ConfigError(f"pd.{f.name}: must be a finite number, got {value!r}")
+            # gains oppose the error (the sign is in the policy); 100 saturates any error
+            check_in(f"pd.{f.name}", value, 0.0, 100.0)
 
 
 def set_point(layout: ObservationLayout, params: CostParams) -> np.ndarray:

@@ -32,7 +32,11 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.run_folder import read_run_config_file
 from gps_sumo.learners import TRAINERS
 from gps_sumo.run_config import EvalSettings, RunConfig
-from gps_sumo.sections import check_range, convert, parse_section
+from gps_sumo.sections import check_in, convert, parse_section
+from gps_sumo.yaml_io import load_yaml
+
+MAX_SEED = 2**31 - 1  # SUMO's --seed is a C int
+MAX_STEPS = 10**9
 
 __all__ = ["EvalSettings", "RunConfig", "config_from_dict", "load_run_config", "resolve_config"]
 
@@ -59,7 +63,7 @@ def parse_set(items: Sequence[str]) -> dict[str, Any]:
             raise ConfigError(f"--set {item!r}: expected key=value")
         key, raw = item.split("=", 1)
         try:
-            out[key.strip()] = yaml.safe_load(raw)
+            out[key.strip()] = load_yaml(raw)
         except yaml.YAMLError as exc:
             raise ConfigError(f"--set {key}: cannot parse value {raw!r} ({exc})") from exc
     return out
@@ -70,7 +74,7 @@ def load_config_file(path: Path) -> dict[str, Any]:
     if not path.is_file():
         raise ConfigError(f"{path}: config file not found")
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = load_yaml(path.read_text()) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: invalid YAML ({exc})".replace("\n", " ")) from exc
     if not isinstance(data, dict):
@@ -143,9 +147,10 @@ def build_config(tree: Mapping[str, Any]) -> RunConfig:
     if algo not in TRAINERS:
         raise ConfigError(f"algo: unknown algorithm {algo!r} (valid: {', '.join(TRAINERS)})")
     seed = convert(tree["seed"], int, "seed")
-    check_range(seed >= 0, "seed", "must be a non-negative integer", seed)
+    check_in("seed", seed, 0, MAX_SEED)
     steps = convert(tree["steps"], int | None, "steps")
-    check_range(steps is None or steps >= 1, "steps", "must be a positive integer", steps)
+    if steps is not None:
+        check_in("steps", steps, 1, MAX_STEPS)
     obstacle = convert(tree["obstacle"], bool, "obstacle")
     scenario = tree["scenario"]
     if not isinstance(scenario, str | Path):

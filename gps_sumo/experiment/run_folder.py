@@ -28,6 +28,7 @@ import numpy as np
 import yaml
 
 from gps_sumo.errors import ConfigError, GpsSumoError
+from gps_sumo.yaml_io import load_yaml
 
 __all__ = [
     "COMMAND_FILE",
@@ -123,7 +124,7 @@ def read_run_config_file(run_dir: Path) -> dict[str, Any]:
     if not path.is_file():
         raise GpsSumoError(f"{run_dir}: not a run folder (no {CONFIG_FILE})")
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = load_yaml(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:
         raise GpsSumoError(f"{path}: invalid YAML ({str(exc).splitlines()[0]})") from None
     if not isinstance(data, dict):

@@ -8,9 +8,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
-
-import numpy as np
+from typing import Any, ClassVar, Literal
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostFunction
@@ -26,6 +24,7 @@ from gps_sumo.gps.traj_opt import (
     optimize_eta,
     quadratize_cost,
 )
+from gps_sumo.sections import check_in
 
 STATE_VERSION = 1
 
@@ -57,32 +56,31 @@ class GPSConfig:
     eta_search: EtaSearchConfig = field(default_factory=EtaSearchConfig)
     seed: int = 0
 
+    # sane ranges of every setting: (lo, hi, lo excluded); outside them a run is broken or
+    # pointless (e.g. kl_step 1e9 lets the policy jump anywhere, eta is searched in 1e-8..1e16)
+    RANGES: ClassVar[dict[str, tuple[float, float, bool]]] = {
+        "kl_step": (0.0, 10.0, True),
+        "init_eta": (1e-8, 1e16, False),
+        "init_step_mult": (0.0, 1000.0, True),
+        "min_step_mult": (0.0, 1000.0, True),
+        "max_step_mult": (0.0, 1000.0, True),
+        "samples_per_condition": (1, 10_000, False),
+        "gmm_max_clusters": (1, 1000, False),
+        "gmm_min_samples_per_cluster": (1, 1_000_000, False),
+        "max_prior_samples": (1, 100_000, False),
+        "prior_strength": (0.0, 1e6, True),
+        "gmm_reg_covar": (0.0, 1.0, True),
+        "gmm_max_iter": (1, 100_000, False),
+        "dyn_reg": (0.0, 1.0, True),
+        "x0_var_floor": (0.0, 1000.0, True),
+    }
+
     def __post_init__(self) -> None:
-        positive = (
-            "kl_step",
-            "init_eta",
-            "init_step_mult",
-            "min_step_mult",
-            "prior_strength",
-            "gmm_reg_covar",
-            "dyn_reg",
-            "x0_var_floor",
-        )
-        for name in positive:
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value > 0):
-                raise ConfigError(f"gps.{name}: must be a positive number, got {value!r}")
+        for name, (lo, hi, lo_open) in self.RANGES.items():
+            check_in(f"gps.{name}", getattr(self, name), lo, hi, lo_open=lo_open)
         if self.max_step_mult < self.min_step_mult:
-            raise ConfigError("gps.max_step_mult: must be >= min_step_mult")
-        for name in (
-            "samples_per_condition",
-            "gmm_max_clusters",
-            "gmm_min_samples_per_cluster",
-            "max_prior_samples",
-            "gmm_max_iter",
-        ):
-            if int(getattr(self, name)) < 1:
-                raise ConfigError(f"gps.{name}: must be >= 1, got {getattr(self, name)!r}")
+            raise ConfigError(f"gps.max_step_mult: must be >= gps.min_step_mult "
+                              f"{self.min_step_mult!r}, got {self.max_step_mult!r}")
         if self.step_actual not in ("laplace", "mc"):
             raise ConfigError(f"gps.step_actual: 'laplace' or 'mc', got {self.step_actual!r}")
 

@@ -33,7 +33,7 @@ from gps_sumo.learners.base import (
     linear_gaussian_act_for,
     linear_gaussian_payload,
 )
-from gps_sumo.sections import check_range
+from gps_sumo.sections import check_in, check_range
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -56,14 +56,14 @@ class GPSSettings(GPSConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        check_range(np.isfinite(self.init_variance) and self.init_variance > 0,
-                    "gps.init_variance", "must be > 0", self.init_variance)
-        check_range(self.global_epochs >= 1, "gps.global_epochs", "must be >= 1",
-                    self.global_epochs)
-        check_range(self.global_buffer_iterations >= 1, "gps.global_buffer_iterations",
-                    "must be >= 1", self.global_buffer_iterations)
-        check_range(all(h >= 1 for h in self.global_hidden), "gps.global_hidden",
-                    "every width must be >= 1", self.global_hidden)
+        # normalised actions live in [-1, 1]: a variance above 10 (std 3.2) only saturates
+        check_in("gps.init_variance", self.init_variance, 0.0, 10.0, lo_open=True)
+        check_in("gps.global_epochs", self.global_epochs, 1, 100_000)
+        check_in("gps.global_buffer_iterations", self.global_buffer_iterations, 1, 10_000)
+        check_range(1 <= len(self.global_hidden) <= 10, "gps.global_hidden",
+                    "must list 1 to 10 layer widths", list(self.global_hidden))
+        for i, width in enumerate(self.global_hidden):
+            check_in(f"gps.global_hidden[{i}]", width, 1, 4096)
 
 
 class GPSLearner:

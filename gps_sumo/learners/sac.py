@@ -35,7 +35,7 @@ import numpy as np
 from gps_sumo.envs.rollout import ActFn, episode_seed
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.learners.base import Progress, RoundResult
-from gps_sumo.sections import check_range
+from gps_sumo.sections import check_in, check_range
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -57,15 +57,16 @@ class SACSettings:
     torch_threads: int = 1  # intra-op threads of the training process (0: torch's default)
 
     def __post_init__(self) -> None:
-        check_range(math.isfinite(self.learning_rate) and self.learning_rate > 0,
-                    "sac.learning_rate", "must be > 0", self.learning_rate)
-        for key, lowest in (("batch_size", 1), ("buffer_size", 1), ("learning_starts", 0),
-                            ("train_freq", 1), ("eval_every", 1), ("torch_threads", 0)):
-            value = getattr(self, key)
-            check_range(value >= lowest, f"sac.{key}", f"must be an integer >= {lowest}", value)
-        check_range(0.0 < self.gamma <= 1.0, "sac.gamma", "must be in (0, 1]", self.gamma)
-        check_range(bool(self.hidden) and all(h > 0 for h in self.hidden), "sac.hidden",
-                    "must be a list of positive layer sizes", list(self.hidden))
+        check_in("sac.learning_rate", self.learning_rate, 0.0, 1.0, lo_open=True)
+        for key, lo, hi in (("batch_size", 1, 1_000_000), ("buffer_size", 1, 100_000_000),
+                            ("learning_starts", 0, 100_000_000), ("train_freq", 1, 1_000_000),
+                            ("eval_every", 1, 100_000_000), ("torch_threads", 0, 256)):
+            check_in(f"sac.{key}", getattr(self, key), lo, hi)
+        check_in("sac.gamma", self.gamma, 0.0, 1.0, lo_open=True)
+        check_range(1 <= len(self.hidden) <= 10, "sac.hidden", "must list 1 to 10 layer sizes",
+                    list(self.hidden))
+        for i, width in enumerate(self.hidden):
+            check_in(f"sac.hidden[{i}]", width, 1, 4096)
 
 
 # ---------------------------------------------------------------------------- the actor

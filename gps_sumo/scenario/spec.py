@@ -23,6 +23,7 @@ import yaml
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.interp import interp_scalar
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.yaml_io import load_yaml
 
 SCENARIO_FILE = "scenario.yaml"
 NETS_ENV_VAR = "GPS_SUMO_NETS"
@@ -200,7 +201,7 @@ def _read_yaml(path: Path) -> dict[str, Any]:
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read ({exc.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        data = load_yaml(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -271,13 +272,21 @@ def _is_number(value: Any) -> bool:
 class _Section:
     """Typed access to one mapping of the yaml, with dotted key names in errors."""
 
-    def __init__(self, data: Any, prefix: str, src: Path) -> None:
+    def __init__(self, data: Any, prefix: str, src: Path,
+                 overridden: Mapping[str, Any] | None = None) -> None:
         self.data: Mapping[str, Any] = data if isinstance(data, Mapping) else {}
         self.prefix = prefix
         self.src = src
+        self.overridden = overridden or {}  # dotted key -> the file's value (an override's)
 
     def fail(self, key: str, problem: str) -> ConfigError:
-        return ConfigError(f"{self.src}: {self.prefix}{key}: {problem}")
+        dotted = f"{self.prefix}{key}"
+        if dotted in self.overridden:  # blame the override, not the file
+            was = self.overridden[dotted]
+            file_says = "no value" if was is _REQUIRED else f"{was!r}"
+            return ConfigError(f"override {dotted}: {problem} "
+                               f"({self.src} has {file_says})")
+        return ConfigError(f"{self.src}: {dotted}: {problem}")
 
     def raw(self, key: str, default: Any) -> Any:
         if key not in self.data or self.data[key] is None:
@@ -352,7 +361,7 @@ class _Section:
         return path
 
     def section(self, key: str) -> _Section:
-        return _Section(self.data.get(key), f"{self.prefix}{key}.", self.src)
+        return _Section(self.data.get(key), f"{self.prefix}{key}.", self.src, self.overridden)
 
 
 def _speed_profile(sec: _Section) -> tuple[tuple[float, float], ...]:
@@ -373,6 +382,21 @@ def _speed_profile(sec: _Section) -> tuple[tuple[float, float], ...]:
     return points
 
 
+def _overridden_keys(original: Mapping[str, Any],
+                     overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """``{dotted leaf key: the file's value (or _REQUIRED if absent)}`` for every override."""
+    flat: dict[str, Any] = {}
+    for key, value in overrides.items():
+        if isinstance(value, Mapping):
+            flat.update(_overridden_keys(original, {f"{key}.{k}": v for k, v in value.items()}))
+            continue
+        node: Any = original
+        for part in str(key).split("."):
+            node = node.get(part, _REQUIRED) if isinstance(node, Mapping) else _REQUIRED
+        flat[str(key)] = node
+    return flat
+
+
 # --------------------------------------------------------------------------- public
 
 
@@ -388,12 +412,13 @@ def load_scenario(
     folder = src.parent
     data = _read_yaml(src)
     _check_keys(data, _SCHEMA, "", src)
+    original = data
     data = copy.deepcopy(data)
     for key, value in (overrides or {}).items():
         _apply_override(data, key, value, src)
     _check_keys(data, _SCHEMA, "", src)
 
-    top = _Section(data, "", src)
+    top = _Section(data, "", src, _overridden_keys(original, overrides or {}))
     net_sec = top.section("net")
     nodes = net_sec.file("nodes", folder, required=True)
     edges = net_sec.file("edges", folder, required=True)
@@ -452,7 +477,8 @@ def load_scenario(
     )
 
     cost_sec = top.section("cost")
-    cost = {key: cost_sec.num(key) for key in cost_sec.data}
+    # every weight and penalty >= 0: a negative one rewards what the cost should punish
+    cost = {key: cost_sec.num(key, lo=0.0) for key in cost_sec.data}
     spec = ScenarioSpec(
         folder=folder,
         name=top.text("name", folder.name),
