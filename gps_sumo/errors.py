@@ -30,3 +30,7 @@ class SimulationError(GpsSumoError):
 
 class ActionError(GpsSumoError, ValueError):
     """An action given to the environment is malformed (wrong shape, NaN, infinite)."""
+
+
+class EnvStateError(GpsSumoError, RuntimeError):
+    """An environment method called out of order (``step`` before a successful ``reset``)."""

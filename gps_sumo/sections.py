@@ -109,4 +109,10 @@ def check_in(key: str, value: Any, lo: float, hi: float, *, lo_open: bool = Fals
         ok = False
     if not ok:
         left, right = "(" if lo_open else "[", ")" if hi_open else "]"
-        raise ConfigError(f"{key}: must be in {left}{lo:g}, {hi:g}{right}, got {value!r}")
+        raise ConfigError(f"{key}: must be in {left}{_bound(lo)}, {_bound(hi)}{right}, "
+                          f"got {value!r}")
+
+
+def _bound(x: float) -> str:
+    """A range bound as users write it: ``1000000000`` for an int, ``1e-08`` for a float."""
+    return str(x) if isinstance(x, int) else f"{x:g}"

@@ -109,17 +109,26 @@ def test_sac_settings_are_validated(key: str, value: object) -> None:
 
 def test_resume_without_a_checkpoint_changes_nothing(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """A run folder without its checkpoint: one line naming it, exit 2, config.yaml as was."""
+    """A run folder that recorded rounds but lost its checkpoint: one line naming it, exit 2,
+    config.yaml and metrics.csv as they were (a run stopped before its first round restarts:
+    tests/test_bad_inputs.py)."""
     from gps_sumo.cli import main
+    from gps_sumo.experiment.metrics import write_metrics
     from gps_sumo.experiment.run_folder import write_run_files
+    from gps_sumo.learners.sac import SACLearner
 
     run = tmp_path / "run"
     run.mkdir()
     config = resolve_config(None, {"algo": "sac", "steps": 300})
     write_run_files(run, config.to_dict(), ["test"])
+    columns = list(BASE_COLUMNS + SACLearner.extra_columns)
+    write_metrics(run / "metrics.csv", columns,
+                  [dict.fromkeys(columns, 1.0), dict.fromkeys(columns, 2.0)])
     before = (run / "config.yaml").read_text()
+    metrics_before = (run / "metrics.csv").read_text()
     assert main(["train", "--resume", str(run), "--steps", "600"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("gps-sumo: error:") and "\n" not in err
-    assert CHECKPOINT_FILE in err
+    assert CHECKPOINT_FILE in err and "records 1 round(s)" in err
     assert (run / "config.yaml").read_text() == before
+    assert (run / "metrics.csv").read_text() == metrics_before

@@ -28,7 +28,7 @@ import numpy as np
 
 from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.observation import DU, observation_layout, observe, observe_values
-from gps_sumo.errors import ActionError, ConfigError
+from gps_sumo.errors import ActionError, ConfigError, EnvStateError
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
 from gps_sumo.sim.cosim import EGO_ID, Cosimulation, EgoStart, Snapshot
@@ -41,14 +41,27 @@ GUI_FOLLOW_RADIUS = 30.0  # m around the ego that render_mode="human" shows (the
 
 def flatten_config(config: Mapping[str, Any] | None, prefix: str = "") -> dict[str, Any]:
     """``{"sim": {"horizon": 5}}`` or ``{"sim.horizon": 5}`` -> ``{"sim.horizon": 5}``."""
+    if config is not None and not isinstance(config, Mapping):
+        raise ConfigError(f"config: must be a dict of scenario.yaml keys like "
+                          f"{{'sim.horizon': 40}}, got {config!r}"[:200])
     flat: dict[str, Any] = {}
     for key, value in (config or {}).items():
+        if not isinstance(key, str):
+            raise ConfigError(f"config: keys must be strings like 'sim.horizon', got {key!r}")
         name = f"{prefix}{key}"
         if isinstance(value, Mapping):
             flat.update(flatten_config(value, prefix=f"{name}."))
         else:
             flat[name] = value
     return flat
+
+
+def _is_real(value: Any) -> bool:
+    """A real number (Python or numpy, 0-d arrays too); not a bool, complex or string."""
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "fiu"
+    return (isinstance(value, int | float | np.integer | np.floating)
+            and not isinstance(value, bool | np.bool_))
 
 
 def _check_front_detection(spec: ScenarioSpec, params: CostParams) -> None:
@@ -153,16 +166,24 @@ class DrivingEnv(gym.Env):
     # ---- gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
-        super().reset(seed=seed)
+        self._done, self._active = True, None  # a failed reset leaves no episode to step
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)
+                                 or seed < 0):
+            raise ConfigError(f"reset seed: must be an integer >= 0 or None, got {seed!r}")
+        if options is not None and not isinstance(options, Mapping):
+            raise ConfigError(f"reset options: must be a dict like {{'condition': 0}}, "
+                              f"got {options!r}")
         options = dict(options or {})
         condition = options.pop("condition", None)
         if options:
             raise ConfigError(f"reset options: unknown key(s) {sorted(options)} (valid: condition)")
+        if condition is not None and (isinstance(condition, bool | np.bool_) or not isinstance(
+                condition, int | np.integer) or not 0 <= condition < self.num_conditions):
+            raise ConfigError(f"reset options: condition must be an integer in "
+                              f"[0, {self.num_conditions}), got {condition!r}")
+        super().reset(seed=seed)
         if condition is None:
             condition = int(self.np_random.integers(self.num_conditions))
-        if not 0 <= int(condition) < self.num_conditions:
-            raise ConfigError(f"reset options: condition {condition} out of range "
-                              f"[0, {self.num_conditions})")
         self.condition = int(condition)
         cond = self.conditions[self.condition]
         start, sumo_seed = self.draw_start(self.np_random, self.condition)
@@ -183,7 +204,8 @@ class DrivingEnv(gym.Env):
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._done or self._active is None:
-            raise RuntimeError("step() called before reset() or after the episode ended")
+            raise EnvStateError("step() called before a successful reset() or after the episode "
+                                "ended: call reset()")
         u_acc, u_steer = self._validate_action(action)
         params = self.cost_params[self._active]
         terms = self.costs[self._active].terms_floats(self._last_x, (u_acc, u_steer))
@@ -215,24 +237,20 @@ class DrivingEnv(gym.Env):
 
     # ---- helpers ----------------------------------------------------------------------------
     def _validate_action(self, action: Any) -> tuple[float, float]:
-        """``(u_acc, u_steer)`` clipped to [-1, 1]; ActionError unless 2 finite numbers."""
-        a = b = None
-        if isinstance(action, np.ndarray):
-            if action.shape == (2,) and action.dtype.kind in "fiub":
-                a, b = action.tolist()
-        elif isinstance(action, list | tuple) and len(action) == 2:
-            try:
-                a, b = float(action[0]), float(action[1])
-            except (TypeError, ValueError):
-                a = b = None
-        if a is None or b is None:  # the general path: anything numpy reads as 2 numbers
-            try:
-                u = np.asarray(action, dtype=float).reshape(-1)
-            except (TypeError, ValueError) as exc:
-                raise ActionError(f"action: cannot be read as 2 numbers ({exc})") from exc
-            if u.shape != (2,):
-                raise ActionError(f"action: expected 2 values [accel, steer], got shape {u.shape}")
-            a, b = u.tolist()
+        """``(u_acc, u_steer)`` clipped to [-1, 1]; ActionError unless exactly 2 finite real
+        numbers: an array of shape (2,) or a list / tuple of 2 (no bools, complex, (1, 2))."""
+        if isinstance(action, np.ndarray) and action.shape == (2,) and action.dtype.kind in "fiu":
+            a, b = action.tolist()
+        elif isinstance(action, list | tuple) and len(action) == 2 and all(
+                _is_real(v) for v in action):
+            a, b = float(action[0]), float(action[1])
+        else:
+            shape = getattr(action, "shape", None)
+            dtype = getattr(action, "dtype", None)
+            what = (f"an array of shape {shape} and dtype {dtype}" if shape is not None
+                    else f"{type(action).__name__} {action!r}"[:80])
+            raise ActionError(f"action: expected 2 real numbers [accel, steer] (shape (2,)), "
+                              f"got {what}")
         a = float(a)
         b = float(b)
         if not (math.isfinite(a) and math.isfinite(b)):

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing as mp
+import os
 import sys
 import time
 import traceback
@@ -27,12 +28,29 @@ from gps_sumo.experiment.config import RunConfig
 from gps_sumo.learners.base import Learner
 
 EVAL_TIMEOUT_S = 600.0  # one evaluation; far above what any scenario needs
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
 
-def _worker_main(conn: Any, config: RunConfig, learner: type[Learner]) -> None:
+def _die_with_parent(parent_pid: int) -> None:
+    """Have the kernel SIGKILL this process when the trainer dies, even by SIGKILL (Linux
+    ``PR_SET_PDEATHSIG``; it fires when the thread that started us ends, the trainer's main
+    thread). Elsewhere the worker notices the closed pipe after its current evaluation."""
+    import ctypes
+    import os
+    import signal
+
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL))
+    if os.getppid() != parent_pid:  # the trainer died before the call above
+        os._exit(1)
+
+
+def _worker_main(conn: Any, config: RunConfig, learner: type[Learner], parent_pid: int) -> None:
     """The evaluation process: one env (its own SUMO), evaluations on request."""
     import signal
 
+    _die_with_parent(parent_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the trainer's; it closes us
     env = None
     try:
@@ -72,7 +90,7 @@ class PolicyEvaluator:
     def __init__(self, config: RunConfig, learner: type[Learner]) -> None:
         ctx = mp.get_context("spawn")
         self._conn, child = ctx.Pipe()
-        self._proc = ctx.Process(target=_worker_main, args=(child, config, learner),
+        self._proc = ctx.Process(target=_worker_main, args=(child, config, learner, os.getpid()),
                                  daemon=True, name="gps-sumo-eval")
         self._proc.start()
         child.close()

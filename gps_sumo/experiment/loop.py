@@ -13,8 +13,14 @@ Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
 4. an atomic ``checkpoint.pkl`` (learner state + loop counters),
 
 so ``gps-sumo train --resume RUN`` continues where the run stopped; rows after the checkpoint
-(an interrupted round) are dropped. Row 0 evaluates the initial policy. Nothing here knows an
-algorithm by name: the learner comes from :data:`gps_sumo.learners.TRAINERS`.
+(an interrupted round) are dropped, and rows missing from ``metrics.csv`` (deleted, emptied) are
+rebuilt from the checkpoint, which holds them too. A run killed before its first checkpoint
+restarts from step 0 in its folder (saying so). A process training in a folder holds its
+:class:`~gps_sumo.experiment.run_folder.RunLock`: a second ``--resume`` of it is refused.
+Row 0 evaluates the initial policy. Rounds are whole (GPS and CEM sample fixed-length episodes
+in batches), so a run ends at or after its budget; the closing stderr line gives the count.
+Nothing here knows an algorithm by name: the learner comes from
+:data:`gps_sumo.learners.TRAINERS`.
 """
 
 from __future__ import annotations
@@ -24,17 +30,17 @@ import time
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.envs.rollout import EvalSummary, evaluate, evaluation_starts
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.config import RunConfig, load_run_config
 from gps_sumo.experiment.evaluator import PolicyEvaluator
-from gps_sumo.experiment.metrics import METRICS_FILE, MetricsWriter
+from gps_sumo.experiment.metrics import METRICS_FILE, MetricsWriter, read_metrics, write_metrics
+from gps_sumo.experiment.progress import Progress
 from gps_sumo.experiment.run_folder import (
     COMMAND_FILE,
     POLICY_FILE,
+    RunLock,
     atomic_pickle,
     create_run_folder,
     load_pickle,
@@ -67,8 +73,55 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str]) -> Path:
         raise
     run_dir = create_run_folder(out_root, config.scenario_label, config.algo, config.seed,
                                 config.obstacle)
-    write_run_files(run_dir, config.to_dict(), argv)
-    return _loop(env, learner, config, run_dir, state=None)
+    lock = RunLock(run_dir)
+    try:
+        write_run_files(run_dir, config.to_dict(), argv)
+    except BaseException:
+        lock.release()
+        env.close()
+        raise
+    return _loop(env, learner, config, run_dir, None, lock)
+
+
+def _columns(config: RunConfig) -> list[str]:
+    return list(BASE_COLUMNS + tuple(TRAINERS[config.algo].extra_columns))
+
+
+def _rows_up_to(path: Path, env_steps: int) -> int | None:
+    """Rows of ``metrics.csv`` at or before ``env_steps``; None if missing, empty or unreadable."""
+    try:
+        return int((read_metrics(path)["env_steps"] <= env_steps).sum())
+    except GpsSumoError:
+        return None
+
+
+def _resume_state(run_dir: Path, config: RunConfig) -> dict[str, Any] | None:
+    """The checkpoint to continue from, with ``metrics.csv`` made consistent with it (rows
+    rebuilt from the checkpoint if lost); None: restart from step 0 (killed before round 1)."""
+    metrics = run_dir / METRICS_FILE
+    if not (run_dir / CHECKPOINT_FILE).is_file():
+        rows = _rows_up_to(metrics, 10**18) or 0
+        if rows > 1:
+            raise GpsSumoError(f"{run_dir}: no {CHECKPOINT_FILE}, but {METRICS_FILE} records "
+                               f"{rows - 1} round(s): cannot resume; start a new run")
+        print(f"gps-sumo: {run_dir}: no {CHECKPOINT_FILE} yet (stopped before its first round "
+              "ended): restarting the run from step 0 in this folder", file=sys.stderr)
+        metrics.unlink(missing_ok=True)
+        return None
+    state = load_pickle(run_dir / CHECKPOINT_FILE)
+    if not isinstance(state, dict) or not {"trainer", "env_steps", "round", "wall_s"} <= set(state):
+        raise GpsSumoError(f"{run_dir / CHECKPOINT_FILE}: not a checkpoint of this version")
+    expected = state["round"] + 1  # row 0 + one per round
+    have = _rows_up_to(metrics, state["env_steps"])
+    if have is None or have < expected:
+        what = "missing, empty or unreadable" if have is None else f"has {have} of {expected} rows"
+        if state.get("rows") is None:
+            raise GpsSumoError(f"{metrics}: {what}, and {CHECKPOINT_FILE} (an older version) "
+                               "does not hold the rows: restore the file or start a new run")
+        write_metrics(metrics, _columns(config), state["rows"])
+        print(f"gps-sumo: {metrics}: {what}; rebuilt its {expected} rows from "
+              f"{CHECKPOINT_FILE}", file=sys.stderr)
+    return state
 
 
 def resume_run(run_dir: Path, steps: int | None = None) -> Path:
@@ -76,28 +129,29 @@ def resume_run(run_dir: Path, steps: int | None = None) -> Path:
     (``config.yaml`` is updated, and ``command.txt`` gains the resume command)."""
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
-    # read before anything is rewritten, so a failed resume leaves the run as it was
-    if not (run_dir / CHECKPOINT_FILE).is_file():
-        raise GpsSumoError(f"{run_dir}: no checkpoint to resume from (missing {CHECKPOINT_FILE})")
-    state = load_pickle(run_dir / CHECKPOINT_FILE)
-    if not isinstance(state, dict) or not {"trainer", "env_steps", "round", "wall_s"} <= set(state):
-        raise GpsSumoError(f"{run_dir / CHECKPOINT_FILE}: not a checkpoint of this version")
-    if steps is not None:
-        if steps < config.steps:
-            raise GpsSumoError(f"--steps {steps}: below the run's budget {config.steps}; "
-                               "a resumed run can only be extended")
-        config = config.with_steps(int(steps))
-        command = (run_dir / COMMAND_FILE).read_text().strip()
-        write_run_files(run_dir, config.to_dict(), [])
-        (run_dir / COMMAND_FILE).write_text(f"{command}\ngps-sumo train --resume {run_dir} "
-                                            f"--steps {steps}\n")
-    env = config.make_env()
+    if steps is not None and steps < config.steps:
+        raise GpsSumoError(f"--steps {steps}: below the run's budget {config.steps}; "
+                           "a resumed run can only be extended")
+    lock = RunLock(run_dir)  # before anything is rewritten: a second resume changes nothing
+    try:
+        state = _resume_state(run_dir, config)
+        if steps is not None:
+            config = config.with_steps(int(steps))
+            command = (run_dir / COMMAND_FILE).read_text().strip()
+            write_run_files(run_dir, config.to_dict(), [])
+            (run_dir / COMMAND_FILE).write_text(f"{command}\ngps-sumo train --resume {run_dir} "
+                                                f"--steps {steps}\n")
+        env = config.make_env()
+    except BaseException:
+        lock.release()
+        raise
     try:
         learner = make_learner(env, config)
     except BaseException:
         env.close()
+        lock.release()
         raise
-    return _loop(env, learner, config, run_dir, state=state)
+    return _loop(env, learner, config, run_dir, state, lock)
 
 
 def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, eval_s: float,
@@ -111,17 +165,20 @@ def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, ev
 
 
 def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
-          state: dict[str, Any] | None) -> Path:
+          state: dict[str, Any] | None, lock: RunLock) -> Path:
     budget = config.steps
     extra = tuple(learner.extra_columns)
-    env_steps, round_index, wall = 0, 0, 0.0
+    env_steps, round_index, wall, last_start = 0, 0, 0.0, 0
+    rows: list[dict[str, float]] | None = []
     evaluator: PolicyEvaluator | None = None
     writer: MetricsWriter | None = None
-    bar: Any = None
+    progress: Progress | None = None
+    final = None
     try:
         if state is not None:
             learner.load_state_dict(state["trainer"])
             env_steps, round_index, wall = state["env_steps"], state["round"], state["wall_s"]
+            rows = None if state.get("rows") is None else list(state["rows"])
         if learner.evaluate_in_worker:
             evaluator = PolicyEvaluator(config, type(learner))
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
@@ -138,39 +195,42 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
                 summary, _ = evaluate(env, learner.act_for, starts)
             return summary, time.perf_counter() - t0
 
+        def record(row: dict[str, float]) -> None:
+            writer.write(row)
+            if rows is not None:
+                rows.append(row)
+
         if state is None:
             summary, eval_s = export_and_evaluate()
-            writer.write(_row(0, summary, 0.0, 0, eval_s, learner.metrics_at_start(), extra))
+            record(_row(0, summary, 0.0, 0, eval_s, learner.metrics_at_start(), extra))
         else:
             writer.truncate_after(env_steps)
-        bar = tqdm(total=budget, initial=min(env_steps, budget), unit="step", file=sys.stderr,
-                   desc=f"{config.algo} {config.scenario_label}", dynamic_ncols=True,
-                   disable=None)
-
-        def progress(steps: int) -> None:
-            bar.update(max(0, min(steps, budget - bar.n)))
+        progress = Progress(budget, env_steps, f"{config.algo} {config.scenario_label}")
 
         while env_steps < budget:
             t0 = time.perf_counter()
-            result = learner.learn_round(round_index, budget - env_steps, progress)
+            last_start = env_steps
+            result = learner.learn_round(round_index, budget - env_steps, progress.steps)
             round_index += 1
             env_steps += result.env_steps
             wall += time.perf_counter() - t0 - result.eval_seconds  # learning time only
             summary, eval_s = export_and_evaluate()
-            writer.write(_row(env_steps, summary, wall, round_index, eval_s, result.metrics,
-                              extra))
+            record(_row(env_steps, summary, wall, round_index, eval_s, result.metrics, extra))
             atomic_pickle(run_dir / CHECKPOINT_FILE, {"trainer": learner.state_dict(),
                                                       "env_steps": env_steps,
-                                                      "round": round_index, "wall_s": wall})
-            bar.update(min(env_steps, budget) - bar.n)
-            bar.set_postfix(round=round_index, cost=f"{summary.cost_mean:.1f}")
+                                                      "round": round_index, "wall_s": wall,
+                                                      "rows": rows})
+            progress.round_done(env_steps, round_index, summary.cost_mean)
+        final = (f"done: {env_steps} env steps in {round_index} rounds (budget {budget}; a "
+                 f"round is never cut short, the last one started at {last_start})")
     finally:
-        if bar is not None:
-            bar.close()
+        if progress is not None:
+            progress.close(final)
         if evaluator is not None:
             evaluator.close()
         if writer is not None:
             writer.close()
         learner.close()
         env.close()
+        lock.release()
     return run_dir

@@ -22,7 +22,7 @@ import numpy as np
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.run_folder import atomic_write_bytes
 
-__all__ = ["METRICS_FILE", "REQUIRED_COLUMNS", "MetricsWriter", "read_metrics"]
+__all__ = ["METRICS_FILE", "REQUIRED_COLUMNS", "MetricsWriter", "read_metrics", "write_metrics"]
 
 METRICS_FILE = "metrics.csv"
 REQUIRED_COLUMNS: tuple[str, ...] = ("env_steps", "cost_mean", "cost_std", "wall_s")
@@ -187,3 +187,10 @@ def read_metrics(path: Path) -> dict[str, np.ndarray]:
             rows.append(parse(len(lines) + 1, partial))
     arr = np.array(rows, dtype=float).reshape(len(rows), len(columns))
     return {c: arr[:, j].copy() for j, c in enumerate(columns)}
+
+
+def write_metrics(path: Path, columns: list[str], rows: list[Mapping[str, float | int]]) -> None:
+    """(Re)write ``path`` atomically with ``columns`` and ``rows`` (formatted as
+    :class:`MetricsWriter` does: the same rows give the same bytes)."""
+    lines = [",".join(columns), *(",".join(_format(r[c]) for c in columns) for r in rows)]
+    atomic_write_bytes(Path(path), ("\n".join(lines) + "\n").encode("utf-8"))

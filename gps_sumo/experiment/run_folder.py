@@ -33,6 +33,7 @@ from gps_sumo.yaml_io import load_yaml
 __all__ = [
     "COMMAND_FILE",
     "CONFIG_FILE",
+    "RunLock",
     "atomic_pickle",
     "atomic_write_bytes",
     "create_run_folder",
@@ -167,3 +168,33 @@ def load_pickle(path: Path) -> Any:
     except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError) as exc:
         why = f"{type(exc).__name__}: {exc}"
         raise GpsSumoError(f"{path}: not a readable checkpoint ({why})") from None
+
+
+LOCK_FILE = ".lock"
+
+
+class RunLock:
+    """An exclusive ``flock`` on ``<run>/.lock`` (holding the owner's PID) while a process trains
+    in the folder; the OS releases it when the process ends, even on SIGKILL."""
+
+    def __init__(self, run_dir: Path) -> None:
+        import fcntl
+
+        path = Path(run_dir) / LOCK_FILE
+        self._fd: int | None = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            owner = os.read(self._fd, 32).decode(errors="replace").strip() or "?"
+            os.close(self._fd)
+            self._fd = None
+            raise GpsSumoError(f"{run_dir}: run in use by PID {owner} (another gps-sumo train "
+                               "or --resume of this folder); wait for it to end") from None
+        os.ftruncate(self._fd, 0)
+        os.write(self._fd, f"{os.getpid()}\n".encode())
+
+    def release(self) -> None:
+        """Unlock (idempotent)."""
+        if self._fd is not None:
+            os.close(self._fd)  # closing the descriptor drops the flock
+            self._fd = None
