@@ -51,7 +51,8 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                    help="scenario override, e.g. sim.horizon=40")
 
-    p = sub.add_parser("build-nets", help="build and validate every scenario under DIR")
+    p = sub.add_parser("build-nets", help="build and validate a scenario folder, or every "
+                       "scenario folder under DIR (default: the built-ins)")
     p.add_argument("dir", type=Path, nargs="?", default=None)
 
     p = sub.add_parser("replay", help="replay a run's policy in sumo-gui (or record FCD)")
@@ -155,8 +156,10 @@ def _oracle(args: argparse.Namespace) -> int:
 def _build_nets(args: argparse.Namespace) -> int:
     from gps_sumo.scenario.build import build_all
 
-    for name, path in build_all(args.dir):
-        print(f"{name}: {path}")
+    results = build_all(args.dir)
+    for name, path, built in results:
+        print(f"{name}: {'built' if built else 'cached'}, validated: {path}")
+    print(f"{len(results)} scenario(s) valid", file=sys.stderr)
     return 0
 
 

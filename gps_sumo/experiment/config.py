@@ -65,7 +65,8 @@ def parse_set(items: Sequence[str]) -> dict[str, Any]:
         try:
             out[key.strip()] = load_yaml(raw)
         except yaml.YAMLError as exc:
-            raise ConfigError(f"--set {key}: cannot parse value {raw!r} ({exc})") from exc
+            problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+            raise ConfigError(f"--set {key}: cannot parse value {raw!r} ({problem})") from None
     return out
 
 

@@ -240,11 +240,28 @@ def validate_scenario(spec: ScenarioSpec) -> Path:
     return ref.net_path
 
 
-def build_all(root: Path | None = None) -> list[tuple[str, Path]]:
-    """Build and validate every scenario folder under ``root`` (default: the built-ins)."""
+def scenario_folders(root: Path | None = None) -> list[Path]:
+    """``root`` itself if it is a scenario folder, else its scenario sub-folders (default: the
+    built-ins); ScenarioError if there is none or ``root`` does not exist."""
     root = nets_root() if root is None else Path(root)
+    if (root / SCENARIO_FILE).is_file():
+        return [root]
+    if not root.is_dir():
+        raise ScenarioError(f"{root}: no such folder")
+    folders = sorted(p for p in root.iterdir() if (p / SCENARIO_FILE).is_file())
+    if not folders:
+        raise ScenarioError(f"{root}: no {SCENARIO_FILE} in it nor in its sub-folders")
+    return folders
+
+
+def build_all(root: Path | None = None) -> list[tuple[str, Path, bool]]:
+    """Build and validate ``root`` (a scenario folder) or every scenario folder under it
+    (default: the built-ins): ``[(name, net path, built now (False: cached))]``."""
     results = []
-    for folder in sorted(p for p in root.iterdir() if (p / SCENARIO_FILE).is_file()):
+    for folder in scenario_folders(root):
         spec = load_scenario(folder)
-        results.append((spec.name, validate_scenario(spec)))
+        for path in (*spec.net.sources(), spec.routes_file):
+            check_xml(path)
+        cached = net_path(spec).is_file()
+        results.append((spec.name, validate_scenario(spec), not cached))
     return results
