@@ -1,0 +1,183 @@
+"""Resume never loses recorded rows, one process per run folder, a run stopped before its first
+checkpoint restarts, the evaluation worker dies with its trainer, progress is shown without a
+terminal and the final step count is printed (issue 11)."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from gps_sumo.cli import main
+from gps_sumo.experiment.loop import CHECKPOINT_FILE
+from gps_sumo.experiment.run_folder import RunLock
+
+FAST = ["--algo", "gps", "--scenario", "straight", "--set", "gps.global_policy=false",
+        "--set", "env.sim.horizon=20", "--set", "eval.episodes=1"]
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A 2-round GPS run (160 env steps; 4 samples x 20 steps per round)."""
+    out = tmp_path_factory.mktemp("runs")
+    assert main(["train", *FAST, "--steps", "160", "--out", str(out)]) == 0
+    (run,) = out.glob("*/*/*")
+    return run
+
+
+def _copy(run: Path, tmp_path: Path) -> Path:
+    dst = tmp_path / "run"
+    shutil.copytree(run, dst)
+    return dst
+
+
+def _extend(run: Path, capsys: pytest.CaptureFixture[str]) -> str:
+    assert main(["train", "--resume", str(run), "--steps", "240"]) == 0
+    return capsys.readouterr().err
+
+
+@pytest.mark.parametrize("damage", ["empty", "deleted", "header only", "garbage"])
+def test_resume_rebuilds_lost_rows_from_the_checkpoint(
+        finished_run: Path, tmp_path: Path, damage: str,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    reference = _copy(finished_run, tmp_path / "ref")
+    _extend(reference, capsys)
+    run = _copy(finished_run, tmp_path)
+    metrics = run / "metrics.csv"
+    header = metrics.read_text().splitlines()[0]
+    {"empty": lambda: metrics.write_text(""), "deleted": metrics.unlink,
+     "header only": lambda: metrics.write_text(header + "\n"),
+     "garbage": lambda: metrics.write_text("a,b\n1,2\n")}[damage]()
+    err = _extend(run, capsys)
+    assert "rebuilt its 3 rows from checkpoint.pkl" in err
+    ref_rows = reference.joinpath("metrics.csv").read_text().splitlines()
+    rows = metrics.read_text().splitlines()
+    assert len(rows) == len(ref_rows) == 5  # header, row 0, 3 rounds
+    # the recorded rows come back byte for byte; the new round has the same env_steps
+    assert rows[:4] == ref_rows[:4] and rows[4].split(",")[0] == ref_rows[4].split(",")[0]
+
+
+def test_resume_with_an_old_checkpoint_and_no_rows_refuses(
+        finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy(finished_run, tmp_path)
+    state = pickle.loads((run / CHECKPOINT_FILE).read_bytes())
+    del state["rows"]  # as written before the checkpoint held the rows
+    (run / CHECKPOINT_FILE).write_bytes(pickle.dumps(state))
+    (run / "metrics.csv").write_text("")
+    assert main(["train", "--resume", str(run), "--steps", "240"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "missing, empty or unreadable" in err and "does not hold the rows" in err
+    assert (run / "metrics.csv").read_text() == ""
+
+
+def test_a_second_process_on_the_same_run_folder_is_refused(
+        finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy(finished_run, tmp_path)
+    before = {p.name: p.read_bytes() for p in run.iterdir() if p.is_file()}
+    lock = RunLock(run)  # this process trains in it
+    try:
+        assert main(["train", "--resume", str(run), "--steps", "240"]) == 2
+    finally:
+        lock.release()
+    err = capsys.readouterr().err.strip()
+    assert f"run in use by PID {os.getpid()}" in err and "\n" not in err
+    after = {p.name: p.read_bytes() for p in run.iterdir() if p.is_file()}
+    assert after == before  # nothing rewritten, no duplicate rows
+    assert main(["train", "--resume", str(run), "--steps", "240"]) == 0  # free again
+
+
+def test_a_run_stopped_before_its_first_round_restarts_from_step_0(
+        finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy(finished_run, tmp_path)
+    lines = (run / "metrics.csv").read_text().splitlines()
+    (run / "metrics.csv").write_text("\n".join(lines[:2]) + "\n")  # row 0 only
+    (run / CHECKPOINT_FILE).unlink()
+    assert main(["train", "--resume", str(run)]) == 0
+    err = capsys.readouterr().err
+    assert "restarting the run from step 0" in err
+    # the same seed redoes the same run
+    assert (run / "metrics.csv").read_text().splitlines()[0] == lines[0]
+    again = [r.split(",")[:3] for r in (run / "metrics.csv").read_text().splitlines()]
+    assert again == [r.split(",")[:3] for r in lines]
+
+
+def test_progress_lines_without_a_terminal_and_the_final_count(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["train", *FAST, "--steps", "100", "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err  # captured: not a terminal
+    assert "gps straight: 0/100 env steps" in err
+    assert "gps straight: 80/100 env steps, round 1, cost" in err
+    # GPS samples whole batches: 2 rounds of 80 steps, the last started at 80
+    assert ("gps straight: done: 160 env steps in 2 rounds (budget 100; a round is never cut "
+            "short, the last one started at 80)") in err
+
+
+def test_progress_bar_on_a_terminal() -> None:
+    import io
+
+    from gps_sumo.experiment.progress import Progress
+
+    stream = io.StringIO()
+    progress = Progress(100, 0, "gps straight", stream=stream, tty=True)
+    progress.steps(40)
+    progress.round_done(80, 1, 3.0)
+    progress.close("done")
+    text = stream.getvalue()
+    assert "80/100" in text and "cost=3.0" in text and text.rstrip().endswith("done")
+
+
+WORKER_SCRIPT = """
+import time
+from gps_sumo.experiment.config import resolve_config
+from gps_sumo.experiment.evaluator import PolicyEvaluator
+
+class Busy:  # a learner whose evaluation takes 10 minutes: the worker is busy, not waiting
+    @staticmethod
+    def act_for_payload(payload, env):
+        time.sleep(600)
+
+if __name__ == "__main__":
+    ev = PolicyEvaluator(resolve_config(None, {"algo": "sac"}), Busy)
+    ev._conn.send(("eval", {}))
+    time.sleep(1)
+    print(ev._proc.pid, flush=True)
+    time.sleep(600)
+"""
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:  # a zombie (dead, not reaped yet) counts as gone
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux")
+def test_the_evaluation_worker_dies_with_a_sigkilled_trainer(tmp_path: Path) -> None:
+    script = tmp_path / "trainer.py"
+    script.write_text(WORKER_SCRIPT)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONPATH": str(Path(__file__).parents[1])})
+    try:
+        worker = int(proc.stdout.readline())
+        assert _alive(worker)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+        deadline = time.monotonic() + 10
+        while _alive(worker) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not _alive(worker)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
