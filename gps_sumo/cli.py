@@ -1,4 +1,4 @@
-"""``gps-sumo``: train, evaluate, plot, oracle, build-nets, replay.
+"""``gps-sumo``: train, evaluate, plot, oracle, build-nets, new-scenario, replay.
 
 Thin: parses flags, calls :mod:`gps_sumo.experiment`, and turns user errors
 (:class:`gps_sumo.errors.GpsSumoError`) into one line on stderr with exit code 2.
@@ -54,6 +54,12 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("build-nets", help="build and validate a scenario folder, or every "
                        "scenario folder under DIR (default: the built-ins)")
     p.add_argument("dir", type=Path, nargs="?", default=None)
+
+    p = sub.add_parser("new-scenario", help="write a new scenario folder: a built-in's XML "
+                       "and a commented scenario.yaml listing every key")
+    p.add_argument("folder", type=Path)
+    p.add_argument("--from", dest="base", default="straight",
+                   help="the built-in to start from (straight, junction, roundabout)")
 
     p = sub.add_parser("replay", help="replay a run's policy in sumo-gui (or record FCD)")
     p.add_argument("run", type=Path)
@@ -163,6 +169,16 @@ def _build_nets(args: argparse.Namespace) -> int:
     return 0
 
 
+def _new_scenario(args: argparse.Namespace) -> int:
+    from gps_sumo.scenario.template import new_scenario
+
+    path = new_scenario(args.folder, args.base)
+    print(path)
+    print(f"edit it and the XML beside it, then: gps-sumo build-nets {args.folder}",
+          file=sys.stderr)
+    return 0
+
+
 def _replay(args: argparse.Namespace) -> int:
     from gps_sumo.experiment.replay import replay_run
 
@@ -178,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "train":
             return _train(args, argv)
         handlers = {"eval": _eval, "plot": _plot, "oracle": _oracle,
-                    "build-nets": _build_nets, "replay": _replay}
+                    "build-nets": _build_nets, "new-scenario": _new_scenario, "replay": _replay}
         return handlers[args.command](args)
     except GpsSumoError as exc:
         print(f"gps-sumo: error: {exc}", file=sys.stderr)

@@ -64,6 +64,17 @@ TRAIN_CASES: list[tuple[list[str], str]] = [
     (["--set", "env.cost.alpha_lat=-1"], "override cost.alpha_lat: must be >= 0, got -1"),
     (["--set", "env.sim.horizon=2.5"], "override sim.horizon: must be an integer, got 2.5"),
     (["--set", "env.sim.horizon=100000"], "the episode needs"),
+    # the route-length check names the settings that add up and their numbers
+    (["--scenario", "junction", "--set", "env.sim.horizon=200"],
+     "needs 260.0 m of reference path = ego.start_pos 78 + (ego.conditions - 1) 0 x "
+     "ego.condition_spacing 5 + ego.randomize.pos hi 2 + sim.horizon 200 x sim.step_length "
+     "0.1 s x 9 m/s (the larger of ego.v_ref 7 and ego.randomize.speed hi 9), but ego.route "
+     "['W_in', 'S_out'] gives 251.4 m"),
+    (["--scenario", "junction", "--set", "env.obstacle.gap=200"],
+     "needs 308.5 m of reference path = ego.start_pos 78 + (ego.conditions - 1) 0 x "
+     "ego.condition_spacing 5 + ego.randomize.pos hi 2 + obstacle.gap 200 + obstacle.length "
+     "4.5 + sim.horizon 60 x sim.step_length 0.1 s x 4 m/s"),
+    (["--scenario", "junction", "--set", "env.ego.start_pos=240"], "ego.start_pos 240"),
     (["--set", "env.sim.nope=1"], "unknown override key 'sim.nope'"),
     (["--set", "env.ego=3"], "override 'ego': is a section"),
     (["--set", "env=3"], "'env' must be a mapping"),

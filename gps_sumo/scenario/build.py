@@ -213,14 +213,27 @@ def _check_lengths(spec: ScenarioSpec, ref: EgoReference) -> None:
         )
     duration = sim.horizon * sim.step_length
     start = ego.start_pos + (ego.conditions - 1) * ego.condition_spacing + ego.randomize.pos[1]
-    ego_end = start + duration * max(ego.v_ref, ego.randomize.speed[1])
-    obs_end = start + obs.gap + obs.length + duration * max(v for _, v in obs.speed_profile)
-    need = max(ego_end, obs_end)
-    if need > ref.length:
-        raise ScenarioError(
-            f"{src}: sim.horizon: the episode needs {need:.1f} m of reference path (start, speed, "
-            f"obstacle) but ego.route gives {ref.length:.1f} m"
-        )
+    v_max = max(ego.v_ref, ego.randomize.speed[1])
+    ego_end = start + duration * v_max
+    v_obs = max(v for _, v in obs.speed_profile)
+    obs_end = start + obs.gap + obs.length + duration * v_obs
+    if max(ego_end, obs_end) <= ref.length:
+        return
+    terms = (f"ego.start_pos {ego.start_pos:g} + (ego.conditions - 1) {ego.conditions - 1} x "
+             f"ego.condition_spacing {ego.condition_spacing:g} + ego.randomize.pos hi "
+             f"{ego.randomize.pos[1]:g}")
+    if ego_end >= obs_end:
+        driven = (f"sim.horizon {sim.horizon} x sim.step_length {sim.step_length:g} s x "
+                  f"{v_max:g} m/s (the larger of ego.v_ref {ego.v_ref:g} and "
+                  f"ego.randomize.speed hi {ego.randomize.speed[1]:g})")
+    else:
+        driven = (f"obstacle.gap {obs.gap:g} + obstacle.length {obs.length:g} + sim.horizon "
+                  f"{sim.horizon} x sim.step_length {sim.step_length:g} s x {v_obs:g} m/s "
+                  f"(obstacle.speed_profile's top speed)")
+    raise ScenarioError(
+        f"{src}: the episode needs {max(ego_end, obs_end):.1f} m of reference path = {terms} + "
+        f"{driven}, but ego.route {list(ego.route)} gives {ref.length:.1f} m: lower one of "
+        "these or lengthen the route")
 
 
 def scenario_reference(spec: ScenarioSpec) -> EgoReference:

@@ -23,6 +23,7 @@ import yaml
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.interp import interp_scalar
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.schema import SCHEMA
 from gps_sumo.yaml_io import load_yaml
 
 SCENARIO_FILE = "scenario.yaml"
@@ -31,24 +32,7 @@ NETS_ENV_VAR = "GPS_SUMO_NETS"
 _COST_FROM_EGO = ("v_ref", "accel_limit", "steer_limit")
 COST_KEYS = tuple(f.name for f in dataclasses.fields(CostParams) if f.name not in _COST_FROM_EGO)
 
-# Key tree of scenario.yaml: a leaf is None, a section a dict.
-_RANGE_KEYS = ("pos", "lateral", "heading", "speed")
-_SCHEMA: dict[str, Any] = {
-    "name": None,
-    "description": None,
-    "net": dict.fromkeys(("nodes", "edges", "connections", "netconvert_args")),
-    "routes": None,
-    "ego": {
-        **dict.fromkeys(
-            ("route", "lane", "start_pos", "v_ref", "length", "width", "wheelbase",
-             "accel_limit", "steer_limit", "conditions", "condition_spacing")
-        ),
-        "randomize": dict.fromkeys(_RANGE_KEYS),
-    },
-    "sim": dict.fromkeys(("step_length", "horizon", "warmup", "ego_clearance")),
-    "obstacle": dict.fromkeys(("gap", "speed_profile", "length", "width")),
-    "cost": dict.fromkeys(COST_KEYS),
-}
+_SCHEMA = SCHEMA  # the key tree (leaves: schema.Key); sections are dicts
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,106 @@
+"""The keys of ``scenario.yaml``: the one tree the validator (:mod:`gps_sumo.scenario.spec`)
+checks keys against and the reference table / template (:mod:`gps_sumo.scenario.template`) is
+generated from. A leaf is a :class:`Key` (its type and meaning), a section a dict. Defaults
+are not repeated here: they are the spec dataclasses' field defaults."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Key:
+    """One scenario.yaml value: its type as users write it, what it means, whether required."""
+
+    type: str
+    meaning: str
+    required: bool = False
+
+
+RANGE = "[lo, hi]"
+SCHEMA: dict[str, Any] = {
+    "name": Key("string", "the scenario's name (runs/<name>/...)"),
+    "description": Key("string", "free text for people; not used by the code"),
+    "net": {
+        "nodes": Key("file", "SUMO plain-XML nodes (*.nod.xml), relative to the folder", True),
+        "edges": Key("file", "SUMO plain-XML edges (*.edg.xml)", True),
+        "connections": Key("file or null", "SUMO plain-XML connections (*.con.xml); null: "
+                           "netconvert guesses them"),
+        "netconvert_args": Key("list of strings", "extra netconvert arguments, after the "
+                               "project's own (offsets kept, no turnarounds, no roundabout "
+                               "guess)"),
+    },
+    "routes": Key("file", "background traffic: vTypes and flows/vehicles (*.rou.xml), "
+                  "without the ego", True),
+    "ego": {
+        "route": Key("list of edge ids", "the ego's edges in order (each must follow the "
+                     "previous one)", True),
+        "lane": Key("integer >= 0", "lane index on the route's FIRST edge (0 = rightmost); "
+                    "later lanes follow that lane's connections, so a left turn needs the "
+                    "left lane. The reference path is these lanes plus the junctions' internal "
+                    "lanes"),
+        "start_pos": Key("number >= 0 (m)", "the front bumper's start, metres along the "
+                         "reference path (condition 0)"),
+        "v_ref": Key("number > 0 (m/s)", "reference speed of the cost (eq. 11)"),
+        "length": Key("number > 0 (m)", "ego length"),
+        "width": Key("number > 0 (m)", "ego width"),
+        "wheelbase": Key("number > 0 (m), <= length", "bicycle-model wheelbase"),
+        "accel_limit": Key("number > 0 (m/s^2)", "acceleration of action u_acc = 1"),
+        "steer_limit": Key("number in (0, 1.5] (rad)", "steering angle of action u_steer = 1"),
+        "randomize": {
+            "pos": Key(f"{RANGE} (m)", "uniform offset added to the start position"),
+            "lateral": Key(f"{RANGE} (m)", "uniform lateral offset of the start (left > 0)"),
+            "heading": Key(f"{RANGE} (rad)", "uniform heading offset of the start"),
+            "speed": Key(f"{RANGE} (m/s), lo >= 0", "uniform start speed (absolute)"),
+        },
+        "conditions": Key("integer >= 1", "start conditions (GPS trains one local controller "
+                          "each), condition i starts at start_pos + i * condition_spacing"),
+        "condition_spacing": Key("number >= 0 (m)", "distance between successive conditions' "
+                                 "starts"),
+    },
+    "sim": {
+        "step_length": Key("number > 0 (s)", "SUMO step and control period"),
+        "horizon": Key("integer >= 1", "steps per episode (truncated after); the route must "
+                       "hold horizon x step_length x the fastest start speed"),
+        "warmup": Key("number >= 0 (s)", "SUMO time before the ego is inserted (traffic "
+                      "fills the roads)"),
+        "ego_clearance": Key("number >= 0 (m)", "background vehicles this close to the ego's "
+                             "(and obstacle's) start are removed at insertion"),
+    },
+    "obstacle": {
+        "gap": Key("number > 0 (m)", "obstacle variant: the front vehicle's rear this far "
+                   "ahead of the ego's front bumper, on the ego's path"),
+        "speed_profile": Key("list of [t s, speed m/s]", "the front vehicle's speed, "
+                             "piecewise linear in time since insertion, held after the last "
+                             "point; times strictly increasing"),
+        "length": Key("number > 0 (m)", "front vehicle length"),
+        "width": Key("number > 0 (m)", "front vehicle width"),
+    },
+    "cost": {
+        "alpha_lat": Key("number >= 0", "eq. 11 weight of dy^2 (lateral error, m)"),
+        "alpha_yaw": Key("number >= 0", "eq. 11 weight of dphi^2 (heading error, rad)"),
+        "alpha_v": Key("number >= 0", "eq. 11 weight of (v - v_ref)^2"),
+        "alpha_acc": Key("number >= 0", "eq. 11 weight of u_acc^2 (normalised action)"),
+        "alpha_steer": Key("number >= 0", "eq. 11 weight of u_steer^2"),
+        "beta_gap": Key("number >= 0", "eq. 12 weight of (gap_threshold - gap)"),
+        "beta_dv": Key("number >= 0", "eq. 12 weight of (v - v_front)"),
+        "gap_threshold": Key("number > 0 (m), < 50", "eq. 12 applies when the front vehicle "
+                             "is closer than this"),
+        "lane_corridor": Key("number > 0 (m), <= 2.6", "... and within this lateral offset "
+                             "(the front vehicle counts as in the ego's lane)"),
+        "collision_cost": Key("number >= 0", "charged once on the step that collides"),
+        "offroad_cost": Key("number >= 0", "charged once on the step that leaves the road"),
+    },
+}
+
+
+def leaves(tree: dict[str, Any] | None = None, prefix: str = "") -> list[tuple[str, Key]]:
+    """``[(dotted key, Key)]`` in file order."""
+    out: list[tuple[str, Key]] = []
+    for name, node in (SCHEMA if tree is None else tree).items():
+        if isinstance(node, dict):
+            out.extend(leaves(node, f"{prefix}{name}."))
+        else:
+            out.append((f"{prefix}{name}", node))
+    return out

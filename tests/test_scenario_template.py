@@ -1,0 +1,78 @@
+"""The scenario.yaml reference table and template come from the validator's own key tree
+(issue 11): the stored doc is current, every key the validator reads is documented with the
+default it applies, and a template written by new-scenario loads and builds as its built-in."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from gps_sumo.cli import main
+from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.schema import SCHEMA, leaves
+from gps_sumo.scenario.spec import (
+    EgoSpec,
+    ObstacleSpec,
+    Randomization,
+    SimSpec,
+    load_scenario,
+    nets_root,
+)
+from gps_sumo.scenario.template import REFERENCE_DOC, defaults, reference_markdown
+
+
+def test_the_stored_reference_table_is_current() -> None:
+    assert REFERENCE_DOC.read_text() == reference_markdown(), (
+        "run: python -m gps_sumo.scenario.template")
+
+
+def test_the_schema_has_exactly_the_spec_fields() -> None:
+    def names(cls: type, *skip: str) -> set[str]:
+        return {f.name for f in dataclasses.fields(cls)} - set(skip)
+
+    assert set(SCHEMA["ego"]) == names(EgoSpec)
+    assert set(SCHEMA["ego"]["randomize"]) == names(Randomization)
+    assert set(SCHEMA["sim"]) == names(SimSpec)
+    assert set(SCHEMA["obstacle"]) == names(ObstacleSpec)
+    assert set(SCHEMA["cost"]) == names(CostParams, "v_ref", "accel_limit", "steer_limit")
+
+
+def test_the_documented_defaults_are_what_the_validator_applies(tmp_path: Path) -> None:
+    """A scenario.yaml with only the required keys loads with every documented default."""
+    base = load_scenario("straight")
+    folder = tmp_path / "minimal"
+    folder.mkdir()
+    for path in (base.net.nodes, base.net.edges, base.routes_file):
+        (folder / path.name).write_bytes(path.read_bytes())
+    (folder / "scenario.yaml").write_text(
+        f"net: {{nodes: {base.net.nodes.name}, edges: {base.net.edges.name}}}\n"
+        f"routes: {base.routes_file.name}\nego: {{route: [fwd]}}\n")
+    spec = load_scenario(folder)
+    d = defaults()
+    for key, _ in leaves():
+        section, _, name = key.rpartition(".")
+        if d[key] == "required" or key in ("name", "description") or section == "net":
+            continue
+        obj = spec.cost_params() if section == "cost" else {
+            "ego": spec.ego, "ego.randomize": spec.ego.randomize, "sim": spec.sim,
+            "obstacle": spec.obstacle}[section]
+        assert getattr(obj, name) == d[key], key
+    assert spec.name == "minimal" and spec.net.connections is None
+
+
+@pytest.mark.parametrize("base", ["straight", "junction", "roundabout"])
+def test_new_scenario_writes_a_folder_that_loads_as_its_builtin(
+        base: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    folder = tmp_path / "mine"
+    assert main(["new-scenario", str(folder), "--from", base]) == 0
+    text = (folder / "scenario.yaml").read_text()
+    assert all(f"{key.rpartition('.')[2]}:" in text for key, _ in leaves())  # every key listed
+    mine, builtin = load_scenario(folder), load_scenario(nets_root() / base)
+    assert mine.name == "mine"
+    assert (mine.ego, mine.sim, mine.obstacle, mine.cost) == (
+        builtin.ego, builtin.sim, builtin.obstacle, builtin.cost)
+    assert main(["build-nets", str(folder)]) == 0
+    assert capsys.readouterr().out.splitlines()[-1].startswith("mine: built, validated:")
+    assert main(["new-scenario", str(folder)]) == 2  # never overwrites
