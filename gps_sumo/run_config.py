@@ -40,6 +40,9 @@ class RunConfig:
     pd: PDGains
     env: tuple[tuple[str, Any], ...]  # scenario.yaml overrides, (dotted key, value)
     learners: tuple[tuple[str, Any], ...]  # (learner name, its Settings), every learner
+    # scenario folders that replace ``scenario`` when the env is built: a stored run's copies
+    # when its sources changed (gps_sumo.experiment.snapshot); not part of config.yaml
+    scenario_paths: tuple[str, ...] = ()
 
     @property
     def env_overrides(self) -> dict[str, Any]:
@@ -59,7 +62,8 @@ class RunConfig:
         """The environment this run trains on (validates the scenario and its overrides)."""
         from gps_sumo.envs.driving_env import DrivingEnv
 
-        return DrivingEnv(scenario=self.scenario, obstacle=self.obstacle,
+        scenario: str | list[str] = list(self.scenario_paths) or self.scenario
+        return DrivingEnv(scenario=scenario, obstacle=self.obstacle,
                           config=self.env_overrides, **kwargs)
 
     def to_dict(self) -> dict[str, Any]:

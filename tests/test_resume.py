@@ -181,3 +181,29 @@ def test_the_evaluation_worker_dies_with_a_sigkilled_trainer(tmp_path: Path) -> 
     finally:
         if proc.poll() is None:
             proc.kill()
+
+
+def test_a_run_keeps_a_copy_of_its_scenario_and_warns_when_the_source_changed(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from gps_sumo.scenario.spec import nets_root
+
+    folder = tmp_path / "mine"
+    shutil.copytree(nets_root() / "straight", folder, ignore=shutil.ignore_patterns(".build"))
+    out = tmp_path / "runs"
+    args = [a if a != "straight" else str(folder) for a in FAST]
+    assert main(["train", *args, "--steps", "80", "--out", str(out)]) == 0
+    run = Path(capsys.readouterr().out.strip().splitlines()[-1])
+    copy = run / "scenario" / "mine"
+    assert sorted(p.name for p in copy.iterdir()) == sorted(
+        p.name for p in folder.iterdir() if p.name != ".build")
+    assert main(["eval", str(run), "--episodes", "1"]) == 0
+    before = capsys.readouterr()
+    assert "warning" not in before.err
+    yaml_file = folder / "scenario.yaml"
+    yaml_file.write_text(yaml_file.read_text().replace("v_ref: 8.0", "v_ref: 3.0"))
+    assert main(["eval", str(run), "--episodes", "1"]) == 0
+    after = capsys.readouterr()
+    assert f"{yaml_file} changed or is gone since this run started" in after.err
+    assert json.loads(after.out)["cost_mean"] == json.loads(before.out)["cost_mean"]

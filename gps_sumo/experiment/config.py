@@ -179,6 +179,12 @@ def config_from_dict(data: Mapping[str, Any], source: str) -> RunConfig:
 
 
 def load_run_config(run_dir: Path) -> RunConfig:
-    """The :class:`RunConfig` of a run folder (GpsSumoError if it is not one)."""
+    """The :class:`RunConfig` of a run folder (GpsSumoError if it is not one); its scenario is
+    the run's copy if the source changed since (:mod:`gps_sumo.experiment.snapshot`)."""
+    from dataclasses import replace
+
+    from gps_sumo.experiment.snapshot import snapshot_paths
+
     data = read_run_config_file(run_dir)
-    return config_from_dict(data, str(Path(run_dir) / "config.yaml"))
+    config = config_from_dict(data, str(Path(run_dir) / "config.yaml"))
+    return replace(config, scenario_paths=snapshot_paths(Path(run_dir)))

@@ -46,6 +46,7 @@ from gps_sumo.experiment.run_folder import (
     load_pickle,
     write_run_files,
 )
+from gps_sumo.experiment.snapshot import snapshot_scenarios
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Learner
 
@@ -76,6 +77,7 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str]) -> Path:
     lock = RunLock(run_dir)
     try:
         write_run_files(run_dir, config.to_dict(), argv)
+        snapshot_scenarios(run_dir, env.specs)
     except BaseException:
         lock.release()
         env.close()
