@@ -163,8 +163,10 @@ def _build_nets(args: argparse.Namespace) -> int:
     from gps_sumo.scenario.build import build_all
 
     results = build_all(args.dir)
-    for name, path, built in results:
+    for name, path, built, warnings in results:
         print(f"{name}: {'built' if built else 'cached'}, validated: {path}")
+        for line in warnings:
+            print(f"gps-sumo: {line}", file=sys.stderr)
     print(f"{len(results)} scenario(s) valid", file=sys.stderr)
     return 0
 

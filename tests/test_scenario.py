@@ -196,10 +196,10 @@ def test_build_all(tmp_path: Path) -> None:
     _copy("straight", tmp_path)
     _copy("junction", tmp_path)
     built = build_all(tmp_path)
-    assert [name for name, _, _ in built] == ["junction", "straight"]
-    assert all(path.is_file() for _, path, _ in built)
-    assert [fresh for _, _, fresh in build_all(tmp_path)] == [False, False]  # cached now
-    assert [name for name, _, _ in build_all(tmp_path / "junction")] == ["junction"]
+    assert [name for name, *_ in built] == ["junction", "straight"]
+    assert all(path.is_file() for _, path, *_ in built)
+    assert [fresh for _, _, fresh, _ in build_all(tmp_path)] == [False, False]  # cached now
+    assert [name for name, *_ in build_all(tmp_path / "junction")] == ["junction"]
 
 
 def test_nets_env_var(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

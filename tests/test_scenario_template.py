@@ -76,3 +76,27 @@ def test_new_scenario_writes_a_folder_that_loads_as_its_builtin(
     assert main(["build-nets", str(folder)]) == 0
     assert capsys.readouterr().out.splitlines()[-1].startswith("mine: built, validated:")
     assert main(["new-scenario", str(folder)]) == 2  # never overwrites
+
+
+def test_build_nets_warns_when_the_ego_must_yield_to_traffic_it_cannot_see(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A left turn W_in -> N_out across the oncoming main road (priority) warns; the built-in
+    right turn (the oncoming left turners yield to it) does not; the roundabout entry yields to
+    the circulating flows."""
+    import shutil
+
+    folder = tmp_path / "left"
+    shutil.copytree(nets_root() / "junction", folder, ignore=shutil.ignore_patterns(".build"))
+    yaml_file = folder / "scenario.yaml"
+    yaml_file.write_text(yaml_file.read_text().replace("route: [W_in, S_out]",
+                                                       "route: [W_in, N_out]"))
+    assert main(["build-nets", str(folder)]) == 0
+    err = capsys.readouterr().err
+    assert (f"{yaml_file}: warning: at junction 'C' the ego's W_in -> N_out must yield to "
+            "flow(s) 'oncoming' (E_in -> W_out), which the observation cannot see") in err
+    assert main(["build-nets", str(nets_root() / "junction")]) == 0
+    assert "warning" not in capsys.readouterr().err
+    assert main(["build-nets", str(nets_root() / "roundabout")]) == 0
+    err = capsys.readouterr().err
+    assert ("at junction 'R_S' the ego's S_in -> ring_SE must yield to flow(s) 'west_east' "
+            "(ring_WS -> ring_SE), 'north_east' (ring_WS -> ring_SE)") in err

@@ -267,14 +267,21 @@ def scenario_folders(root: Path | None = None) -> list[Path]:
     return folders
 
 
-def build_all(root: Path | None = None) -> list[tuple[str, Path, bool]]:
+def build_all(root: Path | None = None) -> list[tuple[str, Path, bool, list[str]]]:
     """Build and validate ``root`` (a scenario folder) or every scenario folder under it
-    (default: the built-ins): ``[(name, net path, built now (False: cached))]``."""
+    (default: the built-ins): ``[(name, net path, built now (False: cached), warnings)]``;
+    warnings: junctions where the ego must yield to traffic it cannot observe
+    (:func:`gps_sumo.scenario.conflicts.unseen_priority_conflicts`)."""
+    from gps_sumo.scenario.conflicts import unseen_priority_conflicts
+
     results = []
     for folder in scenario_folders(root):
         spec = load_scenario(folder)
         for path in (*spec.net.sources(), spec.routes_file):
             check_xml(path)
         cached = net_path(spec).is_file()
-        results.append((spec.name, validate_scenario(spec), not cached))
+        path = validate_scenario(spec)
+        ref = scenario_reference(spec)
+        warnings = unseen_priority_conflicts(spec, ref, load_net(ref.net_path))
+        results.append((spec.name, path, not cached, warnings))
     return results

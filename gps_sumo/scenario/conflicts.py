@@ -1,0 +1,71 @@
+"""Conflicts the ego cannot observe: background flows with priority over the ego's own
+connection at a junction (a left turn across oncoming traffic, an entry into a roundabout).
+
+The observation holds only the vehicle ahead on the ego's path, so a policy cannot learn to
+yield to a crossing or merging vehicle before it is on that path: collisions then depend on
+timing. :func:`unseen_priority_conflicts` lists them from the built net's junction logic
+(``<request foes/response>``, sumolib's ``Node.forbids``) for ``build-nets`` to warn about.
+"""
+
+from __future__ import annotations
+
+import itertools
+import xml.etree.ElementTree as ET
+from typing import Any
+
+from gps_sumo.scenario.reference import EgoReference
+from gps_sumo.scenario.spec import ScenarioSpec
+
+
+def _flow_routes(spec: ScenarioSpec, net: Any) -> dict[str, list[str]]:
+    """``{flow or vehicle id: edges}`` of the background traffic."""
+    root = ET.parse(spec.routes_file).getroot()
+    routes = {e.get("id", ""): e.get("edges", "").split() for e in root.findall("route")}
+    out: dict[str, list[str]] = {}
+    for elem in root:
+        if elem.tag not in ("vehicle", "flow", "trip"):
+            continue
+        edges = elem.get("edges", "").split() or routes.get(elem.get("route", ""), [])
+        for child in elem.findall("route"):
+            edges = child.get("edges", "").split()
+        if not edges and elem.get("from") and elem.get("to"):
+            path = net.getShortestPath(net.getEdge(elem.get("from")), net.getEdge(elem.get("to")))
+            edges = [e.getID() for e in path[0] or []]
+        out[elem.get("id", "?")] = edges
+    return out
+
+
+def _ego_connections(ref: EgoReference, net: Any) -> list[Any]:
+    """The connections the ego's reference path takes, one per junction it crosses."""
+    lanes = [net.getLane(lane_id) for lane_id in ref.lane_ids if not lane_id.startswith(":")]
+    out = []
+    for a, b in itertools.pairwise(lanes):
+        conns = [c for c in a.getOutgoing() if c.getToLane().getEdge() == b.getEdge()]
+        if conns:
+            out.append(next((c for c in conns if c.getToLane() == b), conns[0]))
+    return out
+
+
+def unseen_priority_conflicts(spec: ScenarioSpec, ref: EgoReference, net: Any) -> list[str]:
+    """One warning line per junction where a background flow's connection has priority over
+    the ego's (the ego must yield to vehicles it does not observe)."""
+    found: list[str] = []
+    flows = _flow_routes(spec, net)
+    for ego_conn in _ego_connections(ref, net):
+        node = ego_conn.getFrom().getToNode()
+        foes = []
+        for flow, edges in flows.items():
+            for c, d in itertools.pairwise(edges):
+                if not (net.hasEdge(c) and net.hasEdge(d)) or net.getEdge(c).getToNode() != node:
+                    continue
+                if any(node.forbids(k, ego_conn)
+                       for k in net.getEdge(c).getConnections(net.getEdge(d))):
+                    foes.append(f"'{flow}' ({c} -> {d})")
+                    break
+        if foes:
+            found.append(
+                f"{spec.yaml_path}: warning: at junction '{node.getID()}' the ego's "
+                f"{ego_conn.getFrom().getID()} -> {ego_conn.getTo().getID()} must yield to "
+                f"flow(s) {', '.join(foes)}, which the observation cannot see (it holds only "
+                "the vehicle ahead on the ego's path): collisions will depend on timing")
+    return found
