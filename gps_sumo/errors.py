@@ -6,6 +6,8 @@ The CLI prints ``gps-sumo: error: <message>`` and exits with code 2 for any
 
 from __future__ import annotations
 
+from typing import Any
+
 USER_ERROR_EXIT_CODE = 2
 
 
@@ -34,3 +36,22 @@ class ActionError(GpsSumoError, ValueError):
 
 class EnvStateError(GpsSumoError, RuntimeError):
     """An environment method called out of order (``step`` before a successful ``reset``)."""
+
+
+def check_in(key: str, value: Any, lo: float, hi: float, *, lo_open: bool = False,
+             hi_open: bool = False) -> None:
+    """ConfigError ``"key: must be in [lo, hi], got value"`` unless ``value`` lies in the
+    range (NaN never does); ``lo_open`` / ``hi_open`` exclude the bound."""
+    try:
+        ok = (lo < value if lo_open else lo <= value) and (value < hi if hi_open else value <= hi)
+    except TypeError:
+        ok = False
+    if not ok:
+        left, right = "(" if lo_open else "[", ")" if hi_open else "]"
+        raise ConfigError(f"{key}: must be in {left}{_bound(lo)}, {_bound(hi)}{right}, "
+                          f"got {value!r}")
+
+
+def _bound(x: float) -> str:
+    """A range bound as users write it: ``1000000000`` for an int, ``1e-08`` for a float."""
+    return str(x) if isinstance(x, int) else f"{x:g}"

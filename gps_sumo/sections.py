@@ -15,7 +15,10 @@ from collections.abc import Mapping
 from dataclasses import fields
 from typing import Any, Literal
 
-from gps_sumo.errors import ConfigError
+from gps_sumo.errors import ConfigError, check_in
+
+__all__ = ["check_in", "check_range", "convert", "parse_section", "section_dict",
+           "section_fields"]
 
 
 def section_fields(cls: type) -> list[str]:
@@ -98,21 +101,3 @@ def check_range(ok: bool, key: str, rule: str, value: Any) -> None:
     if not ok:
         raise ConfigError(f"{key}: {rule}, got {value!r}")
 
-
-def check_in(key: str, value: Any, lo: float, hi: float, *, lo_open: bool = False,
-             hi_open: bool = False) -> None:
-    """ConfigError ``"key: must be in [lo, hi], got value"`` unless ``value`` lies in the
-    range (NaN never does); ``lo_open`` / ``hi_open`` exclude the bound."""
-    try:
-        ok = (lo < value if lo_open else lo <= value) and (value < hi if hi_open else value <= hi)
-    except TypeError:
-        ok = False
-    if not ok:
-        left, right = "(" if lo_open else "[", ")" if hi_open else "]"
-        raise ConfigError(f"{key}: must be in {left}{_bound(lo)}, {_bound(hi)}{right}, "
-                          f"got {value!r}")
-
-
-def _bound(x: float) -> str:
-    """A range bound as users write it: ``1000000000`` for an int, ``1e-08`` for a float."""
-    return str(x) if isinstance(x, int) else f"{x:g}"

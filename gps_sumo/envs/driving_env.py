@@ -204,7 +204,7 @@ class DrivingEnv(gym.Env):
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._done or self._active is None:
-            raise EnvStateError("step() called before a successful reset() or after the episode "
+            raise EnvStateError("step() called before reset() succeeded or after the episode "
                                 "ended: call reset()")
         u_acc, u_steer = self._validate_action(action)
         params = self.cost_params[self._active]

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar, Literal
 
-from gps_sumo.errors import ConfigError
+from gps_sumo.errors import ConfigError, check_in
 from gps_sumo.gps.cost import CostFunction
 from gps_sumo.gps.dynamics import LinearGaussianDynamics, fit_dynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
@@ -24,7 +24,6 @@ from gps_sumo.gps.traj_opt import (
     optimize_eta,
     quadratize_cost,
 )
-from gps_sumo.sections import check_in
 
 STATE_VERSION = 1
 
