@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from gps_sumo.envs.controllers import PDGains
-from gps_sumo.sections import check_range, section_dict
+from gps_sumo.sections import check_in, section_dict
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -23,8 +23,8 @@ class EvalSettings:
     seed: int = 100_000
 
     def __post_init__(self) -> None:
-        check_range(self.episodes >= 1, "eval.episodes", "must be an integer >= 1", self.episodes)
-        check_range(self.seed >= 0, "eval.seed", "must be an integer >= 0", self.seed)
+        check_in("eval.episodes", self.episodes, 1, 1000)
+        check_in("eval.seed", self.seed, 0, 2**31 - 1)  # SUMO's --seed is a C int
 
 
 @dataclass(frozen=True)
@@ -40,6 +40,9 @@ class RunConfig:
     pd: PDGains
     env: tuple[tuple[str, Any], ...]  # scenario.yaml overrides, (dotted key, value)
     learners: tuple[tuple[str, Any], ...]  # (learner name, its Settings), every learner
+    # scenario folders that replace ``scenario`` when the env is built: a stored run's copies
+    # when its sources changed (gps_sumo.experiment.snapshot); not part of config.yaml
+    scenario_paths: tuple[str, ...] = ()
 
     @property
     def env_overrides(self) -> dict[str, Any]:
@@ -59,7 +62,8 @@ class RunConfig:
         """The environment this run trains on (validates the scenario and its overrides)."""
         from gps_sumo.envs.driving_env import DrivingEnv
 
-        return DrivingEnv(scenario=self.scenario, obstacle=self.obstacle,
+        scenario: str | list[str] = list(self.scenario_paths) or self.scenario
+        return DrivingEnv(scenario=scenario, obstacle=self.obstacle,
                           config=self.env_overrides, **kwargs)
 
     def to_dict(self) -> dict[str, Any]:

@@ -15,7 +15,10 @@ from collections.abc import Mapping
 from dataclasses import fields
 from typing import Any, Literal
 
-from gps_sumo.errors import ConfigError
+from gps_sumo.errors import ConfigError, check_in
+
+__all__ = ["check_in", "check_range", "convert", "parse_section", "section_dict",
+           "section_fields"]
 
 
 def section_fields(cls: type) -> list[str]:
@@ -97,3 +100,4 @@ def check_range(ok: bool, key: str, rule: str, value: Any) -> None:
     """ConfigError ``"key: rule, got value"`` unless ``ok``."""
     if not ok:
         raise ConfigError(f"{key}: {rule}, got {value!r}")
+

@@ -213,14 +213,27 @@ def _check_lengths(spec: ScenarioSpec, ref: EgoReference) -> None:
         )
     duration = sim.horizon * sim.step_length
     start = ego.start_pos + (ego.conditions - 1) * ego.condition_spacing + ego.randomize.pos[1]
-    ego_end = start + duration * max(ego.v_ref, ego.randomize.speed[1])
-    obs_end = start + obs.gap + obs.length + duration * max(v for _, v in obs.speed_profile)
-    need = max(ego_end, obs_end)
-    if need > ref.length:
-        raise ScenarioError(
-            f"{src}: sim.horizon: the episode needs {need:.1f} m of reference path (start, speed, "
-            f"obstacle) but ego.route gives {ref.length:.1f} m"
-        )
+    v_max = max(ego.v_ref, ego.randomize.speed[1])
+    ego_end = start + duration * v_max
+    v_obs = max(v for _, v in obs.speed_profile)
+    obs_end = start + obs.gap + obs.length + duration * v_obs
+    if max(ego_end, obs_end) <= ref.length:
+        return
+    terms = (f"ego.start_pos {ego.start_pos:g} + (ego.conditions - 1) {ego.conditions - 1} x "
+             f"ego.condition_spacing {ego.condition_spacing:g} + ego.randomize.pos hi "
+             f"{ego.randomize.pos[1]:g}")
+    if ego_end >= obs_end:
+        driven = (f"sim.horizon {sim.horizon} x sim.step_length {sim.step_length:g} s x "
+                  f"{v_max:g} m/s (the larger of ego.v_ref {ego.v_ref:g} and "
+                  f"ego.randomize.speed hi {ego.randomize.speed[1]:g})")
+    else:
+        driven = (f"obstacle.gap {obs.gap:g} + obstacle.length {obs.length:g} + sim.horizon "
+                  f"{sim.horizon} x sim.step_length {sim.step_length:g} s x {v_obs:g} m/s "
+                  f"(obstacle.speed_profile's top speed)")
+    raise ScenarioError(
+        f"{src}: the episode needs {max(ego_end, obs_end):.1f} m of reference path = {terms} + "
+        f"{driven}, but ego.route {list(ego.route)} gives {ref.length:.1f} m: lower one of "
+        "these or lengthen the route")
 
 
 def scenario_reference(spec: ScenarioSpec) -> EgoReference:
@@ -240,11 +253,35 @@ def validate_scenario(spec: ScenarioSpec) -> Path:
     return ref.net_path
 
 
-def build_all(root: Path | None = None) -> list[tuple[str, Path]]:
-    """Build and validate every scenario folder under ``root`` (default: the built-ins)."""
+def scenario_folders(root: Path | None = None) -> list[Path]:
+    """``root`` itself if it is a scenario folder, else its scenario sub-folders (default: the
+    built-ins); ScenarioError if there is none or ``root`` does not exist."""
     root = nets_root() if root is None else Path(root)
+    if (root / SCENARIO_FILE).is_file():
+        return [root]
+    if not root.is_dir():
+        raise ScenarioError(f"{root}: no such folder")
+    folders = sorted(p for p in root.iterdir() if (p / SCENARIO_FILE).is_file())
+    if not folders:
+        raise ScenarioError(f"{root}: no {SCENARIO_FILE} in it nor in its sub-folders")
+    return folders
+
+
+def build_all(root: Path | None = None) -> list[tuple[str, Path, bool, list[str]]]:
+    """Build and validate ``root`` (a scenario folder) or every scenario folder under it
+    (default: the built-ins): ``[(name, net path, built now (False: cached), warnings)]``;
+    warnings: junctions where the ego must yield to traffic it cannot observe
+    (:func:`gps_sumo.scenario.conflicts.unseen_priority_conflicts`)."""
+    from gps_sumo.scenario.conflicts import unseen_priority_conflicts
+
     results = []
-    for folder in sorted(p for p in root.iterdir() if (p / SCENARIO_FILE).is_file()):
+    for folder in scenario_folders(root):
         spec = load_scenario(folder)
-        results.append((spec.name, validate_scenario(spec)))
+        for path in (*spec.net.sources(), spec.routes_file):
+            check_xml(path)
+        cached = net_path(spec).is_file()
+        path = validate_scenario(spec)
+        ref = scenario_reference(spec)
+        warnings = unseen_priority_conflicts(spec, ref, load_net(ref.net_path))
+        results.append((spec.name, path, not cached, warnings))
     return results

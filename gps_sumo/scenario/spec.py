@@ -23,6 +23,8 @@ import yaml
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.interp import interp_scalar
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.schema import SCHEMA
+from gps_sumo.yaml_io import load_yaml
 
 SCENARIO_FILE = "scenario.yaml"
 NETS_ENV_VAR = "GPS_SUMO_NETS"
@@ -30,24 +32,7 @@ NETS_ENV_VAR = "GPS_SUMO_NETS"
 _COST_FROM_EGO = ("v_ref", "accel_limit", "steer_limit")
 COST_KEYS = tuple(f.name for f in dataclasses.fields(CostParams) if f.name not in _COST_FROM_EGO)
 
-# Key tree of scenario.yaml: a leaf is None, a section a dict.
-_RANGE_KEYS = ("pos", "lateral", "heading", "speed")
-_SCHEMA: dict[str, Any] = {
-    "name": None,
-    "description": None,
-    "net": dict.fromkeys(("nodes", "edges", "connections", "netconvert_args")),
-    "routes": None,
-    "ego": {
-        **dict.fromkeys(
-            ("route", "lane", "start_pos", "v_ref", "length", "width", "wheelbase",
-             "accel_limit", "steer_limit", "conditions", "condition_spacing")
-        ),
-        "randomize": dict.fromkeys(_RANGE_KEYS),
-    },
-    "sim": dict.fromkeys(("step_length", "horizon", "warmup", "ego_clearance")),
-    "obstacle": dict.fromkeys(("gap", "speed_profile", "length", "width")),
-    "cost": dict.fromkeys(COST_KEYS),
-}
+_SCHEMA = SCHEMA  # the key tree (leaves: schema.Key); sections are dicts
 
 
 @dataclass(frozen=True)
@@ -200,7 +185,7 @@ def _read_yaml(path: Path) -> dict[str, Any]:
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read ({exc.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        data = load_yaml(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -271,13 +256,21 @@ def _is_number(value: Any) -> bool:
 class _Section:
     """Typed access to one mapping of the yaml, with dotted key names in errors."""
 
-    def __init__(self, data: Any, prefix: str, src: Path) -> None:
+    def __init__(self, data: Any, prefix: str, src: Path,
+                 overridden: Mapping[str, Any] | None = None) -> None:
         self.data: Mapping[str, Any] = data if isinstance(data, Mapping) else {}
         self.prefix = prefix
         self.src = src
+        self.overridden = overridden or {}  # dotted key -> the file's value (an override's)
 
     def fail(self, key: str, problem: str) -> ConfigError:
-        return ConfigError(f"{self.src}: {self.prefix}{key}: {problem}")
+        dotted = f"{self.prefix}{key}"
+        if dotted in self.overridden:  # blame the override, not the file
+            was = self.overridden[dotted]
+            file_says = "no value" if was is _REQUIRED else f"{was!r}"
+            return ConfigError(f"override {dotted}: {problem} "
+                               f"({self.src} has {file_says})")
+        return ConfigError(f"{self.src}: {dotted}: {problem}")
 
     def raw(self, key: str, default: Any) -> Any:
         if key not in self.data or self.data[key] is None:
@@ -352,7 +345,7 @@ class _Section:
         return path
 
     def section(self, key: str) -> _Section:
-        return _Section(self.data.get(key), f"{self.prefix}{key}.", self.src)
+        return _Section(self.data.get(key), f"{self.prefix}{key}.", self.src, self.overridden)
 
 
 def _speed_profile(sec: _Section) -> tuple[tuple[float, float], ...]:
@@ -373,6 +366,21 @@ def _speed_profile(sec: _Section) -> tuple[tuple[float, float], ...]:
     return points
 
 
+def _overridden_keys(original: Mapping[str, Any],
+                     overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """``{dotted leaf key: the file's value (or _REQUIRED if absent)}`` for every override."""
+    flat: dict[str, Any] = {}
+    for key, value in overrides.items():
+        if isinstance(value, Mapping):
+            flat.update(_overridden_keys(original, {f"{key}.{k}": v for k, v in value.items()}))
+            continue
+        node: Any = original
+        for part in str(key).split("."):
+            node = node.get(part, _REQUIRED) if isinstance(node, Mapping) else _REQUIRED
+        flat[str(key)] = node
+    return flat
+
+
 # --------------------------------------------------------------------------- public
 
 
@@ -388,12 +396,13 @@ def load_scenario(
     folder = src.parent
     data = _read_yaml(src)
     _check_keys(data, _SCHEMA, "", src)
+    original = data
     data = copy.deepcopy(data)
     for key, value in (overrides or {}).items():
         _apply_override(data, key, value, src)
     _check_keys(data, _SCHEMA, "", src)
 
-    top = _Section(data, "", src)
+    top = _Section(data, "", src, _overridden_keys(original, overrides or {}))
     net_sec = top.section("net")
     nodes = net_sec.file("nodes", folder, required=True)
     edges = net_sec.file("edges", folder, required=True)
@@ -452,7 +461,8 @@ def load_scenario(
     )
 
     cost_sec = top.section("cost")
-    cost = {key: cost_sec.num(key) for key in cost_sec.data}
+    # every weight and penalty >= 0: a negative one rewards what the cost should punish
+    cost = {key: cost_sec.num(key, lo=0.0) for key in cost_sec.data}
     spec = ScenarioSpec(
         folder=folder,
         name=top.text("name", folder.name),
