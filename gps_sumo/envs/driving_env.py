@@ -31,8 +31,9 @@ from gps_sumo.envs.observation import DU, observation_layout, observe, observe_v
 from gps_sumo.errors import ActionError, ConfigError
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
-from gps_sumo.sim.cosim import EGO_ID, Cosimulation, EgoStart, Snapshot
+from gps_sumo.sim.cosim import EGO_ID, OBSTACLE_ID, Cosimulation, EgoStart, Snapshot
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
+from gps_sumo.sim.render import OBSTACLE_RGB, TRAFFIC_RGB, TopDownRenderer
 from gps_sumo.sim.sumo import SumoSimulation
 
 MIXED = ("straight", "junction", "roundabout")
@@ -74,13 +75,14 @@ class Condition:
 class DrivingEnv(gym.Env):
     """Urban driving in SUMO (see the module docstring for spaces, cost and termination)."""
 
-    metadata = {"render_modes": ["human"], "render_fps": 10}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
     def __init__(self, scenario: str | Sequence[str] = "straight", obstacle: bool = False,
                  config: Mapping[str, Any] | None = None, backend: str = "libsumo",
                  render_mode: str | None = None, sumo_args: Sequence[str] | None = None) -> None:
-        if render_mode not in (None, "human"):
-            raise ConfigError(f"render_mode: unknown value '{render_mode}' (use None or 'human')")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ConfigError(f"render_mode: unknown value '{render_mode}' "
+                              "(use None, 'human' or 'rgb_array')")
         names = list(MIXED) if scenario == "mixed" else (
             [scenario] if isinstance(scenario, str) else list(scenario))
         overrides = flatten_config(config)
@@ -103,6 +105,7 @@ class DrivingEnv(gym.Env):
         self._sumo_args = list(sumo_args or [])
         self._sim: SumoSimulation | None = None
         self._cosims: list[Cosimulation | None] = [None] * len(self.specs)
+        self._renderers: list[TopDownRenderer | None] = [None] * len(self.specs)
         self._active: int | None = None
         self._last_obs = np.zeros(self.layout.dim)
         self._last_x: list[float] = self._last_obs.tolist()
@@ -200,12 +203,33 @@ class DrivingEnv(gym.Env):
         self._done = terminated or truncated
         self._last_x = x = observe_values(snap, self.obstacle)
         self._last_obs = obs = np.array(x)
-        return self._clip(x), -cost, terminated, truncated, self._info(snap, terms, cost, obs)
+        info = self._info(snap, terms, cost, obs)
+        if self._done:  # SB3 logs success rates from it (rollout.Episode.success: the same rule)
+            info["is_success"] = not (collision or snap.offroad)
+        return self._clip(x), -cost, terminated, truncated, info
 
-    def render(self) -> None:
-        """With ``render_mode="human"`` SUMO runs in sumo-gui (the view follows the ego, see
-        ``GUI_FOLLOW_RADIUS``); nothing else to draw."""
-        return None
+    def render(self) -> np.ndarray | None:
+        """``render_mode="rgb_array"``: a top-down ``(480, 480, 3) uint8`` frame of the current
+        state centred on the ego (:mod:`gps_sumo.sim.render`; drawn only when asked, so steps
+        cost the same). ``"human"``: SUMO runs in sumo-gui (the view follows the ego, see
+        ``GUI_FOLLOW_RADIUS``), nothing to return."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._active is None:
+            raise RuntimeError("render() called before reset()")
+        ego, others = self._cosims[self._active].scene()
+        traffic = [(box, OBSTACLE_RGB if vid == OBSTACLE_ID else TRAFFIC_RGB)
+                   for vid, box in others]
+        return self.renderer(self._active).frame(ego, traffic)
+
+    def renderer(self, scenario_index: int) -> TopDownRenderer:
+        """The (lazily built) frame renderer of one scenario."""
+        renderer = self._renderers[scenario_index]
+        if renderer is None:
+            cosim = self.cosimulation(scenario_index)
+            renderer = TopDownRenderer(cosim.geometry.net_file, cosim.path.points)
+            self._renderers[scenario_index] = renderer
+        return renderer
 
     def close(self) -> None:
         """Stop SUMO; safe to call more than once."""

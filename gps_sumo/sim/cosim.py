@@ -27,6 +27,7 @@ from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE  # re-exported
 from gps_sumo.sim.geometry import ReferencePath
+from gps_sumo.sim.render import Box
 from gps_sumo.sim.sumo import SumoSimulation
 from gps_sumo.sim.vehicle import (
     VehicleParams,
@@ -232,6 +233,16 @@ class Cosimulation:
             self._obstacle_live = False  # it left the network (end of its route)
         self.sim.step()
         return self._snapshot()
+
+    def scene(self) -> tuple[Box, list[tuple[str, Box]]]:
+        """What a frame shows: the ego's box and ``(id, box)`` of the vehicles within
+        ``NEIGHBOUR_RADIUS`` (as of the last step; reads SUMO, changes nothing)."""
+        x, y, psi, _ = self._xs
+        veh = self.vehicle
+        ego = Box(x + self._centre_offset * math.cos(psi), y + self._centre_offset * math.sin(psi),
+                  psi, veh.length, veh.width)
+        rows = self.sim.nearby_rows(EGO_ID, NEIGHBOUR_RADIUS)
+        return ego, [(r[0], Box(r[1], r[2], r[3], r[4], r[5])) for r in rows]
 
     # ---- internals --------------------------------------------------------------------------
     def _push_ego(self) -> None:
