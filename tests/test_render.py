@@ -72,6 +72,7 @@ def test_frame_shows_the_ego_and_the_obstacle_where_the_state_says() -> None:
         want_row, want_col = renderer.world_to_pixel(ox, oy, tuple(centre))
         assert abs(row - want_row) < 0.75 and abs(col - want_col) < 0.75
         assert abs(area - length * width * scale**2) < 0.08 * length * width * scale**2
+        assert abs((angle - oh + math.pi / 2) % math.pi - math.pi / 2) < math.radians(2.0)
     finally:
         env.close()
 
