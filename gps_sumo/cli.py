@@ -29,6 +29,9 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
                    help="override a config key, e.g. pd.k_dy=0.4 or env.sim.horizon=40")
     p.add_argument("--resume", type=Path, metavar="RUN", help="continue an interrupted run")
     p.add_argument("--plot", action="store_true", help="write learning_curve.png into the run")
+    p.add_argument("--tensorboard", type=Path, metavar="DIR",
+                   help="TensorBoard events under DIR/<scenario>/<algo>/<run> (default: "
+                        "RUN/tensorboard)")
 
 
 def _add_others(sub: argparse._SubParsersAction) -> None:
@@ -81,7 +84,7 @@ def _train(args: argparse.Namespace, argv: list[str]) -> int:
             raise GpsSumoError(f"--resume continues the run's own config.yaml; drop "
                                f"{', '.join('--' + f for f in ignored)} (only --steps may raise "
                                "the budget)")
-        run_dir = resume_run(args.resume, args.steps)
+        run_dir = resume_run(args.resume, args.steps, tensorboard=args.tensorboard)
     else:
         file_config = load_config_file(args.config) if args.config else None
         overrides = parse_set(args.sets)
@@ -90,7 +93,7 @@ def _train(args: argparse.Namespace, argv: list[str]) -> int:
             if value is not None:
                 overrides[key] = value
         config = resolve_config(file_config, overrides, file_name=str(args.config or ""))
-        run_dir = start_run(config, args.out, ["gps-sumo", *argv])
+        run_dir = start_run(config, args.out, ["gps-sumo", *argv], tensorboard=args.tensorboard)
     if args.plot:
         from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
 

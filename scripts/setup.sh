@@ -26,7 +26,7 @@ if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
   echo "setup: installing Python packages (CPU torch 2.13.0 first, never an unpinned torch)" >&2
   .venv/bin/python -m pip install -q --upgrade pip 2>&1 | grep -v "^WARNING: Location" || true
   .venv/bin/python -m pip install -q "torch==2.13.0" 2>&1 | grep -v "^WARNING: Location" || true
-  .venv/bin/python -m pip install -q -e ".[dev,ray]" 2>&1 | grep -v "^WARNING: Location" || true
+  .venv/bin/python -m pip install -q -e ".[dev,ray,video]" 2>&1 | grep -v "^WARNING: Location" || true
   .venv/bin/python -c "import torch, libsumo, sumolib, gymnasium, stable_baselines3, sklearn" \
     || { echo "setup: the Python environment is incomplete (see pip's output above)" >&2; exit 1; }
   touch "$stamp"

@@ -1,6 +1,6 @@
 """The one training loop, driven by a learner that exists only in this file: a new learner is a
 class implementing the protocol plus one line in TRAINERS (here a monkeypatched one). Also: the
-CLI and the loop name no algorithm."""
+CLI and the loop name no algorithm; the loop's TensorBoard events match metrics.csv."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 import gps_sumo.cli
 import gps_sumo.experiment.evaluator
@@ -23,6 +24,7 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
 from gps_sumo.experiment.loop import BASE_COLUMNS, resume_run, start_run
 from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.tensorboard import TENSORBOARD_DIR, tensorboard_dir
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Progress, RoundResult
 from gps_sumo.sections import check_range
@@ -165,3 +167,63 @@ def test_cli_and_loop_name_no_algorithm(module: Any) -> None:
                  or n.startswith(algo.upper())]  # gps_x, x_sac, CEMLearner; not GpsSumoError
         assert not named, f"{module.__name__}: {named}"
 
+
+# ---- TensorBoard: every metrics.csv column at every row's env_steps, for any learner ----------
+
+
+def scalars(log_dir: Path) -> dict[str, tuple[list[int], list[float]]]:
+    """Every scalar tag of the events under ``log_dir``: ``(steps, values)``."""
+    acc = EventAccumulator(str(log_dir), size_guidance={"scalars": 0})
+    acc.Reload()
+    return {tag: ([e.step for e in acc.Scalars(tag)], [e.value for e in acc.Scalars(tag)])
+            for tag in acc.Tags()["scalars"]}
+
+
+def assert_events_match_metrics(run: Path, log_dir: Path) -> None:
+    metrics = read_metrics(run / "metrics.csv")
+    events = scalars(log_dir)
+    steps = metrics["env_steps"].astype(int).tolist()
+    assert set(events) == set(metrics) - {"env_steps"}
+    for column, (event_steps, values) in events.items():
+        finite = ~np.isnan(metrics[column])
+        assert event_steps == [s for s, ok in zip(steps, finite, strict=True) if ok], column
+        np.testing.assert_array_equal(np.float32(values), np.float32(metrics[column][finite]))
+
+
+def _train(*args: str) -> int:
+    return gps_sumo.cli.main(["train", "--algo", "random", "--scenario", "straight", "--steps",
+                              "250", "--set", "eval.episodes=1", *args])
+
+
+@pytest.mark.sumo
+def test_every_metrics_column_is_logged_in_the_run_folder(
+        random_learner: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert _train("--out", str(tmp_path / "runs")) == 0
+    run = Path(capsys.readouterr().out.strip().splitlines()[-1])
+    assert tensorboard_dir(run, None) == run / TENSORBOARD_DIR
+    assert_events_match_metrics(run, run / TENSORBOARD_DIR)
+    assert "best_cost" in scalars(run / TENSORBOARD_DIR)  # the learner's own column too
+
+
+@pytest.mark.sumo
+def test_tensorboard_dir_and_resume(random_learner: None, tmp_path: Path,
+                                    monkeypatch: pytest.MonkeyPatch,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    original = RandomSearchLearner.learn_round
+
+    def crash(self: RandomSearchLearner, round_index: int, *args: Any) -> RoundResult:
+        if round_index == 2:
+            raise KeyboardInterrupt
+        return original(self, round_index, *args)
+
+    monkeypatch.setattr(RandomSearchLearner, "learn_round", crash)
+    board = tmp_path / "board"
+    assert _train("--out", str(tmp_path / "runs"), "--tensorboard", str(board)) == 130
+    monkeypatch.setattr(RandomSearchLearner, "learn_round", original)
+    run = next((tmp_path / "runs").glob("*/random/*"))
+    log_dir = board / "straight" / "random" / run.name
+    assert tensorboard_dir(run, board) == log_dir and not (run / TENSORBOARD_DIR).exists()
+    assert len(scalars(log_dir)["cost_mean"][0]) == 3  # the initial row + 2 rounds, then the crash
+    resume_run(run, tensorboard=board)
+    assert_events_match_metrics(run, log_dir)
+    capsys.readouterr()

@@ -9,7 +9,8 @@ Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
    of the exported payload in a worker process
    (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`); those steps are not counted in
    ``env_steps`` and their time is ``eval_s``, not ``wall_s``,
-3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns``,
+3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns``, also
+   written as TensorBoard scalars (:mod:`gps_sumo.experiment.tensorboard`),
 4. an atomic ``checkpoint.pkl`` (learner state + loop counters),
 
 so ``gps-sumo train --resume RUN`` continues where the run stopped; rows after the checkpoint
@@ -40,6 +41,7 @@ from gps_sumo.experiment.run_folder import (
     load_pickle,
     write_run_files,
 )
+from gps_sumo.experiment.tensorboard import ScalarLog, tensorboard_dir
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Learner
 
@@ -53,8 +55,10 @@ def make_learner(env: DrivingEnv, config: RunConfig) -> Learner:
     return TRAINERS[config.algo](env, config)
 
 
-def start_run(config: RunConfig, out_root: Path, argv: list[str]) -> Path:
-    """Validate everything, then create the run folder and train. Returns the run folder."""
+def start_run(config: RunConfig, out_root: Path, argv: list[str],
+              tensorboard: Path | None = None) -> Path:
+    """Validate everything, then create the run folder and train. Returns the run folder.
+    TensorBoard events go into the run folder, or under ``tensorboard`` when given."""
     from gps_sumo.scenario.build import validate_scenario
 
     env = config.make_env()  # scenario/override errors surface before anything is written
@@ -68,10 +72,10 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str]) -> Path:
     run_dir = create_run_folder(out_root, config.scenario_label, config.algo, config.seed,
                                 config.obstacle)
     write_run_files(run_dir, config.to_dict(), argv)
-    return _loop(env, learner, config, run_dir, state=None)
+    return _loop(env, learner, config, run_dir, state=None, tensorboard=tensorboard)
 
 
-def resume_run(run_dir: Path, steps: int | None = None) -> Path:
+def resume_run(run_dir: Path, steps: int | None = None, tensorboard: Path | None = None) -> Path:
     """Continue an interrupted run from its last checkpoint; ``steps`` raises the budget
     (``config.yaml`` is updated, and ``command.txt`` gains the resume command)."""
     run_dir = Path(run_dir)
@@ -97,7 +101,7 @@ def resume_run(run_dir: Path, steps: int | None = None) -> Path:
     except BaseException:
         env.close()
         raise
-    return _loop(env, learner, config, run_dir, state=state)
+    return _loop(env, learner, config, run_dir, state=state, tensorboard=tensorboard)
 
 
 def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, eval_s: float,
@@ -111,12 +115,13 @@ def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, ev
 
 
 def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
-          state: dict[str, Any] | None) -> Path:
+          state: dict[str, Any] | None, tensorboard: Path | None) -> Path:
     budget = config.steps
     extra = tuple(learner.extra_columns)
     env_steps, round_index, wall = 0, 0, 0.0
     evaluator: PolicyEvaluator | None = None
     writer: MetricsWriter | None = None
+    scalars: ScalarLog | None = None
     bar: Any = None
     try:
         if state is not None:
@@ -126,6 +131,12 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             evaluator = PolicyEvaluator(config, type(learner))
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
         writer = MetricsWriter(run_dir / METRICS_FILE, list(BASE_COLUMNS + extra))
+        scalars = ScalarLog(tensorboard_dir(run_dir, tensorboard),
+                            purge_after=None if state is None else env_steps)
+
+        def write_row(row: dict[str, float]) -> None:
+            writer.write(row)
+            scalars.write(row)
 
         def export_and_evaluate() -> tuple[EvalSummary, float]:
             payload = {"config": config.to_dict(), "algo": config.algo, "env_steps": env_steps,
@@ -140,7 +151,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
 
         if state is None:
             summary, eval_s = export_and_evaluate()
-            writer.write(_row(0, summary, 0.0, 0, eval_s, learner.metrics_at_start(), extra))
+            write_row(_row(0, summary, 0.0, 0, eval_s, learner.metrics_at_start(), extra))
         else:
             writer.truncate_after(env_steps)
         bar = tqdm(total=budget, initial=min(env_steps, budget), unit="step", file=sys.stderr,
@@ -157,8 +168,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             env_steps += result.env_steps
             wall += time.perf_counter() - t0 - result.eval_seconds  # learning time only
             summary, eval_s = export_and_evaluate()
-            writer.write(_row(env_steps, summary, wall, round_index, eval_s, result.metrics,
-                              extra))
+            write_row(_row(env_steps, summary, wall, round_index, eval_s, result.metrics,
+                           extra))
             atomic_pickle(run_dir / CHECKPOINT_FILE, {"trainer": learner.state_dict(),
                                                       "env_steps": env_steps,
                                                       "round": round_index, "wall_s": wall})
@@ -171,6 +182,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             evaluator.close()
         if writer is not None:
             writer.close()
+        if scalars is not None:
+            scalars.close()
         learner.close()
         env.close()
     return run_dir
