@@ -39,6 +39,8 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("run", type=Path)
     p.add_argument("--episodes", type=int, default=5, help="episodes per condition (5)")
     p.add_argument("--seed", type=int, default=7_000_000, help="seed of the held-out starts")
+    p.add_argument("--video", type=Path, metavar="DIR",
+                   help="record every episode as an MP4 into DIR (the 'video' extra)")
 
     p = sub.add_parser("plot", help="learning curves of runs (PNG + CSV)")
     p.add_argument("paths", type=Path, nargs="+", metavar="RUN_OR_DIR")
@@ -124,7 +126,8 @@ def _oracle_reference(run_dir: Path) -> dict[str, dict[str, float]]:
 def _eval(args: argparse.Namespace) -> int:
     from gps_sumo.experiment.evaluate import evaluate_run
 
-    print(json.dumps(evaluate_run(args.run, args.episodes, args.seed), indent=2))
+    print(json.dumps(evaluate_run(args.run, args.episodes, args.seed,
+                                   video=args.video), indent=2))
     return 0
 
 

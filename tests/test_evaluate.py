@@ -1,4 +1,5 @@
-"""``gps-sumo eval`` / ``replay`` on a tiny real GPS run (Straight, 100 env steps)."""
+"""``gps-sumo eval`` (``--video`` too) / ``replay`` on a tiny real GPS run (Straight, 100 env
+steps)."""
 
 from __future__ import annotations
 
@@ -7,11 +8,14 @@ import sys
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+import numpy as np
 import pytest
 import yaml
 
+import gps_sumo.experiment.evaluate
 from gps_sumo.cli import main
-from gps_sumo.experiment.evaluate import evaluate_run
+from gps_sumo.envs.rollout import evaluation_starts
+from gps_sumo.experiment.evaluate import evaluate_run, load_run_policy, policy_act_for
 from gps_sumo.experiment.replay import vtypes_path
 
 pytestmark = pytest.mark.sumo
@@ -46,6 +50,61 @@ def test_eval_cli_prints_json(gps_run: Path, capsys: pytest.CaptureFixture[str])
     assert main(["eval", str(gps_run), "--episodes", "1", "--seed", "5"]) == 0
     out = capsys.readouterr().out
     assert yaml.safe_load(out)["eval_seed"] == 5  # JSON is YAML
+
+
+def direct_frames(run: Path, seed: int, k: int) -> list[np.ndarray]:
+    """The frames of evaluation episode ``k`` drawn directly: reset, then after every step."""
+    config, payload = load_run_policy(run)
+    env = config.make_env(render_mode="rgb_array")
+    try:
+        condition, reset_seed = evaluation_starts(env.num_conditions, 2, seed)[k]
+        act = policy_act_for(config, payload, env)(condition)
+        _, info = env.reset(seed=reset_seed, options={"condition": condition})
+        frames, t, done = [env.render()], 0, False
+        while not done:
+            u = np.clip(np.asarray(act(t, info["obs_raw"]), dtype=float), -1.0, 1.0)
+            _, _, terminated, truncated, info = env.step(u)
+            frames.append(env.render())
+            t += 1
+            done = terminated or truncated
+    finally:
+        env.close()
+    return frames
+
+
+def test_eval_video_records_every_episode_and_changes_no_number(
+        gps_run: Path, tmp_path: Path) -> None:
+    pytest.importorskip("moviepy", reason="the 'video' extra (moviepy) is not installed")
+    iio = pytest.importorskip("imageio.v3", reason="the 'video' extra (imageio) is not installed")
+    plain = evaluate_run(gps_run, 2, 7_000_000)
+    recorded = evaluate_run(gps_run, 2, 7_000_000, video=tmp_path / "videos")
+    videos = recorded.pop("videos")
+    assert recorded == plain
+    assert videos == [str(tmp_path / "videos" / f"gps-straight-episode-{k}.mp4") for k in (0, 1)]
+    for k, path in enumerate(videos):
+        decoded = iio.imread(path)
+        want = direct_frames(gps_run, 7_000_000, k)
+        # moviepy's MP4 may drop the last frame; H.264 is lossy: compare with a tolerance
+        assert len(want) - 1 <= len(decoded) <= len(want)
+        assert decoded.shape[1:] == want[0].shape
+        for j in (0, len(decoded) // 2, len(decoded) - 1):
+            err = np.abs(decoded[j].astype(float) - want[j].astype(float)).mean()
+            other = np.abs(decoded[j].astype(float) - want[-1 - j].astype(float)).mean()
+            assert err < 1.5 and (j == len(want) - 1 - j or err < other), (path, j, err, other)
+
+
+def test_eval_video_without_moviepy_is_a_one_line_error(
+        gps_run: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setitem(sys.modules, "moviepy", None)  # import moviepy -> ImportError
+    _one_line_error(capsys, ["eval", str(gps_run), "--episodes", "1", "--video",
+                             str(tmp_path / "v")], "pip install 'gps-sumo[video]'")
+    assert not (tmp_path / "v").exists()
+    (tmp_path / "file").write_text("x")
+    monkeypatch.delitem(sys.modules, "moviepy")
+    _one_line_error(capsys, ["eval", str(gps_run), "--video", str(tmp_path / "file")],
+                    "not a folder")
+    assert gps_sumo.experiment.evaluate.POLICY_FILE == "policy.pkl"
 
 
 def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str], match: str) -> None:

@@ -10,6 +10,11 @@ says whether the starts were ``held_out``. Same run + episodes + seed -> the sam
 ``success_rate`` is the fraction of episodes without a collision and without leaving the road.
 The scenario horizons (``sim.horizon``) end BEFORE the end of the route by design, so a success
 means "reached the horizon (or the route end) without incident", not "arrived".
+
+``video`` (``gps-sumo eval RUN --video DIR``) records every evaluation episode as
+``DIR/<algo>-<scenario>-episode-<k>.mp4`` through ``gymnasium.wrappers.RecordVideo`` on the
+``rgb_array`` frames (the ``video`` extra: moviepy + imageio-ffmpeg); drawing frames changes no
+trajectory, so the numbers are those of a run without it.
 """
 
 from __future__ import annotations
@@ -48,25 +53,31 @@ def policy_act_for(config: RunConfig, payload: Mapping[str, Any], env: Any
     return TRAINERS[config.algo].act_for_payload(payload, env)
 
 
-def evaluate_run(run_dir: Path, episodes: int, seed: int) -> dict[str, Any]:
+def evaluate_run(run_dir: Path, episodes: int, seed: int,
+                 video: Path | None = None) -> dict[str, Any]:
     """Evaluate a run's saved policy on ``episodes`` held-out starts per condition.
 
     Returns ``{run, algo, scenario, obstacle, env_steps, eval_seed, held_out,
     episodes_per_condition, episodes, cost_mean, cost_std, success_rate, collision_rate,
     offroad_rate, per_condition_cost}`` (``episodes`` in total; ``env_steps`` of the saved
-    policy when the file records it, else null).
+    policy when the file records it, else null), plus ``videos`` (the MP4 paths) with ``video``.
     """
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise GpsSumoError(f"--episodes: must be a positive integer, got {episodes!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
     config, payload = load_run_policy(run_dir)
-    env = config.make_env()
+    env = config.make_env(render_mode=None if video is None else "rgb_array")
+    recorder = None
     try:
         act_for = policy_act_for(config, payload, env)
         starts = evaluation_starts(env.num_conditions, episodes, seed)
-        summary, _ = evaluate(env, act_for, starts)
+        if video is not None:
+            recorder = _recorder(env, Path(video), f"{config.algo}-{config.scenario_label}")
+        summary, _ = evaluate(env if recorder is None else recorder, act_for, starts)
     finally:
+        if recorder is not None:
+            recorder.close()  # writes the last video
         env.close()
     env_steps = payload.get("env_steps")
     return {
@@ -79,4 +90,23 @@ def evaluate_run(run_dir: Path, episodes: int, seed: int) -> dict[str, Any]:
         "held_out": seed != config.eval.seed,
         "episodes_per_condition": episodes,
         **summary.as_dict(),
+        **({} if recorder is None else {"videos": [
+            str(Path(video) / f"{recorder.name_prefix}-episode-{k}.mp4")
+            for k in range(summary.episodes)]}),
     }
+
+
+def _recorder(env: Any, folder: Path, prefix: str) -> Any:
+    """``RecordVideo`` of every episode of ``env`` into ``folder``; a one-line error without
+    moviepy (the ``video`` extra) or when ``folder`` is a file."""
+    import gymnasium as gym
+
+    if folder.exists() and not folder.is_dir():
+        raise GpsSumoError(f"--video {folder}: exists and is not a folder")
+    try:
+        import moviepy  # noqa: F401  (RecordVideo's writer)
+    except ImportError as exc:
+        raise GpsSumoError(f"--video: needs moviepy ({exc}); install the extra: "
+                           "pip install 'gps-sumo[video]'") from exc
+    return gym.wrappers.RecordVideo(env, str(folder), episode_trigger=lambda _: True,
+                                    name_prefix=prefix, disable_logger=True)
