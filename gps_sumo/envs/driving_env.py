@@ -11,6 +11,9 @@
   terminating step. ``reward = -cost``.
 * ``terminated`` on collision, leaving the road or reaching the end of the route; ``truncated``
   after the scenario's horizon ``sim.horizon`` steps.
+* ``info["is_success"]`` on the last step of an episode: no collision and still on the road
+  (stable-baselines3 logs success rates from it). ``render_mode="rgb_array"``: ``render()``
+  returns a top-down frame (:mod:`gps_sumo.sim.render`); ``"human"``: sumo-gui.
 * Conditions: each scenario has ``ego.conditions`` start conditions (GPS trains one controller
   each); ``reset(options={"condition": i})`` picks one, otherwise one is drawn at random.
   ``Mixed`` concatenates the conditions of straight, junction and roundabout.
