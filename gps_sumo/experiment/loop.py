@@ -9,7 +9,8 @@ Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
    of the exported payload in a worker process
    (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`); those steps are not counted in
    ``env_steps`` and their time is ``eval_s``, not ``wall_s``,
-3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns``,
+3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns``, also
+   written as TensorBoard scalars (:mod:`gps_sumo.experiment.tensorboard`),
 4. an atomic ``checkpoint.pkl`` (learner state + loop counters),
 
 so ``gps-sumo train --resume RUN`` continues where the run stopped; rows after the checkpoint
@@ -47,6 +48,7 @@ from gps_sumo.experiment.run_folder import (
     write_run_files,
 )
 from gps_sumo.experiment.snapshot import snapshot_scenarios
+from gps_sumo.experiment.tensorboard import ScalarLog, tensorboard_dir
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Learner
 
@@ -61,9 +63,10 @@ def make_learner(env: DrivingEnv, config: RunConfig) -> Learner:
 
 
 def start_run(config: RunConfig, out_root: Path, argv: list[str],
-              run_dir: Path | None = None) -> Path:
+              run_dir: Path | None = None, tensorboard: Path | None = None) -> Path:
     """Validate everything, then create the run folder (a new timestamped one under
-    ``out_root``, or exactly ``run_dir``, which must not exist yet) and train. Returns it."""
+    ``out_root``, or exactly ``run_dir``, which must not exist yet) and train. Returns it.
+    TensorBoard events go into the run folder, or under ``tensorboard`` when given."""
     from gps_sumo.scenario.build import validate_scenario
 
     env = config.make_env()  # scenario/override errors surface before anything is written
@@ -91,7 +94,7 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str],
         lock.release()
         env.close()
         raise
-    return _loop(env, learner, config, run_dir, None, lock)
+    return _loop(env, learner, config, run_dir, None, lock, tensorboard)
 
 
 def _columns(config: RunConfig) -> list[str]:
@@ -135,7 +138,7 @@ def _resume_state(run_dir: Path, config: RunConfig) -> dict[str, Any] | None:
     return state
 
 
-def resume_run(run_dir: Path, steps: int | None = None) -> Path:
+def resume_run(run_dir: Path, steps: int | None = None, tensorboard: Path | None = None) -> Path:
     """Continue an interrupted run from its last checkpoint; ``steps`` raises the budget
     (``config.yaml`` is updated, and ``command.txt`` gains the resume command)."""
     run_dir = Path(run_dir)
@@ -162,7 +165,7 @@ def resume_run(run_dir: Path, steps: int | None = None) -> Path:
         env.close()
         lock.release()
         raise
-    return _loop(env, learner, config, run_dir, state, lock)
+    return _loop(env, learner, config, run_dir, state, lock, tensorboard)
 
 
 def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, eval_s: float,
@@ -176,7 +179,7 @@ def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, ev
 
 
 def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
-          state: dict[str, Any] | None, lock: RunLock) -> Path:
+          state: dict[str, Any] | None, lock: RunLock, tensorboard: Path | None) -> Path:
     budget = config.steps
     extra = tuple(learner.extra_columns)
     env_steps, round_index, wall, last_start = 0, 0, 0.0, 0
@@ -185,6 +188,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
     writer: MetricsWriter | None = None
     progress: Progress | None = None
     final = None
+    scalars: ScalarLog | None = None
     try:
         if state is not None:
             learner.load_state_dict(state["trainer"])
@@ -194,6 +198,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             evaluator = PolicyEvaluator(config, type(learner))
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
         writer = MetricsWriter(run_dir / METRICS_FILE, list(BASE_COLUMNS + extra))
+        scalars = ScalarLog(tensorboard_dir(run_dir, tensorboard),
+                            purge_after=None if state is None else env_steps)
 
         def export_and_evaluate() -> tuple[EvalSummary, float]:
             payload = {"config": config.to_dict(), "algo": config.algo, "env_steps": env_steps,
@@ -208,6 +214,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
 
         def record(row: dict[str, float]) -> None:
             writer.write(row)
+            scalars.write(row)
             if rows is not None:
                 rows.append(row)
 
@@ -241,6 +248,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             evaluator.close()
         if writer is not None:
             writer.close()
+        if scalars is not None:
+            scalars.close()
         learner.close()
         env.close()
         lock.release()
