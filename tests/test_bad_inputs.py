@@ -175,7 +175,7 @@ def test_build_nets_builds_and_reports_a_single_scenario_folder(
     ({"config": {"sim.nope": 1}}, ConfigError, "unknown override key 'sim.nope'"),
     ({"scenario": "/nonexistent"}, GpsSumoError, "/nonexistent: no such file"),
     ({"scenario": "nowhere"}, GpsSumoError, "nowhere: no such scenario"),
-    ({"render_mode": "rgb_array"}, ConfigError, "render_mode: unknown value"),
+    ({"render_mode": "ansi"}, ConfigError, "render_mode: unknown value"),
 ])
 def test_bad_env_arguments_are_one_line_errors(kwargs: dict, error: type, needle: str) -> None:
     with pytest.raises(error) as info:
