@@ -132,3 +132,46 @@ def test_resume_without_a_checkpoint_changes_nothing(
     assert CHECKPOINT_FILE in err and "records 1 round(s)" in err
     assert (run / "config.yaml").read_text() == before
     assert (run / "metrics.csv").read_text() == metrics_before
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+def test_a_sigkilled_sac_run_resumes_from_its_last_round(tmp_path: Path) -> None:
+    import os
+    import signal
+    import time
+
+    args = [sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "sac", "--steps", "900",
+            "--out", str(tmp_path), *FAST[:2], "--set", "sac.eval_every=300", *FAST[4:]]
+    proc = subprocess.Popen(args, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 240
+    runs: list[Path] = []
+    while time.monotonic() < deadline:
+        runs = list(tmp_path.glob("straight/sac/*/checkpoint.pkl"))
+        if runs:
+            break
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)  # the trainer and its evaluation worker
+    proc.wait()
+    assert runs, "no checkpoint within 240 s"
+    run = runs[0].parent
+    before = read_metrics(run / "metrics.csv")
+    kept = _checkpoint_steps(run)
+    assert kept < 900
+    _cli("train", "--resume", str(run))
+    after = read_metrics(run / "metrics.csv")
+    assert after["env_steps"].tolist() == [0, 300, 600, 900]
+    n = int(np.sum(before["env_steps"] <= kept))
+    np.testing.assert_array_equal(after["cost_mean"][:n], before["cost_mean"][:n])
+
+
+@pytest.mark.sumo
+def test_a_slow_round_ends_early_to_checkpoint(tmp_path: Path) -> None:
+    out = _cli("train", "--algo", "sac", "--steps", "600", "--out", str(tmp_path), *FAST[:2],
+               "--set", "sac.eval_every=600", *FAST[4:], "--set", "sac.round_seconds=0.001")
+    run = Path(out.stdout.strip().splitlines()[-1])
+    # the first round stops after its first learn() chunk of ROUND_CHUNK steps
+    from gps_sumo.learners.sac import ROUND_CHUNK
+
+    assert read_metrics(run / "metrics.csv")["env_steps"].tolist() == [0, ROUND_CHUNK, 600]

@@ -9,7 +9,9 @@
   observation, clipped to the observation space.
 * A round is ``sac.eval_every`` env steps: ``model.learn(n, reset_num_timesteps=False)``, which
   continues the running episode, so a run learns exactly as one long ``learn`` call would; the
-  loop evaluates the deterministic actor (``tanh`` of the mean) in its worker process.
+  loop evaluates the deterministic actor (``tanh`` of the mean) in its worker process and
+  checkpoints. A round that runs longer than ``sac.round_seconds`` (60 s) ends early, so even a
+  slow machine checkpoints at least that often.
 * The state (for the loop's checkpoint) is the model as ``model.save`` writes it plus the SB3
   replay buffer. SB3 does not save the env's state, so a resumed run starts a fresh episode (the
   interrupted one counts as truncated, which SAC's bootstrapped targets handle) and reseeds
@@ -55,6 +57,10 @@ class SACSettings:
     train_freq: int = 1
     eval_every: int = 2000  # env steps per round (an evaluation and a checkpoint after each)
     torch_threads: int = 1  # intra-op threads of the training process (0: torch's default)
+    # a round that has run this long ends early (at a multiple of ROUND_CHUNK steps), so a slow
+    # machine still checkpoints at least this often; the next round goes on to the next
+    # multiple of eval_every
+    round_seconds: float = 60.0
 
     def __post_init__(self) -> None:
         check_in("sac.learning_rate", self.learning_rate, 0.0, 1.0, lo_open=True)
@@ -63,10 +69,14 @@ class SACSettings:
                             ("eval_every", 1, 100_000_000), ("torch_threads", 0, 256)):
             check_in(f"sac.{key}", getattr(self, key), lo, hi)
         check_in("sac.gamma", self.gamma, 0.0, 1.0, lo_open=True)
+        check_in("sac.round_seconds", self.round_seconds, 0.0, 86_400.0, lo_open=True)
         check_range(1 <= len(self.hidden) <= 10, "sac.hidden", "must list 1 to 10 layer sizes",
                     list(self.hidden))
         for i, width in enumerate(self.hidden):
             check_in(f"sac.hidden[{i}]", width, 1, 4096)
+
+
+ROUND_CHUNK = 500  # env steps per model.learn call inside a round
 
 
 # ---------------------------------------------------------------------------- the actor
@@ -151,7 +161,9 @@ class SACLearner:
         return {"episodes": self.model._episode_num, "gradient_steps": self.model._n_updates}
 
     def learn_round(self, round_index: int, max_steps: int, progress: Progress) -> RoundResult:
-        """Learn up to the next multiple of ``sac.eval_every`` env steps (or ``max_steps``)."""
+        """Learn up to the next multiple of ``sac.eval_every`` env steps (or ``max_steps``), in
+        ``learn`` calls of :data:`ROUND_CHUNK` steps (the same as one call: SB3 continues the
+        running episode), ending early after ``sac.round_seconds``."""
         from stable_baselines3.common.callbacks import BaseCallback
 
         model = self.model
@@ -168,8 +180,13 @@ class SACLearner:
                 return True
 
         t0 = time.perf_counter()
-        model.learn(total_timesteps=n, callback=Hooks(), reset_num_timesteps=False,
-                    log_interval=None)
+        hooks = Hooks()
+        while model.num_timesteps - start < n:
+            chunk = min(ROUND_CHUNK, n - (model.num_timesteps - start))
+            model.learn(total_timesteps=chunk, callback=hooks, reset_num_timesteps=False,
+                        log_interval=None)
+            if time.perf_counter() - t0 > self.settings.round_seconds:
+                break
         wall = time.perf_counter() - t0
         steps = model.num_timesteps - start
         logged = model.logger.name_to_value
