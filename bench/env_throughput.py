@@ -9,11 +9,15 @@
 (b) ``DrivingEnv.step`` (unwrapped, no gymnasium wrappers) driven by a lane-keeping PD
     controller, with and without the obstacle; ``sim.horizon`` is raised so an episode runs to
     the end of the route (or a collision), and episodes repeat until enough steps are timed.
+    Resets and warm-ups are not timed here.
+(c) ``env_resets``: the same controller in ``RESET_EPISODE``-step episodes (``sim.horizon``),
+    timing ``reset`` + the steps: what training and evaluation see. Its rate is compared with
+    the raw rate (stepping with traffic, no reload); ``reset_ms`` is the median ``reset``.
 
-Resets and warm-ups are never timed. Raw, env and env-with-obstacle episodes are interleaved
-(raw episodes reload the env's live libsumo) so they share whatever load the machine has; the
-ratio is the median over repeats of the ratio within one interleaved run, the rates the best
-over repeats. Writes ``docs/bench/env_throughput.json``.
+Raw, env, env-with-obstacle and env-with-resets episodes are interleaved (raw episodes reload
+the env's live libsumo) so they share whatever load the machine has; the ratio is the median
+over repeats of the ratio within one interleaved run, the rates the best over repeats. Writes
+``docs/bench/env_throughput.json``.
 
     .venv/bin/python bench/env_throughput.py [--steps 3000] [--repeats 3] [--profile]
 """
@@ -42,6 +46,8 @@ from gps_sumo.sim.sumo import MOVE_MATCH_RADIUS, sumo_args
 
 SCENARIOS = ("straight", "junction", "roundabout")
 SEED = 12345
+RESET_EPISODE = 50  # steps per episode of the with-resets measurement
+RESET_EPISODES_PER_TURN = 10  # timed 50-step episodes per interleaved turn
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "bench" / "env_throughput.json"
 
 
@@ -143,19 +149,49 @@ def env_episode(env: DrivingEnv, seed: int, max_steps: int) -> tuple[int, float,
     return n, elapsed, end
 
 
+def reset_episodes(env: DrivingEnv, seed: int, episodes: int) -> tuple[int, float, list[float]]:
+    """(steps, seconds, reset seconds each) of ``episodes`` consecutive short episodes, each
+    timed from its ``reset`` to its last step; one untimed reset first starts SUMO."""
+    v_ref = env.specs[0].ego.v_ref
+    env.reset(seed=seed)
+    steps, total, resets = 0, 0.0, []
+    clock = time.perf_counter
+    for k in range(episodes):
+        t0 = clock()
+        obs, _ = env.reset(seed=seed + 1 + k)
+        t1 = clock()
+        done = False
+        while not done:
+            obs, _, terminated, truncated, _ = env.step(_controller(obs, v_ref, False))
+            steps += 1
+            done = terminated or truncated
+        total += clock() - t0
+        resets.append(t1 - t0)
+    return steps, total, resets
+
+
 def measure(scenario: str, n_steps: int) -> dict[str, object]:
-    """Interleave raw, env and env-with-obstacle episodes (so that they share the machine's
-    load) until each has ``n_steps`` timed steps."""
+    """Interleave raw, env, env-with-obstacle and env-with-resets episodes (so that they share
+    the machine's load) until each has ``n_steps`` timed steps."""
     raws = {"raw": RawLibsumo(scenario),
             "raw_radius": RawLibsumo(scenario, match_radius=MOVE_MATCH_RADIUS)}
     envs = {key: DrivingEnv(scenario, obstacle=obstacle, config={"sim.horizon": 100_000})
             for key, obstacle in (("env", False), ("env_obstacle", True))}
-    steps = dict.fromkeys((*raws, *envs), 0)
+    short = DrivingEnv(scenario, config={"sim.horizon": RESET_EPISODE})
+    steps = dict.fromkeys((*raws, *envs, "env_resets"), 0)
     seconds = dict.fromkeys(steps, 0.0)
     ends: dict[str, dict[str, int]] = {key: {} for key in envs}
+    reset_s: list[float] = []
     episode = 0
     try:
         while min(steps.values()) < n_steps:
+            if steps["env_resets"] < n_steps:
+                n, dt, resets = reset_episodes(short, SEED + 1000 * episode,
+                                               RESET_EPISODES_PER_TURN)
+                steps["env_resets"] += n
+                seconds["env_resets"] += dt
+                reset_s += resets
+                short.close()
             for key, env in envs.items():
                 if steps[key] < n_steps:
                     n, dt, end = env_episode(env, SEED + episode, n_steps - steps[key])
@@ -170,10 +206,10 @@ def measure(scenario: str, n_steps: int) -> dict[str, object]:
                 env.close()
             episode += 1
     finally:
-        for env in envs.values():
+        for env in (*envs.values(), short):
             env.close()
     rates = {key: steps[key] / seconds[key] for key in steps}
-    return {"rates": rates, "ends": ends}
+    return {"rates": rates, "ends": ends, "reset_ms": 1e3 * float(np.median(reset_s))}
 
 
 # ---------------------------------------------------------------------------------------- main
@@ -188,6 +224,8 @@ def machine_info() -> dict[str, object]:
         "sumo": sumo_version(),
         "libsumo": importlib.metadata.version("libsumo"),
         "numpy": np.__version__,
+        "load_average_1_5_15_min": [round(x, 2) for x in os.getloadavg()],
+        "shared": "2 cores shared with other engineers' tests: compare the ratios",
     }
 
 
@@ -221,12 +259,14 @@ def main(argv: list[str] | None = None) -> int:
 
     rows = []
     for scenario in args.scenarios:
-        best = dict.fromkeys(("raw", "raw_radius", "env", "env_obstacle"), 0.0)
+        best = dict.fromkeys(("raw", "raw_radius", "env", "env_obstacle", "env_resets"), 0.0)
         ratios: dict[str, list[float]] = {
-            f"{env_key}_over_{raw_key}": [] for env_key in ("env", "env_obstacle")
+            f"{env_key}_over_{raw_key}": [] for env_key in ("env", "env_obstacle", "env_resets")
             for raw_key in ("raw", "raw_radius")}
+        reset_ms: list[float] = []
         for _ in range(args.repeats):
             m = measure(scenario, args.steps)
+            reset_ms.append(m["reset_ms"])
             rates = m["rates"]
             for key in best:
                 best[key] = max(best[key], rates[key])
@@ -240,6 +280,9 @@ def main(argv: list[str] | None = None) -> int:
         # median over repeats of the ratio within one interleaved run
         for key, values in ratios.items():
             row[f"ratio_{key}"] = round(float(np.median(values)), 3)
+            row[f"ratio_{key}_spread"] = [round(min(values), 3), round(max(values), 3)]
+        row["reset_ms_median"] = round(float(np.median(reset_ms)), 3)
+        row["reset_ms_spread"] = [round(min(reset_ms), 3), round(max(reset_ms), 3)]
         row["episode_ends"] = m["ends"]
         rows.append(row)
         print(f"{scenario:<11} raw {row['raw_steps_per_s']:>7.0f}/s "
@@ -248,18 +291,24 @@ def main(argv: list[str] | None = None) -> int:
               f"({row['ratio_env_over_raw_radius']:.2f}x) | env+obstacle "
               f"{row['env_obstacle_steps_per_s']:>7.0f}/s = "
               f"{row['ratio_env_obstacle_over_raw']:.2f}x "
-              f"({row['ratio_env_obstacle_over_raw_radius']:.2f}x)", flush=True)
+              f"({row['ratio_env_obstacle_over_raw_radius']:.2f}x) | with resets "
+              f"{row['env_resets_steps_per_s']:>6.0f}/s = {row['ratio_env_resets_over_raw']:.2f}x"
+              f" raw, reset {row['reset_ms_median']:.2f} ms", flush=True)
     result = {
         "benchmark": "env_throughput",
-        "target": "env >= 0.5x raw libsumo",
+        "target": "env >= 0.6x raw libsumo; with resets >= 0.5x; reset <= 1 ms (issue 14)",
         "definitions": {
             "raw": "libsumo moveToXY(keepRoute=2, default matchThreshold 100 m) + setSpeed + "
                    "simulationStep per step, ego along its lane",
             "raw_radius": f"the same with matchThreshold={MOVE_MATCH_RADIUS:g} m, as the env",
             "env": "DrivingEnv.step (unwrapped), lane-keeping PD controller, no obstacle",
             "env_obstacle": "the same with the obstacle variant",
-            "ratio_*": "median over repeats of env rate / raw rate within one interleaved run",
-            "*_steps_per_s": "best over repeats; resets and warm-ups are never timed",
+            "env_resets": f"{RESET_EPISODE}-step episodes (no obstacle), reset + steps timed",
+            "reset_ms_median": "median over repeats of the median reset() within one run",
+            "ratio_*": "median over repeats of env rate / raw rate within one interleaved run "
+                       "(*_spread: min and max over repeats)",
+            "*_steps_per_s": "best over repeats; resets and warm-ups are timed only in "
+                             "env_resets",
         },
         "command": " ".join([Path(sys.executable).name, *sys.argv]),
         "steps_per_measurement": args.steps,

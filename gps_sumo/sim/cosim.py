@@ -187,8 +187,7 @@ class Cosimulation:
         spec = self.spec
         self.sim.start(self.geometry.net_file, [spec.routes_file], spec.sim.step_length,
                        sumo_seed, self.extra_sumo_args)
-        for _ in range(round(spec.sim.warmup / spec.sim.step_length)):
-            self.sim.step()
+        self.sim.steps(round(spec.sim.warmup / spec.sim.step_length))
         self._state = self.initial_state(start)
         clear_points = [centre_point(self._state, self.vehicle)]
         if self.obstacle:

@@ -116,6 +116,9 @@ class SumoSimulation:
         self._dims: dict[str, tuple[float, float]] = {}
         self._vehicle_api = self._api.vehicle
         self._traci_exception = self._api.TraCIException
+        # libsumo's own step, without traci's step-listener bookkeeping (none are registered)
+        self._step = (self._api.simulation.step if backend == "libsumo"
+                      else self._api.simulationStep)
 
     # ---- life cycle -------------------------------------------------------------------------
     @property
@@ -177,7 +180,13 @@ class SumoSimulation:
     # ---- time -------------------------------------------------------------------------------
     def step(self) -> None:
         """Advance one simulation step."""
-        self._api.simulationStep()
+        self._step()
+
+    def steps(self, n: int) -> None:
+        """Advance ``n`` simulation steps (the warm-up)."""
+        step = self._step
+        for _ in range(n):
+            step()
 
     @property
     def time(self) -> float:
