@@ -67,6 +67,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     _add_train(sub)
     _add_others(sub)
+    for p in sub.choices.values():
+        p.add_argument("--threads", type=int, default=None, metavar="N",
+                       help="BLAS/torch threads per process (default: $GPS_SUMO_THREADS, else 1;"
+                       " results do not depend on it)")
     return parser
 
 
@@ -172,6 +176,9 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
     try:
+        from gps_sumo.threads import limit_threads
+
+        limit_threads(args.threads)
         if args.command == "train":
             return _train(args, argv)
         handlers = {"eval": _eval, "plot": _plot, "oracle": _oracle,
