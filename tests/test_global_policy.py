@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
@@ -46,3 +48,30 @@ def test_state_round_trip_is_exact() -> None:
     clone = GlobalPolicy.from_state(policy.state_dict())
     for x in X[:10]:
         np.testing.assert_array_equal(policy.act(x), clone.act(x))
+
+
+def test_adam_matches_torch_adam_bit_for_bit() -> None:
+    import torch
+    from torch import nn
+
+    from gps_sumo.nn.adam import Adam
+
+    def train(make_opt: Any) -> list[torch.Tensor]:
+        torch.manual_seed(3)
+        net = nn.Sequential(nn.Linear(3, 16), nn.Tanh(), nn.Linear(16, 2)).double()
+        opt = make_opt(net.parameters())
+        gen = torch.Generator().manual_seed(4)
+        x = torch.randn(64, 3, generator=gen, dtype=torch.float64)
+        y = torch.randn(64, 2, generator=gen, dtype=torch.float64)
+        for _ in range(300):
+            loss = ((net(x) - y) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+        return [p.detach().clone() for p in net.parameters()]
+
+    ours = train(lambda ps: Adam(ps, lr=1e-2, weight_decay=1e-3))
+    theirs = train(lambda ps: torch.optim.Adam(ps, lr=1e-2, weight_decay=1e-3))
+    for a, b in zip(ours, theirs, strict=True):
+        assert torch.equal(a, b)
+    assert not torch.equal(ours[0], train(lambda ps: Adam(ps, lr=1e-2))[0])  # decay matters

@@ -19,6 +19,7 @@ import torch
 from torch import nn
 
 from gps_sumo.errors import ConfigError
+from gps_sumo.nn.adam import Adam
 
 
 @dataclass(frozen=True)
@@ -69,8 +70,8 @@ class GlobalPolicy:
         P = np.asarray(precision, dtype=float)
         P = P / max(float(np.mean(np.trace(P, axis1=1, axis2=2))) / self.du, 1e-12)
         ps = torch.from_numpy(P)
-        opt = torch.optim.Adam(self.net.parameters(), lr=self.config.learning_rate,
-                               weight_decay=self.config.weight_decay)
+        opt = Adam(self.net.parameters(), lr=self.config.learning_rate,
+                   weight_decay=self.config.weight_decay)
         n = len(xs)
         threads = torch.get_num_threads()
         torch.set_num_threads(1)  # a tiny MLP: threads only add overhead (restored below)
@@ -83,7 +84,7 @@ class GlobalPolicy:
             return float(torch.einsum("ni,nij,nj->n", r, ps, r).mean())
 
     def _train(self, xs: torch.Tensor, us: torch.Tensor, ps: torch.Tensor,
-               opt: torch.optim.Optimizer, n: int) -> None:
+               opt: Adam, n: int) -> None:
         for _ in range(self.config.epochs):
             order = torch.randperm(n, generator=self._generator)
             for start in range(0, n, self.config.batch_size):
