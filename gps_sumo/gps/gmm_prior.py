@@ -5,12 +5,14 @@ from __future__ import annotations
 import warnings
 from collections import deque
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from sklearn.exceptions import ConvergenceWarning
-from sklearn.mixture import GaussianMixture
 
 from gps_sumo.errors import ConfigError
+
+if TYPE_CHECKING:  # scikit-learn (~1 s to import) loads on the first fit, not with the package
+    from sklearn.mixture import GaussianMixture
 
 
 @dataclass(frozen=True)
@@ -87,6 +89,8 @@ class GMMPrior:
         K = int(max(2, min(cfg.max_clusters, len(points) // cfg.min_samples_per_cluster)))
         K = min(K, points.shape[0])
         if self._gmm is None or self._gmm.n_components != K:
+            from sklearn.mixture import GaussianMixture
+
             self._gmm = GaussianMixture(
                 n_components=K,
                 covariance_type="full",
@@ -96,6 +100,8 @@ class GMMPrior:
                 random_state=cfg.seed,
             )
         with warnings.catch_warnings():
+            from sklearn.exceptions import ConvergenceWarning
+
             warnings.simplefilter("ignore", ConvergenceWarning)
             self._gmm.fit(points)
 
