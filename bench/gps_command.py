@@ -1,0 +1,158 @@
+"""Wall time of the whole ``gps-sumo train`` command, where it goes, and the slowdown when two
+runs share the machine.
+
+Runs ``python -m gps_sumo.cli train --algo gps --scenario junction --steps 1000`` (``--args``
+changes it) as subprocesses:
+
+* ``alone``: one at a time, ``--repeats`` times;
+* ``pair``: two identical runs started together, ``--repeats`` times (each pair's slowest run);
+* the same two with ``GPS_SUMO_THREADS=2`` (``pair_threads2``: numpy's and torch's default of a
+  thread per core, what runs used before ``gps_sumo/threads.py``), unless ``--no-unpinned``.
+
+For each run: the command's wall time; from its ``metrics.csv`` the learning time (``wall_s``),
+per iteration ``sample_s`` / ``fit_s`` / ``opt_s`` / ``global_s`` and the evaluations
+(``eval_s``); ``other_s`` = command - learning - evaluations (start-up, imports, the global
+policy's evaluation, checkpoints). ``import_s`` is a separate ``python -c`` importing what the
+command imports. The slowdown is pair / alone, medians, measured in this one run; the machine is
+shared with other engineers, so the spread (min, max) is kept. Writes
+``docs/bench/gps_command.json``.
+
+    .venv/bin/python bench/gps_command.py [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shlex
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gps_sumo.experiment.metrics import read_metrics
+
+REPO = Path(__file__).resolve().parents[1]
+RESULTS = REPO / "docs" / "bench" / "gps_command.json"
+DEFAULT_ARGS = "--algo gps --scenario junction --steps 1000"
+IMPORTS = ("import gps_sumo.cli, gps_sumo.experiment.loop, gps_sumo.learners.gps, "
+           "gps_sumo.nn.global_policy, sklearn.mixture, libsumo")
+SPLIT = ("sample_s", "fit_s", "opt_s", "global_s")
+
+
+def _env(threads: int | None) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(REPO) + os.pathsep + env.get("PYTHONPATH", "")
+    for var in ("GPS_SUMO_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        env.pop(var, None)
+    if threads is not None:
+        env["GPS_SUMO_THREADS"] = str(threads)
+    return env
+
+
+def run_together(n: int, args: str, out: Path, threads: int | None) -> list[dict[str, Any]]:
+    """Start ``n`` identical training commands at once; per run its wall time and breakdown."""
+    argv = [sys.executable, "-m", "gps_sumo.cli", "train", *shlex.split(args)]
+    procs = []
+    for k in range(n):
+        t0 = time.perf_counter()
+        proc = subprocess.Popen([*argv, "--out", str(out / str(k))], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, cwd=REPO, env=_env(threads))
+        procs.append((proc, t0))
+    rows = []
+    for proc, t0 in procs:
+        stdout, stderr = proc.communicate()
+        wall = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise SystemExit(f"training failed ({proc.returncode}): {stderr[-2000:]}")
+        m = read_metrics(Path(stdout.strip().splitlines()[-1]) / "metrics.csv")
+        learn = float(m["wall_s"][-1])
+        evals = float(np.nansum(m["eval_s"]))
+        iters = len(m["wall_s"]) - 1
+        row = {"command_s": wall, "learning_s": learn, "eval_s": evals, "iterations": iters,
+               "other_s": wall - learn - evals}
+        for key in SPLIT:
+            row[f"{key}_per_iter"] = float(np.nansum(m[key])) / iters
+        row["first_iter_global_s"] = float(m["global_s"][1])
+        rows.append(row)
+    return rows
+
+
+def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Median and (min, max) of every field over runs."""
+    out: dict[str, Any] = {}
+    for key in rows[0]:
+        values = [r[key] for r in rows]
+        out[key] = round(float(np.median(values)), 3)
+        out[f"{key}_spread"] = [round(float(min(values)), 3), round(float(max(values)), 3)]
+    return out
+
+
+def import_seconds(repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", IMPORTS], check=True, env=_env(None), cwd=REPO)
+        times.append(time.perf_counter() - t0)
+    return round(float(np.median(times)), 3)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--args", default=DEFAULT_ARGS, help="the train command's arguments")
+    parser.add_argument("--no-unpinned", action="store_true",
+                        help="skip the pair with GPS_SUMO_THREADS=2")
+    parser.add_argument("--out", type=Path, default=RESULTS)
+    args = parser.parse_args(argv)
+
+    result: dict[str, Any] = {"benchmark": "gps_command", "train_args": args.args,
+                              "command": " ".join(["python", *sys.argv]),
+                              "load_average_1_5_15_min": [round(x, 2) for x in os.getloadavg()],
+                              "cpu_count": os.cpu_count(),
+                              "note": "2 cores shared with other engineers' work; compare the "
+                                      "ratios measured in this run"}
+    result["import_s"] = import_seconds(args.repeats)
+    with tempfile.TemporaryDirectory() as tmp:
+        alone, pair, unpinned = [], [], []
+        for r in range(args.repeats):  # interleaved, so all share the machine's load
+            alone += run_together(1, args.args, Path(tmp) / f"a{r}", None)
+            pair.append(max(run_together(2, args.args, Path(tmp) / f"p{r}", None),
+                            key=lambda row: row["command_s"]))
+            if not args.no_unpinned:
+                unpinned.append(max(run_together(2, args.args, Path(tmp) / f"u{r}", 2),
+                                    key=lambda row: row["command_s"]))
+            print(f"repeat {r}: alone {alone[-1]['command_s']:.1f} s, pair "
+                  f"{pair[-1]['command_s']:.1f} s"
+                  + ("" if not unpinned else f", pair with 2 threads "
+                     f"{unpinned[-1]['command_s']:.1f} s"), flush=True)
+    result["alone"] = summary(alone)
+    result["pair"] = summary(pair)
+    ratios = [p["command_s"] / a["command_s"] for p, a in zip(pair, alone, strict=True)]
+    result["pair_over_alone"] = round(float(np.median(ratios)), 3)
+    result["pair_over_alone_spread"] = [round(min(ratios), 3), round(max(ratios), 3)]
+    if unpinned:
+        result["pair_threads2"] = summary(unpinned)
+        ratios = [u["command_s"] / a["command_s"] for u, a in zip(unpinned, alone, strict=True)]
+        result["pair_threads2_over_alone"] = round(float(np.median(ratios)), 3)
+        result["pair_threads2_over_alone_spread"] = [round(min(ratios), 3), round(max(ratios), 3)]
+    a = result["alone"]
+    print(f"alone: command {a['command_s']:.2f} s = learning {a['learning_s']:.2f} + evaluations "
+          f"{a['eval_s']:.2f} + other {a['other_s']:.2f} (imports alone {result['import_s']:.2f})"
+          f"; per iteration sample {a['sample_s_per_iter']:.3f} / fit {a['fit_s_per_iter']:.3f}"
+          f" / opt {a['opt_s_per_iter']:.3f} / global {a['global_s_per_iter']:.3f} s | pair / "
+          f"alone {result['pair_over_alone']:.2f}x"
+          + (f", with 2 threads {result['pair_threads2_over_alone']:.2f}x" if unpinned else ""))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
