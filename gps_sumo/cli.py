@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -29,6 +30,9 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
                    help="override a config key, e.g. pd.k_dy=0.4 or env.sim.horizon=40")
     p.add_argument("--resume", type=Path, metavar="RUN", help="continue an interrupted run")
     p.add_argument("--plot", action="store_true", help="write learning_curve.png into the run")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="processes sampling episodes for GPS/CEM (default: $GPS_SUMO_WORKERS, "
+                   "else the cores capped by the conditions; results do not depend on it)")
 
 
 def _add_others(sub: argparse._SubParsersAction) -> None:
@@ -75,9 +79,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _train(args: argparse.Namespace, argv: list[str]) -> int:
+    from gps_sumo.envs import pool
     from gps_sumo.experiment.config import load_config_file, parse_set, resolve_config
     from gps_sumo.experiment.loop import resume_run, start_run
 
+    if args.workers is not None:  # a process setting, like --threads: learners read it
+        os.environ[pool.ENV_VAR] = str(pool.worker_count(1, args.workers))
     if args.resume is not None:
         ignored = [flag for flag in ("algo", "scenario", "obstacle", "seed", "config")
                    if getattr(args, flag) is not None] + (["set"] if args.sets else [])

@@ -69,6 +69,14 @@ class LinearGaussianPolicy:
     def dx(self) -> int:
         return self.K.shape[2]
 
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]:
+        """Pickle keeping each array's memory layout: numpy picks its matrix-vector kernel by
+        layout, and a policy built from CEM's parameter vector or the LQG solve is not
+        C-ordered, so a C-ordered copy would act differently in the last bits (a worker process
+        must act exactly as the learner's own policy)."""
+        arrays = (self.K, self.k, self.cov, self.chol, self.inv_cov)
+        return _restore_policy, tuple(_layout_state(a) for a in arrays)
+
     def mean_action(self, t: int, x: np.ndarray) -> np.ndarray:
         """Mean action ``(du,)`` at step t for state ``x (dx,)``."""
         return self.K[t] @ np.asarray(x, dtype=float) + self.k[t]
@@ -104,6 +112,22 @@ class LinearGaussianPolicy:
         return cls(
             K=np.asarray(arrays["K"]), k=np.asarray(arrays["k"]), cov=np.asarray(arrays["cov"])
         )
+
+
+def _layout_state(a: np.ndarray) -> tuple[np.ndarray, tuple[int, ...]]:
+    """A dense array as ``(C-ordered data with its axes by decreasing stride, the axis order)``."""
+    order = tuple(int(i) for i in np.argsort([-abs(s) for s in a.strides], kind="stable"))
+    return np.ascontiguousarray(a.transpose(order)), order
+
+
+def _restore_policy(*states: tuple[np.ndarray, tuple[int, ...]]) -> LinearGaussianPolicy:
+    """Inverse of :meth:`LinearGaussianPolicy.__reduce__`: the same values and strides."""
+    arrays = [data.transpose(np.argsort(order)) for data, order in states]
+    policy = object.__new__(LinearGaussianPolicy)
+    for name, value in zip(("K", "k", "cov", "chol", "inv_cov"), arrays, strict=True):
+        value.setflags(write=False)
+        object.__setattr__(policy, name, value)
+    return policy
 
 
 def pd_init(

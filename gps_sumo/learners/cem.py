@@ -14,7 +14,8 @@ import numpy as np
 
 from gps_sumo.baselines.cem import CEM, CEMConfig
 from gps_sumo.envs.controllers import initial_policies, set_point
-from gps_sumo.envs.rollout import ActFn, episode_seed, run_episode
+from gps_sumo.envs.pool import EpisodeRunner
+from gps_sumo.envs.rollout import ActFn, episode_seed
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
     Progress,
@@ -116,6 +117,7 @@ class CEMLearner:
             self.maps.append(CEMParameterisation(template, set_point(layout, params),
                                                  layout.scales, settings.time_varying))
         self.cems = [CEM(self.cfg, np.zeros(len(m.theta0))) for m in self.maps]
+        self.runner = EpisodeRunner(env, config)
 
     def act_for(self, condition: int) -> ActFn:
         return self.policy(condition).mean_action
@@ -130,17 +132,14 @@ class CEMLearner:
         for c, cem in enumerate(self.cems):
             rng = np.random.default_rng([self.seed, round_index, c, 2])
             population = cem.ask(rng)
-            scores = []
-            for j, theta in enumerate(population):
-                policy = self.maps[c].policy(theta)
-                # common random numbers: with paired starts the ranking compares parameters,
-                # not the luck of the start (cem.paired_starts; off = a start each)
-                start_key = 0 if self.paired else j
-                ep = run_episode(self.env, policy.mean_action, c,
-                                 episode_seed(self.seed, round_index, c, start_key))
-                steps += ep.steps
-                progress(ep.steps)
-                scores.append(ep.total_cost)
+            # common random numbers: with paired starts the ranking compares parameters, not
+            # the luck of the start (cem.paired_starts; off = a start each)
+            jobs = [(self.maps[c].policy(theta).mean_action, c,
+                     episode_seed(self.seed, round_index, c, 0 if self.paired else j))
+                    for j, theta in enumerate(population)]
+            episodes = self.runner.run(jobs, progress)  # the generation, maybe in parallel
+            steps += sum(ep.steps for ep in episodes)
+            scores = [ep.total_cost for ep in episodes]
             cem.tell(population, np.array(scores))
             costs.extend(scores)
         finite = np.array(costs)[np.isfinite(costs)]
@@ -165,7 +164,7 @@ class CEMLearner:
         return linear_gaussian_payload([self.policy(c) for c in range(len(self.cems))])
 
     def close(self) -> None:
-        pass
+        self.runner.close()
 
     @staticmethod
     def act_for_payload(payload: Mapping[str, Any], env: DrivingEnv) -> Callable[[int], ActFn]:

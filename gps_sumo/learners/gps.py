@@ -17,16 +17,15 @@ import numpy as np
 
 from gps_sumo.envs.controllers import initial_policies
 from gps_sumo.envs.cost import DrivingCost
+from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
 from gps_sumo.envs.rollout import (
     ActFn,
     episode_seed,
     evaluate,
     evaluation_starts,
-    run_episode,
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS, GPSConfig
-from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
     Progress,
     RoundResult,
@@ -87,6 +86,7 @@ class GPSLearner:
         self.starts = evaluation_starts(env.num_conditions, config.eval.episodes,
                                         config.eval.seed)
         self.global_policy: GlobalPolicy | None = None
+        self.runner = EpisodeRunner(env, config)
         self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
 
     def act_for(self, condition: int) -> ActFn:
@@ -99,22 +99,17 @@ class GPSLearner:
         """One GPS iteration: N samples per condition (fixed-length episodes, so the last
         round may overshoot ``max_steps``), the fits and the KL-bounded update."""
         t0 = time.perf_counter()
-        batches, steps = [], 0
+        n = self.settings.samples_per_condition
+        jobs = []
         for c, policy in enumerate(self.gps.policies):
-            episodes = []
-            for j in range(self.settings.samples_per_condition):
+            for j in range(n):
                 rng = np.random.default_rng([self.seed, round_index, c, j, 1])
-                noise = policy.sample_noise(rng, 1)[0]
-
-                def act(t: int, x: np.ndarray, p: LinearGaussianPolicy = policy,
-                        n: np.ndarray = noise) -> np.ndarray:
-                    return p.act(t, x, n[t])
-
-                ep = run_episode(self.env, act, c, episode_seed(self.seed, round_index, c, j))
-                steps += ep.steps
-                progress(ep.steps)
-                episodes.append(ep)
-            batches.append(to_sample_batch(episodes, policy.T, self.costs[c]))
+                jobs.append((NoisyLinearGaussian(policy, policy.sample_noise(rng, 1)[0]), c,
+                             episode_seed(self.seed, round_index, c, j)))
+        episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
+        steps = sum(ep.steps for ep in episodes)
+        batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
+                   for c, policy in enumerate(self.gps.policies)]
         t1 = time.perf_counter()
         logs = self.gps.iteration(batches).conditions
         global_metrics = self._distil(batches) if self.settings.global_policy else {}
@@ -189,7 +184,7 @@ class GPSLearner:
         return payload
 
     def close(self) -> None:
-        pass
+        self.runner.close()
 
     @staticmethod
     def act_for_payload(payload: Mapping[str, Any], env: DrivingEnv) -> Callable[[int], ActFn]:
