@@ -117,7 +117,6 @@ def main(argv: list[str] | None = None) -> int:
                               "cpu_count": os.cpu_count(),
                               "note": "2 cores shared with other engineers' work; compare the "
                                       "ratios measured in this run"}
-    result["import_s"] = import_seconds(args.repeats)
     with tempfile.TemporaryDirectory() as tmp:
         alone, pair, unpinned = [], [], []
         for r in range(args.repeats):  # interleaved, so all share the machine's load
@@ -131,6 +130,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{pair[-1]['command_s']:.1f} s"
                   + ("" if not unpinned else f", pair with 2 threads "
                      f"{unpinned[-1]['command_s']:.1f} s"), flush=True)
+    result["import_s"] = import_seconds(args.repeats)  # after the runs: a warm file cache
     result["alone"] = summary(alone)
     result["pair"] = summary(pair)
     ratios = [p["command_s"] / a["command_s"] for p, a in zip(pair, alone, strict=True)]
