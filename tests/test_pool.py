@@ -109,3 +109,28 @@ def test_stored_gps_run_reproduces_with_two_workers(tmp_path: Path,
     assert len(columns) >= 8
     for column in columns:
         np.testing.assert_array_equal(now[column], stored[column], err_msg=column)
+
+
+def test_evaluate_runs_its_episodes_through_the_runner() -> None:
+    from gps_sumo.envs.rollout import Episode, evaluate
+
+    class Recorder:
+        def __init__(self) -> None:
+            self.jobs: list[tuple[object, int, int]] = []
+
+        def run(self, jobs: list[tuple[object, int, int]]) -> list[Episode]:
+            self.jobs = list(jobs)
+            return [Episode(c, s, np.zeros((3, 3)), np.zeros((2, 2)), np.array([1.0, c + s]),
+                            collision=c == 1, offroad=False, route_end=False)
+                    for _, c, s in jobs]
+
+    runner = Recorder()
+    starts = [(0, 10), (0, 11), (1, 20)]
+    summary, episodes = evaluate(None, lambda c: f"act{c}", starts, runner)
+    assert [ep.seed for ep in episodes] == [10, 11, 20]
+    assert [(a, c, s) for a, c, s in runner.jobs] == [("act0", 0, 10), ("act0", 0, 11),
+                                                      ("act1", 1, 20)]
+    costs = np.array([11.0, 12.0, 22.0])
+    assert summary.cost_mean == pytest.approx(costs.mean())
+    assert summary.per_condition_cost == (11.5, 22.0)
+    assert summary.collision_rate == pytest.approx(1 / 3)

@@ -126,10 +126,15 @@ def evaluation_starts(num_conditions: int, episodes: int, seed: int) -> list[tup
     return [(c, episode_seed(seed, c, k)) for c in range(num_conditions) for k in range(episodes)]
 
 
-def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[int, int]]
-             ) -> tuple[EvalSummary, list[Episode]]:
-    """Run ``act_for(condition)`` from each start; summarise episode costs and outcomes."""
-    episodes = [run_episode(env, act_for(c), c, s) for c, s in starts]
+def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[int, int]],
+             runner: Any = None) -> tuple[EvalSummary, list[Episode]]:
+    """Run ``act_for(condition)`` from each start (on ``env``, or through ``runner``'s
+    ``run(jobs)``, e.g. :class:`gps_sumo.envs.pool.EpisodeRunner`: the same episodes);
+    summarise episode costs and outcomes."""
+    if runner is not None:
+        episodes = runner.run([(act_for(c), c, s) for c, s in starts])
+    else:
+        episodes = [run_episode(env, act_for(c), c, s) for c, s in starts]
     costs = np.array([ep.total_cost for ep in episodes])
     conds = sorted({c for c, _ in starts})
     per_cond = tuple(float(np.mean([ep.total_cost for ep in episodes if ep.condition == c]))

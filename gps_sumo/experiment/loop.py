@@ -125,6 +125,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
         if learner.evaluate_in_worker:
             evaluator = PolicyEvaluator(config, type(learner))
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
+        runner = getattr(learner, "runner", None)  # its episode pool, if it has one
         writer = MetricsWriter(run_dir / METRICS_FILE, list(BASE_COLUMNS + extra))
 
         def export_and_evaluate() -> tuple[EvalSummary, float]:
@@ -135,7 +136,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             if evaluator is not None:
                 summary = evaluator.evaluate(payload)
             else:
-                summary, _ = evaluate(env, learner.act_for, starts)
+                summary, _ = evaluate(env, learner.act_for, starts, runner)
             return summary, time.perf_counter() - t0
 
         if state is None:

@@ -47,6 +47,8 @@ class Learner(Protocol):
     # loop evaluates the exported payload in a worker process with its own SUMO.
     evaluate_in_worker: ClassVar[bool]
     default_steps: ClassVar[int]  # env-step budget when the run sets none
+    # Optional: a ``runner`` attribute with ``run(jobs)`` (gps_sumo/envs/pool.py) makes the loop
+    # run the evaluation episodes through it too (its act_for must then return picklables).
     extra_columns: ClassVar[tuple[str, ...]]  # metrics.csv columns after the loop's own
 
     def learn_round(self, round_index: int, max_steps: int, progress: Progress) -> RoundResult:
