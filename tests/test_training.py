@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from gps_sumo.envs.controllers import initial_policies
 
 from gps_sumo.cli import main
+from gps_sumo.envs.controllers import initial_policies
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.experiment.config import RunConfig, resolve_config
 from gps_sumo.experiment.loop import resume_run, start_run
