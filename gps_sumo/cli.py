@@ -33,6 +33,9 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--tensorboard", type=Path, metavar="DIR",
                    help="TensorBoard events under DIR/<scenario>/<algo>/<run> (default: "
                         "RUN/tensorboard)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="processes sampling episodes, for learners that sample in batches (default: $GPS_SUMO_WORKERS, "
+                   "else the cores capped by the conditions; results do not depend on it)")
 
 
 def _add_others(sub: argparse._SubParsersAction) -> None:
@@ -99,13 +102,20 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     _add_train(sub)
     _add_others(sub)
+    for p in sub.choices.values():
+        p.add_argument("--threads", type=int, default=None, metavar="N",
+                       help="BLAS/torch threads per process (default: $GPS_SUMO_THREADS, else 1;"
+                       " results do not depend on it)")
     return parser
 
 
 def _train(args: argparse.Namespace, argv: list[str]) -> int:
+    from gps_sumo.envs import pool
     from gps_sumo.experiment.config import load_config_file, parse_set, resolve_config
     from gps_sumo.experiment.loop import resume_run, start_run
 
+    if args.workers is not None:  # a process setting, like --threads: learners read it
+        os.environ[pool.ENV_VAR] = str(pool.worker_count(1, args.workers))
     if args.resume is not None:
         ignored = [flag for flag in ("algo", "scenario", "obstacle", "seed", "config")
                    if getattr(args, flag) is not None] + (["set"] if args.sets else [])
@@ -244,6 +254,9 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
     try:
+        from gps_sumo.threads import limit_threads
+
+        limit_threads(args.threads)
         if args.command == "train":
             return _train(args, argv)
         handlers = {"eval": _eval, "plot": _plot, "oracle": _oracle,

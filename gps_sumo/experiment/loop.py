@@ -197,6 +197,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
         if learner.evaluate_in_worker:
             evaluator = PolicyEvaluator(config, type(learner))
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
+        runner = getattr(learner, "runner", None)  # its episode pool, if it has one
         writer = MetricsWriter(run_dir / METRICS_FILE, list(BASE_COLUMNS + extra))
         scalars = ScalarLog(tensorboard_dir(run_dir, tensorboard),
                             purge_after=None if state is None else env_steps)
@@ -209,7 +210,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             if evaluator is not None:
                 summary = evaluator.evaluate(payload)
             else:
-                summary, _ = evaluate(env, learner.act_for, starts)
+                summary, _ = evaluate(env, learner.act_for, starts, runner)
             return summary, time.perf_counter() - t0
 
         def record(row: dict[str, float]) -> None:
