@@ -34,8 +34,9 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
                    help="TensorBoard events under DIR/<scenario>/<algo>/<run> (default: "
                         "RUN/tensorboard)")
     p.add_argument("--workers", type=int, metavar="N",
-                   help="processes sampling episodes, for learners that sample in batches (default: $GPS_SUMO_WORKERS, "
-                   "else the cores capped by the conditions; results do not depend on it)")
+                   help="processes sampling episodes, for learners that sample in batches "
+                   "(default: $GPS_SUMO_WORKERS, else the cores capped by the conditions; "
+                   "results do not depend on it)")
 
 
 def _add_others(sub: argparse._SubParsersAction) -> None:
