@@ -70,8 +70,8 @@ def test_pool_episodes_equal_in_process_ones() -> None:
             noise = policy.sample_noise(np.random.default_rng([3, j]), 1)[0]
             jobs.append((NoisyLinearGaussian(policy, noise), 0, episode_seed(3, 0, 0, j)))
         steps: list[int] = []
-        here = EpisodeRunner(env, config, workers=1).run(jobs)
-        runner = EpisodeRunner(env, config, workers=2)
+        here = EpisodeRunner(env, config.make_env, workers=1).run(jobs)
+        runner = EpisodeRunner(env, config.make_env, workers=2)
         try:
             there = runner.run(jobs, steps.append)
             again = runner.run(jobs[::-1])  # reused workers, other order

@@ -27,7 +27,6 @@ from gps_sumo.errors import ConfigError
 
 if TYPE_CHECKING:
     from gps_sumo.gps.policy import LinearGaussianPolicy
-    from gps_sumo.run_config import RunConfig
 
 ENV_VAR = "GPS_SUMO_WORKERS"
 
@@ -68,12 +67,12 @@ class NoisyLinearGaussian:
 _worker_env: Any = None  # the env of this worker process
 
 
-def _init_worker(config: RunConfig) -> None:
+def _init_worker(make_env: Callable[[], Any]) -> None:
     global _worker_env
     from gps_sumo.threads import limit_threads
 
     limit_threads()  # inherits the parent's setting through the environment
-    _worker_env = config.make_env()
+    _worker_env = make_env()
 
 
 def _run_job(job: Job) -> Episode:
@@ -83,11 +82,13 @@ def _run_job(job: Job) -> Episode:
 
 class EpisodeRunner:
     """Runs batches of episodes on ``env`` (one worker) or on a pool of ``workers`` processes
-    started on first use, each building ``config.make_env()``."""
+    started on first use, each building its own env with ``make_env()`` (picklable, e.g. a
+    run config's bound ``make_env``)."""
 
-    def __init__(self, env: Any, config: RunConfig, workers: int | None = None) -> None:
+    def __init__(self, env: Any, make_env: Callable[[], Any], workers: int | None = None
+                 ) -> None:
         self.env = env
-        self.config = config
+        self.make_env = make_env
         self.workers = worker_count(env.num_conditions, workers)
         self._pool: ProcessPoolExecutor | None = None
 
@@ -105,7 +106,7 @@ class EpisodeRunner:
             # spawn: the parent holds a live libsumo and BLAS/torch threads, unsafe to fork
             self._pool = ProcessPoolExecutor(self.workers,
                                              mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=_init_worker, initargs=(self.config,))
+                                             initializer=_init_worker, initargs=(self.make_env,))
         episodes = []
         for ep in self._pool.map(_run_job, jobs):
             episodes.append(ep)

@@ -117,7 +117,7 @@ class CEMLearner:
             self.maps.append(CEMParameterisation(template, set_point(layout, params),
                                                  layout.scales, settings.time_varying))
         self.cems = [CEM(self.cfg, np.zeros(len(m.theta0))) for m in self.maps]
-        self.runner = EpisodeRunner(env, config)
+        self.runner = EpisodeRunner(env, config.make_env)
 
     def act_for(self, condition: int) -> ActFn:
         return self.policy(condition).mean_action

@@ -86,7 +86,7 @@ class GPSLearner:
         self.starts = evaluation_starts(env.num_conditions, config.eval.episodes,
                                         config.eval.seed)
         self.global_policy: GlobalPolicy | None = None
-        self.runner = EpisodeRunner(env, config)
+        self.runner = EpisodeRunner(env, config.make_env)
         self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
 
     def act_for(self, condition: int) -> ActFn:
