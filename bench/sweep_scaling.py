@@ -1,7 +1,7 @@
 """Sweep scaling: 4 short GPS runs through ``gps-sumo sweep`` with 1 and 2 workers, on the local
 pool and on a local Ray, in one run of this script (ratios; the machine has 2 cores).
 
-    python bench/sweep_scaling.py [--steps 400] [--out docs/bench/sweep_scaling.json]
+    python bench/sweep_scaling.py [--steps 1500] [--out docs/bench/sweep_scaling.json]
 
 Prints the wall times and the speed-ups 1 -> 2 workers and writes them to the JSON file.
 """
@@ -32,7 +32,7 @@ def timed(path: Path, out: Path, workers: int, backend: str) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=400)
+    parser.add_argument("--steps", type=int, default=1500)
     parser.add_argument("--out", type=Path, default=Path("docs/bench/sweep_scaling.json"))
     parser.add_argument("--backends", nargs="+", default=["local", "ray"])
     args = parser.parse_args()
