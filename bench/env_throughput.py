@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import cProfile
 import importlib.metadata
-import json
 import math
 import os
 import platform
@@ -37,6 +36,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from jobs import write_result
 
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.scenario.build import sumo_version
@@ -317,9 +317,7 @@ def main(argv: list[str] | None = None) -> int:
         "machine": machine_info(),
         "results": rows,
     }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
-    print(f"wrote {args.out}")
+    write_result(args.out, result)
     return 0
 
 

@@ -23,7 +23,6 @@ shared with other engineers, so the spread (min, max) is kept. Writes
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import shlex
 import subprocess
@@ -34,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from jobs import write_result
 
 from gps_sumo.experiment.metrics import read_metrics
 
@@ -148,9 +148,7 @@ def main(argv: list[str] | None = None) -> int:
           f" / opt {a['opt_s_per_iter']:.3f} / global {a['global_s_per_iter']:.3f} s | pair / "
           f"alone {result['pair_over_alone']:.2f}x"
           + (f", with 2 threads {result['pair_threads2_over_alone']:.2f}x" if unpinned else ""))
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
-    print(f"wrote {args.out}")
+    write_result(args.out, result)
     return 0
 
 

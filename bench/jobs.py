@@ -49,6 +49,17 @@ def log(message: str) -> None:
         print(message, file=sys.stderr, flush=True)
 
 
+def write_result(path: Path, result: Any) -> Path:
+    """A benchmark's figures as JSON at ``path`` (its folder made, written atomically); prints
+    where they went."""
+    from gps_sumo.experiment.run_folder import atomic_write_bytes
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_bytes(path, (json.dumps(result, indent=2) + "\n").encode("utf-8"))
+    print(f"wrote {path}")
+    return path
+
+
 def cli_command() -> list[str]:
     """The ``gps-sumo`` command of THIS interpreter (its venv), as an argv prefix."""
     return [sys.executable, "-m", "gps_sumo.cli"]

@@ -14,13 +14,13 @@ engineers: the ratio is the median of per-repeat ratios, with its spread. Writes
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from jobs import write_result
 
 from gps_sumo.envs.controllers import PDGains, initial_policies
 from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
@@ -87,9 +87,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     print(f"speedup {result['speedup_median']:.2f}x (spread {result['speedup_spread']}), "
           f"worker start-up {startup:.2f} s, identical: {same}")
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
-    print(f"wrote {args.out}")
+    write_result(args.out, result)
     return 0
 
 

@@ -22,7 +22,6 @@ the file either (see ``first_diff``). Writes ``docs/bench/sumo_state_check.json`
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import tempfile
 import time
@@ -30,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from jobs import write_result
 
 from gps_sumo.scenario.spec import load_scenario
 from gps_sumo.sim.cosim import ScenarioGeometry
@@ -138,9 +138,7 @@ def main(argv: list[str] | None = None) -> int:
               "state_options": STATE_ARGS, "results": rows,
               "note": "times are medians on a shared 2-core machine; exact means == on every "
                       "vehicle's x, y, speed and angle at every step"}
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
-    print(f"wrote {args.out}")
+    write_result(args.out, result)
     return 0
 
 

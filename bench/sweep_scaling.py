@@ -9,10 +9,11 @@ Prints the wall times and the speed-ups 1 -> 2 workers and writes them to the JS
 from __future__ import annotations
 
 import argparse
-import json
 import tempfile
 import time
 from pathlib import Path
+
+from jobs import write_result
 
 from gps_sumo.experiment.sweep import run_sweep
 
@@ -47,9 +48,7 @@ def main() -> None:
                                 "speedup": round(one / two, 3)}
             print(f"{backend}: 1 worker {one:.1f} s, 2 workers {two:.1f} s, "
                   f"speed-up {one / two:.2f}x")
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps({"runs": 4, "steps": args.steps, **results}, indent=2) + "\n")
-    print(args.out)
+    write_result(args.out, {"runs": 4, "steps": args.steps, **results})
 
 
 if __name__ == "__main__":

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import argparse
 import functools
-import json
 import multiprocessing as mp
 import os
 import pickle
@@ -38,6 +37,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from jobs import write_result
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
@@ -280,9 +280,7 @@ def main() -> None:
         "info_pickle_roundtrip_us": round(info_us, 2), "info_bytes": info_bytes,
         "summary": summary, "frames": frames, "repeats": repeats,
     }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2) + "\n")
-    print(args.out)
+    write_result(args.out, result)
 
 
 if __name__ == "__main__":
