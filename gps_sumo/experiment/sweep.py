@@ -45,6 +45,7 @@ import yaml
 
 from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.experiment.config import resolve_config
+from gps_sumo.run_config import RunConfig
 
 SWEEP_KEYS = ("out", "set", "grid", "grids", "runs")
 NAMED_KEYS = ("algo", "scenario", "obstacle", "seed", "steps")
@@ -53,20 +54,22 @@ THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GP
 
 @dataclass(frozen=True)
 class SweepJob:
-    """One run of a sweep: its ``overrides`` (dotted config keys) and its fixed folder."""
+    """One run of a sweep: its ``overrides`` (dotted config keys), its validated ``config``
+    (None when the overrides are invalid) and its fixed folder."""
 
     index: int
     overrides: tuple[tuple[str, Any], ...]
     run_dir: Path
+    config: RunConfig | None = None
 
     @property
     def label(self) -> str:
-        """``algo scenario[-obstacle] seedN`` plus the other keys."""
-        o = dict(self.overrides)
+        """``algo scenario[-obstacle] seedN`` plus the other keys (the raw keys if invalid)."""
         extra = " ".join(f"{k}={v}" for k, v in self.overrides if k not in NAMED_KEYS)
-        scen = Path(str(o.get("scenario", "straight"))).name
-        head = (f"{o.get('algo', 'gps')} {scen}{'-obstacle' if o.get('obstacle') else ''} "
-                f"seed{o.get('seed', 0)}")
+        c = self.config
+        if c is None:
+            return " ".join(f"{k}={v}" for k, v in self.overrides)
+        head = f"{c.algo} {c.scenario_label}{'-obstacle' if c.obstacle else ''} seed{c.seed}"
         return f"{head} {extra}".strip()
 
 
@@ -135,10 +138,9 @@ def load_sweep(path: Path) -> tuple[Path, dict[str, Any], list[dict[str, Any]]]:
     return out, common, entries
 
 
-def run_folder_of(out: Path, overrides: Mapping[str, Any], own: Mapping[str, Any]) -> Path:
+def run_folder_of(out: Path, config: RunConfig, own: Mapping[str, Any]) -> Path:
     """The fixed folder of a run: ``<out>/<scenario>[-obstacle]/<algo>/seed<seed>[-<hash>]``,
     the hash over the run's ``own`` keys beyond the named ones (not the sweep's ``set``)."""
-    config = resolve_config(None, dict(overrides))
     extra = {k: v for k, v in sorted(own.items()) if k not in NAMED_KEYS}
     name = f"seed{config.seed}"
     if extra:
@@ -157,17 +159,18 @@ def plan(path: Path, out: Path | None = None
     seen: dict[Path, int] = {}
     for i, entry in enumerate(entries):
         overrides = {**common, **entry}
-        job = SweepJob(i, tuple(overrides.items()), root)
         try:
-            run_dir = run_folder_of(root, overrides, entry)
+            config = resolve_config(None, overrides)
         except GpsSumoError as exc:
+            job = SweepJob(i, tuple(overrides.items()), root)
             invalid.append(JobOutcome(job, "failed", error=str(exc)))
             continue
+        run_dir = run_folder_of(root, config, entry)
         if run_dir in seen:
             raise ConfigError(f"{path}: runs {seen[run_dir]} and {i} are the same run "
                               f"({run_dir})")
         seen[run_dir] = i
-        jobs.append(SweepJob(i, tuple(overrides.items()), run_dir))
+        jobs.append(SweepJob(i, tuple(overrides.items()), run_dir, config))
     return jobs, invalid
 
 
@@ -188,7 +191,9 @@ def run_job(job: SweepJob) -> JobOutcome:
 
     t0 = time.perf_counter()
     try:
-        config = resolve_config(None, dict(job.overrides))
+        config = job.config
+        if config is None:
+            raise GpsSumoError(f"sweep run #{job.index}: not validated (use plan())")
         run_dir = job.run_dir
         if _finished(run_dir, config.steps):
             status = "skipped"
