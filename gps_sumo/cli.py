@@ -44,6 +44,9 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("run", type=Path)
     p.add_argument("--episodes", type=int, default=5, help="episodes per condition (5)")
     p.add_argument("--seed", type=int, default=7_000_000, help="seed of the held-out starts")
+    p.add_argument("--policy", choices=("local", "global"), default="local",
+                   help="local: the per-condition controllers of policy.pkl (default); global: "
+                   "GPS's network global_policy.pt")
     p.add_argument("--video", type=Path, metavar="DIR",
                    help="record every episode as an MP4 into DIR (the 'video' extra)")
 
@@ -86,6 +89,8 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--condition", type=int, default=0)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", type=Path, help="record an FCD trace to this file instead of a GUI")
+    p.add_argument("--policy", choices=("local", "global"), default="local",
+                   help="local: policy.pkl's controllers (default); global: global_policy.pt")
     p.add_argument("--record", action="store_true",
                    help="record every evaluation episode into RUN/replay/episode<K>/ "
                    "(self-contained: sumo-gui -c RUN/replay/episode<K>/replay.sumocfg)")
@@ -165,7 +170,7 @@ def _eval(args: argparse.Namespace) -> int:
     from gps_sumo.experiment.evaluate import evaluate_run
 
     print(json.dumps(evaluate_run(args.run, args.episodes, args.seed,
-                                   video=args.video), indent=2))
+                                   video=args.video, policy=args.policy), indent=2))
     return 0
 
 
@@ -232,11 +237,11 @@ def _replay(args: argparse.Namespace) -> int:
     from gps_sumo.experiment import replay
 
     if args.record:
-        for recording in replay.record_run(args.run):
+        for recording in replay.record_run(args.run, args.policy):
             print(recording.config)
         return 0
     if args.episode is None and args.screenshot is None:
-        print(replay.replay_run(args.run, args.condition, args.seed, args.fcd))
+        print(replay.replay_run(args.run, args.condition, args.seed, args.fcd, args.policy))
         return 0
     recording = replay.recording_of(args.run, args.episode or 0)
     if args.screenshot is None:

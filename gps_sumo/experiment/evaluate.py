@@ -11,6 +11,12 @@ says whether the starts were ``held_out``. Same run + episodes + seed -> the sam
 The scenario horizons (``sim.horizon``) end BEFORE the end of the route by design, so a success
 means "reached the horizon (or the route end) without incident", not "arrived".
 
+``policy="global"`` (``gps-sumo eval RUN --policy global``) evaluates GPS's global network,
+``RUN/global_policy.pt`` (:func:`gps_sumo.nn.global_policy.load_global_policy`), instead of the
+default ``"local"`` policy of ``policy.pkl``: one network for every condition, acting on the
+observation alone. A run without that file (CEM, SAC, ``gps.global_policy: false``) is a
+one-line error.
+
 ``video`` (``gps-sumo eval RUN --video DIR``) records every evaluation episode as
 ``DIR/<algo>-<scenario>-episode-<k>.mp4`` through ``gymnasium.wrappers.RecordVideo`` on the
 ``rgb_array`` frames (the ``video`` extra: moviepy + imageio-ffmpeg); drawing frames changes no
@@ -26,7 +32,9 @@ from typing import Any
 from gps_sumo.envs.rollout import ActFn, evaluate, evaluation_starts
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.config import RunConfig, load_run_config
-from gps_sumo.experiment.run_folder import POLICY_FILE, load_pickle
+from gps_sumo.experiment.run_folder import GLOBAL_POLICY_FILE, POLICY_FILE, load_pickle
+
+POLICY_CHOICES = ("local", "global")
 
 
 def load_run_policy(run_dir: Path) -> tuple[RunConfig, dict[str, Any]]:
@@ -53,24 +61,68 @@ def policy_act_for(config: RunConfig, payload: Mapping[str, Any], env: Any
     return TRAINERS[config.algo].act_for_payload(payload, env)
 
 
+def global_policy_file(run_dir: Path) -> Path:
+    """``RUN/global_policy.pt``; a one-line GpsSumoError if the run has none."""
+    path = Path(run_dir) / GLOBAL_POLICY_FILE
+    if not path.is_file():
+        raise GpsSumoError(f"{run_dir}: no {GLOBAL_POLICY_FILE} (this run has no global "
+                           "network: only GPS with gps.global_policy on writes one); use "
+                           "--policy local")
+    return path
+
+
+def check_policy_choice(run_dir: Path, policy: str) -> None:
+    """One-line errors for a bad ``--policy`` (before SUMO starts)."""
+    if policy not in POLICY_CHOICES:
+        raise GpsSumoError(f"--policy: one of {', '.join(POLICY_CHOICES)}, got {policy!r}")
+    if policy == "global":
+        global_policy_file(run_dir)
+
+
+def global_act_for(run_dir: Path, env: Any) -> Callable[[int], ActFn]:
+    """``act_for`` of the run's ``global_policy.pt`` (the same network for every condition),
+    checked against the env's observation layout; one-line GpsSumoError without it."""
+    from gps_sumo.nn.global_policy import load_global_policy
+
+    path = global_policy_file(run_dir)
+    policy = load_global_policy(path)
+    names = tuple(env.layout.names)
+    if policy.observation_names != names:
+        raise GpsSumoError(f"{path}: the network expects observations "
+                           f"{list(policy.observation_names)}, the run's env gives {list(names)}")
+    return lambda condition: (lambda t, x: policy.act(x))
+
+
+def run_act_for(run_dir: Path, config: RunConfig, payload: Mapping[str, Any], env: Any,
+                policy: str = "local") -> Callable[[int], ActFn]:
+    """``act_for`` of the run's ``policy``: "local" (``policy.pkl``, per condition) or
+    "global" (``global_policy.pt``)."""
+    check_policy_choice(run_dir, policy)
+    if policy == "global":
+        return global_act_for(run_dir, env)
+    return policy_act_for(config, payload, env)
+
+
 def evaluate_run(run_dir: Path, episodes: int, seed: int,
-                 video: Path | None = None) -> dict[str, Any]:
+                 video: Path | None = None, policy: str = "local") -> dict[str, Any]:
     """Evaluate a run's saved policy on ``episodes`` held-out starts per condition.
 
     Returns ``{run, algo, scenario, obstacle, env_steps, eval_seed, held_out,
-    episodes_per_condition, episodes, cost_mean, cost_std, success_rate, collision_rate,
-    offroad_rate, per_condition_cost}`` (``episodes`` in total; ``env_steps`` of the saved
-    policy when the file records it, else null), plus ``videos`` (the MP4 paths) with ``video``.
+    episodes_per_condition[, policy (when "global")], episodes, cost_mean, cost_std,
+    success_rate, collision_rate, offroad_rate, per_condition_cost}`` (``episodes`` in total;
+    ``env_steps`` of the saved policy when the file records it, else null), plus ``videos``
+    (the MP4 paths) with ``video``.
     """
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise GpsSumoError(f"--episodes: must be a positive integer, got {episodes!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
     config, payload = load_run_policy(run_dir)
+    check_policy_choice(run_dir, policy)
     env = config.make_env(render_mode=None if video is None else "rgb_array")
     recorder = None
     try:
-        act_for = policy_act_for(config, payload, env)
+        act_for = run_act_for(run_dir, config, payload, env, policy)
         starts = evaluation_starts(env.num_conditions, episodes, seed)
         if video is not None:
             recorder = _recorder(env, Path(video), f"{config.algo}-{config.scenario_label}")
@@ -89,6 +141,7 @@ def evaluate_run(run_dir: Path, episodes: int, seed: int,
         "eval_seed": seed,
         "held_out": seed != config.eval.seed,
         "episodes_per_condition": episodes,
+        **({} if policy == "local" else {"policy": policy}),
         **summary.as_dict(),
         **({} if recorder is None else {"videos": [
             str(Path(video) / f"{recorder.name_prefix}-episode-{k}.mp4")

@@ -4,6 +4,8 @@ rows, progress bar, checkpoint / resume and policy export.
 Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
 
 1. the policy export ``policy.pkl`` (``{"config", "algo", "env_steps", **policy_payload}``),
+   and, each atomically, the files of the learner's optional ``export_files(env_steps)``
+   (``{file name: bytes}``; GPS: ``global_policy.pt``),
 2. its evaluation (deterministic actions) on the run's fixed, seeded starts: on the learner's
    env, or, for a learner whose env must not be reset between rounds (``evaluate_in_worker``),
    of the exported payload in a worker process
@@ -43,6 +45,7 @@ from gps_sumo.experiment.run_folder import (
     POLICY_FILE,
     RunLock,
     atomic_pickle,
+    atomic_write_bytes,
     create_run_folder,
     load_pickle,
     write_run_files,
@@ -206,6 +209,9 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             payload = {"config": config.to_dict(), "algo": config.algo, "env_steps": env_steps,
                        **learner.policy_payload()}
             atomic_pickle(run_dir / POLICY_FILE, payload)
+            export_files = getattr(learner, "export_files", None)
+            for name, data in ({} if export_files is None else export_files(env_steps)).items():
+                atomic_write_bytes(run_dir / name, data)
             t0 = time.perf_counter()
             if evaluator is not None:
                 summary = evaluator.evaluate(payload)

@@ -44,7 +44,7 @@ import numpy as np
 
 from gps_sumo.envs.rollout import ActFn, Episode, run_episode
 from gps_sumo.errors import GpsSumoError
-from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
+from gps_sumo.experiment.evaluate import check_policy_choice, load_run_policy, run_act_for
 from gps_sumo.experiment.recording import (
     RECORDINGS_DIR,
     WINDOW_SIZE,
@@ -106,8 +106,9 @@ def fcd_args(path: Path) -> list[str]:
 
 
 def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
-               fcd: Path | None = None) -> Path | str:
-    """Replay one episode of the run's policy from ``reset(seed, condition)``.
+               fcd: Path | None = None, policy: str = "local") -> Path | str:
+    """Replay one episode of the run's ``policy`` ("local": ``policy.pkl``; "global": the
+    network ``global_policy.pt``) from ``reset(seed, condition)``.
 
     With ``fcd`` returns the written trace's path (and writes :func:`vtypes_path` beside it);
     otherwise (sumo-gui) a one-line summary of the episode.
@@ -115,16 +116,18 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
     config, payload = load_run_policy(run_dir)
+    check_policy_choice(run_dir, policy)
+    source = (Path(run_dir), policy)
     if fcd is not None:
         fcd = Path(fcd).resolve()
         fcd.parent.mkdir(parents=True, exist_ok=True)
-        _run_policy_episode(config, payload, condition, seed, fcd)
+        _run_policy_episode(config, payload, condition, seed, fcd, source)
         return fcd
     if not os.environ.get("DISPLAY"):
         raise GpsSumoError("replay: no display (DISPLAY is unset) for sumo-gui; run it as "
                            "'xvfb-run -a gps-sumo replay ...' or record the episodes with "
                            "--record")
-    episode = _run_policy_episode(config, payload, condition, seed, None)
+    episode = _run_policy_episode(config, payload, condition, seed, None, source)
     return (f"condition {condition}, seed {seed}: {episode.steps} steps, cost "
             f"{episode.total_cost:.3f}, {_outcome(episode)}")
 
@@ -134,8 +137,9 @@ def _outcome(episode: Episode) -> str:
 
 
 def _run_policy_episode(config: RunConfig, payload: dict[str, Any], condition: int, seed: int,
-                        fcd: Path | None) -> Episode:
-    """One episode of ``payload`` recorded to ``fcd`` (headless) or shown live in sumo-gui."""
+                        fcd: Path | None, source: tuple[Path, str] | None = None) -> Episode:
+    """One episode of ``payload`` recorded to ``fcd`` (headless) or shown live in sumo-gui;
+    ``source = (run folder, "global")`` plays the run's network instead."""
     if fcd is not None:
         env = config.make_env(sumo_args=fcd_args(fcd))
     else:
@@ -147,7 +151,8 @@ def _run_policy_episode(config: RunConfig, payload: dict[str, Any], condition: i
                 not 0 <= condition < env.num_conditions:
             raise GpsSumoError(f"--condition: must be in [0, {env.num_conditions}), "
                                f"got {condition!r}")
-        act = policy_act_for(config, payload, env)(condition)
+        run_dir, policy = source if source is not None else (Path("."), "local")
+        act = run_act_for(run_dir, config, payload, env, policy)(condition)
         if fcd is None:
             act = _paced(act, env.specs[env.conditions[condition].scenario_index].sim.step_length)
         try:
@@ -179,13 +184,15 @@ def _paced(act: ActFn, step_length: float) -> ActFn:
 
 
 # ---------------------------------------------------------------- self-contained recordings
-def record_run(run_dir: Path) -> list[Recording]:
-    """Record every evaluation episode of a run (``eval.episodes`` per condition from the run's
-    ``eval.seed``) into ``RUN/replay/episode<K>/`` (:mod:`gps_sumo.experiment.recording`)."""
+def record_run(run_dir: Path, policy: str = "local") -> list[Recording]:
+    """Record every evaluation episode of a run's ``policy`` (``eval.episodes`` per condition
+    from the run's ``eval.seed``) into ``RUN/replay/episode<K>/``
+    (:mod:`gps_sumo.experiment.recording`)."""
     from gps_sumo.envs.rollout import evaluation_starts
 
     run_dir = Path(run_dir)
     config, payload = load_run_policy(run_dir)
+    check_policy_choice(run_dir, policy)
     env = config.make_env()
     try:
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
@@ -199,8 +206,9 @@ def record_run(run_dir: Path) -> list[Recording]:
             shutil.rmtree(folder)
         folder.mkdir(parents=True)
         trace = folder / "trace.xml"
-        episode = _run_policy_episode(config, payload, condition, seed, trace)
+        episode = _run_policy_episode(config, payload, condition, seed, trace, (run_dir, policy))
         recordings.append(package_recording(folder, trace, vtypes_path(trace), step_length, {
+            **({} if policy == "local" else {"policy": policy}),
             "episode": k, "condition": condition, "seed": seed, "scenario": config.scenario,
             "obstacle": config.obstacle, "steps": episode.steps, "cost": episode.total_cost,
             "outcome": _outcome(episode)}))

@@ -46,6 +46,7 @@ __all__ = [
 CONFIG_FILE = "config.yaml"
 COMMAND_FILE = "command.txt"
 POLICY_FILE = "policy.pkl"  # the saved policy that eval and replay load
+GLOBAL_POLICY_FILE = "global_policy.pt"  # GPS's global network, a plain torch file (deployable)
 _MAX_SUFFIX = 10_000
 
 

@@ -47,6 +47,9 @@ class Learner(Protocol):
     # loop evaluates the exported payload in a worker process with its own SUMO.
     evaluate_in_worker: ClassVar[bool]
     default_steps: ClassVar[int]  # env-step budget when the run sets none
+    # Optional: ``export_files(env_steps) -> {file name: bytes}``: files the loop writes into the
+    # run folder (atomically) beside policy.pkl every time it saves the policy (GPS: the global
+    # network as a plain torch file, gps_sumo.nn.global_policy.load_global_policy reads it).
     # Optional: a ``runner`` attribute with ``run(jobs)`` (gps_sumo/envs/pool.py) makes the loop
     # run the evaluation episodes through it too (its act_for must then return picklables).
     extra_columns: ClassVar[tuple[str, ...]]  # metrics.csv columns after the loop's own

@@ -183,6 +183,24 @@ class GPSLearner:
             payload["global_policy"] = self.global_policy.state_dict()
         return payload
 
+    def export_files(self, env_steps: int) -> dict[str, bytes]:
+        """``{"global_policy.pt": bytes}`` once the network exists (the loop writes it
+        atomically beside ``policy.pkl``); ``{}`` before or with ``global_policy`` off."""
+        if self.global_policy is None:
+            return {}
+        from gps_sumo.envs.observation import ACTION_NAMES
+        from gps_sumo.experiment.run_folder import GLOBAL_POLICY_FILE
+        from gps_sumo.nn.global_policy import global_policy_bytes
+
+        specs = self.env.specs
+        meta = {"env_steps": int(env_steps), "seed": int(self.seed),
+                "obstacle": bool(self.env.obstacle),
+                "scenarios": [spec.name for spec in specs],
+                "accel_limit": [float(spec.ego.accel_limit) for spec in specs],
+                "steer_limit": [float(spec.ego.steer_limit) for spec in specs]}
+        return {GLOBAL_POLICY_FILE: global_policy_bytes(
+            self.global_policy, self.env.layout.names, ACTION_NAMES, meta)}
+
     def close(self) -> None:
         self.runner.close()
 

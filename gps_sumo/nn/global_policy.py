@@ -8,18 +8,43 @@ kept in a buffer and re-labelled by the *current* controllers every iteration.
 
 It sees only the observation (no time index, no curvature preview), so on the turns it can only
 react; the gap to the local controllers is reported, not hidden.
+
+The deployable artefact is a plain torch file (``global_policy.pt`` in a run folder, written by
+:func:`save_global_policy`): the MLP's state dict, its hidden sizes, the observation feature
+names it expects, in order, and the input standardisation. :func:`load_global_policy` reads it
+with ``torch.load(weights_only=True)`` (no pickle, no training state, nothing of gps_sumo but
+this module) into a :class:`DeployedGlobalPolicy` whose ``act(obs)`` is the training policy's
+action bit for bit.
 """
 
 from __future__ import annotations
 
+import io
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
 from torch import nn
 
-from gps_sumo.errors import ConfigError
+from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.nn.adam import Adam
+
+FILE_FORMAT = "gps_sumo.global_policy"
+FILE_VERSION = 1
+
+
+def build_mlp(dx: int, du: int, hidden: Sequence[int]) -> nn.Sequential:
+    """The float64 MLP ``(dx,) -> (du,)``: ``Linear, Tanh`` per hidden width, then ``Linear``."""
+    layers: list[nn.Module] = []
+    width = dx
+    for h in hidden:
+        layers += [nn.Linear(width, int(h)), nn.Tanh()]
+        width = int(h)
+    layers.append(nn.Linear(width, du))
+    return nn.Sequential(*layers).double()
 
 
 @dataclass(frozen=True)
@@ -45,13 +70,7 @@ class GlobalPolicy:
         self.dx, self.du = dx, du
         self.config = config or GlobalPolicyConfig()
         torch.manual_seed(self.config.seed)
-        layers: list[nn.Module] = []
-        width = dx
-        for h in self.config.hidden:
-            layers += [nn.Linear(width, h), nn.Tanh()]
-            width = h
-        layers.append(nn.Linear(width, du))
-        self.net = nn.Sequential(*layers).double()
+        self.net = build_mlp(dx, du, self.config.hidden)
         self.x_mean = np.zeros(dx)
         self.x_std = np.ones(dx)
         self._generator = torch.Generator().manual_seed(self.config.seed)
@@ -101,6 +120,34 @@ class GlobalPolicy:
         with torch.no_grad():
             return self.net(z[None])[0].numpy()
 
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        """Actions ``(n, du)`` for observations ``X (n, dx)``."""
+        z = torch.from_numpy((np.asarray(X, dtype=float) - self.x_mean) / self.x_std)
+        with torch.no_grad():
+            return self.net(z).numpy()
+
+    def loss(self, X: np.ndarray, U: np.ndarray, precision: np.ndarray) -> float:
+        """Mean precision-weighted squared error ``r^T P r`` of :meth:`predict` on ``X (n, dx)``
+        against ``U (n, du)``, ``precision (n, du, du)`` (unnormalised weights)."""
+        r = self.predict(X) - np.asarray(U, dtype=float)
+        return float(np.einsum("ni,nij,nj->n", r, np.asarray(precision, dtype=float), r).mean())
+
+    def export(self, observation_names: Sequence[str], action_names: Sequence[str],
+               meta: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """The deployable file's content (tensors, strings and numbers only; see
+        :func:`load_global_policy`). ``meta``: JSON-like facts about the training run."""
+        if len(observation_names) != self.dx or len(action_names) != self.du:
+            raise ConfigError(f"global_policy: {len(observation_names)} observation / "
+                              f"{len(action_names)} action names for dx={self.dx}, du={self.du}")
+        return {"format": FILE_FORMAT, "version": FILE_VERSION,
+                "hidden": [int(h) for h in self.config.hidden], "activation": "tanh",
+                "observation_names": [str(n) for n in observation_names],
+                "action_names": [str(n) for n in action_names],
+                "x_mean": torch.from_numpy(np.array(self.x_mean, dtype=float)),
+                "x_std": torch.from_numpy(np.array(self.x_std, dtype=float)),
+                "state_dict": {k: v.detach().clone() for k, v in self.net.state_dict().items()},
+                "meta": dict(meta or {})}
+
     def state_dict(self) -> dict[str, object]:
         """Plain picklable state."""
         return {"dx": self.dx, "du": self.du, "config": self.config,
@@ -117,3 +164,83 @@ class GlobalPolicy:
         obj.x_std = np.asarray(state["x_std"])
         obj._generator.set_state(state["generator"])  # type: ignore[arg-type]
         return obj
+
+
+def global_policy_bytes(policy: GlobalPolicy, observation_names: Sequence[str],
+                        action_names: Sequence[str],
+                        meta: Mapping[str, Any] | None = None) -> bytes:
+    """:meth:`GlobalPolicy.export` serialised with ``torch.save`` (write it atomically)."""
+    buffer = io.BytesIO()
+    torch.save(policy.export(observation_names, action_names, meta), buffer)
+    return buffer.getvalue()
+
+
+class DeployedGlobalPolicy:
+    """A loaded ``global_policy.pt``: the MLP with its input standardisation.
+
+    ``observation_names``: the features of ``obs (dx,)`` in order (the env's observation
+    layout); ``action_names``: those of the action ``(du,)``, in the env's normalised units
+    (the env clips them to [-1, 1]).
+    """
+
+    def __init__(self, content: Mapping[str, Any], source: str = "global policy") -> None:
+        try:
+            if content.get("format") != FILE_FORMAT or content.get("version") != FILE_VERSION:
+                raise GpsSumoError(f"{source}: not a {FILE_FORMAT} file of version "
+                                   f"{FILE_VERSION}")
+            self.observation_names = tuple(str(n) for n in content["observation_names"])
+            self.action_names = tuple(str(n) for n in content["action_names"])
+            self.hidden = tuple(int(h) for h in content["hidden"])
+            self.x_mean = content["x_mean"].numpy()
+            self.x_std = content["x_std"].numpy()
+            self.meta = dict(content.get("meta", {}))
+            self.net = build_mlp(len(self.observation_names), len(self.action_names), self.hidden)
+            self.net.load_state_dict(content["state_dict"])
+        except GpsSumoError:
+            raise
+        except (KeyError, TypeError, AttributeError, ValueError, RuntimeError) as exc:
+            why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise GpsSumoError(f"{source}: bad global policy file ({why})") from None
+        if self.x_mean.shape != (self.dx,) or self.x_std.shape != (self.dx,):
+            raise GpsSumoError(f"{source}: bad global policy file (normalisation shape)")
+        self.net.eval()
+
+    @property
+    def dx(self) -> int:
+        return len(self.observation_names)
+
+    @property
+    def du(self) -> int:
+        return len(self.action_names)
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        """Action ``(du,)`` for one observation ``obs (dx,)``."""
+        x = np.asarray(obs, dtype=float)
+        if x.shape != (self.dx,):
+            raise GpsSumoError(f"global policy: observation of shape {x.shape}, expected "
+                               f"({self.dx},) = {list(self.observation_names)}")
+        z = torch.from_numpy((x - self.x_mean) / self.x_std)
+        with torch.no_grad():
+            return self.net(z[None])[0].numpy()
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        """Actions ``(n, du)`` for observations ``X (n, dx)``."""
+        z = torch.from_numpy((np.asarray(X, dtype=float) - self.x_mean) / self.x_std)
+        with torch.no_grad():
+            return self.net(z).numpy()
+
+
+def load_global_policy(path: str | Path) -> DeployedGlobalPolicy:
+    """Load a ``global_policy.pt`` (``torch.load(weights_only=True)``: no code runs).
+    One-line :class:`GpsSumoError` if it is missing or not such a file."""
+    path = Path(path)
+    if not path.is_file():
+        raise GpsSumoError(f"{path}: no such global policy file")
+    try:
+        content = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises many kinds (pickle, zip, runtime)
+        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise GpsSumoError(f"{path}: not a readable global policy file ({why})") from None
+    if not isinstance(content, Mapping):
+        raise GpsSumoError(f"{path}: not a global policy file (not a mapping)")
+    return DeployedGlobalPolicy(content, str(path))
