@@ -1,5 +1,12 @@
 """The GPS outer loop (trajectory-optimisation variant): fit dynamics, adapt the step, solve for
-eta, emit new linear-Gaussian policies; one :class:`GPS` per training run, checkpointable."""
+eta, emit new linear-Gaussian policies; one :class:`GPS` per training run, checkpointable.
+
+By default the KL bound of condition m is to the policy that sampled its batch. Given
+``anchors`` (mirror-descent GPS, :mod:`gps_sumo.gps.mdgps`: the global policy's linearisation
+at the batch), the bound is to the anchor instead, and the step size adapts as cbfinn's MDGPS
+does: predicted improvement = cost(previous anchor) - cost(previous local policy), actual =
+cost(previous anchor) - cost(this anchor), all Laplace estimates (the previous two under the
+previous fit, this anchor under the new one)."""
 
 from __future__ import annotations
 
@@ -16,7 +23,7 @@ from gps_sumo.gps.dynamics import LinearGaussianDynamics, fit_dynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.gps.samples import SampleBatch
-from gps_sumo.gps.step_adjust import laplace_step_adjust
+from gps_sumo.gps.step_adjust import laplace_step_adjust, step_multiplier
 from gps_sumo.gps.traj_opt import (
     CostQuadratic,
     EtaSearchConfig,
@@ -98,7 +105,9 @@ class GPSConfig:
 @dataclass(frozen=True, eq=False)
 class ConditionState:
     """Per-condition state between iterations: ``policy`` is the one to sample next;
-    ``sampled_policy``, ``dynamics``, ``cost`` and ``mc_cost`` describe the last batch."""
+    ``sampled_policy``, ``dynamics``, ``cost`` and ``mc_cost`` describe the last batch;
+    ``anchor`` is the KL reference of the last iteration when it was not ``sampled_policy``
+    (MDGPS)."""
 
     policy: LinearGaussianPolicy
     eta: float
@@ -107,6 +116,7 @@ class ConditionState:
     dynamics: LinearGaussianDynamics | None = None
     cost: CostQuadratic | None = None
     mc_cost: float | None = None
+    anchor: LinearGaussianPolicy | None = None
 
 
 @dataclass(frozen=True)
@@ -178,16 +188,24 @@ class GPS:
     def states(self) -> tuple[ConditionState, ...]:
         return tuple(self._states)
 
-    def iteration(self, samples: list[SampleBatch]) -> IterationLog:
-        """One GPS iteration from one batch per condition, sampled with :attr:`policies`."""
+    def iteration(self, samples: list[SampleBatch],
+                  anchors: Sequence[LinearGaussianPolicy] | None = None) -> IterationLog:
+        """One GPS iteration from one batch per condition, sampled with :attr:`policies`.
+
+        ``anchors``: one policy per condition to bound the KL to instead of the sampled one
+        (MDGPS; then ``kl`` in the log is the KL to the anchor)."""
         if len(samples) != self.conditions:
             raise ConfigError(f"GPS.iteration: need {self.conditions} batches, got {len(samples)}")
-        logs = [self._condition_iteration(m, batch) for m, batch in enumerate(samples)]
+        if anchors is not None and len(anchors) != self.conditions:
+            raise ConfigError(f"GPS.iteration: need {self.conditions} anchors, got {len(anchors)}")
+        logs = [self._condition_iteration(m, batch, None if anchors is None else anchors[m])
+                for m, batch in enumerate(samples)]
         log = IterationLog(iteration=self.iteration_count, conditions=tuple(logs))
         self.iteration_count += 1
         return log
 
-    def _condition_iteration(self, m: int, batch: SampleBatch) -> ConditionLog:
+    def _condition_iteration(self, m: int, batch: SampleBatch,
+                             anchor: LinearGaussianPolicy | None = None) -> ConditionLog:
         cfg = self.config
         state = self._states[m]
         pol = state.policy
@@ -206,8 +224,16 @@ class GPS:
         t1 = time.perf_counter()
         step_mult = state.step_mult
         pred_impr = act_impr = float("nan")
-        if (
-            state.dynamics is not None
+        prev_anchor = getattr(state, "anchor", None)  # absent in checkpoints before MDGPS
+        if anchor is not None and anchor.T != pol.T:
+            raise ConfigError(f"GPS.iteration: condition {m} anchor has T={anchor.T}, "
+                              f"policy has T={pol.T}")
+        if (anchor is not None and prev_anchor is not None and state.dynamics is not None
+                and state.cost is not None):
+            step_mult, pred_impr, act_impr = self._anchor_step(state, pol, anchor, dyn, cost, mc)
+        elif (
+            anchor is None
+            and state.dynamics is not None
             and state.sampled_policy is not None
             and state.cost is not None
         ):
@@ -226,7 +252,8 @@ class GPS:
             )
             step_mult, pred_impr, act_impr = adj.step_mult, adj.predicted_impr, adj.actual_impr
         epsilon = cfg.kl_step * step_mult * pol.T
-        res = optimize_eta(dyn, cost, pol, epsilon, state.eta, cfg.eta_search)
+        reference = pol if anchor is None else anchor
+        res = optimize_eta(dyn, cost, reference, epsilon, state.eta, cfg.eta_search)
         t2 = time.perf_counter()
         self._states[m] = ConditionState(
             policy=res.policy,
@@ -236,6 +263,7 @@ class GPS:
             dynamics=dyn,
             cost=cost,
             mc_cost=mc,
+            anchor=anchor,
         )
         return ConditionLog(
             condition=m,
@@ -253,6 +281,23 @@ class GPS:
             fit_seconds=t1 - t0,
             opt_seconds=t2 - t1,
         )
+
+    def _anchor_step(self, state: ConditionState, pol: LinearGaussianPolicy,
+                     anchor: LinearGaussianPolicy, dyn: LinearGaussianDynamics,
+                     cost: CostQuadratic, mc: float) -> tuple[float, float, float]:
+        """MDGPS step adaptation: ``(step_mult, predicted_impr, actual_impr)`` from the previous
+        anchor's, the sampled local policy's and the new anchor's Laplace costs (or, with
+        ``step_actual="mc"``, the two batches' Monte Carlo costs as the baseline and result)."""
+        cfg = self.config
+        prev = expected_cost(state.anchor, state.dynamics, state.cost)
+        predicted = expected_cost(pol, state.dynamics, state.cost)
+        if cfg.step_actual == "mc" and state.mc_cost is not None:
+            pred_impr, act_impr = state.mc_cost - predicted, state.mc_cost - mc
+        else:
+            pred_impr, act_impr = prev - predicted, prev - expected_cost(anchor, dyn, cost)
+        _, step_mult = step_multiplier(state.step_mult, pred_impr, act_impr,
+                                       cfg.min_step_mult, cfg.max_step_mult)
+        return step_mult, pred_impr, act_impr
 
     # -- checkpoints -----------------------------------------------------------------------------
 

@@ -52,6 +52,11 @@ class GPSSettings(GPSConfig):
     global_epochs: int = 100
     global_hidden: tuple[int, ...] = (64, 64)
     global_buffer_iterations: int = 10  # iterations of visited states kept for re-labelling
+    # "distil": the local controllers ignore the network, which is regressed onto them after
+    # each iteration; "mdgps": mirror-descent GPS, each local controller's KL bound is to the
+    # network's linearisation at its samples (gps_sumo/gps/mdgps.py), then the same regression
+    global_mode: str = "distil"
+    global_lin_strength: float = 0.01  # NIW prior pseudo-samples of the MDGPS linearisation
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -63,6 +68,11 @@ class GPSSettings(GPSConfig):
                     "must list 1 to 10 layer widths", list(self.global_hidden))
         for i, width in enumerate(self.global_hidden):
             check_in(f"gps.global_hidden[{i}]", width, 1, 4096)
+        check_range(self.global_mode in ("distil", "mdgps"), "gps.global_mode",
+                    "must be 'distil' or 'mdgps'", self.global_mode)
+        check_range(self.global_mode != "mdgps" or self.global_policy, "gps.global_mode",
+                    "'mdgps' needs gps.global_policy: true", self.global_mode)
+        check_in("gps.global_lin_strength", self.global_lin_strength, 0.0, 1e6, lo_open=True)
 
 
 class GPSLearner:
@@ -111,8 +121,11 @@ class GPSLearner:
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
                    for c, policy in enumerate(self.gps.policies)]
         t1 = time.perf_counter()
-        logs = self.gps.iteration(batches).conditions
-        global_metrics = self._distil(batches) if self.settings.global_policy else {}
+        if self.settings.global_mode == "mdgps":
+            logs, global_metrics = self._mdgps(batches)
+        else:
+            logs = self.gps.iteration(batches).conditions
+            global_metrics = self._distil(batches) if self.settings.global_policy else {}
         eval_seconds = global_metrics.pop("global_eval_s", 0.0)
         return RoundResult(steps, eval_seconds=eval_seconds, metrics={
             **global_metrics,
@@ -157,6 +170,52 @@ class GPSLearner:
         summary, _ = evaluate(self.env, self.global_act_for, self.starts)
         return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
                 "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1}
+
+    def _mdgps(self, batches: list[Any]) -> tuple[tuple[Any, ...], dict[str, float]]:
+        """Mirror-descent GPS (:mod:`gps_sumo.gps.mdgps`): the KL bound of each condition is to
+        the network's linearisation at its samples; then the network is regressed, as in
+        :meth:`_distil`, onto the new controllers at the buffered states of every condition
+        (precision weighted). On the first iteration the network is first fitted to the initial
+        controllers. Returns the GPS condition logs and the global metrics."""
+        from gps_sumo.gps.mdgps import linearisations
+        from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
+
+        t0 = time.perf_counter()
+        for c, batch in enumerate(batches):
+            self.visited.append((c, [batch.X[i, : batch.terminated_at[i]]
+                                     for i in range(batch.N)]))
+        self.visited = self.visited[-self.settings.global_buffer_iterations * len(batches):]
+        if self.global_policy is None:
+            self.global_policy = GlobalPolicy(self.env.observation_space.shape[0], 2,
+                                              GlobalPolicyConfig(
+                                                  hidden=self.settings.global_hidden,
+                                                  epochs=self.settings.global_epochs,
+                                                  seed=self.seed))
+            self.global_policy.fit(*self._global_targets())
+        anchors = linearisations(self.global_policy, batches, self.gps.policies,
+                                 self.settings.global_lin_strength)
+        t1 = time.perf_counter()
+        logs = self.gps.iteration(batches, anchors=anchors).conditions
+        t2 = time.perf_counter()
+        loss = self.global_policy.fit(*self._global_targets())
+        t3 = time.perf_counter()
+        summary, _ = evaluate(self.env, self.global_act_for, self.starts)
+        return logs, {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
+                      "global_s": (t1 - t0) + (t3 - t2),
+                      "global_eval_s": time.perf_counter() - t3}
+
+    def _global_targets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The buffered states ``X (n, dx)`` with the current controllers' mean actions
+        ``U (n, du)`` and precisions ``P (n, du, du)`` (the regression of :meth:`_mdgps`)."""
+        xs, us, ps = [], [], []
+        for c, trajectories in self.visited:
+            policy = self.gps.policies[c]
+            for X in trajectories:
+                t = np.arange(len(X))
+                xs.append(X)
+                us.append(np.einsum("tij,tj->ti", policy.K[t], X) + policy.k[t])
+                ps.append(policy.inv_cov[t])
+        return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)
 
     def global_act_for(self, condition: int) -> ActFn:
         """The global policy (ignores the condition and the time index)."""
