@@ -178,3 +178,22 @@ def test_a_short_mdgps_run_on_sumo_keeps_its_bounds_and_saves_the_network(
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "gps.global_mode" in err and "Traceback" not in err
     assert not (tmp_path / "bad").exists()
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize(("mode", "steps"), [("distil", [0, 180, 420]), ("mdgps", [0, 240, 480])])
+def test_network_rollouts_count_as_env_steps(mode: str, steps: list[int], tmp_path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    """3 local samples + 1 network episode per iteration on the junction (60-step episodes);
+    distil has no network before its first fit, so its first iteration drives none."""
+    from gps_sumo.cli import main
+    from gps_sumo.experiment.metrics import read_metrics
+
+    argv = ["train", "--algo", "gps", "--scenario", "junction", "--steps", "400", "--set",
+            f"gps.global_mode={mode}", "--set", "gps.samples_per_condition=3", "--set",
+            "gps.global_rollouts=1", "--out", str(tmp_path)]
+    assert main(argv) == 0
+    run = tmp_path / capsys.readouterr().out.strip().splitlines()[-1]
+    rows = read_metrics(run / "metrics.csv")
+    assert list(rows["env_steps"]) == steps
+    assert np.all(np.isfinite(rows["global_cost_mean"][1:]))

@@ -23,6 +23,7 @@ from gps_sumo.envs.rollout import (
     episode_seed,
     evaluate,
     evaluation_starts,
+    run_episode,
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS, GPSConfig
@@ -57,6 +58,10 @@ class GPSSettings(GPSConfig):
     # network's linearisation at its samples (gps_sumo/gps/mdgps.py), then the same regression
     global_mode: str = "distil"
     global_lin_strength: float = 0.01  # NIW prior pseudo-samples of the MDGPS linearisation
+    # episodes per condition and iteration driven by the network itself (deterministic), whose
+    # states join the regression buffer labelled by the local controllers (DAgger-style: the
+    # network learns where it actually goes); their env steps count towards the budget
+    global_rollouts: int = 0
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -73,6 +78,9 @@ class GPSSettings(GPSConfig):
         check_range(self.global_mode != "mdgps" or self.global_policy, "gps.global_mode",
                     "'mdgps' needs gps.global_policy: true", self.global_mode)
         check_in("gps.global_lin_strength", self.global_lin_strength, 0.0, 1e6, lo_open=True)
+        check_in("gps.global_rollouts", self.global_rollouts, 0, 1000)
+        check_range(self.global_rollouts == 0 or self.global_policy, "gps.global_rollouts",
+                    "needs gps.global_policy: true", self.global_rollouts)
 
 
 class GPSLearner:
@@ -121,8 +129,9 @@ class GPSLearner:
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
                    for c, policy in enumerate(self.gps.policies)]
         t1 = time.perf_counter()
-        if self.settings.global_mode == "mdgps":
-            logs, global_metrics = self._mdgps(batches)
+        if self.settings.global_mode == "mdgps" or self.settings.global_rollouts > 0:
+            logs, global_metrics = self._mdgps(batches, round_index, progress)
+            steps += int(global_metrics.pop("global_rollout_steps"))
         else:
             logs = self.gps.iteration(batches).conditions
             global_metrics = self._distil(batches) if self.settings.global_policy else {}
@@ -171,38 +180,56 @@ class GPSLearner:
         return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
                 "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1}
 
-    def _mdgps(self, batches: list[Any]) -> tuple[tuple[Any, ...], dict[str, float]]:
-        """Mirror-descent GPS (:mod:`gps_sumo.gps.mdgps`): the KL bound of each condition is to
-        the network's linearisation at its samples; then the network is regressed, as in
-        :meth:`_distil`, onto the new controllers at the buffered states of every condition
-        (precision weighted). On the first iteration the network is first fitted to the initial
-        controllers. Returns the GPS condition logs and the global metrics."""
+    def _mdgps(self, batches: list[Any], round_index: int, progress: Progress
+               ) -> tuple[tuple[Any, ...], dict[str, float]]:
+        """Mirror-descent GPS (:mod:`gps_sumo.gps.mdgps`; with ``global_mode: distil`` and
+        ``global_rollouts > 0`` the same without the anchors): the KL bound of each condition
+        is to the network's linearisation at its samples; then ``global_rollouts`` episodes per
+        condition are driven by the network, and the network is regressed, as in
+        :meth:`_distil`, onto the new controllers at the buffered states of every condition,
+        its own included (precision weighted). On the first MDGPS iteration the network is
+        first fitted to the initial controllers. Returns the GPS condition logs and the global
+        metrics (with ``global_rollout_steps``)."""
         from gps_sumo.gps.mdgps import linearisations
         from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
         t0 = time.perf_counter()
-        for c, batch in enumerate(batches):
-            self.visited.append((c, [batch.X[i, : batch.terminated_at[i]]
-                                     for i in range(batch.N)]))
+        entries = [(c, [batch.X[i, : batch.terminated_at[i]] for i in range(batch.N)])
+                   for c, batch in enumerate(batches)]
+        self.visited.extend(entries)
         self.visited = self.visited[-self.settings.global_buffer_iterations * len(batches):]
+        anchored = self.settings.global_mode == "mdgps"
         if self.global_policy is None:
             self.global_policy = GlobalPolicy(self.env.observation_space.shape[0], 2,
                                               GlobalPolicyConfig(
                                                   hidden=self.settings.global_hidden,
                                                   epochs=self.settings.global_epochs,
                                                   seed=self.seed))
-            self.global_policy.fit(*self._global_targets())
-        anchors = linearisations(self.global_policy, batches, self.gps.policies,
-                                 self.settings.global_lin_strength)
+            if anchored:
+                self.global_policy.fit(*self._global_targets())
+        anchors = (linearisations(self.global_policy, batches, self.gps.policies,
+                                  self.settings.global_lin_strength) if anchored else None)
         t1 = time.perf_counter()
         logs = self.gps.iteration(batches, anchors=anchors).conditions
         t2 = time.perf_counter()
+        rollout_steps = 0
+        if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
+            act = self.global_act_for(0)
+            for c, trajectories in entries:
+                for j in range(self.settings.global_rollouts):
+                    ep = run_episode(self.env, act, c,
+                                     episode_seed(self.seed, round_index, c, j, 2))
+                    progress(ep.steps)
+                    rollout_steps += ep.steps
+                    # into this iteration's buffer entry (the same list self.visited holds)
+                    trajectories.append(ep.X[: min(ep.steps, self.gps.policies[c].T)])
         loss = self.global_policy.fit(*self._global_targets())
-        t3 = time.perf_counter()
+        t4 = time.perf_counter()
         summary, _ = evaluate(self.env, self.global_act_for, self.starts)
         return logs, {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
-                      "global_s": (t1 - t0) + (t3 - t2),
-                      "global_eval_s": time.perf_counter() - t3}
+                      "global_s": (t1 - t0) + (t4 - t2),
+                      "global_eval_s": time.perf_counter() - t4,
+                      "global_rollout_steps": float(rollout_steps)}
 
     def _global_targets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The buffered states ``X (n, dx)`` with the current controllers' mean actions
