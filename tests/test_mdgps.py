@@ -5,6 +5,8 @@ policy's regression loss, and the anchored step is what the learner runs."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -197,3 +199,23 @@ def test_network_rollouts_count_as_env_steps(mode: str, steps: list[int], tmp_pa
     rows = read_metrics(run / "metrics.csv")
     assert list(rows["env_steps"]) == steps
     assert np.all(np.isfinite(rows["global_cost_mean"][1:]))
+
+
+@pytest.mark.sumo
+def test_an_mdgps_run_resumed_from_its_checkpoint_gives_the_same_metrics(
+        tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    from gps_sumo.cli import main
+    from gps_sumo.experiment.metrics import read_metrics
+
+    base = ["train", "--algo", "gps", "--scenario", "straight", "--set", "env.sim.horizon=20",
+            "--set", "eval.episodes=1", "--set", "gps.global_mode=mdgps", "--set",
+            "gps.samples_per_condition=3", "--set", "gps.global_rollouts=1"]
+    assert main([*base, "--steps", "240", "--out", str(tmp_path / "a")]) == 0
+    whole = Path(capsys.readouterr().out.strip().splitlines()[-1])
+    assert main([*base, "--steps", "80", "--out", str(tmp_path / "b")]) == 0
+    part = Path(capsys.readouterr().out.strip().splitlines()[-1])
+    assert main(["train", "--resume", str(part), "--steps", "240"]) == 0
+    a, b = read_metrics(whole / "metrics.csv"), read_metrics(part / "metrics.csv")
+    assert list(a["env_steps"]) == [0, 80, 160, 240]
+    for column in ("cost_mean", "kl", "eta", "global_cost_mean", "global_fit_loss"):
+        np.testing.assert_array_equal(a[column], b[column], err_msg=column)
