@@ -128,3 +128,23 @@ def test_a_run_without_a_network_gives_a_one_line_error(tmp_path: Path,
         assert "Traceback" not in err and err.count("\n") == 1, err
         assert err.startswith("gps-sumo: error: ") and "no global_policy.pt" in err, err
     assert not (tmp_path / "t.xml").exists()
+
+
+@pytest.mark.sumo
+def test_a_short_mixed_run_writes_per_scenario_columns(tmp_path: Path) -> None:
+    out = subprocess.run([sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps",
+                          "--scenario", "mixed", "--steps", "400", "--set", "eval.episodes=1",
+                          "--set", "gps.global_epochs=20", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    run = Path(out.stdout.strip().splitlines()[-1])
+    rows = read_metrics(run / "metrics.csv")
+    names = ("straight", "junction", "roundabout")
+    # the run's own evaluation starts replayed: the columns are those episodes' costs
+    local = evaluate_run(run, 1, 100_000)["per_condition_cost"]
+    network = evaluate_run(run, 1, 100_000, policy="global")["per_condition_cost"]
+    for k, name in enumerate(names):
+        assert rows[f"cost_{name}"][-1] == local[k]
+        assert rows[f"global_cost_{name}"][-1] == network[k]
+    assert rows["cost_mean"][-1] == pytest.approx(np.mean(local))
+    assert np.isnan(rows["global_cost_junction"][0])  # no network before the first round

@@ -146,3 +146,17 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
         offroad_rate=float(np.mean([ep.offroad for ep in episodes])),
         episodes=len(episodes), per_condition_cost=per_cond)
     return summary, episodes
+
+
+def scenario_costs(env: Any, summary: EvalSummary, prefix: str = "cost_"
+                   ) -> dict[str, float]:
+    """``{prefix + scenario: mean evaluation cost over its conditions}`` of a multi-scenario
+    env (every condition has as many evaluation episodes), else ``{}``."""
+    if len(env.specs) < 2:
+        return {}
+    out = {}
+    for k, spec in enumerate(env.specs):
+        costs = [summary.per_condition_cost[c] for c, cond in enumerate(env.conditions)
+                 if cond.scenario_index == k]
+        out[f"{prefix}{spec.name}"] = float(sum(costs) / len(costs))
+    return out

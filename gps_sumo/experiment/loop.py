@@ -11,8 +11,10 @@ Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
    of the exported payload in a worker process
    (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`); those steps are not counted in
    ``env_steps`` and their time is ``eval_s``, not ``wall_s``,
-3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns``, also
-   written as TensorBoard scalars (:mod:`gps_sumo.experiment.tensorboard`),
+3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns`` (its
+   instance's, which may name per-scenario columns), then, on a multi-scenario env (``mixed``),
+   ``cost_<scenario>`` per scenario (:func:`scenario_columns`), also written as TensorBoard
+   scalars (:mod:`gps_sumo.experiment.tensorboard`),
 4. an atomic ``checkpoint.pkl`` (learner state + loop counters),
 
 so ``gps-sumo train --resume RUN`` continues where the run stopped; rows after the checkpoint
@@ -34,7 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from gps_sumo.envs.driving_env import DrivingEnv
-from gps_sumo.envs.rollout import EvalSummary, evaluate, evaluation_starts
+from gps_sumo.envs.rollout import EvalSummary, evaluate, evaluation_starts, scenario_costs
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.config import RunConfig, load_run_config
 from gps_sumo.experiment.evaluator import PolicyEvaluator
@@ -100,8 +102,17 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str],
     return _loop(env, learner, config, run_dir, None, lock, tensorboard)
 
 
-def _columns(config: RunConfig) -> list[str]:
-    return list(BASE_COLUMNS + tuple(TRAINERS[config.algo].extra_columns))
+def _columns(config: RunConfig, rows: list[dict[str, float]] | None = None) -> list[str]:
+    """The metrics columns of a run: the base, the learner's, then any other keys of ``rows``
+    (per-scenario columns) in their order."""
+    columns = list(BASE_COLUMNS + tuple(TRAINERS[config.algo].extra_columns))
+    return columns + [k for k in (rows[0] if rows else {}) if k not in columns]
+
+
+def scenario_columns(env: DrivingEnv) -> tuple[str, ...]:
+    """``cost_<scenario>`` for each scenario of a multi-scenario env (mixed), else ()."""
+    names = [spec.name for spec in env.specs]
+    return tuple(f"cost_{name}" for name in names) if len(names) > 1 else ()
 
 
 def _rows_up_to(path: Path, env_steps: int) -> int | None:
@@ -135,7 +146,7 @@ def _resume_state(run_dir: Path, config: RunConfig) -> dict[str, Any] | None:
         if state.get("rows") is None:
             raise GpsSumoError(f"{metrics}: {what}, and {CHECKPOINT_FILE} (an older version) "
                                "does not hold the rows: restore the file or start a new run")
-        write_metrics(metrics, _columns(config), state["rows"])
+        write_metrics(metrics, _columns(config, state["rows"]), state["rows"])
         print(f"gps-sumo: {metrics}: {what}; rebuilt its {expected} rows from "
               f"{CHECKPOINT_FILE}", file=sys.stderr)
     return state
@@ -184,7 +195,8 @@ def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, ev
 def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
           state: dict[str, Any] | None, lock: RunLock, tensorboard: Path | None) -> Path:
     budget = config.steps
-    extra = tuple(learner.extra_columns)
+    per_scenario = scenario_columns(env)
+    extra = tuple(learner.extra_columns) + per_scenario
     env_steps, round_index, wall, last_start = 0, 0, 0.0, 0
     rows: list[dict[str, float]] | None = []
     evaluator: PolicyEvaluator | None = None
@@ -227,7 +239,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
 
         if state is None:
             summary, eval_s = export_and_evaluate()
-            record(_row(0, summary, 0.0, 0, eval_s, learner.metrics_at_start(), extra))
+            record(_row(0, summary, 0.0, 0, eval_s,
+                        {**learner.metrics_at_start(), **scenario_costs(env, summary)}, extra))
         else:
             writer.truncate_after(env_steps)
         progress = Progress(budget, env_steps, f"{config.algo} {config.scenario_label}")
@@ -240,7 +253,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             env_steps += result.env_steps
             wall += time.perf_counter() - t0 - result.eval_seconds  # learning time only
             summary, eval_s = export_and_evaluate()
-            record(_row(env_steps, summary, wall, round_index, eval_s, result.metrics, extra))
+            record(_row(env_steps, summary, wall, round_index, eval_s,
+                        {**result.metrics, **scenario_costs(env, summary)}, extra))
             atomic_pickle(run_dir / CHECKPOINT_FILE, {"trainer": learner.state_dict(),
                                                       "env_steps": env_steps,
                                                       "round": round_index, "wall_s": wall,

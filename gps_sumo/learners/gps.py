@@ -24,6 +24,7 @@ from gps_sumo.envs.rollout import (
     evaluate,
     evaluation_starts,
     run_episode,
+    scenario_costs,
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS, GPSConfig
@@ -106,6 +107,9 @@ class GPSLearner:
         self.global_policy: GlobalPolicy | None = None
         self.runner = EpisodeRunner(env, config.make_env)
         self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
+        if len(env.specs) > 1 and self.settings.global_policy:  # mixed: the network per scenario
+            self.extra_columns = GPSLearner.extra_columns + tuple(
+                f"global_cost_{spec.name}" for spec in env.specs)
 
     def act_for(self, condition: int) -> ActFn:
         return self.gps.policies[condition].mean_action
@@ -176,9 +180,10 @@ class GPSLearner:
                                                   seed=self.seed))
         loss = self.global_policy.fit(np.concatenate(xs), np.concatenate(us), np.concatenate(ps))
         t1 = time.perf_counter()
-        summary, _ = evaluate(self.env, self.global_act_for, self.starts)
+        summary = self._evaluate_global()
         return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
-                "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1}
+                "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1,
+                **self._global_scenario_costs}
 
     def _mdgps(self, batches: list[Any], round_index: int, progress: Progress
                ) -> tuple[tuple[Any, ...], dict[str, float]]:
@@ -225,11 +230,19 @@ class GPSLearner:
                     trajectories.append(ep.X[: min(ep.steps, self.gps.policies[c].T)])
         loss = self.global_policy.fit(*self._global_targets())
         t4 = time.perf_counter()
-        summary, _ = evaluate(self.env, self.global_act_for, self.starts)
-        return logs, {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
+        summary = self._evaluate_global()
+        return logs, {**self._global_scenario_costs,
+                      "global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
                       "global_s": (t1 - t0) + (t4 - t2),
                       "global_eval_s": time.perf_counter() - t4,
                       "global_rollout_steps": float(rollout_steps)}
+
+    def _evaluate_global(self) -> Any:
+        """The network's :class:`~gps_sumo.envs.rollout.EvalSummary` on the evaluation starts;
+        keeps its per-scenario costs (``global_cost_<scenario>``, mixed only)."""
+        summary, _ = evaluate(self.env, self.global_act_for, self.starts)
+        self._global_scenario_costs = scenario_costs(self.env, summary, "global_cost_")
+        return summary
 
     def _global_targets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The buffered states ``X (n, dx)`` with the current controllers' mean actions
