@@ -39,10 +39,13 @@ RESULTS = REPO / "docs" / "results" / "global_policy"
 # start sets and sampling (--set overrides). 1c: the scenarios' own single condition, 4 local
 # samples each; 3c: three start positions per scenario (ego.condition_spacing apart), 2 samples
 # each; "r": one of the condition's episodes per iteration is driven by the network instead
-# (gps.global_rollouts=1, DAgger-style labels), the same env steps per iteration
+# (gps.global_rollouts=1, DAgger-style labels), the same env steps per iteration; "w": a wider
+# network trained longer
 START_SETS = {
     "1c": [],
     "1cr": ["gps.samples_per_condition=3", "gps.global_rollouts=1"],
+    "1crw": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=300",
+             "gps.global_hidden=[128,128]"],
     "3c": ["env.ego.conditions=3", "gps.samples_per_condition=2"],
     "3cr": ["env.ego.conditions=3", "gps.samples_per_condition=1", "gps.global_rollouts=1"],
 }
@@ -58,7 +61,7 @@ def variant_sets(variant: str) -> list[str]:
 
 def oracle_key(variant: str) -> str:
     """The start set whose oracle a variant shares (the env's conditions)."""
-    return variant.split("-")[1].removesuffix("r")
+    return variant.split("-")[1][:2]
 
 
 def budget(variant: str, scenario: str, obstacle: bool, max_steps: int) -> int:
@@ -83,10 +86,11 @@ def budget(variant: str, scenario: str, obstacle: bool, max_steps: int) -> int:
     return k * per_iteration - per_iteration // 2
 
 
-def train(variant: str, seed: int, scenario: str, obstacle: bool, steps: int) -> tuple[Path, float]:
+def train(variant: str, seed: int, scenario: str, obstacle: bool, steps: int,
+          runs: Path = OUT) -> tuple[Path, float]:
     """Train one run in a subprocess; ``(run folder, wall seconds)``."""
     argv = [sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps", "--scenario",
-            scenario, "--seed", str(seed), "--steps", str(steps), "--out", str(OUT / variant)]
+            scenario, "--seed", str(seed), "--steps", str(steps), "--out", str(runs / variant)]
     if obstacle:
         argv.append("--obstacle")
     for s in variant_sets(variant):
@@ -178,16 +182,22 @@ def main() -> int:
     parser.add_argument("--scenario", default="mixed")
     parser.add_argument("--obstacle", action="store_true")
     parser.add_argument("--variants", nargs="+",
-                        default=[f"{m}-{s}" for s in START_SETS for m in MODES])
+                        default=[f"{m}-{s}" for s in ("1c", "1cr", "3c", "3cr") for m in MODES])
     parser.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     parser.add_argument("--steps", type=int, default=MAX_STEPS,
                         help="the most env steps a run may take (whole iterations)")
     parser.add_argument("--episodes", type=int, default=5, help="held-out starts per condition")
     parser.add_argument("--eval-seed", type=int, default=7_000_000)
     parser.add_argument("--only-report", action="store_true")
+    parser.add_argument("--results", type=Path, default=RESULTS, help=f"(default {RESULTS})")
+    parser.add_argument("--runs", type=Path, default=OUT, help=f"run folders (default {OUT})")
     args = parser.parse_args()
+    for variant in args.variants:
+        mode, _, starts = variant.partition("-")
+        if mode not in MODES or starts not in START_SETS:
+            parser.error(f"variant {variant!r}: <{'|'.join(MODES)}>-<{'|'.join(START_SETS)}>")
     label = f"{args.scenario}-obstacle" if args.obstacle else args.scenario
-    folder = RESULTS / label
+    folder = args.results / label
     if not args.only_report:
         for variant in args.variants:
             orc_path = folder / f"oracle-{oracle_key(variant)}.json"
@@ -199,13 +209,14 @@ def main() -> int:
                 if path.is_file():
                     continue
                 steps = budget(variant, args.scenario, args.obstacle, args.steps)
-                run, wall = train(variant, seed, args.scenario, args.obstacle, steps)
+                run, wall = train(variant, seed, args.scenario, args.obstacle, steps, args.runs)
                 from gps_sumo.experiment.metrics import read_metrics
 
                 metrics = read_metrics(run / "metrics.csv")
                 write_result(path, {
                     "variant": variant, "seed": seed, "sets": variant_sets(variant),
-                    "run": str(run.relative_to(REPO)), "train_s": wall, "budget": steps,
+                    "run": str(run.relative_to(REPO) if run.is_relative_to(REPO) else run),
+                    "train_s": wall, "budget": steps,
                     "env_steps": int(metrics["env_steps"][-1]),
                     "eval": {"episodes_per_condition": args.episodes, "seed": args.eval_seed},
                     "local": per_scenario(run, "local", args.episodes, args.eval_seed),
