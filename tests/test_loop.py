@@ -183,7 +183,8 @@ def assert_events_match_metrics(run: Path, log_dir: Path) -> None:
     metrics = read_metrics(run / "metrics.csv")
     events = scalars(log_dir)
     steps = metrics["env_steps"].astype(int).tolist()
-    assert set(events) == set(metrics) - {"env_steps"}
+    logged = {c for c in metrics if c != "env_steps" and not np.isnan(metrics[c]).all()}
+    assert set(events) == logged  # NaN (e.g. overtake_rate without obstacle) is not logged
     for column, (event_steps, values) in events.items():
         finite = ~np.isnan(metrics[column])
         assert event_steps == [s for s, ok in zip(steps, finite, strict=True) if ok], column

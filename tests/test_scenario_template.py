@@ -13,6 +13,7 @@ from gps_sumo.cli import main
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.schema import SCHEMA, leaves
 from gps_sumo.scenario.spec import (
+    BlockerSpec,
     EgoSpec,
     ObstacleSpec,
     Randomization,
@@ -56,13 +57,14 @@ def test_the_documented_defaults_are_what_the_validator_applies(tmp_path: Path) 
         if d[key] == "required" or key in ("name", "description") or section == "net":
             continue
         obj = spec.cost_params() if section == "cost" else {
-            "ego": spec.ego, "ego.randomize": spec.ego.randomize, "sim": spec.sim,
-            "obstacle": spec.obstacle}[section]
+            "": spec, "ego": spec.ego, "ego.randomize": spec.ego.randomize, "sim": spec.sim,
+            "obstacle": spec.obstacle, "blocker": BlockerSpec()}[section]
         assert getattr(obj, name) == d[key], key
     assert spec.name == "minimal" and spec.net.connections is None
+    assert spec.blocker is None  # an optional section: absent, no blocker
 
 
-@pytest.mark.parametrize("base", ["straight", "junction", "roundabout"])
+@pytest.mark.parametrize("base", ["straight", "junction", "roundabout", "overtake"])
 def test_new_scenario_writes_a_folder_that_loads_as_its_builtin(
         base: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     folder = tmp_path / "mine"
@@ -71,8 +73,8 @@ def test_new_scenario_writes_a_folder_that_loads_as_its_builtin(
     assert all(f"{key.rpartition('.')[2]}:" in text for key, _ in leaves())  # every key listed
     mine, builtin = load_scenario(folder), load_scenario(nets_root() / base)
     assert mine.name == "mine"
-    assert (mine.ego, mine.sim, mine.obstacle, mine.cost) == (
-        builtin.ego, builtin.sim, builtin.obstacle, builtin.cost)
+    assert (mine.ego, mine.sim, mine.obstacle, mine.cost_params(), mine.blocker) == (
+        builtin.ego, builtin.sim, builtin.obstacle, builtin.cost_params(), builtin.blocker)
     assert main(["build-nets", str(folder)]) == 0
     assert capsys.readouterr().out.splitlines()[-1].startswith("mine: built, validated:")
     assert main(["new-scenario", str(folder)]) == 2  # never overwrites

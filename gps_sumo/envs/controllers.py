@@ -55,8 +55,12 @@ def set_point(layout: ObservationLayout, params: CostParams) -> np.ndarray:
     return np.array([float(targets.get(name, 0.0)) for name in layout.names])
 
 
+INITIAL_CONTROLLERS = ("lane_keep", "lane_change_left")
+
+
 def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PDGains,
-                      variance: float) -> LinearGaussianPolicy:
+                      variance: float, lane_target: float | None = None
+                      ) -> LinearGaussianPolicy:
     """PD initialisation ``u_acc = -k_v (v - v_ref)``, ``u_steer = -k_dy dy - k_dphi dphi``.
 
     ``T`` steps, states of ``layout`` (``dx = layout.dim``), actions ``u = [u_acc, u_steer]``
@@ -64,24 +68,51 @@ def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PD
     of the lane, positive steer = left, so steering opposes both. The policy is linear and
     unclipped (the environment clips to [-1, 1]); ``variance`` (normalised action units, e.g.
     0.1: std ~0.32) is the paper's "large" exploration noise.
+
+    ``lane_target`` (m, needs the overtaking layout's ``y_route``): steer to the lane whose
+    centre lies that far left of the route's lane instead (``u_steer = -k_dy (y_route -
+    lane_target) - k_dphi dphi``): the lane-change prior, which neither times nor ends a pass.
     """
     dx = layout.dim
     K = np.zeros((DU, dx))
     K[U_ACC, layout.index("v")] = gains.k_v
-    K[U_STEER, layout.index("dy")] = gains.k_dy
+    lateral = "dy" if lane_target is None else "y_route"
+    K[U_STEER, layout.index(lateral)] = gains.k_dy
     K[U_STEER, layout.index("dphi")] = gains.k_dphi
     x_target = np.zeros(dx)
     x_target[layout.index("v")] = v_ref
+    if lane_target is not None:
+        x_target[layout.index("y_route")] = lane_target
     return pd_init(T, dx, DU, K, variance, x_target)
 
 
-def initial_policies(env: DrivingEnv, gains: PDGains, variance: float
-                     ) -> list[LinearGaussianPolicy]:
-    """The paper's PD initialisation, one per condition of ``env`` (its horizon and its
-    scenario's ``v_ref``); shared by GPS, CEM and the oracle's warm start."""
+def left_lane_offset(env: DrivingEnv, condition: int) -> float | None:
+    """Offset (m) of the lane left of the route's lane at ``condition``'s base start (None if
+    there is none)."""
+    cond = env.conditions[condition]
+    lanes = env.cosimulation(cond.scenario_index).geometry.lanes
+    return lanes.neighbours(cond.base_s, 0.0)[0]
+
+
+def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
+                     kind: str = "lane_keep") -> list[LinearGaussianPolicy]:
+    """The paper's PD initialisation (``kind="lane_keep"``), one per condition of ``env`` (its
+    horizon and its scenario's ``v_ref``); shared by GPS, CEM and the oracle's warm start.
+    ``"lane_change_left"``: the lane-change prior to the lane left of the route's lane
+    (ConfigError when a condition has none or the state has no ``y_route``)."""
+    if kind not in INITIAL_CONTROLLERS:
+        raise ConfigError(f"initial controller: unknown {kind!r} "
+                          f"(valid: {', '.join(INITIAL_CONTROLLERS)})")
     policies = []
     for c in range(env.num_conditions):
         params = env.cost_params[env.conditions[c].scenario_index]
+        target = None
+        if kind == "lane_change_left":
+            target = left_lane_offset(env, c)
+            if target is None or "y_route" not in env.layout:
+                raise ConfigError(f"initial controller lane_change_left: condition {c} "
+                                  f"({env.specs[env.conditions[c].scenario_index].name}) needs "
+                                  "a lane to its left and observation: overtaking")
         policies.append(driving_pd_policy(env.horizon(c), env.layout, params.v_ref, gains,
-                                          variance))
+                                          variance, target))
     return policies

@@ -11,6 +11,8 @@ alpha_steer sigma^2``.
 Eq. 12 (only when ``gap < gap_threshold`` and ``|dlat_front| < lane_corridor``):
 ``beta_gap (gap_threshold - gap) + beta_dv (v - v_front)``; ``v - v_front = -dv_front``.
 Eq. 12 is piecewise linear: its derivatives are those of the active piece.
+Not in the paper: ``alpha_keep_right y_route^2`` (the overtaking state's offset from the route's
+lane; zero by default and in the paper's states).
 
 Users: the environment's per-step cost (:meth:`DrivingCost.terms_floats`), the GPS trajectory
 cost (:class:`DrivingCost` is a :class:`gps_sumo.gps.cost.CostFunction`) and the oracle's exact
@@ -31,8 +33,8 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.scenario.cost_params import CostParams
 
-# Every term indexes the obstacle layout; the obstacle-free layout is its prefix.
-_LAYOUT = observation_layout(obstacle=True)
+# Every term indexes the overtaking layout; the paper's layouts are its prefixes.
+_LAYOUT = observation_layout(obstacle=True, kind="overtaking")
 
 
 @dataclass
@@ -201,6 +203,8 @@ def driving_terms(params: CostParams) -> tuple[CostTerm, ...]:
         GatedLinearTerm("front_gap", params.beta_gap, idx("gap"), -1.0, params.gap_threshold,
                         gate),
         GatedLinearTerm("front_speed", params.beta_dv, idx("dv_front"), -1.0, 0.0, gate),
+        # not the paper's: back to the route's lane after a lane change (overtaking state only)
+        QuadraticTerm("keep_right", params.alpha_keep_right, "x", idx("y_route")),
     )
 
 

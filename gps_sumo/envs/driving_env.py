@@ -1,8 +1,8 @@
 """The gymnasium environment: the paper's state, action and cost on a SUMO co-simulation.
 
 * Observation ``float32 (3,)`` ``[dy, dphi, v]``, with ``obstacle=True`` ``(6,)`` adding
-  ``[gap, dv_front, dlat_front]`` (the layout: :mod:`gps_sumo.envs.observation`), clipped to the
-  space.
+  ``[gap, dv_front, dlat_front]``; a scenario with ``observation: overtaking`` has the 22
+  features of the overtaking layout (:mod:`gps_sumo.envs.observation`); clipped to the space.
 * Action ``float32 (2,)`` in ``[-1, 1]``: ``[acceleration, steering]`` scaled by the scenario's
   ``ego.accel_limit`` and ``ego.steer_limit``; values outside are clipped, NaN/inf are errors.
 * Cost of a step: eq. 11 (+ eq. 12 with the obstacle, :class:`gps_sumo.envs.cost.DrivingCost`)
@@ -109,7 +109,16 @@ class DrivingEnv(gym.Env):
         for spec, params in zip(self.specs, self.cost_params, strict=True):
             _check_front_detection(spec, params)
         self.costs = [DrivingCost(params) for params in self.cost_params]
-        self.layout = observation_layout(self.obstacle)
+        kinds = sorted({spec.observation for spec in self.specs})
+        if len(kinds) > 1:
+            raise ConfigError(f"scenario {'+'.join(names)}: the scenarios' observation layouts "
+                              f"differ ({', '.join(kinds)}); one env needs one state")
+        self.observation_kind = kinds[0]
+        for spec, params in zip(self.specs, self.cost_params, strict=True):
+            if params.alpha_keep_right > 0 and spec.observation != "overtaking":
+                raise ConfigError(f"{spec.yaml_path}: cost.alpha_keep_right needs "
+                                  "observation: overtaking (the state's y_route)")
+        self.layout = observation_layout(self.obstacle, self.observation_kind)
         low, high = self.layout.low, self.layout.high
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self._low, self._high = low.astype(float), high.astype(float)
@@ -154,7 +163,8 @@ class DrivingEnv(gym.Env):
         cosim = self._cosims[scenario_index]
         if cosim is None:
             cosim = Cosimulation(self.specs[scenario_index], obstacle=self.obstacle,
-                                 extra_sumo_args=self._sumo_args, sim=self._sim)
+                                 extra_sumo_args=self._sumo_args, sim=self._sim,
+                                 lane_features=self.observation_kind == "overtaking")
             self._cosims[scenario_index] = cosim
         return cosim
 
@@ -201,7 +211,7 @@ class DrivingEnv(gym.Env):
         self._scenario_name = self.spec_of_active.name
         self._steps = 0
         self._done = False
-        obs = observe(snap, self.obstacle)
+        obs = observe(snap, self.obstacle, self.observation_kind)
         self._last_obs = obs
         self._last_x = obs.tolist()
         info = self._info(snap, {}, 0.0, obs)
@@ -226,7 +236,7 @@ class DrivingEnv(gym.Env):
         terminated = collision or snap.offroad or snap.route_end
         truncated = not terminated and self._steps >= self._horizon
         self._done = terminated or truncated
-        self._last_x = x = observe_values(snap, self.obstacle)
+        self._last_x = x = observe_values(snap, self.obstacle, self.observation_kind)
         self._last_obs = obs = np.array(x)
         info = self._info(snap, terms, cost, obs)
         if self._done:  # SB3 logs success rates from it (rollout.Episode.success: the same rule)
@@ -310,5 +320,8 @@ class DrivingEnv(gym.Env):
             "collided_with": snap.collided_with,
             "offroad": snap.offroad,
             "route_end": snap.route_end,
+            "y_route": snap.y_route,
+            "lane": snap.lane,
+            "obstacle_gap": snap.obstacle_gap,
             "obs_raw": obs,
         }

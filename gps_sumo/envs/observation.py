@@ -1,8 +1,11 @@
 """The observation vector, defined once: its features, their bounds and typical scales.
 
-Without obstacle the state is ``x = [dy, dphi, v]`` (``dx = 3``); with obstacle it adds the front
-vehicle's ``[gap, dv_front, dlat_front]`` (``dx = 6``). The obstacle-free layout is a prefix of
-the obstacle layout, so a feature's index is the same in both. The actions are
+The paper's state (``observation: paper``, the default): without obstacle ``x = [dy, dphi, v]``
+(``dx = 3``); with obstacle it adds the front vehicle's ``[gap, dv_front, dlat_front]`` (``dx =
+6``). The overtaking state (``observation: overtaking``, ``dx = 22``) adds ``LANE_FEATURES``
+after those six: the ego's offset from the route's lane, the obstacle wherever it is, and the
+nearest vehicles ahead and behind in the lanes left and right of the ego's. Each layout is a
+prefix of the next, so a feature's index is the same in all. The actions are
 ``u = [u_acc, u_steer]`` (``du = 2``) in the environment's normalised units ([-1, 1] each).
 
 Everything that reads a state (the cost :mod:`gps_sumo.envs.cost`, the PD controller
@@ -119,23 +122,72 @@ FRONT_FEATURES = (
 )
 
 
+def _neighbour_features(prefix: str, what: str, signed: bool = False) -> tuple[Feature, ...]:
+    low = -FRONT_RANGE if signed else 0.0
+    gap_doc = ("signed bumper-to-bumper distance along the path (m; > 0 ahead, < 0 behind, 0 "
+               "alongside; FRONT_RANGE when there is none, ±FRONT_RANGE beyond it)" if signed
+               else "bumper-to-bumper distance along the path (m; FRONT_RANGE when there is "
+               "none)")
+    return (
+        Feature(f"{prefix}_gap", low, FRONT_RANGE, 10.0, f"{what}: {gap_doc}"),
+        Feature(f"{prefix}_dv", -MAX_SPEED, MAX_SPEED, 2.0,
+                f"{what}: its speed minus the ego's (m/s; 0 when there is none)"),
+        Feature(f"{prefix}_dlat", -MAX_LATERAL, MAX_LATERAL, 1.0,
+                f"{what}: its lateral offset minus the ego's (m; 0 when there is none)"),
+    )
+
+
+# The overtaking state (``observation: overtaking``): the paper's 6 features, then these.
+LANE_FEATURES = (
+    Feature("y_route", -MAX_LATERAL, MAX_LATERAL, 1.0,
+            "the ego's lateral offset from the route's lane centre (m, left +; equals dy with "
+            "ego.reference: route_lane)"),
+    *_neighbour_features("obst", "the obstacle, in any lane", signed=True),
+    *_neighbour_features("left_front", "nearest vehicle ahead in the lane left of the ego's"),
+    *_neighbour_features("left_rear", "nearest vehicle behind in the lane left of the ego's"),
+    *_neighbour_features("right_front", "nearest vehicle ahead in the lane right of the ego's"),
+    *_neighbour_features("right_rear", "nearest vehicle behind in the lane right of the ego's"),
+)
+LAYOUTS = ("paper", "overtaking")
+
+
 @functools.cache
-def observation_layout(obstacle: bool) -> ObservationLayout:
-    """The 3-feature layout, or with ``obstacle`` the 6-feature one (its prefix is the former)."""
+def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout:
+    """``kind="paper"``: the 3-feature layout, or with ``obstacle`` the 6-feature one (its
+    prefix is the former). ``"overtaking"``: the 22-feature layout (the 6 first, whether or
+    not there is an obstacle)."""
+    if kind == "overtaking":
+        return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES)
+    if kind != "paper":
+        raise ConfigError(f"observation: unknown layout {kind!r} (valid: {', '.join(LAYOUTS)})")
     return ObservationLayout(EGO_FEATURES + (FRONT_FEATURES if obstacle else ()))
 
 
-def observe(snap: Snapshot, obstacle: bool) -> np.ndarray:
+def observe(snap: Snapshot, obstacle: bool, kind: str = "paper") -> np.ndarray:
     """Observation ``(dx,)`` float64 (unclipped) from a co-simulation snapshot."""
-    return np.array(observe_values(snap, obstacle))
+    return np.array(observe_values(snap, obstacle, kind))
 
 
-def observe_values(snap: Snapshot, obstacle: bool) -> list[float]:
+_NONE = (FRONT_RANGE, 0.0, 0.0)
+
+
+def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper") -> list[float]:
     """:func:`observe` as a list of floats in the layout's order (the environment's per-step
     path, hence plain floats)."""
     v = float(snap.ego[3])
-    if not obstacle:
+    if not obstacle and kind == "paper":
         return [snap.dy, snap.dphi, v]
     front = snap.front
     dv = front.speed - v if front.vehicle_id is not None else 0.0
-    return [snap.dy, snap.dphi, v, front.gap, dv, front.dlat]
+    values = [snap.dy, snap.dphi, v, front.gap, dv, front.dlat]
+    if kind == "paper":
+        return values
+    values.append(snap.y_route)
+    scene = snap.lanes
+    if scene is None:
+        raise ValueError("observe_values: the overtaking layout needs a snapshot with lanes "
+                         "(Cosimulation(lane_features=True))")
+    for n in (scene.obstacle, scene.left_front, scene.left_rear, scene.right_front,
+              scene.right_rear):
+        values.extend(_NONE if n is None else (n.gap, n.dv, n.dlat))
+    return values

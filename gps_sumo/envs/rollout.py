@@ -32,6 +32,8 @@ class Episode:
     collision: bool
     offroad: bool
     route_end: bool
+    lane_changed: bool = False
+    overtook: bool | None = None
 
     @property
     def steps(self) -> int:
@@ -49,6 +51,16 @@ class Episode:
         return not (self.collision or self.offroad)
 
 
+def _lane_change_and_overtake(lanes: list[float], final_info: dict[str, Any], success: bool
+                              ) -> tuple[bool, bool | None]:
+    """``(lane_changed, overtook)``: the ego was in another lane than the route's at some
+    step; it ended ahead of the obstacle (its rear past the obstacle's front) without a
+    collision or leaving the road (None without obstacle)."""
+    gap = final_info.get("obstacle_gap")
+    overtook = None if gap is None else bool(success and gap < 0.0)
+    return any(lane != 0.0 for lane in lanes), overtook
+
+
 def episode_seed(*keys: int) -> int:
     """A reset seed derived from integer keys (run seed, iteration, condition, sample)."""
     return int(np.random.SeedSequence([int(k) for k in keys]).generate_state(1)[0])
@@ -59,6 +71,7 @@ def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
     _, info = env.reset(seed=seed, options={"condition": condition})
     xs = [np.asarray(info["obs_raw"], dtype=float)]
     us, costs = [], []
+    lanes = [info.get("lane", 0.0)]
     t = 0
     while True:
         u = np.clip(np.asarray(act(t, xs[-1]), dtype=float), -1.0, 1.0)
@@ -66,11 +79,15 @@ def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
         us.append(u)
         costs.append(-float(reward))
         xs.append(np.asarray(info["obs_raw"], dtype=float))
+        lanes.append(info.get("lane", 0.0))
         t += 1
         if terminated or truncated:
             break
-    return Episode(condition, seed, np.array(xs), np.array(us), np.array(costs),
-                   bool(info["collision"]), bool(info["offroad"]), bool(info["route_end"]))
+    collision, offroad = bool(info["collision"]), bool(info["offroad"])
+    lane_changed, overtook = _lane_change_and_overtake(lanes, info,
+                                                       not (collision or offroad))
+    return Episode(condition, seed, np.array(xs), np.array(us), np.array(costs), collision,
+                   offroad, bool(info["route_end"]), lane_changed, overtook)
 
 
 def to_sample_batch(episodes: Sequence[Episode], T: int, cost: DrivingCost) -> SampleBatch:
@@ -110,6 +127,8 @@ class EvalSummary:
     offroad_rate: float
     episodes: int
     per_condition_cost: tuple[float, ...]
+    lane_change_rate: float = 0.0
+    overtake_rate: float = float("nan")  # NaN without obstacle
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary."""
@@ -118,6 +137,8 @@ class EvalSummary:
             "success_rate": self.success_rate, "collision_rate": self.collision_rate,
             "offroad_rate": self.offroad_rate, "episodes": self.episodes,
             "per_condition_cost": list(self.per_condition_cost),
+            "lane_change_rate": self.lane_change_rate,
+            "overtake_rate": None if np.isnan(self.overtake_rate) else self.overtake_rate,
         }
 
 
@@ -144,5 +165,8 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
         success_rate=float(np.mean([ep.success for ep in episodes])),
         collision_rate=float(np.mean([ep.collision for ep in episodes])),
         offroad_rate=float(np.mean([ep.offroad for ep in episodes])),
-        episodes=len(episodes), per_condition_cost=per_cond)
+        episodes=len(episodes), per_condition_cost=per_cond,
+        lane_change_rate=float(np.mean([ep.lane_changed for ep in episodes])),
+        overtake_rate=(float("nan") if any(ep.overtook is None for ep in episodes)
+                       else float(np.mean([ep.overtook for ep in episodes]))))
     return summary, episodes

@@ -54,7 +54,7 @@ from gps_sumo.learners.base import Learner
 
 CHECKPOINT_FILE = "checkpoint.pkl"
 BASE_COLUMNS = ("env_steps", "cost_mean", "cost_std", "wall_s", "round", "success_rate",
-                "collision_rate", "offroad_rate", "eval_s")
+                "collision_rate", "offroad_rate", "eval_s", "lane_change_rate", "overtake_rate")
 
 
 def make_learner(env: DrivingEnv, config: RunConfig) -> Learner:
@@ -173,7 +173,8 @@ def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, ev
     row = {"env_steps": env_steps, "cost_mean": summary.cost_mean, "cost_std": summary.cost_std,
            "wall_s": wall, "round": round_index, "success_rate": summary.success_rate,
            "collision_rate": summary.collision_rate, "offroad_rate": summary.offroad_rate,
-           "eval_s": eval_s}
+           "eval_s": eval_s, "lane_change_rate": summary.lane_change_rate,
+           "overtake_rate": summary.overtake_rate}
     row.update({c: extra.get(c, float("nan")) for c in columns})
     return row
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from gps_sumo.envs.controllers import initial_policies
+from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, initial_policies
 from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
 from gps_sumo.envs.rollout import (
@@ -52,9 +52,18 @@ class GPSSettings(GPSConfig):
     global_epochs: int = 100
     global_hidden: tuple[int, ...] = (64, 64)
     global_buffer_iterations: int = 10  # iterations of visited states kept for re-labelling
+    # one local controller per condition and entry, each started from that PD controller
+    initial_controllers: tuple[str, ...] = ("lane_keep",)
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        check_range(1 <= len(self.initial_controllers) <= len(INITIAL_CONTROLLERS)
+                    and len(set(self.initial_controllers)) == len(self.initial_controllers),
+                    "gps.initial_controllers", "must list distinct names of "
+                    + ", ".join(INITIAL_CONTROLLERS), list(self.initial_controllers))
+        for i, name in enumerate(self.initial_controllers):
+            check_range(name in INITIAL_CONTROLLERS, f"gps.initial_controllers[{i}]",
+                        f"must be one of {', '.join(INITIAL_CONTROLLERS)}", name)
         # normalised actions live in [-1, 1]: a variance above 10 (std 3.2) only saturates
         check_in("gps.init_variance", self.init_variance, 0.0, 10.0, lo_open=True)
         check_in("gps.global_epochs", self.global_epochs, 1, 100_000)
@@ -66,7 +75,13 @@ class GPSSettings(GPSConfig):
 
 
 class GPSLearner:
-    """GPS with one local controller per condition and a distilled global policy."""
+    """GPS with local controllers per condition and a distilled global policy.
+
+    With several ``initial_controllers`` each condition has one local controller per entry
+    (GPS's "local solutions": ``local = condition * len(initial_controllers) + entry``), all
+    sampled and improved alike; the condition is driven (evaluated, saved, distilled) by the one
+    whose latest samples cost least (:attr:`chosen`), a choice made from GPS's own samples.
+    """
 
     Settings = GPSSettings
     evaluate_in_worker = False
@@ -79,18 +94,29 @@ class GPSLearner:
         self.env = env
         self.seed = config.seed
         self.settings: GPSSettings = replace(config.settings(), seed=config.seed)
-        self.costs = [DrivingCost(env.cost_params[env.conditions[c].scenario_index])
-                      for c in range(env.num_conditions)]
-        policies = initial_policies(env, config.pd, self.settings.init_variance)
-        self.gps = GPS(self.settings, env.num_conditions, policies, self.costs)
+        inits = self.settings.initial_controllers
+        self.locals_per_condition = len(inits)
+        by_init = [initial_policies(env, config.pd, self.settings.init_variance, kind)
+                   for kind in inits]
+        policies = [by_init[i][c] for c in range(env.num_conditions) for i in range(len(inits))]
+        self.costs = [DrivingCost(env.cost_params[env.conditions[self.condition_of(k)]
+                                                  .scenario_index])
+                      for k in range(len(policies))]
+        self.gps = GPS(self.settings, len(policies), policies, self.costs)
+        # the local controller that drives each condition (the first entry until samples say)
+        self.chosen = [c * len(inits) for c in range(env.num_conditions)]
         self.starts = evaluation_starts(env.num_conditions, config.eval.episodes,
                                         config.eval.seed)
         self.global_policy: GlobalPolicy | None = None
         self.runner = EpisodeRunner(env, config.make_env)
         self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
 
+    def condition_of(self, local: int) -> int:
+        """The env condition local controller ``local`` belongs to."""
+        return local // self.locals_per_condition
+
     def act_for(self, condition: int) -> ActFn:
-        return self.gps.policies[condition].mean_action
+        return self.gps.policies[self.chosen[condition]].mean_action
 
     def metrics_at_start(self) -> dict[str, float]:
         return {}
@@ -101,17 +127,22 @@ class GPSLearner:
         t0 = time.perf_counter()
         n = self.settings.samples_per_condition
         jobs = []
-        for c, policy in enumerate(self.gps.policies):
+        for k, policy in enumerate(self.gps.policies):
             for j in range(n):
-                rng = np.random.default_rng([self.seed, round_index, c, j, 1])
-                jobs.append((NoisyLinearGaussian(policy, policy.sample_noise(rng, 1)[0]), c,
-                             episode_seed(self.seed, round_index, c, j)))
+                rng = np.random.default_rng([self.seed, round_index, k, j, 1])
+                jobs.append((NoisyLinearGaussian(policy, policy.sample_noise(rng, 1)[0]),
+                             self.condition_of(k), episode_seed(self.seed, round_index, k, j)))
         episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
         steps = sum(ep.steps for ep in episodes)
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
                    for c, policy in enumerate(self.gps.policies)]
         t1 = time.perf_counter()
         logs = self.gps.iteration(batches).conditions
+        if self.locals_per_condition > 1:  # each condition: its cheapest local controller
+            m = self.locals_per_condition
+            costs = [float(np.mean(np.sum(b.costs, axis=1))) for b in batches]
+            self.chosen = [min(range(c * m, (c + 1) * m), key=costs.__getitem__)
+                           for c in range(self.env.num_conditions)]
         global_metrics = self._distil(batches) if self.settings.global_policy else {}
         eval_seconds = global_metrics.pop("global_eval_s", 0.0)
         return RoundResult(steps, eval_seconds=eval_seconds, metrics={
@@ -133,10 +164,11 @@ class GPSLearner:
         from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
         t0 = time.perf_counter()
-        for c, batch in enumerate(batches):
-            self.visited.append((c, [batch.X[i, : batch.terminated_at[i]]
+        for k in self.chosen:  # the local controllers that drive the conditions
+            batch = batches[k]
+            self.visited.append((k, [batch.X[i, : batch.terminated_at[i]]
                                      for i in range(batch.N)]))
-        keep = self.settings.global_buffer_iterations * len(batches)
+        keep = self.settings.global_buffer_iterations * len(self.chosen)
         self.visited = self.visited[-keep:]
         xs, us, ps = [], [], []
         for c, trajectories in self.visited:
@@ -166,7 +198,7 @@ class GPSLearner:
         return lambda t, x: policy.act(x)
 
     def state_dict(self) -> Any:
-        return {"gps": self.gps.state_dict(), "visited": self.visited,
+        return {"gps": self.gps.state_dict(), "visited": self.visited, "chosen": self.chosen,
                 "global": None if self.global_policy is None else self.global_policy.state_dict()}
 
     def load_state_dict(self, state: Any) -> None:
@@ -174,11 +206,12 @@ class GPSLearner:
 
         self.gps = GPS.from_state(state["gps"], self.costs)
         self.visited = list(state["visited"])
+        self.chosen = list(state.get("chosen", self.chosen))
         self.global_policy = (None if state["global"] is None
                               else GlobalPolicy.from_state(state["global"]))
 
     def policy_payload(self) -> dict[str, Any]:
-        payload = linear_gaussian_payload(self.gps.policies)
+        payload = linear_gaussian_payload([self.gps.policies[k] for k in self.chosen])
         if self.global_policy is not None:
             payload["global_policy"] = self.global_policy.state_dict()
         return payload

@@ -31,6 +31,7 @@ class CostParams:
     beta_dv: float = 1.0
     gap_threshold: float = 20.0
     lane_corridor: float = 2.6
+    alpha_keep_right: float = 0.0
     collision_cost: float = 1000.0
     offroad_cost: float = 1000.0
 

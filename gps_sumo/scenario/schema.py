@@ -22,6 +22,11 @@ RANGE = "[lo, hi]"
 SCHEMA: dict[str, Any] = {
     "name": Key("string", "the scenario's name (runs/<name>/...)"),
     "description": Key("string", "free text for people; not used by the code"),
+    "observation": Key("paper or overtaking", "the state: paper (default) the paper's 3 "
+                       "features, 6 with the obstacle; overtaking the 22 of the observation "
+                       "table (the paper's 6, the ego's offset from the route lane, the "
+                       "obstacle wherever it is, and the nearest vehicles ahead and behind in "
+                       "the lanes left and right)"),
     "net": {
         "nodes": Key("file", "SUMO plain-XML nodes (*.nod.xml), relative to the folder", True),
         "edges": Key("file", "SUMO plain-XML edges (*.edg.xml)", True),
@@ -58,6 +63,14 @@ SCHEMA: dict[str, Any] = {
                           "each), condition i starts at start_pos + i * condition_spacing"),
         "condition_spacing": Key("number >= 0 (m)", "distance between successive conditions' "
                                  "starts"),
+        "reference": Key("route_lane or nearest_lane", "what dy and dphi are measured to: "
+                         "route_lane (default, the paper) the route's lane ('lane' above) "
+                         "throughout; nearest_lane the centre of the same-direction lane of the "
+                         "current edge the ego is in (switching with lane_hysteresis), so "
+                         "driving in another lane is not a lateral error"),
+        "lane_hysteresis": Key("number in [0, 1.5] (m)", "nearest_lane: the reference lane "
+                               "switches once the ego's centre is this far past the boundary "
+                               "between two lanes"),
     },
     "sim": {
         "step_length": Key("number > 0 (s)", "SUMO step and control period"),
@@ -77,6 +90,16 @@ SCHEMA: dict[str, Any] = {
         "length": Key("number > 0 (m)", "front vehicle length"),
         "width": Key("number > 0 (m)", "front vehicle width"),
     },
+    "blocker": {
+        "lane": Key("integer >= 0", "obstacle variant, optional section (absent or null: no "
+                    "blocker): a scripted vehicle on this lane of the ego's edge"),
+        "gap": Key("number (m)", "its front this far ahead of the ego's front bumper at "
+                   "insertion (negative: behind)"),
+        "speed_profile": Key("list of [t s, speed m/s]", "its speed as the obstacle's; SUMO "
+                             "does not brake it for the ego (an unsafe gap stays unsafe)"),
+        "length": Key("number > 0 (m)", "blocker length"),
+        "width": Key("number > 0 (m)", "blocker width"),
+    },
     "cost": {
         "alpha_lat": Key("number >= 0", "eq. 11 weight of dy^2 (lateral error, m)"),
         "alpha_yaw": Key("number >= 0", "eq. 11 weight of dphi^2 (heading error, rad)"),
@@ -89,6 +112,9 @@ SCHEMA: dict[str, Any] = {
                              "is closer than this"),
         "lane_corridor": Key("number > 0 (m), <= 2.6", "... and within this lateral offset "
                              "(the front vehicle counts as in the ego's lane)"),
+        "alpha_keep_right": Key("number >= 0", "weight of y_route^2, the ego's offset (m) from "
+                                "the route's lane: rewards returning to it after a lane "
+                                "change (default 0; needs observation: overtaking)"),
         "collision_cost": Key("number >= 0", "charged once on the step that collides"),
         "offroad_cost": Key("number >= 0", "charged once on the step that leaves the road"),
     },

@@ -81,6 +81,12 @@ class EgoSpec:
     randomize: Randomization = Randomization()
     conditions: int = 1
     condition_spacing: float = 10.0
+    reference: str = "route_lane"
+    lane_hysteresis: float = 0.2
+
+
+REFERENCES = ("route_lane", "nearest_lane")
+OBSERVATIONS = ("paper", "overtaking")
 
 
 @dataclass(frozen=True)
@@ -113,6 +119,25 @@ class ObstacleSpec:
 
 
 @dataclass(frozen=True)
+class BlockerSpec:
+    """A scripted vehicle in another lane of the obstacle variant (``blocker:`` in
+    scenario.yaml): inserted with the ego, its front ``gap`` metres ahead of the ego's front
+    bumper (negative: behind) on lane ``lane`` of the ego's edge, at the speeds of
+    ``speed_profile`` (as the obstacle's); SUMO does not brake it for the ego."""
+
+    lane: int = 1
+    gap: float = -10.0
+    speed_profile: tuple[tuple[float, float], ...] = ((0.0, 8.0),)
+    length: float = 4.5
+    width: float = 1.8
+
+    def speed_at(self, t: float) -> float:
+        """Speed (m/s) at ``t`` s since insertion (piecewise linear, held at the ends)."""
+        times, speeds = zip(*self.speed_profile, strict=True)
+        return interp_scalar(float(t), times, speeds)
+
+
+@dataclass(frozen=True)
 class ScenarioSpec:
     """A validated scenario folder."""
 
@@ -125,6 +150,8 @@ class ScenarioSpec:
     sim: SimSpec
     obstacle: ObstacleSpec
     cost: dict[str, float]
+    observation: str = "paper"
+    blocker: BlockerSpec | None = None
 
     @property
     def yaml_path(self) -> Path:
@@ -306,6 +333,12 @@ class _Section:
             raise self.fail(key, f"must be a string, got {value!r}")
         return value
 
+    def choice(self, key: str, default: str, valid: tuple[str, ...]) -> str:
+        value = self.text(key, default)
+        if value not in valid:
+            raise self.fail(key, f"unknown value {value!r} (valid: {', '.join(valid)})")
+        return value
+
     def strings(self, key: str, default: Any = None, *, nonempty: bool = False) -> tuple[str, ...]:
         value = self.raw(key, default)
         if isinstance(value, str) or not isinstance(value, list | tuple) or not all(
@@ -348,8 +381,9 @@ class _Section:
         return _Section(self.data.get(key), f"{self.prefix}{key}.", self.src, self.overridden)
 
 
-def _speed_profile(sec: _Section) -> tuple[tuple[float, float], ...]:
-    value = sec.raw("speed_profile", ObstacleSpec.speed_profile)
+def _speed_profile(sec: _Section, default: tuple[tuple[float, float], ...] =
+                   ObstacleSpec.speed_profile) -> tuple[tuple[float, float], ...]:
+    value = sec.raw("speed_profile", default)
     ok = isinstance(value, list | tuple) and len(value) > 0 and all(
         isinstance(p, list | tuple) and len(p) == 2
         and all(_is_number(v) for v in p)
@@ -438,6 +472,8 @@ def load_scenario(
         randomize=randomize,
         conditions=ego_sec.integer("conditions", d_ego.conditions, lo=1),
         condition_spacing=ego_sec.num("condition_spacing", d_ego.condition_spacing, lo=0.0),
+        reference=ego_sec.choice("reference", d_ego.reference, REFERENCES),
+        lane_hysteresis=ego_sec.num("lane_hysteresis", d_ego.lane_hysteresis, lo=0.0, hi=1.5),
     )
     if ego.wheelbase > ego.length:
         raise ego_sec.fail("wheelbase", f"must not exceed ego.length {ego.length:g}")
@@ -460,6 +496,18 @@ def load_scenario(
         width=obs_sec.num("width", d_obs.width, lo=0.0, strict=True),
     )
 
+    blocker = None
+    if top.data.get("blocker") is not None:
+        blk_sec = top.section("blocker")
+        d_blk = BlockerSpec()
+        blocker = BlockerSpec(
+            lane=blk_sec.integer("lane", d_blk.lane),
+            gap=blk_sec.num("gap", d_blk.gap),
+            speed_profile=_speed_profile(blk_sec, d_blk.speed_profile),
+            length=blk_sec.num("length", d_blk.length, lo=0.0, strict=True),
+            width=blk_sec.num("width", d_blk.width, lo=0.0, strict=True),
+        )
+
     cost_sec = top.section("cost")
     # every weight and penalty >= 0: a negative one rewards what the cost should punish
     cost = {key: cost_sec.num(key, lo=0.0) for key in cost_sec.data}
@@ -473,6 +521,8 @@ def load_scenario(
         sim=sim,
         obstacle=obstacle,
         cost=cost,
+        observation=top.choice("observation", "paper", OBSERVATIONS),
+        blocker=blocker,
     )
     try:
         spec.cost_params()

@@ -21,6 +21,7 @@ from gps_sumo.scenario.schema import SCHEMA, Key, leaves
 from gps_sumo.scenario.spec import (
     COST_KEYS,
     SCENARIO_FILE,
+    BlockerSpec,
     EgoSpec,
     ObstacleSpec,
     Randomization,
@@ -32,14 +33,17 @@ from gps_sumo.yaml_io import load_yaml
 
 REFERENCE_DOC = Path(__file__).resolve().parents[2] / "docs" / "scenario_format.md"
 REQUIRED = "required"
+OPTIONAL_SECTIONS = ("blocker",)  # absent means "none", so the template comments them out
 
 
 def defaults() -> dict[str, Any]:
     """``{dotted key: default}`` as the validator applies them (``REQUIRED`` where none)."""
     out: dict[str, Any] = {"name": "the folder's name", "description": "",
+                           "observation": "paper",
                            "net.connections": None, "net.netconvert_args": []}
     for prefix, obj in (("ego.", EgoSpec(route=("",))), ("ego.randomize.", Randomization()),
-                        ("sim.", SimSpec()), ("obstacle.", ObstacleSpec())):
+                        ("sim.", SimSpec()), ("obstacle.", ObstacleSpec()),
+                        ("blocker.", BlockerSpec())):
         for f in dataclasses.fields(obj):
             value = getattr(obj, f.name)
             if not dataclasses.is_dataclass(value):
@@ -84,9 +88,13 @@ def _template_lines(tree: dict[str, Any], values: dict[str, Any], d: dict[str, A
     for name, node in tree.items():
         key = prefix + name
         if isinstance(node, dict):
+            inner = _template_lines(node, values.get(name) or {}, d, key + ".", indent + "  ")
+            if name in OPTIONAL_SECTIONS and values.get(name) is None:  # stays absent
+                lines.append(f"{indent}# {name}:  (optional section: uncomment to add it)")
+                lines.extend(f"{indent}# {line[len(indent):]}" for line in inner)
+                continue
             lines.append(f"{indent}{name}:")
-            lines.extend(_template_lines(node, values.get(name) or {}, d, key + ".",
-                                         indent + "  "))
+            lines.extend(inner)
             continue
         assert isinstance(node, Key)
         default = "required" if d[key] == REQUIRED else f"default {_flow(d[key])}"

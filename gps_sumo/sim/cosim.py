@@ -18,15 +18,18 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from gps_sumo.errors import ScenarioError
 from gps_sumo.scenario.build import scenario_reference
 from gps_sumo.scenario.reference import load_net
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE  # re-exported
 from gps_sumo.sim.geometry import ReferencePath
+from gps_sumo.sim.lanes import LaneLayout, LaneTracker
 from gps_sumo.sim.render import Box
 from gps_sumo.sim.sumo import SumoSimulation
 from gps_sumo.sim.vehicle import (
@@ -39,11 +42,13 @@ from gps_sumo.sim.vehicle import (
 
 EGO_ID = "ego"
 OBSTACLE_ID = "obstacle"
+BLOCKER_ID = "blocker"
 ONCOMING_ANGLE = 2.0 * math.pi / 3.0  # rad; a vehicle heading further from the path is oncoming
 NEIGHBOUR_RADIUS = 70.0  # m, context-subscription radius around the ego
 INTERNAL_LANE_EXTRA_MARGIN = 1.5  # m, junction areas are wider than their internal lanes
 EGO_COLOR = (220, 30, 30, 255)
 OBSTACLE_COLOR = (30, 90, 220, 255)
+BLOCKER_COLOR = (240, 160, 20, 255)
 
 
 @dataclass(frozen=True)
@@ -69,11 +74,40 @@ class FrontVehicle:
 
 
 @dataclass(frozen=True)
+class Neighbour:
+    """A vehicle relative to the ego: ``gap`` (m) bumper to bumper along the path, ``dv`` its
+    speed minus the ego's (m/s), ``dlat`` its centre's lateral offset minus the ego's (m).
+    For the obstacle ``gap`` is signed: > 0 ahead, < 0 behind (the ego passed it), 0 alongside."""
+
+    gap: float
+    dv: float
+    dlat: float
+
+
+@dataclass(frozen=True)
+class LaneScene:
+    """What a lane change needs (``Cosimulation(lane_features=True)``): the obstacle wherever it
+    is (None when there is none or it left) and the nearest vehicle ahead and behind in the
+    lanes left and right of the ego's current lane (None when there is none within
+    ``FRONT_RANGE`` or no such lane)."""
+
+    obstacle: Neighbour | None
+    left_front: Neighbour | None
+    left_rear: Neighbour | None
+    right_front: Neighbour | None
+    right_rear: Neighbour | None
+
+
+@dataclass(frozen=True)
 class Snapshot:
     """What the environment reads after a reset or step.
 
-    ``ego (4,)`` rear-axle ``[x, y, psi, v]``; ``s``/``dy``/``dphi`` the ego centre's Frenet
-    coordinates; ``collided_with`` the ids whose boxes overlap the ego's.
+    ``ego (4,)`` rear-axle ``[x, y, psi, v]``; ``s``/``dphi`` the ego centre's Frenet
+    coordinates, ``y_route`` its lateral offset from the route's lane, ``lane`` the offset of
+    the lane it is in (:class:`~gps_sumo.sim.lanes.LaneTracker`) and ``dy`` the lateral error
+    to the reference: ``y_route`` (``ego.reference: route_lane``) or ``y_route - lane``
+    (``nearest_lane``); ``collided_with`` the ids whose boxes overlap the ego's;
+    ``obstacle_gap`` the obstacle's signed gap (see :class:`Neighbour`; None without one).
     """
 
     ego: np.ndarray
@@ -85,6 +119,25 @@ class Snapshot:
     offroad: bool
     route_end: bool
     time: float
+    y_route: float = 0.0
+    lane: float = 0.0
+    obstacle_gap: float | None = None
+    lanes: LaneScene | None = None
+
+
+def _lane_offsets(lane: object) -> tuple[float, ...]:
+    """Offsets (m, left +) of the centres of a sumolib lane's edge's lanes from its own centre
+    (only its own on a junction's internal lane)."""
+    edge = lane.getEdge()
+    if edge.getFunction() == "internal":
+        return (0.0,)
+    centres = []
+    right = 0.0
+    for other in edge.getLanes():
+        centres.append(right + 0.5 * other.getWidth())
+        right += other.getWidth()
+    own = centres[lane.getIndex()]
+    return tuple(c - own for c in centres)
 
 
 def _lane_margins(lane: object) -> tuple[float, float]:
@@ -101,6 +154,9 @@ def _lane_margins(lane: object) -> tuple[float, float]:
     return right, left
 
 
+_SINGLE_LANE = LaneLayout.single()
+
+
 @dataclass(frozen=True)
 class ScenarioGeometry:
     """A scenario's built net, the ego's reference lanes and path, and where each lane starts."""
@@ -111,6 +167,7 @@ class ScenarioGeometry:
     lane_edges: tuple[str, ...]
     lane_internal: tuple[bool, ...]
     path: ReferencePath
+    lanes: LaneLayout = _SINGLE_LANE
 
     @classmethod
     def from_spec(cls, spec: ScenarioSpec) -> ScenarioGeometry:
@@ -128,6 +185,8 @@ class ScenarioGeometry:
             lane_edges=tuple(lane.getEdge().getID() for lane in lanes),
             lane_internal=tuple(lane.getEdge().getFunction() == "internal" for lane in lanes),
             path=path,
+            lanes=LaneLayout(tuple(float(s) for s in ref.lane_start_s),
+                             tuple(_lane_offsets(lane) for lane in lanes)),
         )
 
     def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:
@@ -155,9 +214,10 @@ class Cosimulation:
     def __init__(self, spec: ScenarioSpec, obstacle: bool = False, backend: str = "libsumo",
                  gui: bool = False, extra_sumo_args: list[str] | None = None,
                  geometry: ScenarioGeometry | None = None,
-                 sim: SumoSimulation | None = None) -> None:
+                 sim: SumoSimulation | None = None, lane_features: bool = False) -> None:
         self.spec = spec
         self.obstacle = obstacle
+        self.lane_features = lane_features
         self.geometry = geometry or ScenarioGeometry.from_spec(spec)
         self.path = self.geometry.path
         ego = spec.ego
@@ -172,11 +232,15 @@ class Cosimulation:
         self._t0 = 0.0
         self._time = 0.0  # seconds since the ego's insertion, as of the last snapshot
         self._obstacle_live = False
+        self._blocker_live = False
         self._dt = spec.sim.step_length
         veh = self.vehicle
         self._centre_offset = 0.5 * veh.length - veh.overhang
         self._front_offset = veh.wheelbase + veh.overhang
         self._ego_diag = math.hypot(veh.length, veh.width)
+        self._tracker = LaneTracker(self.geometry.lanes, ego.lane_hysteresis)
+        self._nearest_lane = ego.reference == "nearest_lane"
+        self._obstacle_gap = 0.0  # the obstacle's last known signed gap
 
     # ---- life cycle -------------------------------------------------------------------------
     def close(self) -> None:
@@ -191,25 +255,49 @@ class Cosimulation:
         self.sim.steps(round(spec.sim.warmup / spec.sim.step_length))
         self._state = self.initial_state(start)
         clear_points = [centre_point(self._state, self.vehicle)]
+        blocker = spec.blocker if self.obstacle else None
         if self.obstacle:
             s_obstacle_front = start.s + spec.obstacle.gap + spec.obstacle.length
             clear_points.append(self.path.point_at(s_obstacle_front - 0.5 * spec.obstacle.length))
+        if blocker is not None:
+            s_blocker_front = start.s + blocker.gap
+            blocker_edges, lane0, pos_blocker = self.geometry.route_position(
+                s_blocker_front, tuple(spec.ego.route))
+            offsets = self.geometry.lanes.offsets_at(s_blocker_front)
+            if blocker.lane >= len(offsets):
+                raise ScenarioError(f"{spec.yaml_path}: blocker.lane {blocker.lane}: the edge at "
+                                    f"the blocker's start has {len(offsets)} lane(s)")
+            shift = offsets[blocker.lane] - offsets[lane0]
+            heading = float(self.path.heading_at(s_blocker_front - 0.5 * blocker.length))
+            clear_points.append(self.path.point_at(s_blocker_front - 0.5 * blocker.length)
+                                + shift * np.array([-math.sin(heading), math.cos(heading)]))
         self._clear_around(clear_points, spec.sim.ego_clearance)
         lane_index = int(self.geometry.lane_ids[0].rsplit("_", 1)[1])
         self.sim.add_vehicle(EGO_ID, list(spec.ego.route), length=self.vehicle.length,
                              width=self.vehicle.width, depart_lane=lane_index, depart_pos=0.0,
                              depart_speed=0.0, color=EGO_COLOR, controlled=True)
         if self.obstacle:
-            edges, lane, pos = self.geometry.route_position(s_obstacle_front, tuple(spec.ego.route))
+            edges, lane, pos = self.geometry.route_position(s_obstacle_front,
+                                                            tuple(spec.ego.route))
             self.sim.add_vehicle(OBSTACLE_ID, edges, length=spec.obstacle.length,
                                  width=spec.obstacle.width, depart_lane=lane, depart_pos=pos,
-                                 depart_speed=spec.obstacle.speed_at(0.0), color=OBSTACLE_COLOR)
+                                 depart_speed=spec.obstacle.speed_at(0.0),
+                                 color=OBSTACLE_COLOR)
+        if blocker is not None:
+            self.sim.add_vehicle(BLOCKER_ID, blocker_edges, length=blocker.length,
+                                 width=blocker.width, depart_lane=blocker.lane,
+                                 depart_pos=pos_blocker, depart_speed=blocker.speed_at(0.0),
+                                 color=BLOCKER_COLOR, controlled=True)
         self._obstacle_live = self.obstacle
+        self._blocker_live = blocker is not None
         self._xs = tuple(float(v) for v in self._state)
         self._push_ego()
         self.sim.step()
         self._t0 = self.sim.time
-        self._s = self.path.project(centre_point(self._state, self.vehicle)).s
+        proj = self.path.project(centre_point(self._state, self.vehicle))
+        self._s = proj.s
+        self._tracker.reset(proj.s, proj.d)
+        self._obstacle_gap = FRONT_RANGE
         return self._snapshot()
 
     def initial_state(self, start: EgoStart) -> np.ndarray:
@@ -230,6 +318,9 @@ class Cosimulation:
         if self._obstacle_live and not self.sim.try_set_speed(
                 OBSTACLE_ID, self.spec.obstacle.speed_at(self._time)):
             self._obstacle_live = False  # it left the network (end of its route)
+        if self._blocker_live and not self.sim.try_set_speed(
+                BLOCKER_ID, self.spec.blocker.speed_at(self._time)):
+            self._blocker_live = False
         self.sim.step()
         return self._snapshot()
 
@@ -286,9 +377,86 @@ class Cosimulation:
         offroad = d_ego > left or d_ego < -right
         route_end = s_ego >= self.path.length - 0.5 * veh.length - 1.0
         self._time = self.sim.time - self._t0
+        lane = self._tracker.update(s_ego, d_ego)
+        dy = d_ego - lane if self._nearest_lane else d_ego
+        obstacle_gap = None
+        scene = None
+        if self.lane_features:
+            scene = self._lane_scene(s_ego, d_ego, lane, cx, cy, rows)
+            obstacle_gap = None if scene.obstacle is None else scene.obstacle.gap
+        elif self._obstacle_live:
+            obstacle = self._obstacle(s_ego, d_ego, cx, cy, rows)
+            obstacle_gap = None if obstacle is None else obstacle.gap
         # the snapshot's array is the cosimulation's state (stepping uses the floats)
         self._state = ego = np.array(self._xs)
-        return Snapshot(ego, s_ego, d_ego, dphi, front, collided, offroad, route_end, self._time)
+        return Snapshot(ego, s_ego, dy, dphi, front, collided, offroad, route_end, self._time,
+                        d_ego, lane, obstacle_gap, scene)
+
+    # ---- what a lane change needs -----------------------------------------------------------
+    def _project_rows(self, s_ego: float, cx: float, cy: float, rows: list[tuple[Any, ...]]
+                      ) -> list[tuple[tuple[Any, ...], float, float]]:
+        """``(row, s, d)`` of the same-direction vehicles within ``FRONT_RANGE + 10`` m ahead or
+        behind (not oncoming)."""
+        reach = FRONT_RANGE + 10.0
+        near = [r for r in rows if math.hypot(r[1] - cx, r[2] - cy) < reach]
+        if not near:
+            return []
+        x_psi = self._xs[2]
+        hints = [s_ego + (r[1] - cx) * math.cos(x_psi) + (r[2] - cy) * math.sin(x_psi)
+                 for r in near]
+        projected = self.path.project_points([r[1] for r in near], [r[2] for r in near],
+                                             s_ego - reach, s_ego + reach, hints)
+        out = []
+        for r, (s_other, d_other) in zip(near, projected, strict=True):
+            if math.cos(r[3] - self.path.heading_at(s_other)) > _ONCOMING_COS:
+                out.append((r, s_other, d_other))
+        return out
+
+    def _relative(self, row: tuple[Any, ...], s_other: float, d_other: float, s_ego: float,
+                  d_ego: float) -> Neighbour:
+        """``row`` as a :class:`Neighbour` with a signed bumper-to-bumper gap."""
+        half = 0.5 * (self.vehicle.length + row[4])
+        ds = s_other - s_ego
+        gap = ds - half if ds > half else (ds + half if ds < -half else 0.0)
+        return Neighbour(gap, row[6] - self._xs[3], d_other - d_ego)
+
+    def _obstacle(self, s_ego: float, d_ego: float, cx: float, cy: float,
+                  rows: list[tuple[Any, ...]]) -> Neighbour | None:
+        """The obstacle relative to the ego; out of sensing range its last side is kept (gap
+        ``±FRONT_RANGE``); None when there is none or it left the network."""
+        if not self._obstacle_live:
+            return None
+        for r in rows:
+            if r[0] == OBSTACLE_ID:
+                (s_other, d_other), = self.path.project_points([r[1]], [r[2]], s_ego - 80.0,
+                                                              s_ego + 80.0, [s_ego])
+                found = self._relative(r, s_other, d_other, s_ego, d_ego)
+                gap = max(min(found.gap, FRONT_RANGE), -FRONT_RANGE)
+                self._obstacle_gap = gap
+                return Neighbour(gap, found.dv, found.dlat)
+        return Neighbour(math.copysign(FRONT_RANGE, self._obstacle_gap), 0.0, 0.0)
+
+    def _lane_scene(self, s_ego: float, d_ego: float, lane: float, cx: float, cy: float,
+                    rows: list[tuple[Any, ...]]) -> LaneScene:
+        left, right = self.geometry.lanes.neighbours(s_ego, lane)
+        found: dict[str, Neighbour] = {}
+        best: dict[str, float] = {}
+        for r, s_other, d_other in self._project_rows(s_ego, cx, cy, rows):
+            if r[0] == OBSTACLE_ID:
+                continue
+            for side, centre in (("left", left), ("right", right)):
+                # in that lane: nearer its centre than half the distance between the centres
+                if centre is None or abs(d_other - centre) >= 0.5 * abs(centre - lane):
+                    continue
+                rel = self._relative(r, s_other, d_other, s_ego, d_ego)
+                key = f"{side}_front" if s_other >= s_ego else f"{side}_rear"
+                distance = abs(rel.gap)
+                if distance < FRONT_RANGE and distance < best.get(key, math.inf):
+                    best[key] = distance
+                    found[key] = Neighbour(distance, rel.dv, rel.dlat)
+        return LaneScene(self._obstacle(s_ego, d_ego, cx, cy, rows), found.get("left_front"),
+                         found.get("left_rear"), found.get("right_front"),
+                         found.get("right_rear"))
 
     def _front_vehicle_rows(self, s_ego: float, d_ego: float, cx: float, cy: float,
                             cos_psi: float, sin_psi: float,
