@@ -53,8 +53,10 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--stat", choices=("iqm", "mean"), default="iqm")
     p.add_argument("--yscale", choices=("linear", "symlog", "log"), default="linear")
 
-    p = sub.add_parser("oracle", help="iLQR cost on the exact ego model (no-obstacle tasks)")
+    p = sub.add_parser("oracle", help="iLQR cost on the exact ego model (no background "
+                       "traffic; with --obstacle the scripted obstacle is in the model)")
     p.add_argument("--scenario", default="straight")
+    p.add_argument("--obstacle", action="store_true", help="the obstacle variant")
     p.add_argument("--episodes", type=int, default=2,
                    help="starts per condition (as eval.episodes)")
     p.add_argument("--seed", type=int, default=100_000, help="as eval.seed of training runs")
@@ -187,12 +189,14 @@ def _oracle(args: argparse.Namespace) -> int:
 
     if args.episodes < 1:
         raise GpsSumoError(f"--episodes: must be >= 1, got {args.episodes}")
-    env = DrivingEnv(scenario=args.scenario, config=parse_set(args.sets))
+    env = DrivingEnv(scenario=args.scenario, obstacle=args.obstacle,
+                     config=parse_set(args.sets))
     try:
         result = oracle_costs(env, args.episodes, args.seed, PDGains())
     finally:
         env.close()
-    print(json.dumps({"scenario": args.scenario, **result.as_dict()}, indent=2))
+    print(json.dumps({"scenario": args.scenario, "obstacle": args.obstacle,
+                      **result.as_dict()}, indent=2))
     return 0
 
 

@@ -188,6 +188,52 @@ class GatedLinearTerm:
         d.add("lx", (self.index,), np.where(self.gate.active(x), self.weight * self.slope, 0.0))
 
 
+@dataclass(frozen=True)
+class ProximityTerm:
+    """``weight * a * b`` with ``a = max(0, 1 - x[gap] / gap_range)`` (closeness along the road)
+    and ``b = max(0, 1 - |x[dlat]| / lateral_range)`` (lateral overlap): a neighbour that is both
+    near and laterally in the ego's way. Zero when the state has no such features.
+
+    Gradient ``-weight b / gap_range`` on ``gap`` and ``-weight a sign(dlat) / lateral_range`` on
+    ``dlat`` where active; the (indefinite) cross curvature is left out (Gauss-Newton).
+    """
+
+    name: str
+    weight: float
+    gap_index: int
+    dlat_index: int
+    gap_range: float
+    lateral_range: float
+
+    def _factors(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        a = np.maximum(0.0, 1.0 - x[..., self.gap_index] / self.gap_range)
+        b = np.maximum(0.0, 1.0 - np.abs(x[..., self.dlat_index]) / self.lateral_range)
+        return a, b
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        if max(self.gap_index, self.dlat_index) >= x.shape[-1]:
+            return np.zeros(x.shape[:-1])
+        a, b = self._factors(x)
+        return self.weight * (a * b)
+
+    def value_floats(self, x: Sequence[float], u: Sequence[float]) -> float:
+        if max(self.gap_index, self.dlat_index) >= len(x):
+            return 0.0
+        a = max(0.0, 1.0 - x[self.gap_index] / self.gap_range)
+        b = max(0.0, 1.0 - abs(x[self.dlat_index]) / self.lateral_range)
+        return self.weight * (a * b)
+
+    def add_derivatives(self, x: np.ndarray, u: np.ndarray, d: Derivatives) -> None:
+        if max(self.gap_index, self.dlat_index) >= x.shape[-1]:
+            return
+        a, b = self._factors(x)
+        active = (a > 0) & (b > 0)
+        d.add("lx", (self.gap_index,), np.where(active, -self.weight * b / self.gap_range, 0.0))
+        d.add("lx", (self.dlat_index,),
+              np.where(active, -self.weight * a * np.sign(x[:, self.dlat_index])
+                       / self.lateral_range, 0.0))
+
+
 def driving_terms(params: CostParams) -> tuple[CostTerm, ...]:
     """The terms of eq. 11 and eq. 12, in the order they are summed."""
     idx = _LAYOUT.index
@@ -205,6 +251,11 @@ def driving_terms(params: CostParams) -> tuple[CostTerm, ...]:
         GatedLinearTerm("front_speed", params.beta_dv, idx("dv_front"), -1.0, 0.0, gate),
         # not the paper's: back to the route's lane after a lane change (overtaking state only)
         QuadraticTerm("keep_right", params.alpha_keep_right, "x", idx("y_route")),
+        # not the paper's: eq. 12's idea for the neighbours ahead and behind in the lanes
+        # beside the ego, so that cutting in next to a car costs before it hits (overtaking)
+        *(ProximityTerm(f"side_{which}", params.beta_side, idx(f"{which}_gap"),
+                        idx(f"{which}_dlat"), params.side_gap, params.lane_corridor)
+          for which in ("left_front", "left_rear", "right_front", "right_rear")),
     )
 
 

@@ -115,9 +115,10 @@ class DrivingEnv(gym.Env):
                               f"differ ({', '.join(kinds)}); one env needs one state")
         self.observation_kind = kinds[0]
         for spec, params in zip(self.specs, self.cost_params, strict=True):
-            if params.alpha_keep_right > 0 and spec.observation != "overtaking":
-                raise ConfigError(f"{spec.yaml_path}: cost.alpha_keep_right needs "
-                                  "observation: overtaking (the state's y_route)")
+            for key in ("alpha_keep_right", "beta_side"):
+                if getattr(params, key) > 0 and spec.observation != "overtaking":
+                    raise ConfigError(f"{spec.yaml_path}: cost.{key} needs observation: "
+                                      "overtaking (its features are in that state only)")
         self.layout = observation_layout(self.obstacle, self.observation_kind)
         low, high = self.layout.low, self.layout.high
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)

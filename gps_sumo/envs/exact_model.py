@@ -1,34 +1,90 @@
-"""The ego's exact model without SUMO: bicycle dynamics + Frenet observation + eq. 11 cost.
+"""The ego's exact model without SUMO: bicycle dynamics + Frenet observation + eq. 11/12 cost.
 
 For planners (the iLQR oracle): the state is the ego's world state ``w = [x, y, psi, v]``
 (rear axle), the action the environment's normalised ``u = [u_acc, u_steer]``. The observation
-``x = [dy, dphi, v]`` and the cost (:class:`gps_sumo.envs.cost.DrivingCost`) are the environment's
-own, so the oracle's cost is the environment's cost on an empty road (no traffic, no obstacle).
+(the env's layout) and the cost (:class:`gps_sumo.envs.cost.DrivingCost`) are the environment's
+own, so the oracle's cost is the environment's cost on a road without background traffic.
+
+With an :class:`ObstacleTrack` the obstacle is in it too, driving its scripted speed profile
+along the route's lane (known in advance: the oracle's privilege), and a trajectory's cost
+includes the collision and off-road penalties and ends where the env would end the episode.
+Without one, ``observe`` and the cost are exactly those of the obstacle-free oracle.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from gps_sumo.envs.cost import DrivingCost
+from gps_sumo.envs.observation import ObservationLayout
 from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.sim.collision import overlaps_any
+from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.geometry import ReferencePath
+from gps_sumo.sim.lanes import LaneLayout, LaneTracker
 from gps_sumo.sim.vehicle import VehicleParams, centre_point, step_bicycle, wrap_angle
 
 FD_EPS = 1e-5
 
 
+@dataclass(frozen=True)
+class ObstacleTrack:
+    """The obstacle's centre along the route's lane: ``s (T+1,)`` arc length (m) and ``v
+    (T+1,)`` speed (m/s) at each step of an episode, ``length``/``width`` (m)."""
+
+    s: np.ndarray
+    v: np.ndarray
+    length: float
+    width: float
+
+    @classmethod
+    def scripted(cls, front_s0: float, speed_at: object, T: int, dt: float, length: float,
+                 width: float) -> ObstacleTrack:
+        """As the co-simulation drives it: inserted with its front at ``front_s0`` (m), where
+        the episode's first observation finds it, then each step at ``speed_at(t)`` of the time
+        ``t`` (s) the step starts."""
+        # the speed set at the start of step k is the one observed after it (SUMO's Euler
+        # update moves the vehicle by the new speed)
+        v = np.array([float(speed_at(max(k - 1, 0) * dt)) for k in range(T + 1)])
+        front = front_s0 + np.concatenate([[0.0], np.cumsum(v[1:] * dt)])
+        return cls(front - 0.5 * length, v, float(length), float(width))
+
+
+@dataclass(frozen=True)
+class LaneReference:
+    """What ``dy`` is measured to: the route's lane, or (``nearest``) the lane the ego is in
+    among ``lanes``, switching with ``hysteresis`` (m), as the co-simulation does."""
+
+    lanes: LaneLayout
+    nearest: bool = False
+    hysteresis: float = 0.2
+
+
 class ExactEgoModel:
-    """Deterministic ego model on a reference path. Shapes: ``w (4,)``, ``u (2,)``."""
+    """Deterministic ego model on a reference path. Shapes: ``w (4,)``, ``u (2,)``.
+
+    ``layout`` (default: the paper's 3 features) is the observation it produces; features of
+    the front vehicle / obstacle come from ``obstacle`` (None: "none" values), those of the
+    neighbouring lanes are "none" (no traffic).
+    """
 
     def __init__(self, path: ReferencePath, vehicle: VehicleParams, cost: CostParams,
-                 dt: float) -> None:
+                 dt: float, layout: ObservationLayout | None = None,
+                 obstacle: ObstacleTrack | None = None,
+                 reference: LaneReference | None = None) -> None:
         self.path = path
         self.vehicle = vehicle
         self.cost = cost
         self.cost_fn = DrivingCost(cost)
         self.dt = dt
+        self.layout = layout
+        self.obstacle = obstacle
+        self.reference = reference or LaneReference(LaneLayout.single())
+        self._simple = layout is None or layout.dim == 3
+        self._dim = 3 if layout is None else layout.dim
 
     def step(self, w: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Next world state ``(4,)``; actions are clipped to [-1, 1] as the environment does."""
@@ -36,21 +92,100 @@ class ExactEgoModel:
         return step_bicycle(w, u[0] * self.vehicle.accel_limit, u[1] * self.vehicle.steer_limit,
                             self.dt, self.vehicle)
 
-    def observe(self, w: np.ndarray, s_hint: float | None = None) -> tuple[np.ndarray, float]:
-        """``(x (3,) = [dy, dphi, v], s)`` of a world state (centre of the body projected)."""
+    def centre(self, w: np.ndarray) -> np.ndarray:
+        """The body centre ``(2,)`` of world state ``w (4,)``."""
+        return centre_point(np.asarray(w, dtype=float), self.vehicle)
+
+    def observe(self, w: np.ndarray, s_hint: float | None = None, t: int = 0,
+                lane: float = 0.0) -> tuple[np.ndarray, float]:
+        """``(x (dx,), s)`` of a world state at step ``t`` with the ego in the lane at offset
+        ``lane`` (centre of the body projected; ``dx = 3``: ``[dy, dphi, v]``)."""
         centre = centre_point(np.asarray(w, dtype=float), self.vehicle)
         proj = self.path.project(centre, s_hint)
-        return np.array([proj.d, float(wrap_angle(w[2] - proj.heading)), w[3]]), proj.s
+        dphi = float(wrap_angle(w[2] - proj.heading))
+        if self._simple and not self.reference.nearest:
+            return np.array([proj.d, dphi, w[3]]), proj.s
+        dy = proj.d - lane if self.reference.nearest else proj.d
+        values = [dy, dphi, float(w[3])]
+        if self._dim > 3:
+            values += self._front_and_obstacle(proj.s, proj.d, float(w[3]), t)
+        return np.array(values[: self._dim]), proj.s
+
+    def _front_and_obstacle(self, s: float, d: float, v: float, t: int) -> list[float]:
+        """The features after ``[dy, dphi, v]``: front vehicle (the obstacle when it is ahead
+        within the corridor), ``y_route``, the obstacle, and 4 empty neighbours."""
+        front = [FRONT_RANGE, 0.0, 0.0]
+        obst = [FRONT_RANGE, 0.0, 0.0]
+        track = self.obstacle
+        if track is not None:
+            k = min(t, len(track.s) - 1)
+            half = 0.5 * (self.vehicle.length + track.length)
+            ds = float(track.s[k]) - s
+            gap = ds - half if ds > half else (ds + half if ds < -half else 0.0)
+            dlat = -d  # the obstacle drives on the route lane's centre
+            dv = float(track.v[k]) - v
+            obst = [max(min(gap, FRONT_RANGE), -FRONT_RANGE), dv, dlat]
+            if ds > 0 and abs(dlat) < FRONT_CORRIDOR and max(gap, 0.0) < FRONT_RANGE:
+                front = [max(gap, 0.0), dv, dlat]
+        return [*front, d, *obst, *([FRONT_RANGE, 0.0, 0.0] * 4)]
 
     def observe_trajectory(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``W (T, 4)`` -> observations ``(T, 3)`` and arc lengths ``(T,)``, projected in order."""
+        """``W (T, 4)`` -> observations ``(T, dx)`` and arc lengths ``(T,)``, projected in order
+        (the lane the ego is in tracked as the co-simulation tracks it)."""
+        X, S, _ = self._observe_all(W)
+        return X, S
+
+    def _observe_all(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[float]]:
+        """:meth:`observe_trajectory` plus the lane offset at each step."""
+        lanes = self.lanes_along(W) if self.reference.nearest else [0.0] * len(W)
         xs, ss = [], []
         s = None
-        for w in W:
-            x, s = self.observe(w, s)
+        for t, w in enumerate(W):
+            x, s = self.observe(w, s, t, lanes[t])
             xs.append(x)
             ss.append(s)
-        return np.array(xs), np.array(ss)
+        return np.array(xs), np.array(ss), lanes
+
+    def lanes_along(self, W: np.ndarray) -> list[float]:
+        """The lane offset the ego is in at each state of ``W (T, 4)`` (hysteresis applied)."""
+        tracker = LaneTracker(self.reference.lanes, self.reference.hysteresis)
+        lanes = []
+        s = None
+        for t, w in enumerate(W):
+            proj = self.path.project(centre_point(np.asarray(w, dtype=float), self.vehicle), s)
+            s = proj.s
+            lanes.append(tracker.reset(s, proj.d) if t == 0 else tracker.update(s, proj.d))
+        return lanes
+
+    def ends_at(self, W: np.ndarray) -> tuple[int, float]:
+        """``(n, penalty)``: the env would end the episode after step ``n`` of ``W (T+1, 4)``
+        (``n = T`` when it runs to the horizon) and charge ``penalty`` there (collision with the
+        obstacle, leaving the road). Only with an obstacle track (else ``(T, 0)``)."""
+        T = len(W) - 1
+        track = self.obstacle
+        if track is None:
+            return T, 0.0
+        veh = self.vehicle
+        s = None
+        for t in range(1, T + 1):
+            centre = centre_point(W[t], veh)
+            proj = self.path.project(centre, s)
+            s = proj.s
+            right, left = self.path.margins_at(s)
+            offroad = proj.d > left or proj.d < -right
+            k = min(t, len(track.s) - 1)
+            p = self.path.point_at(float(track.s[k]))
+            heading = float(self.path.heading_at(float(track.s[k])))
+            hit = bool(overlaps_any((float(centre[0]), float(centre[1]), float(W[t][2]),
+                                     veh.length, veh.width),
+                                    np.array([[p[0], p[1], heading, track.length,
+                                               track.width]]))[0])
+            if hit or offroad:
+                return t, (self.cost.collision_cost if hit else 0.0) + (
+                    self.cost.offroad_cost if offroad else 0.0)
+            if s >= self.path.length - 0.5 * veh.length - 1.0:
+                return t, 0.0
+        return T, 0.0
 
     def rollout(self, w0: np.ndarray, U: np.ndarray) -> np.ndarray:
         """World states ``(T+1, 4)`` from ``w0 (4,)`` under ``U (T, 2)``."""
@@ -60,23 +195,26 @@ class ExactEgoModel:
         return np.array(W)
 
     def trajectory_cost(self, W: np.ndarray, U: np.ndarray) -> float:
-        """Sum of eq. 11 over ``W[:T] (T, 4)`` and ``U (T, 2)`` (the environment's cost)."""
-        X, _ = self.observe_trajectory(W[: len(U)])
-        return float(np.sum(self.cost_fn.value(X, np.clip(U, -1, 1))))
+        """The environment's episode cost of ``W (T+1, 4)`` under ``U (T, 2)``: eq. 11 (and
+        12) summed over the steps until the episode would end, plus its penalty."""
+        n, penalty = self.ends_at(W[: len(U) + 1])
+        X, _ = self.observe_trajectory(W[:n])
+        return float(np.sum(self.cost_fn.value(X, np.clip(U[:n], -1, 1)))) + penalty
 
     def cost_expansion_world(self, W: np.ndarray, U: np.ndarray) -> CostExpansion:
         """Gauss-Newton expansion in world coordinates: ``lx = J^T l_x``, ``lxx = J^T l_xx J``
         with ``J (T, 3, 4)`` the finite-difference Jacobian of the observation."""
         W = np.asarray(W, dtype=float)[: len(U)]
-        X, S = self.observe_trajectory(W)
+        X, S, lanes = self._observe_all(W)
         exp = self.cost_fn(X, np.clip(U, -1, 1))
-        J = np.zeros((len(W), 3, 4))
+        J = np.zeros((len(W), self._dim, 4))
         for t, (w, s) in enumerate(zip(W, S, strict=True)):
+            lane = lanes[t]
             for j in range(4):
                 dw = np.zeros(4)
                 dw[j] = FD_EPS
-                xp, _ = self.observe(w + dw, s)
-                xm, _ = self.observe(w - dw, s)
+                xp, _ = self.observe(w + dw, s, t, lane)
+                xm, _ = self.observe(w - dw, s, t, lane)
                 diff = xp - xm
                 diff[1] = wrap_angle(diff[1])
                 J[t, :, j] = diff / (2 * FD_EPS)

@@ -1,9 +1,16 @@
-"""The oracle: iLQR on the EXACT ego model and cost (no traffic, no learning).
+"""The oracle: iLQR on the EXACT ego model and cost (no background traffic, no learning).
 
 For each evaluation start, the start state is drawn exactly as ``env.reset(seed)`` draws it, and
 iLQR (warm-started from the PD controller's open-loop actions) minimises the environment's own
-eq. 11 cost of the bicycle model on the reference path. Its mean cost over the evaluation starts
-is the lower bound GPS is measured against on the no-obstacle tasks.
+cost of the bicycle model on the reference path. Its mean cost over the evaluation starts is
+the lower bound the learners are measured against.
+
+Obstacle tasks: the obstacle is in the model, on its scripted speed profile (known in advance),
+and its features enter the state as the env computes them; background traffic (and the
+blocker) are left out, so on a task whose passing lane is busy the oracle is optimistic. iLQR
+runs from each PD warm start that exists for the condition (lane keeping and, with a lane to
+the left and the overtaking state, the lane-change prior) and the cheapest result counts, its
+cost including the collision / off-road penalty where the trajectory has one.
 """
 
 from __future__ import annotations
@@ -14,13 +21,15 @@ from typing import Any
 import numpy as np
 from gymnasium.utils.seeding import np_random
 
-from gps_sumo.envs.controllers import PDGains, initial_policies
+from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, PDGains, initial_policies
 from gps_sumo.envs.driving_env import DrivingEnv
-from gps_sumo.envs.exact_model import ExactEgoModel
+from gps_sumo.envs.exact_model import ExactEgoModel, LaneReference, ObstacleTrack
 from gps_sumo.envs.rollout import evaluation_starts
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.ilqr import ilqr
 from gps_sumo.gps.policy import LinearGaussianPolicy
+from gps_sumo.sim.cosim import EgoStart
+from gps_sumo.sim.lanes import LaneTracker
 
 
 @dataclass(frozen=True)
@@ -46,45 +55,87 @@ class OracleResult:
                 "costs": list(self.costs), "starts": [list(s) for s in self.starts]}
 
 
-def exact_model(env: DrivingEnv, condition: int) -> ExactEgoModel:
-    """The exact model of a condition's scenario."""
+def exact_model(env: DrivingEnv, condition: int, start: EgoStart | None = None
+                ) -> ExactEgoModel:
+    """The exact model of a condition's scenario: the env's state layout and lane reference,
+    and with ``env.obstacle`` the obstacle's track from ``start`` (needed then)."""
     k = env.conditions[condition].scenario_index
     cosim = env.cosimulation(k)
-    return ExactEgoModel(cosim.path, cosim.vehicle, env.cost_params[k],
-                         env.specs[k].sim.step_length)
+    spec = env.specs[k]
+    track = None
+    if env.obstacle:
+        if start is None:
+            raise ConfigError("exact_model: an obstacle task needs the start")
+        ob = spec.obstacle
+        track = ObstacleTrack.scripted(start.s + ob.gap + ob.length, ob.speed_at,
+                                       env.horizon(condition), spec.sim.step_length, ob.length,
+                                       ob.width)
+    layout = None if env.layout.dim == 3 else env.layout
+    reference = LaneReference(cosim.geometry.lanes, spec.ego.reference == "nearest_lane",
+                              spec.ego.lane_hysteresis)
+    return ExactEgoModel(cosim.path, cosim.vehicle, env.cost_params[k], spec.sim.step_length,
+                         layout, track, reference)
+
+
+def _warm_start(model: ExactEgoModel, w0: np.ndarray, T: int,
+                policy: LinearGaussianPolicy) -> np.ndarray:
+    """Open-loop actions ``(T, 2)`` of ``policy`` run closed-loop on the model."""
+    U0 = np.zeros((T, 2))
+    tracker = LaneTracker(model.reference.lanes, model.reference.hysteresis)
+    w = w0
+    s = None
+    for t in range(T):
+        _, s_now = model.observe(w, s, t)
+        d = model.path.project(model.centre(w), s).d
+        lane = tracker.reset(s_now, d) if t == 0 else tracker.update(s_now, d)
+        x, s = model.observe(w, s, t, lane)
+        U0[t] = np.clip(policy.mean_action(t, x), -1, 1)
+        w = model.step(w, U0[t])
+    return U0
 
 
 def oracle_episode(env: DrivingEnv, condition: int, seed: int,
                    init_policy: LinearGaussianPolicy | None = None,
-                   max_iter: int = 100) -> tuple[float, np.ndarray, np.ndarray]:
-    """``(cost, W (T+1, 4), U (T, 2))`` of iLQR from the start ``reset(seed)`` would draw."""
-    model = exact_model(env, condition)
+                   max_iter: int = 100,
+                   extra_inits: tuple[LinearGaussianPolicy, ...] = ()
+                   ) -> tuple[float, np.ndarray, np.ndarray]:
+    """``(cost, W (T+1, 4), U (T, 2))`` of iLQR from the start ``reset(seed)`` would draw,
+    warm-started from ``init_policy`` (None: zero actions) and each of ``extra_inits``; the
+    cheapest result."""
     start, _ = env.draw_start(np_random(seed)[0], condition)
+    model = exact_model(env, condition, start)
     k = env.conditions[condition].scenario_index
     w0 = env.cosimulation(k).initial_state(start)
     T = env.horizon(condition)
-    U0 = np.zeros((T, 2))
-    if init_policy is not None:  # open-loop actions of the PD controller as the warm start
-        w = w0
-        s = None
-        for t in range(T):
-            x, s = model.observe(w, s)
-            U0[t] = np.clip(init_policy.mean_action(t, x), -1, 1)
-            w = model.step(w, U0[t])
-    result = ilqr(model.step, model.cost_expansion_world, w0, U0, max_iter=max_iter,
-                  u_bounds=(-np.ones(2), np.ones(2)))
-    W = model.rollout(w0, result.U)
-    return model.trajectory_cost(W, result.U), W, result.U
+    warm = [np.zeros((T, 2)) if init_policy is None else _warm_start(model, w0, T, init_policy)]
+    warm += [_warm_start(model, w0, T, p) for p in extra_inits]
+    best: tuple[float, np.ndarray, np.ndarray] | None = None
+    for U0 in warm:
+        result = ilqr(model.step, model.cost_expansion_world, w0, U0, max_iter=max_iter,
+                      u_bounds=(-np.ones(2), np.ones(2)))
+        W = model.rollout(w0, result.U)
+        cost = model.trajectory_cost(W, result.U)
+        if best is None or cost < best[0]:
+            best = (cost, W, result.U)
+    assert best is not None
+    return best
 
 
 def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
                  pd: PDGains | None = None) -> OracleResult:
     """Oracle cost on ``evaluation_starts(conditions, episodes, seed)``; iLQR starts from the
     open-loop actions of the PD controller with gains ``pd`` (None: from zero actions)."""
-    if env.obstacle:
-        raise ConfigError("oracle: defined for the no-obstacle tasks only (no traffic model)")
     starts = evaluation_starts(env.num_conditions, episodes, seed)
     init = None if pd is None else initial_policies(env, pd, variance=1.0)  # means only
-    costs = [oracle_episode(env, c, s, None if init is None else init[c])[0]
+    extra: list[list[LinearGaussianPolicy]] = [[] for _ in range(env.num_conditions)]
+    if pd is not None and env.obstacle:
+        for kind in INITIAL_CONTROLLERS[1:]:
+            try:
+                for c, p in enumerate(initial_policies(env, pd, variance=1.0, kind=kind)):
+                    extra[c].append(p)
+            except ConfigError:  # no lane to the left / no y_route: lane keeping only
+                pass
+    costs = [oracle_episode(env, c, s, None if init is None else init[c],
+                            extra_inits=tuple(extra[c]))[0]
              for c, s in starts]
     return OracleResult(tuple(costs), tuple(starts))

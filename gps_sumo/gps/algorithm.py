@@ -20,6 +20,8 @@ from gps_sumo.gps.step_adjust import laplace_step_adjust
 from gps_sumo.gps.traj_opt import (
     CostQuadratic,
     EtaSearchConfig,
+    EtaSearchResult,
+    NonPDError,
     expected_cost,
     optimize_eta,
     quadratize_cost,
@@ -149,7 +151,11 @@ class GPS:
         conditions: int,
         init_policies: list[LinearGaussianPolicy],
         cost_fn: CostFunction | Sequence[CostFunction],
+        prior_groups: Sequence[int] | None = None,
     ) -> None:
+        """``prior_groups[m]``: conditions with the same group share one dynamics prior (fitted
+        on all their samples; e.g. several local controllers of one system). Default: one prior
+        per condition."""
         if conditions < 1 or len(init_policies) != conditions:
             raise ConfigError(
                 f"GPS: need one initial policy per condition ({conditions}), "
@@ -167,7 +173,16 @@ class GPS:
             ConditionState(policy=p, eta=config.init_eta, step_mult=config.init_step_mult)
             for p in init_policies
         ]
-        self._priors = [GMMPrior(config.prior_config()) for _ in range(conditions)]
+        groups = list(range(conditions)) if prior_groups is None else list(prior_groups)
+        if len(groups) != conditions:
+            raise ConfigError(f"GPS: need one prior group per condition ({conditions}), "
+                              f"got {len(groups)}")
+        by_group = {g: GMMPrior(config.prior_config()) for g in dict.fromkeys(groups)}
+        self._priors = [by_group[g] for g in groups]
+
+    def _last_of_group(self, m: int) -> bool:
+        """Whether condition ``m`` is the last one sharing its prior (which is refitted then)."""
+        return all(self._priors[j] is not self._priors[m] for j in range(m + 1, self.conditions))
 
     @property
     def policies(self) -> list[LinearGaussianPolicy]:
@@ -182,6 +197,10 @@ class GPS:
         """One GPS iteration from one batch per condition, sampled with :attr:`policies`."""
         if len(samples) != self.conditions:
             raise ConfigError(f"GPS.iteration: need {self.conditions} batches, got {len(samples)}")
+        if self.config.use_prior:  # each prior sees its conditions' samples before any fit
+            for m, batch in enumerate(samples):
+                self._priors[m].update(batch.X, batch.U, batch.valid(),
+                                       refit=self._last_of_group(m))
         logs = [self._condition_iteration(m, batch) for m, batch in enumerate(samples)]
         log = IterationLog(iteration=self.iteration_count, conditions=tuple(logs))
         self.iteration_count += 1
@@ -198,8 +217,6 @@ class GPS:
             )
         t0 = time.perf_counter()
         prior = self._priors[m] if cfg.use_prior else None
-        if prior is not None:
-            prior.update(batch.X, batch.U, batch.valid())
         dyn = fit_dynamics(batch, prior, reg=cfg.dyn_reg, x0_var_floor=cfg.x0_var_floor)
         cost = quadratize_cost(batch, self.cost_fns[m])
         mc = batch.mean_cost()
@@ -226,7 +243,12 @@ class GPS:
             )
             step_mult, pred_impr, act_impr = adj.step_mult, adj.predicted_impr, adj.actual_impr
         epsilon = cfg.kl_step * step_mult * pol.T
-        res = optimize_eta(dyn, cost, pol, epsilon, state.eta, cfg.eta_search)
+        try:
+            res = optimize_eta(dyn, cost, pol, epsilon, state.eta, cfg.eta_search)
+        except NonPDError:
+            # no eta makes the LQG pass well-posed under these fitted dynamics (they blow up
+            # over the horizon): keep the sampled policy; the next samples refit the model
+            res = EtaSearchResult(pol, cfg.eta_search.max_eta, 0.0, 0, False)
         t2 = time.perf_counter()
         self._states[m] = ConditionState(
             policy=res.policy,

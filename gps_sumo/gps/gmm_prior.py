@@ -70,8 +70,10 @@ class GMMPrior:
     def n_clusters(self) -> int:
         return 0 if self._gmm is None else int(self._gmm.n_components)
 
-    def update(self, X: np.ndarray, U: np.ndarray, valid: np.ndarray | None = None) -> None:
-        """Add trajectories ``X (N, T+1, dx)``, ``U (N, T, du)`` to the buffer; refit (warm EM).
+    def update(self, X: np.ndarray, U: np.ndarray, valid: np.ndarray | None = None,
+               refit: bool = True) -> None:
+        """Add trajectories ``X (N, T+1, dx)``, ``U (N, T, du)`` to the buffer; refit (warm EM)
+        unless ``refit`` is False (more batches follow).
 
         ``valid (N, T)`` marks real transitions (default all); padding is kept out of the GMM.
         """
@@ -82,6 +84,8 @@ class GMMPrior:
             self._X.append(X[n].copy())
             self._U.append(U[n].copy())
             self._valid.append(valid[n].copy())
+        if not refit:
+            return
         Xb = np.stack(self._X)
         Ub = np.stack(self._U)
         points = np.concatenate([Xb[:, :-1], Ub, Xb[:, 1:]], axis=2)[np.stack(self._valid)]

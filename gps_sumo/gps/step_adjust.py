@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from gps_sumo.errors import ConfigError
@@ -37,10 +38,14 @@ def step_multiplier(
     clip(step_mult * factor, min_step_mult, max_step_mult))``.
 
     Actual = predicted -> x5 (grow); actual = predicted / 2 -> x1; actual worse -> shrink.
+    A non-finite prediction (a fitted model that diverges over the horizon) shrinks by
+    ``min_factor``: the model is not to be trusted with a large step.
     """
     if not (0 < min_step_mult <= max_step_mult and 0 < min_factor <= max_factor):
         raise ConfigError("step_multiplier: need 0 < min <= max for step_mult and factor bounds")
     factor = predicted_impr / (2.0 * max(1e-4, predicted_impr - actual_impr))
+    if not math.isfinite(factor):
+        factor = min_factor
     factor = min(max(factor, min_factor), max_factor)
     return factor, min(max(step_mult * factor, min_step_mult), max_step_mult)
 

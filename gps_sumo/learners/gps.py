@@ -102,7 +102,9 @@ class GPSLearner:
         self.costs = [DrivingCost(env.cost_params[env.conditions[self.condition_of(k)]
                                                   .scenario_index])
                       for k in range(len(policies))]
-        self.gps = GPS(self.settings, len(policies), policies, self.costs)
+        # the local controllers of one condition drive the same system: one dynamics prior
+        self.gps = GPS(self.settings, len(policies), policies, self.costs,
+                       prior_groups=[self.condition_of(k) for k in range(len(policies))])
         # the local controller that drives each condition (the first entry until samples say)
         self.chosen = [c * len(inits) for c in range(env.num_conditions)]
         self.starts = evaluation_starts(env.num_conditions, config.eval.episodes,

@@ -32,6 +32,8 @@ class CostParams:
     gap_threshold: float = 20.0
     lane_corridor: float = 2.6
     alpha_keep_right: float = 0.0
+    beta_side: float = 0.0
+    side_gap: float = 10.0
     collision_cost: float = 1000.0
     offroad_cost: float = 1000.0
 
@@ -39,6 +41,6 @@ class CostParams:
         for name, value in self.__dict__.items():
             if not np.isfinite(value):
                 raise ConfigError(f"cost.{name}: must be a finite number, got {value!r}")
-        for name in ("accel_limit", "steer_limit", "gap_threshold", "lane_corridor"):
+        for name in ("accel_limit", "steer_limit", "gap_threshold", "lane_corridor", "side_gap"):
             if getattr(self, name) <= 0:
                 raise ConfigError(f"cost.{name}: must be positive, got {getattr(self, name)!r}")

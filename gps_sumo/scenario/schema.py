@@ -115,6 +115,12 @@ SCHEMA: dict[str, Any] = {
         "alpha_keep_right": Key("number >= 0", "weight of y_route^2, the ego's offset (m) from "
                                 "the route's lane: rewards returning to it after a lane "
                                 "change (default 0; needs observation: overtaking)"),
+        "beta_side": Key("number >= 0", "weight of the side term: for each neighbour ahead and "
+                         "behind in the lanes beside the ego, beta_side (1 - gap/side_gap) "
+                         "(1 - |dlat|/lane_corridor) while both are positive (near, and "
+                         "laterally in the ego's way); default 0; needs observation: "
+                         "overtaking"),
+        "side_gap": Key("number > 0 (m)", "range of the side term along the road"),
         "collision_cost": Key("number >= 0", "charged once on the step that collides"),
         "offroad_cost": Key("number >= 0", "charged once on the step that leaves the road"),
     },
