@@ -86,3 +86,39 @@ def test_gps_rejects_mismatched_inputs() -> None:
     )
     with pytest.raises(ConfigError):
         gps.iteration([bad])
+
+
+def test_local_controllers_of_one_system_share_one_prior_and_both_reach_lqr() -> None:
+    """Two local controllers of one system (different initial controllers) with one shared
+    dynamics prior: the prior holds both batches, and both reach the LQR cost."""
+    true, cost, cq, j_lqr = _setup(0)
+    inits = [pd_init(T, DX, DU, np.zeros((DU, DX)), 1.0),
+             pd_init(T, DX, DU, 0.1 * np.ones((DU, DX)), 1.0)]
+    gps = GPS(GPSConfig(), 2, inits, cost, prior_groups=[0, 0])
+    assert gps._priors[0] is gps._priors[1]
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        gps.iteration([sample(true, p, 4, rng, cost) for p in gps.policies])
+    assert gps._priors[0].n_trajectories == min(20, 10 * 8)  # both batches, the buffer's cap
+    for policy in gps.policies:
+        assert expected_cost(policy, true, cq) / j_lqr <= 1.05
+    with pytest.raises(ConfigError, match="prior group"):
+        GPS(GPSConfig(), 2, inits, cost, prior_groups=[0])
+
+
+def test_an_ill_posed_lqg_pass_keeps_the_sampled_policy(monkeypatch: pytest.MonkeyPatch) -> None:
+    """When no eta makes the backward pass positive definite (dynamics that blow up over the
+    horizon), the iteration keeps the sampled policy instead of failing the run."""
+    import gps_sumo.gps.algorithm as algorithm
+    from gps_sumo.gps.traj_opt import NonPDError
+
+    true, cost, _, _ = _setup(0)
+    init = pd_init(T, DX, DU, np.zeros((DU, DX)), 1.0)
+    gps = GPS(GPSConfig(), 1, [init], cost)
+
+    def never_pd(*args: object, **kwargs: object) -> None:
+        raise NonPDError(-1)
+
+    monkeypatch.setattr(algorithm, "optimize_eta", never_pd)
+    log = gps.iteration([sample(true, init, 4, np.random.default_rng(0), cost)])
+    assert gps.policies[0] is init and log.conditions[0].kl == 0.0

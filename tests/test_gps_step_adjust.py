@@ -106,3 +106,9 @@ def test_gps_passes_the_previous_and_the_new_fit_to_the_step_adjustment(monkeypa
     call = calls[0]
     assert call["prev_policy"] is first_policy and call["new_policy"] is second_policy
     assert call["prev_dyn"] is fit_1 and call["new_dyn"] is fit_2
+
+
+def test_a_non_finite_prediction_shrinks_the_step() -> None:
+    for pred in (float("nan"), float("inf")):
+        factor, mult = step_multiplier(1.0, pred, 1.0)
+        assert factor == 0.1 and mult == pytest.approx(0.1)

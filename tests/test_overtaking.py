@@ -252,3 +252,10 @@ def test_short_gps_run_on_the_overtaking_task_writes_the_new_columns(
     assert len(payload["policies"]) == 1  # one controller per condition, whatever the locals
     if inits is not None:  # the lane-change local solution wins from the first iteration on
         assert m["overtake_rate"][1] == 1.0 and m["collision_rate"][1] == 0.0
+
+
+def test_the_stored_observation_table_is_current() -> None:
+    from gps_sumo.envs.observation import OBSERVATION_DOC, observation_markdown
+
+    stored = (Path(__file__).resolve().parents[1] / OBSERVATION_DOC).read_text()
+    assert stored == observation_markdown(), "run: python -m gps_sumo.envs.observation"

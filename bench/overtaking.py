@@ -1,0 +1,334 @@
+"""The overtaking comparison (issue #9): GPS (the paper's lane-keeping PD start alone, and with
+a second local controller per condition started from a lane-change prior), CEM and SAC on the
+overtaking tasks ``overtake`` (free passing lane) and ``overtake_blocked`` (a car beside the ego
+in the passing lane at the start), measured on held-out starts against the obstacle oracle.
+
+Steps (each resumable; a re-run skips what is there):
+
+1. ``gps-sumo sweep sweeps/overtaking.yaml`` (runs under the git-ignored ``bench/out/overtaking``);
+2. per finished run: its small files and ``eval.json`` (``gps-sumo eval RUN --episodes 10``, the
+   held-out starts of seed 7000000) into ``docs/results/overtaking/<task>/<variant>/seed<N>/``;
+3. the oracle on the same held-out starts (``docs/results/overtaking/oracle.json``);
+4. the report ``docs/overtaking.md`` and two figures from the stored files alone: the ego's
+   lateral offset over time per algorithm (``docs/figures/overtaking_lateral.png``) and frames
+   of one GPS overtake (``docs/figures/overtaking_sequence.png``; these two need the run
+   folders' policies, so they are only redrawn where those exist).
+
+Usage::
+
+    .venv/bin/python bench/overtaking.py [--workers 1] [--no-sweep] [--only-report]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from common import fmt, load_json, markdown_table
+from jobs import REPO, RESULT_FILES, log, write_result
+
+SWEEP = REPO / "sweeps" / "overtaking.yaml"
+RUNS = REPO / "bench" / "out" / "overtaking"
+RESULTS = REPO / "docs" / "results" / "overtaking"
+REPORT = REPO / "docs" / "overtaking.md"
+FIGURES = REPO / "docs" / "figures"
+TASKS = ("overtake", "overtake_blocked")
+VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
+    "gps": ("GPS (PD start)", "gps", ("lane_keep",)),
+    "gps-prior": ("GPS + lane-change prior", "gps", ("lane_keep", "lane_change_left")),
+    "cem": ("CEM", "cem", None),
+    "sac": ("SAC", "sac", None),
+}
+EVAL_EPISODES = 10
+EVAL_SEED = 7_000_000
+
+
+def variant_of(config: dict[str, Any]) -> str:
+    """The result folder name of a run's config.yaml."""
+    if config["algo"] != "gps":
+        return str(config["algo"])
+    inits = tuple(config.get("gps", {}).get("initial_controllers", ["lane_keep"]))
+    return "gps-prior" if len(inits) > 1 else "gps"
+
+
+def collect() -> list[Path]:
+    """Copy every finished sweep run into the results tree (with its held-out eval.json)."""
+    import yaml
+
+    from gps_sumo.experiment.evaluate import evaluate_run
+
+    stored = []
+    for metrics in sorted(RUNS.glob("*/*/*/metrics.csv")):
+        run = metrics.parent
+        config = yaml.safe_load((run / "config.yaml").read_text())
+        if not (run / "policy.pkl").exists():
+            continue
+        rows = metrics.read_text().strip().splitlines()
+        if len(rows) < 2 or int(float(rows[-1].split(",")[0])) < int(config["steps"]):
+            continue  # not finished
+        task = run.parent.parent.name.removesuffix("-obstacle")
+        dest = RESULTS / task / variant_of(config) / f"seed{config['seed']}"
+        dest.mkdir(parents=True, exist_ok=True)
+        for name in RESULT_FILES:
+            if (run / name).exists():
+                shutil.copy2(run / name, dest / name)
+        if not (dest / "eval.json").exists():
+            log(f"eval {run}")
+            result = evaluate_run(run, EVAL_EPISODES, EVAL_SEED)
+            result["run"] = str(run.relative_to(REPO))
+            write_result(dest / "eval.json", result)
+        (dest / "run_folder.txt").write_text(str(run.relative_to(REPO)) + "\n")
+        stored.append(dest)
+    return stored
+
+
+def oracle() -> dict[str, Any]:
+    """Oracle costs on the held-out starts, per task (cached in oracle.json)."""
+    from gps_sumo.envs.controllers import PDGains
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.oracle import oracle_costs
+
+    path = RESULTS / "oracle.json"
+    cached = load_json(path) if path.exists() else {}
+    for task in TASKS:
+        if task in cached:
+            continue
+        log(f"oracle {task} ({EVAL_EPISODES} held-out starts)")
+        env = DrivingEnv(task, obstacle=True)
+        try:
+            cached[task] = oracle_costs(env, EVAL_EPISODES, EVAL_SEED, PDGains()).as_dict()
+        finally:
+            env.close()
+        write_result(path, cached)
+    return cached
+
+
+def _seed_rows(task: str, variant: str) -> list[dict[str, Any]]:
+    from gps_sumo.experiment.metrics import read_metrics
+    from gps_sumo.experiment.stats import final_window_cost
+
+    rows = []
+    for folder in sorted((RESULTS / task / variant).glob("seed*")):
+        m = read_metrics(folder / "metrics.csv")
+        ev = load_json(folder / "eval.json") if (folder / "eval.json").exists() else None
+        over = np.flatnonzero(m["overtake_rate"] > 0)
+        rows.append({
+            "seed": folder.name, "final": final_window_cost(m["env_steps"], m["cost_mean"]),
+            "initial": float(m["cost_mean"][0]),
+            "first_overtake": float(m["env_steps"][over[0]]) if over.size else float("nan"),
+            "wall": float(m["wall_s"][-1]), "eval": ev,
+        })
+    return rows
+
+
+def _median_steps(values: list[float]) -> str:
+    hit = [v for v in values if np.isfinite(v)]
+    if not values:
+        return "–"
+    med = float(np.median([v if np.isfinite(v) else np.inf for v in values]))
+    return f"{'∞' if not np.isfinite(med) else f'{med:.0f}'} ({len(hit)}/{len(values)})"
+
+
+def report(oracles: dict[str, Any]) -> str:
+    """docs/overtaking.md from the stored files."""
+    from gps_sumo.experiment.stats import bootstrap_ci, iqm
+
+    lines = [
+        "# Overtaking: GPS vs CEM vs SAC (issue #9)", "",
+        "Generated by `bench/overtaking.py` from `docs/results/overtaking/` (regenerate the "
+        "report alone with `.venv/bin/python bench/overtaking.py --only-report`). Runs: "
+        "`sweeps/overtaking.yaml` (GPS 3,000 env steps, CEM 6,000, SAC 100,000; GPS/CEM 5 "
+        "seeds, SAC 3; `eval.episodes = 4` training-evaluation starts).", "",
+        "**Columns.** *final cost*: per seed the mean training evaluation in the last 20% of "
+        "its env steps, IQM over seeds [95% bootstrap CI]. *held-out*: `gps-sumo eval RUN "
+        f"--episodes {EVAL_EPISODES}` (starts of seed {EVAL_SEED}, never trained on), averaged "
+        "over seeds: mean episode cost, **overtake** = ended ahead of the obstacle (the ego's "
+        "rear past its front) without collision or leaving the road, **lane change** = was in "
+        "another lane than the route's at some step, collision rate. *cost / oracle*: held-out "
+        "cost over the obstacle oracle's on the same starts (iLQR on the exact ego model with "
+        "the obstacle's scripted speeds known, no background traffic and no blocker: a lower "
+        "bound on the free task, optimistic on the blocked one). *first overtake*: median env "
+        "steps of the first training evaluation with an overtake (seeds that got there / all).",
+        "",
+    ]
+    for task in TASKS:
+        orc = oracles.get(task)
+        lines += [f"## {task}", ""]
+        if orc is not None:
+            lines.append(f"Oracle on the held-out starts: {orc['cost_mean']:.3g} "
+                         f"(± {orc['cost_std']:.2g}).")
+            lines.append("")
+        table = []
+        for variant, (label, _, _) in VARIANTS.items():
+            rows = _seed_rows(task, variant)
+            if not rows:
+                table.append([label, "not run", *["–"] * 8])
+                continue
+            finals = np.array([r["final"] for r in rows])
+            lo, hi = bootstrap_ci(finals[:, None], iqm)
+            ci = (lo[0], hi[0])
+            evs = [r["eval"] for r in rows if r["eval"] is not None]
+
+            def mean_of(key: str, evs: list[dict[str, Any]] = evs) -> float:
+                vals = [e[key] for e in evs if e.get(key) is not None]
+                return float(np.mean(vals)) if vals else float("nan")
+
+            held = mean_of("cost_mean")
+            ratio = held / orc["cost_mean"] if orc is not None and evs else float("nan")
+            table.append([
+                label, f"{len(rows)}", fmt(float(np.median([r["initial"] for r in rows]))),
+                f"{fmt(float(iqm(finals)))} [{fmt(float(ci[0]))}, {fmt(float(ci[1]))}]",
+                fmt(held), f"{mean_of('overtake_rate'):.0%}", f"{mean_of('lane_change_rate'):.0%}",
+                f"{mean_of('collision_rate'):.0%}", fmt(ratio),
+                _median_steps([r["first_overtake"] for r in rows]),
+            ])
+        lines.append(markdown_table(
+            ["algo", "seeds", "initial cost", "final cost IQM [95% CI]", "held-out cost",
+             "overtake", "lane change", "collision", "cost / oracle", "first overtake"],
+            table))
+        lines.append("")
+        per_seed = []
+        for variant, (label, _, _) in VARIANTS.items():
+            for r in _seed_rows(task, variant):
+                ev = r["eval"] or {}
+                per_seed.append([label, r["seed"], fmt(r["final"]), fmt(ev.get("cost_mean")),
+                                 fmt(ev.get("overtake_rate")), fmt(ev.get("collision_rate")),
+                                 fmt(r["wall"])])
+        if per_seed:
+            lines += ["<details><summary>per seed</summary>", "",
+                      markdown_table(["algo", "seed", "final cost", "held-out cost",
+                                      "overtake", "collision", "train wall s"], per_seed),
+                      "", "</details>", ""]
+    for name, caption in (("overtaking_lateral.png", "The ego's offset from the route's lane "
+                           "(m) on one held-out start, per algorithm (the median-cost seed)"),
+                          ("overtaking_sequence.png", "One GPS overtake, top-down frames "
+                           "(`render_mode='rgb_array'`): ego red, obstacle blue")):
+        if (FIGURES / name).exists():
+            lines += [f"![{caption}](figures/{name})", "", f"*{caption}.*", ""]
+    return "\n".join(lines)
+
+
+def _median_seed_run(task: str, variant: str) -> Path | None:
+    rows = _seed_rows(task, variant)
+    if not rows:
+        return None
+    order = np.argsort([r["final"] for r in rows])
+    folder = RESULTS / task / variant / rows[int(order[len(order) // 2])]["seed"]
+    run = REPO / (folder / "run_folder.txt").read_text().strip()
+    return run if (run / "policy.pkl").exists() else None
+
+
+def figures() -> None:
+    """The lateral-offset plot and the frame strip, from the runs' saved policies."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from gps_sumo.envs.rollout import evaluation_starts, run_episode
+    from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
+
+    task = "overtake"
+    condition, seed = evaluation_starts(1, 1, EVAL_SEED)[0]
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    drawn = False
+    for variant, (label, _, _) in VARIANTS.items():
+        run = _median_seed_run(task, variant)
+        if run is None:
+            continue
+        config, payload = load_run_policy(run)
+        env = config.make_env()
+        try:
+            layout = env.layout
+            ep = run_episode(env, policy_act_for(config, payload, env)(condition), condition,
+                             seed)
+        finally:
+            env.close()
+        t = np.arange(len(ep.X)) * 0.1
+        ax.plot(t, ep.X[:, layout.index("y_route")], label=f"{label} ({ep.total_cost:.0f})")
+        drawn = True
+    if drawn:
+        ax.axhline(1.6, color="grey", lw=0.8, ls="--")
+        ax.text(0.1, 1.7, "lane boundary", color="grey", fontsize=8)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("offset from the route's lane (m)")
+        ax.set_title(f"{task}: one held-out start (episode cost in brackets)")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        FIGURES.mkdir(parents=True, exist_ok=True)
+        fig.savefig(FIGURES / "overtaking_lateral.png", dpi=110)
+        log(f"wrote {FIGURES / 'overtaking_lateral.png'}")
+    plt.close(fig)
+    run = _median_seed_run(task, "gps-prior") or _median_seed_run(task, "gps")
+    if run is not None:
+        _frames(run, condition, seed, plt)
+
+
+def _frames(run: Path, condition: int, seed: int, plt: Any) -> None:
+    from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
+
+    config, payload = load_run_policy(run)
+    env = config.make_env(render_mode="rgb_array")
+    times = (0.0, 2.0, 4.0, 6.0, 8.0)
+    frames = []
+    try:
+        act = policy_act_for(config, payload, env)(condition)
+        _, info = env.reset(seed=seed, options={"condition": condition})
+        x = info["obs_raw"]
+        for t in range(int(times[-1] * 10) + 1):
+            if round(t * 0.1, 1) in times:
+                frames.append((t * 0.1, env.render(), info["obstacle_gap"]))
+            _, _, term, trunc, info = env.step(np.clip(act(t, x), -1, 1))
+            x = info["obs_raw"]
+            if term or trunc:
+                break
+    finally:
+        env.close()
+    fig, axes = plt.subplots(1, len(frames), figsize=(3 * len(frames), 3.2))
+    for ax, (t, img, gap) in zip(np.atleast_1d(axes), frames, strict=False):
+        ax.imshow(img)
+        ax.set_title(f"t = {t:.0f} s, obstacle gap {gap:+.0f} m", fontsize=9)
+        ax.axis("off")
+    fig.suptitle(f"{config.algo.upper()} on {config.scenario_label} ({run.name})", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(FIGURES / "overtaking_sequence.png", dpi=90)
+    plt.close(fig)
+    log(f"wrote {FIGURES / 'overtaking_sequence.png'}")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--no-sweep", action="store_true", help="use the runs that are there")
+    parser.add_argument("--only-report", action="store_true",
+                        help="rebuild docs/overtaking.md from the stored files only")
+    args = parser.parse_args()
+    if not args.only_report:
+        if not args.no_sweep:
+            subprocess.run([sys.executable, "-m", "gps_sumo.cli", "sweep", str(SWEEP),
+                            "--workers", str(args.workers)], check=False, cwd=REPO)
+        collect()
+        oracles = oracle()
+        figures()
+    else:
+        path = RESULTS / "oracle.json"
+        oracles = load_json(path) if path.exists() else {}
+    text = report(oracles)
+    REPORT.write_text(text + "\n")
+    print(text)
+    summary = {task: {v: [r["eval"] for r in _seed_rows(task, v)] for v in VARIANTS}
+               for task in TASKS}
+    write_result(RESULTS / "summary.json", json.loads(json.dumps(summary, default=float)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
