@@ -45,6 +45,7 @@ TASKS = ("overtake", "overtake_blocked")
 VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     "gps": ("GPS (PD start)", "gps", ("lane_keep",)),
     "gps-prior": ("GPS + lane-change prior", "gps", ("lane_keep", "lane_change_left")),
+    "gps-n8": ("GPS (PD start), 8 samples/iteration", "gps", ("lane_keep",)),
     "cem": ("CEM", "cem", None),
     "sac": ("SAC", "sac", None),
 }
@@ -56,8 +57,10 @@ def variant_of(config: dict[str, Any]) -> str:
     """The result folder name of a run's config.yaml."""
     if config["algo"] != "gps":
         return str(config["algo"])
-    inits = tuple(config.get("gps", {}).get("initial_controllers", ["lane_keep"]))
-    return "gps-prior" if len(inits) > 1 else "gps"
+    gps = config.get("gps", {})
+    if len(gps.get("initial_controllers", ["lane_keep"])) > 1:
+        return "gps-prior"
+    return "gps-n8" if gps.get("samples_per_condition", 4) == 8 else "gps"
 
 
 def collect() -> list[Path]:
@@ -209,7 +212,8 @@ def report(oracles: dict[str, Any]) -> str:
                                       "overtake", "collision", "train wall s"], per_seed),
                       "", "</details>", ""]
     for name, caption in (("overtaking_lateral.png", "The ego's offset from the route's lane "
-                           "(m) on one held-out start, per algorithm (the median-cost seed)"),
+                           "(m) on one held-out start, per algorithm (its median-cost seed; "
+                           "for GPS from the PD start also its best)"),
                           ("overtaking_sequence.png", "One GPS overtake, top-down frames "
                            "(`render_mode='rgb_array'`): ego red, obstacle blue")):
         if (FIGURES / name).exists():
@@ -217,12 +221,14 @@ def report(oracles: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def _median_seed_run(task: str, variant: str) -> Path | None:
+def _seed_run(task: str, variant: str, which: str = "median") -> Path | None:
+    """The run folder of the median-cost (or ``which="best"``) seed of a variant, if kept."""
     rows = _seed_rows(task, variant)
     if not rows:
         return None
     order = np.argsort([r["final"] for r in rows])
-    folder = RESULTS / task / variant / rows[int(order[len(order) // 2])]["seed"]
+    pick = order[0] if which == "best" else order[len(order) // 2]
+    folder = RESULTS / task / variant / rows[int(pick)]["seed"]
     run = REPO / (folder / "run_folder.txt").read_text().strip()
     return run if (run / "policy.pkl").exists() else None
 
@@ -240,8 +246,10 @@ def figures() -> None:
     condition, seed = evaluation_starts(1, 1, EVAL_SEED)[0]
     fig, ax = plt.subplots(figsize=(7, 3.2))
     drawn = False
-    for variant, (label, _, _) in VARIANTS.items():
-        run = _median_seed_run(task, variant)
+    lines = [(v, label, "median") for v, (label, _, _) in VARIANTS.items()]
+    lines.insert(1, ("gps", f"{VARIANTS['gps'][0]}, best seed", "best"))
+    for variant, label, which in lines:
+        run = _seed_run(task, variant, which)
         if run is None:
             continue
         config, payload = load_run_policy(run)
@@ -267,7 +275,7 @@ def figures() -> None:
         fig.savefig(FIGURES / "overtaking_lateral.png", dpi=110)
         log(f"wrote {FIGURES / 'overtaking_lateral.png'}")
     plt.close(fig)
-    run = _median_seed_run(task, "gps-prior") or _median_seed_run(task, "gps")
+    run = _seed_run(task, "gps-prior") or _seed_run(task, "gps")
     if run is not None:
         _frames(run, condition, seed, plt)
 

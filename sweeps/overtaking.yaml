@@ -29,3 +29,9 @@ grids:
     scenario: overtake
     obstacle: true
     seed: [0, 1, 2]
+  - algo: gps
+    steps: 3000
+    scenario: overtake_blocked
+    obstacle: true
+    gps.samples_per_condition: 8
+    seed: [0, 1, 2, 3, 4]
