@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from gps_sumo.envs.controllers import initial_policies
+from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, initial_policies
 from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
 from gps_sumo.envs.rollout import (
@@ -54,6 +54,8 @@ class GPSSettings(GPSConfig):
     global_epochs: int = 100
     global_hidden: tuple[int, ...] = (64, 64)
     global_buffer_iterations: int = 10  # iterations of visited states kept for re-labelling
+    # one local controller per condition and entry, each started from that PD controller
+    initial_controllers: tuple[str, ...] = ("lane_keep",)
     # "distil": the local controllers ignore the network, which is regressed onto them after
     # each iteration; "mdgps": mirror-descent GPS, each local controller's KL bound is to the
     # network's linearisation at its samples (gps_sumo/gps/mdgps.py), then the same regression
@@ -66,6 +68,13 @@ class GPSSettings(GPSConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        check_range(1 <= len(self.initial_controllers) <= len(INITIAL_CONTROLLERS)
+                    and len(set(self.initial_controllers)) == len(self.initial_controllers),
+                    "gps.initial_controllers", "must list distinct names of "
+                    + ", ".join(INITIAL_CONTROLLERS), list(self.initial_controllers))
+        for i, name in enumerate(self.initial_controllers):
+            check_range(name in INITIAL_CONTROLLERS, f"gps.initial_controllers[{i}]",
+                        f"must be one of {', '.join(INITIAL_CONTROLLERS)}", name)
         # normalised actions live in [-1, 1]: a variance above 10 (std 3.2) only saturates
         check_in("gps.init_variance", self.init_variance, 0.0, 10.0, lo_open=True)
         check_in("gps.global_epochs", self.global_epochs, 1, 100_000)
@@ -85,7 +94,13 @@ class GPSSettings(GPSConfig):
 
 
 class GPSLearner:
-    """GPS with one local controller per condition and a distilled global policy."""
+    """GPS with local controllers per condition and a distilled global policy.
+
+    With several ``initial_controllers`` each condition has one local controller per entry
+    (GPS's "local solutions": ``local = condition * len(initial_controllers) + entry``), all
+    sampled and improved alike; the condition is driven (evaluated, saved, distilled) by the one
+    whose latest samples cost least (:attr:`chosen`), a choice made from GPS's own samples.
+    """
 
     Settings = GPSSettings
     evaluate_in_worker = False
@@ -98,10 +113,19 @@ class GPSLearner:
         self.env = env
         self.seed = config.seed
         self.settings: GPSSettings = replace(config.settings(), seed=config.seed)
-        self.costs = [DrivingCost(env.cost_params[env.conditions[c].scenario_index])
-                      for c in range(env.num_conditions)]
-        policies = initial_policies(env, config.pd, self.settings.init_variance)
-        self.gps = GPS(self.settings, env.num_conditions, policies, self.costs)
+        inits = self.settings.initial_controllers
+        self.locals_per_condition = len(inits)
+        by_init = [initial_policies(env, config.pd, self.settings.init_variance, kind)
+                   for kind in inits]
+        policies = [by_init[i][c] for c in range(env.num_conditions) for i in range(len(inits))]
+        self.costs = [DrivingCost(env.cost_params[env.conditions[self.condition_of(k)]
+                                                  .scenario_index])
+                      for k in range(len(policies))]
+        # the local controllers of one condition drive the same system: one dynamics prior
+        self.gps = GPS(self.settings, len(policies), policies, self.costs,
+                       prior_groups=[self.condition_of(k) for k in range(len(policies))])
+        # the local controller that drives each condition (the first entry until samples say)
+        self.chosen = [c * len(inits) for c in range(env.num_conditions)]
         self.starts = evaluation_starts(env.num_conditions, config.eval.episodes,
                                         config.eval.seed)
         self.global_policy: GlobalPolicy | None = None
@@ -111,8 +135,12 @@ class GPSLearner:
             self.extra_columns = GPSLearner.extra_columns + tuple(
                 f"global_cost_{spec.name}" for spec in env.specs)
 
+    def condition_of(self, local: int) -> int:
+        """The env condition local controller ``local`` belongs to."""
+        return local // self.locals_per_condition
+
     def act_for(self, condition: int) -> ActFn:
-        return self.gps.policies[condition].mean_action
+        return self.gps.policies[self.chosen[condition]].mean_action
 
     def metrics_at_start(self) -> dict[str, float]:
         return {}
@@ -123,11 +151,11 @@ class GPSLearner:
         t0 = time.perf_counter()
         n = self.settings.samples_per_condition
         jobs = []
-        for c, policy in enumerate(self.gps.policies):
+        for k, policy in enumerate(self.gps.policies):
             for j in range(n):
-                rng = np.random.default_rng([self.seed, round_index, c, j, 1])
-                jobs.append((NoisyLinearGaussian(policy, policy.sample_noise(rng, 1)[0]), c,
-                             episode_seed(self.seed, round_index, c, j)))
+                rng = np.random.default_rng([self.seed, round_index, k, j, 1])
+                jobs.append((NoisyLinearGaussian(policy, policy.sample_noise(rng, 1)[0]),
+                             self.condition_of(k), episode_seed(self.seed, round_index, k, j)))
         episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
         steps = sum(ep.steps for ep in episodes)
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
@@ -138,6 +166,7 @@ class GPSLearner:
             steps += int(global_metrics.pop("global_rollout_steps"))
         else:
             logs = self.gps.iteration(batches).conditions
+            self._choose(batches)
             global_metrics = self._distil(batches) if self.settings.global_policy else {}
         eval_seconds = global_metrics.pop("global_eval_s", 0.0)
         return RoundResult(steps, eval_seconds=eval_seconds, metrics={
@@ -153,16 +182,26 @@ class GPSLearner:
             "opt_s": float(sum(lg.opt_seconds for lg in logs)),
         })
 
+    def _choose(self, batches: list[Any]) -> None:
+        """Each condition: its cheapest local controller on the latest samples (with several
+        ``initial_controllers``; otherwise the only one)."""
+        if self.locals_per_condition > 1:
+            m = self.locals_per_condition
+            costs = [float(np.mean(np.sum(b.costs, axis=1))) for b in batches]
+            self.chosen = [min(range(c * m, (c + 1) * m), key=costs.__getitem__)
+                           for c in range(self.env.num_conditions)]
+
     def _distil(self, batches: list[Any]) -> dict[str, float]:
         """Fit the global MLP to the new local controllers on the buffered visited states and
         evaluate it on the evaluation starts (those steps are not learning steps)."""
         from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
         t0 = time.perf_counter()
-        for c, batch in enumerate(batches):
-            self.visited.append((c, [batch.X[i, : batch.terminated_at[i]]
+        for k in self.chosen:  # the local controllers that drive the conditions
+            batch = batches[k]
+            self.visited.append((k, [batch.X[i, : batch.terminated_at[i]]
                                      for i in range(batch.N)]))
-        keep = self.settings.global_buffer_iterations * len(batches)
+        keep = self.settings.global_buffer_iterations * len(self.chosen)
         self.visited = self.visited[-keep:]
         xs, us, ps = [], [], []
         for c, trajectories in self.visited:
@@ -195,14 +234,10 @@ class GPSLearner:
         its own included (precision weighted). On the first MDGPS iteration the network is
         first fitted to the initial controllers. Returns the GPS condition logs and the global
         metrics (with ``global_rollout_steps``)."""
-        from gps_sumo.gps.mdgps import linearisations
+        from gps_sumo.gps.mdgps import linearisations, regression_data
         from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
         t0 = time.perf_counter()
-        entries = [(c, [batch.X[i, : batch.terminated_at[i]] for i in range(batch.N)])
-                   for c, batch in enumerate(batches)]
-        self.visited.extend(entries)
-        self.visited = self.visited[-self.settings.global_buffer_iterations * len(batches):]
         anchored = self.settings.global_mode == "mdgps"
         if self.global_policy is None:
             self.global_policy = GlobalPolicy(self.env.observation_space.shape[0], 2,
@@ -210,24 +245,32 @@ class GPSLearner:
                                                   hidden=self.settings.global_hidden,
                                                   epochs=self.settings.global_epochs,
                                                   seed=self.seed))
-            if anchored:
-                self.global_policy.fit(*self._global_targets())
+            if anchored:  # catch up with the controllers that drive the conditions
+                self.global_policy.fit(*regression_data(
+                    [batches[k] for k in self.chosen],
+                    [self.gps.policies[k] for k in self.chosen]))
+        # every local controller is bounded to the network's linearisation at its samples
         anchors = (linearisations(self.global_policy, batches, self.gps.policies,
                                   self.settings.global_lin_strength) if anchored else None)
         t1 = time.perf_counter()
         logs = self.gps.iteration(batches, anchors=anchors).conditions
+        self._choose(batches)
         t2 = time.perf_counter()
+        entries = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
+                        for i in range(batches[k].N)]) for k in self.chosen]
+        self.visited.extend(entries)
+        self.visited = self.visited[-self.settings.global_buffer_iterations * len(entries):]
         rollout_steps = 0
         if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
             act = self.global_act_for(0)
-            for c, trajectories in entries:
+            for c, (k, trajectories) in enumerate(entries):
                 for j in range(self.settings.global_rollouts):
                     ep = run_episode(self.env, act, c,
                                      episode_seed(self.seed, round_index, c, j, 2))
                     progress(ep.steps)
                     rollout_steps += ep.steps
                     # into this iteration's buffer entry (the same list self.visited holds)
-                    trajectories.append(ep.X[: min(ep.steps, self.gps.policies[c].T)])
+                    trajectories.append(ep.X[: min(ep.steps, self.gps.policies[k].T)])
         loss = self.global_policy.fit(*self._global_targets())
         t4 = time.perf_counter()
         summary = self._evaluate_global()
@@ -265,7 +308,7 @@ class GPSLearner:
         return lambda t, x: policy.act(x)
 
     def state_dict(self) -> Any:
-        return {"gps": self.gps.state_dict(), "visited": self.visited,
+        return {"gps": self.gps.state_dict(), "visited": self.visited, "chosen": self.chosen,
                 "global": None if self.global_policy is None else self.global_policy.state_dict()}
 
     def load_state_dict(self, state: Any) -> None:
@@ -273,11 +316,12 @@ class GPSLearner:
 
         self.gps = GPS.from_state(state["gps"], self.costs)
         self.visited = list(state["visited"])
+        self.chosen = list(state.get("chosen", self.chosen))
         self.global_policy = (None if state["global"] is None
                               else GlobalPolicy.from_state(state["global"]))
 
     def policy_payload(self) -> dict[str, Any]:
-        payload = linear_gaussian_payload(self.gps.policies)
+        payload = linear_gaussian_payload([self.gps.policies[k] for k in self.chosen])
         if self.global_policy is not None:
             payload["global_policy"] = self.global_policy.state_dict()
         return payload
