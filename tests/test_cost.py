@@ -14,7 +14,8 @@ from gps_sumo.scenario.cost_params import CostParams
 
 PARAMS = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5)
 TERM_NAMES = ["lateral", "yaw", "speed", "accel", "steer", "front_gap", "front_speed",
-              "keep_right"]
+              "keep_right", "side_left_front", "side_left_rear", "side_right_front",
+              "side_right_rear"]
 
 
 def _fd_expansion(cost: DrivingCost, x: np.ndarray, u: np.ndarray, h: float = 1e-4
@@ -92,7 +93,8 @@ def test_terms_values_and_their_plain_float_path() -> None:
     assert float(cost.value(x, u)) == pytest.approx(sum(expected.values()), rel=1e-12)
     free = cost.terms(x[:3], u)
     assert float(free["front_gap"]) == float(free["front_speed"]) == 0.0
-    assert float(terms["keep_right"]) == 0.0  # the paper's states have no y_route
+    for name in TERM_NAMES[7:]:  # the paper's states have no y_route or neighbours
+        assert float(terms[name]) == 0.0
     rng = np.random.default_rng(1)
     for _ in range(200):
         for dx, active in ((3, False), (6, True), (6, False)):
