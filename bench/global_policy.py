@@ -177,6 +177,20 @@ def summarise(folder: Path) -> list[dict[str, Any]]:
     return rows
 
 
+def markdown(rows: list[dict[str, Any]]) -> str:
+    """The summary as a Markdown table (docs/global_policy.md)."""
+    lines = ["| variant | scenario | seeds | local | network | oracle | network / local (max) "
+             "| network / oracle | network success (min) | collisions (max) | env steps |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['variant']} | {r['scenario']} | {r['seeds']} | {r['local']:.2f} | "
+                     f"{r['global']:.2f} | {r['oracle']:.2f} | {r['global_over_local']:.2f} "
+                     f"({r['global_over_local_max']:.2f}) | {r['global_over_oracle']:.2f} | "
+                     f"{r['global_success_min']:.2f} | {r['global_collision_max']:.2f} | "
+                     f"{r['env_steps']} |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="mixed")
@@ -226,6 +240,7 @@ def main() -> int:
         print(f"no results under {folder}")
         return 1
     write_result(folder / "summary.json", rows)
+    (folder / "summary.md").write_text(markdown(rows))
     with (folder / "summary.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
