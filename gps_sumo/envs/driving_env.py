@@ -34,9 +34,16 @@ from gps_sumo.envs.observation import DU, observation_layout, observe, observe_v
 from gps_sumo.errors import ActionError, ConfigError, EnvStateError
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
-from gps_sumo.sim.cosim import EGO_ID, OBSTACLE_ID, Cosimulation, EgoStart, Snapshot
+from gps_sumo.sim.cosim import (
+    BLOCKER_ID,
+    EGO_ID,
+    OBSTACLE_ID,
+    Cosimulation,
+    EgoStart,
+    Snapshot,
+)
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
-from gps_sumo.sim.render import OBSTACLE_RGB, TRAFFIC_RGB, TopDownRenderer
+from gps_sumo.sim.render import BLOCKER_RGB, OBSTACLE_RGB, TRAFFIC_RGB, TopDownRenderer
 from gps_sumo.sim.sumo import SumoSimulation
 
 MIXED = ("straight", "junction", "roundabout")
@@ -254,8 +261,8 @@ class DrivingEnv(gym.Env):
         if self._active is None:
             raise RuntimeError("render() called before reset()")
         ego, others = self._cosims[self._active].scene()
-        traffic = [(box, OBSTACLE_RGB if vid == OBSTACLE_ID else TRAFFIC_RGB)
-                   for vid, box in others]
+        colours = {OBSTACLE_ID: OBSTACLE_RGB, BLOCKER_ID: BLOCKER_RGB}
+        traffic = [(box, colours.get(vid, TRAFFIC_RGB)) for vid, box in others]
         return self.renderer(self._active).frame(ego, traffic)
 
     def renderer(self, scenario_index: int) -> TopDownRenderer:

@@ -4,7 +4,8 @@ The static layer (grass, every lane of the net with its borders, junction areas 
 reference path) is rasterised once per scenario with Pillow at ``scale`` px/m; a frame crops a
 ``size``-pixel window centred on the ego's centre (north up: +y is up, +x right) and draws the
 vehicles on it as filled oriented boxes: the ego in :data:`EGO_RGB`, the obstacle in
-:data:`OBSTACLE_RGB`, other traffic in :data:`TRAFFIC_RGB`. Pillow polygons are not
+:data:`OBSTACLE_RGB`, a blocker in :data:`BLOCKER_RGB`, other traffic in :data:`TRAFFIC_RGB`. Pillow
+polygons are not
 anti-aliased, so every vehicle pixel has exactly its colour (the tests rely on it).
 
 Pixel ``(row, col)`` of world point ``(x, y)``: ``col = (x - x0) * scale``, ``row = (y1 - y) *
@@ -31,6 +32,7 @@ BORDER_RGB = (190, 190, 190)
 PATH_RGB = (250, 210, 60)
 EGO_RGB = (220, 30, 30)
 OBSTACLE_RGB = (30, 90, 220)
+BLOCKER_RGB = (240, 160, 20)  # the scripted blocker of an overtaking task
 TRAFFIC_RGB = (235, 235, 235)
 MARGIN = 80.0  # m of grass around the net's bounding box (the window never leaves the image)
 
