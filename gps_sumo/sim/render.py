@@ -5,7 +5,8 @@ reference path) is rasterised once per scenario with Pillow at ``scale`` px/m; a
 ``size``-pixel window centred on the ego's centre (north up: +y is up, +x right) and draws the
 vehicles on it as filled oriented boxes: the ego in :data:`EGO_RGB`, the obstacle in
 :data:`OBSTACLE_RGB`, a blocker in :data:`BLOCKER_RGB`, other traffic in :data:`TRAFFIC_RGB`.
-Pillow polygons are not anti-aliased, so every vehicle pixel has exactly its colour (the tests rely on it).
+Pillow polygons are not anti-aliased, so every vehicle pixel has exactly its colour (the tests
+rely on it).
 
 Pixel ``(row, col)`` of world point ``(x, y)``: ``col = (x - x0) * scale``, ``row = (y1 - y) *
 scale`` with ``(x0, y1)`` the window's top-left corner (:meth:`TopDownRenderer.world_to_pixel`).
