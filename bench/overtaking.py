@@ -5,7 +5,8 @@ in the passing lane at the start), measured on held-out starts against the obsta
 
 Steps (each resumable; a re-run skips what is there):
 
-1. ``gps-sumo sweep sweeps/overtaking.yaml`` (runs under the git-ignored ``bench/out/overtaking``);
+1. ``gps-sumo sweep sweeps/overtaking.yaml`` and ``sweeps/overtaking_long.yaml`` (runs under the
+   git-ignored ``bench/out/overtaking[_long]``);
 2. per finished run: its small files and ``eval.json`` (``gps-sumo eval RUN --episodes 10``, the
    held-out starts of seed 7000000) into ``docs/results/overtaking/<task>/<variant>/seed<N>/``;
 3. the oracle on the same held-out starts (``docs/results/overtaking/oracle.json``);
@@ -36,8 +37,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import fmt, load_json, markdown_table
 from jobs import REPO, RESULT_FILES, log, write_result
 
-SWEEP = REPO / "sweeps" / "overtaking.yaml"
-RUNS = REPO / "bench" / "out" / "overtaking"
+SWEEPS = (REPO / "sweeps" / "overtaking.yaml", REPO / "sweeps" / "overtaking_long.yaml")
+RUN_ROOTS = (REPO / "bench" / "out" / "overtaking", REPO / "bench" / "out" / "overtaking_long")
 RESULTS = REPO / "docs" / "results" / "overtaking"
 REPORT = REPO / "docs" / "overtaking.md"
 FIGURES = REPO / "docs" / "figures"
@@ -72,7 +73,7 @@ def collect() -> list[Path]:
     from gps_sumo.experiment.evaluate import evaluate_run
 
     stored = []
-    for metrics in sorted(RUNS.glob("*/*/*/metrics.csv")):
+    for metrics in sorted(m for root in RUN_ROOTS for m in root.glob("*/*/*/metrics.csv")):
         run = metrics.parent
         config = yaml.safe_load((run / "config.yaml").read_text())
         if not (run / "policy.pkl").exists():
@@ -158,9 +159,11 @@ READING = [
     "early in the episode cheaper than colliding later and stays there; one seed passes.",
     "- **overtake_blocked**: changing lane at once hits the blocker; the collision ends the "
     "episode after ~1.5 s and its penalty is no term of the cost expansion the LQG sees, so "
-    "GPS learns from few, short samples. With 4 samples per iteration most seeds keep "
-    "colliding; with 8 they learn to brake and follow (no collision) but not to pass once the "
-    "blocker is by. The oracle here ignores the blocker: it is a bound, not a reachable "
+    "GPS learns from few, short samples. No seed overtakes; with 4 samples per iteration most "
+    "seeds keep colliding, with 8 two of five learn to brake and follow without a collision "
+    "(per-seed table). A scripted check (brake for 4.5 s, change lane behind the blocker, "
+    "pass) shows the task is solvable but leaves little of the 10 s for the pass. The oracle "
+    "here ignores the blocker: it is a bound, not a reachable "
     "target.", "",
 ]
 
@@ -356,8 +359,9 @@ def main() -> int:
     args = parser.parse_args()
     if not args.only_report:
         if not args.no_sweep:
-            subprocess.run([sys.executable, "-m", "gps_sumo.cli", "sweep", str(SWEEP),
-                            "--workers", str(args.workers)], check=False, cwd=REPO)
+            for sweep in SWEEPS:
+                subprocess.run([sys.executable, "-m", "gps_sumo.cli", "sweep", str(sweep),
+                                "--workers", str(args.workers)], check=False, cwd=REPO)
         collect()
         oracles = oracle()
         figures()

@@ -35,9 +35,3 @@ grids:
     obstacle: true
     gps.samples_per_condition: 8
     seed: [0, 1, 2, 3, 4]
-  - algo: gps
-    steps: 8000
-    scenario: overtake
-    obstacle: true
-    gps.initial_controllers: [[lane_keep, lane_change_left]]
-    seed: [0, 1, 2, 3, 4]
