@@ -155,8 +155,14 @@ READING = [
     "above the oracle: the oracle has no background traffic, and time-varying local "
     "controllers fitted on 4 samples per iteration generalise imperfectly to held-out starts "
     "(training-start cost is lower than held-out).",
+    "- **More steps do not close the gap**: the 8,000-step row ends where the 3,000-step one "
+    "does (same held-out cost); the local controllers plateau 1.1-2× above the oracle, "
+    "depending on the seed.",
     "- **CEM** (same state, same PD start, 6,000 steps) mostly finds the off-road penalty "
     "early in the episode cheaper than colliding later and stays there; one seed passes.",
+    "- **SAC** (same state, 100,000 steps) moves into the passing lane in every held-out "
+    "episode but does not get past the slow car within the 10 s (overtake 0%); its cost is "
+    "~10× the oracle's.",
     "- **overtake_blocked**: changing lane at once hits the blocker; the collision ends the "
     "episode after ~1.5 s and its penalty is no term of the cost expansion the LQG sees, so "
     "GPS learns from few, short samples. No seed overtakes; with 4 samples per iteration most "
@@ -208,10 +214,11 @@ def report(oracles: dict[str, Any]) -> str:
                          f"(± {orc['cost_std']:.2g}).")
             lines.append("")
         table = []
+        missing: list[str] = []
         for variant, (label, _, _) in VARIANTS.items():
             rows = _seed_rows(task, variant)
             if not rows:
-                table.append([label, "not run", *["–"] * 8])
+                missing.append(label)
                 continue
             finals = np.array([r["final"] for r in rows])
             lo, hi = bootstrap_ci(finals[:, None], iqm)
@@ -236,6 +243,8 @@ def report(oracles: dict[str, Any]) -> str:
              "overtake", "lane change", "collision", "cost / oracle", "first overtake"],
             table))
         lines.append("")
+        if missing:
+            lines += [f"Not run on this task: {', '.join(missing)}.", ""]
         per_seed = []
         for variant, (label, _, _) in VARIANTS.items():
             for r in _seed_rows(task, variant):
