@@ -151,10 +151,10 @@ READING = [
     "- **With the lane-change prior** as a second local controller (a PD steering to the left "
     "lane: no timing, no return, it drives at `v_ref`), the first iteration's samples already "
     "show that passing is cheap and that local controller drives the condition from then on; "
-    "GPS then improves it (speed, lateral transient) from ≈ 17 to the final cost. It stays "
-    "above the oracle: the oracle has no background traffic, and time-varying local "
-    "controllers fitted on 4 samples per iteration generalise imperfectly to held-out starts "
-    "(training-start cost is lower than held-out).",
+    "GPS then improves it (speed, lateral transient) to the final cost. It stays above "
+    "the oracle, more on held-out starts than on the training ones (final cost column): "
+    "time-varying local controllers fitted on 4 samples per iteration of one start "
+    "condition generalise imperfectly.",
     "- **More steps do not close the gap**: the 8,000-step row ends where the 3,000-step one "
     "does (same held-out cost); the local controllers plateau 1.1-2× above the oracle, "
     "depending on the seed.",
@@ -167,9 +167,7 @@ READING = [
     "episode after ~1.5 s and its penalty is no term of the cost expansion the LQG sees, so "
     "GPS learns from few, short samples. No seed overtakes; with 4 samples per iteration most "
     "seeds keep colliding, with 8 two of five learn to brake and follow without a collision "
-    "(per-seed table). A scripted check (brake for 4.5 s, change lane behind the blocker, "
-    "pass) shows the task is solvable but leaves little of the 10 s for the pass. The oracle "
-    "here ignores the blocker: it is a bound, not a reachable "
+    "(per-seed table). The oracle here ignores the blocker: it is a bound, not a reachable "
     "target.", "",
 ]
 
