@@ -165,9 +165,10 @@ READING = [
     "~10× the oracle's.",
     "- **overtake_blocked**: changing lane at once hits the blocker; the collision ends the "
     "episode after ~1.5 s and its penalty is no term of the cost expansion the LQG sees, so "
-    "GPS learns from few, short samples. No seed overtakes; with 4 samples per iteration most "
-    "seeds keep colliding, with 8 two of five learn to brake and follow without a collision "
-    "(per-seed table). The oracle here ignores the blocker: it is a bound, not a reachable "
+    "GPS learns from few, short samples. No seed overtakes; with 4 or 8 samples per "
+    "iteration most seeds keep colliding or leave the road, and one seed of each (seed 2) "
+    "brakes and follows the slow car on every held-out start "
+"(per-seed table). The oracle here ignores the blocker: it is a bound, not a reachable "
     "target.", "",
 ]
 
