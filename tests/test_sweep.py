@@ -1,7 +1,7 @@
 """gps-sumo sweep: sweep files are checked, runs land in fixed folders with the same metrics as
 single runs, failures are reported without stopping the others, a re-run skips finished runs,
-and a sweep killed mid-run resumes from the checkpoint to the uninterrupted result (local pool
-and Ray)."""
+a sweep killed mid-run resumes from the checkpoint to the uninterrupted result (local pool and
+Ray), and on Ray a training worker killed mid-run is retried and resumes to it too."""
 
 from __future__ import annotations
 
@@ -131,3 +131,37 @@ def test_the_repository_sweep_plans_the_papers_comparison() -> None:
     assert not invalid and len(jobs) == 78  # (5 GPS + 5 CEM + 3 SAC seeds) x 6 tasks
     steps = {dict(j.overrides)["algo"]: dict(j.overrides)["steps"] for j in jobs}
     assert steps == {"gps": 3000, "cem": 6000, "sac": 100_000}
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+def test_a_ray_worker_killed_mid_run_is_retried_and_resumes_to_the_uninterrupted_result(
+        tmp_path: Path) -> None:
+    """Ray's fault tolerance as a cluster node losing a worker: the run's training process (the
+    Ray worker, whose PID the run's .lock holds) is SIGKILLed after its first checkpoint; Ray
+    retries the task in a fresh worker, which resumes from the checkpoint, and the sweep ends
+    with exactly the metrics of an uninterrupted run."""
+    pytest.importorskip("ray")
+    text = ("set: {eval.episodes: 1, gps.global_epochs: 5}\n"
+            "runs: [{algo: gps, steps: 800}]\n")
+    path = _write(tmp_path / "s.yaml", text)
+    proc = subprocess.Popen([sys.executable, "-m", "gps_sumo.cli", "sweep", str(path),
+                             "--workers", "1", "--backend", "ray", "--out",
+                             str(tmp_path / "ray")],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    run = tmp_path / "ray" / "straight" / "gps" / "seed0"
+    deadline = time.monotonic() + 300
+    while not (run / "checkpoint.pkl").is_file() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert (run / "checkpoint.pkl").is_file(), "the run never checkpointed"
+    worker = int((run / ".lock").read_text().split()[0])
+    assert worker != proc.pid  # the training runs in the Ray worker, not the sweep's driver
+    os.kill(worker, signal.SIGKILL)
+    _, err = proc.communicate(timeout=600)
+    assert proc.returncode == 0, err[-2000:]
+    assert "[1/1] resumed" in err and "1 of 1 runs ok" in err, err[-2000:]  # by a new worker
+    whole = run_sweep(path, workers=1, out=tmp_path / "whole")
+    a = read_metrics(run / "metrics.csv")
+    b = read_metrics(whole[0].job.run_dir / "metrics.csv")
+    for column in (*COMPARED, "kl", "eta"):
+        np.testing.assert_array_equal(a[column], b[column])
