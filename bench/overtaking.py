@@ -1,7 +1,8 @@
 """The overtaking comparison (issue #9): GPS (the paper's lane-keeping PD start alone, and with
 a second local controller per condition started from a lane-change prior), CEM and SAC on the
-overtaking tasks ``overtake`` (free passing lane) and ``overtake_blocked`` (a car beside the ego
-in the passing lane at the start), measured on held-out starts against the obstacle oracle.
+overtaking tasks ``overtake`` (free passing lane), ``overtake_blocked`` (a car beside the ego
+in the passing lane at the start) and ``overtake_curve`` (the free task in a 90° bend),
+measured on held-out starts against the obstacle oracle.
 
 Steps (each resumable; a re-run skips what is there):
 
@@ -42,7 +43,7 @@ RUN_ROOTS = (REPO / "bench" / "out" / "overtaking", REPO / "bench" / "out" / "ov
 RESULTS = REPO / "docs" / "results" / "overtaking"
 REPORT = REPO / "docs" / "overtaking.md"
 FIGURES = REPO / "docs" / "figures"
-TASKS = ("overtake", "overtake_blocked")
+TASKS = ("overtake", "overtake_blocked", "overtake_curve")
 VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     "gps": ("GPS (PD start)", "gps", ("lane_keep",)),
     "gps-prior": ("GPS + lane-change prior", "gps", ("lane_keep", "lane_change_left")),
@@ -155,11 +156,15 @@ READING = [
     "the oracle, more on held-out starts than on the training ones (final cost column): "
     "time-varying local controllers fitted on 4 samples per iteration of one start "
     "condition generalise imperfectly.",
+    "- **The bend** (`overtake_curve`) gives the same picture with larger gaps: the "
+    "lane-change prior again passes in every held-out episode without a collision, at a "
+    "higher multiple of the oracle; from the PD start alone only one seed learns to pass.",
     "- **More steps do not close the gap**: the 8,000-step row ends where the 3,000-step one "
     "does (same held-out cost); the local controllers plateau 1.1-2× above the oracle, "
     "depending on the seed.",
     "- **CEM** (same state, same PD start, 6,000 steps) mostly finds the off-road penalty "
-    "early in the episode cheaper than colliding later and stays there; one seed passes.",
+    "early in the episode cheaper than colliding later and stays there; one seed passes on "
+    "the straight road, two in the bend.",
     "- **SAC** (same state, 100,000 steps) moves into the passing lane in every held-out "
     "episode but does not get past the slow car within the 10 s (overtake 0%); its cost is "
     "~10× the oracle's.",
