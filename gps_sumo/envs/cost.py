@@ -18,6 +18,12 @@ Users: the environment's per-step cost (:meth:`DrivingCost.terms_floats`), the G
 cost (:class:`DrivingCost` is a :class:`gps_sumo.gps.cost.CostFunction`) and the oracle's exact
 model (:mod:`gps_sumo.envs.exact_model`). A new term is one entry in :func:`driving_terms`.
 Terms on a feature the state does not have (the front vehicle's without obstacle) are zero.
+
+Feature indices: with ``layout=None`` (the default) every term indexes the overtaking layout,
+which is right for the layouts that are its prefixes (``paper`` with or without obstacle,
+``overtaking``). Any other layout (``preview``: the paper's features then the path's heading
+ahead) must be passed: the terms then look their features up by name in it, and a term whose
+feature the layout lacks is zero.
 """
 
 from __future__ import annotations
@@ -28,13 +34,15 @@ from typing import Literal, Protocol
 
 import numpy as np
 
-from gps_sumo.envs.observation import U_ACC, U_STEER, observation_layout
+from gps_sumo.envs.observation import U_ACC, U_STEER, ObservationLayout, observation_layout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.scenario.cost_params import CostParams
 
 # Every term indexes the overtaking layout; the paper's layouts are its prefixes.
 _LAYOUT = observation_layout(obstacle=True, kind="overtaking")
+# The index of a feature a layout lacks: beyond every state, so its terms are zero.
+_ABSENT = 1 << 30
 
 
 @dataclass
@@ -234,9 +242,16 @@ class ProximityTerm:
                        / self.lateral_range, 0.0))
 
 
-def driving_terms(params: CostParams) -> tuple[CostTerm, ...]:
-    """The terms of eq. 11 and eq. 12, in the order they are summed."""
-    idx = _LAYOUT.index
+def driving_terms(params: CostParams, layout: ObservationLayout | None = None
+                  ) -> tuple[CostTerm, ...]:
+    """The terms of eq. 11 and eq. 12, in the order they are summed, on states of ``layout``
+    (None: the overtaking layout and its prefixes). A term on a feature ``layout`` lacks is
+    kept (same names) and is zero."""
+    if layout is None:
+        idx = _LAYOUT.index
+    else:
+        def idx(name: str) -> int:
+            return layout.index(name) if name in layout else _ABSENT
     gate = FrontVehicleGate(idx("gap"), idx("dlat_front"), params.gap_threshold,
                             params.lane_corridor)
     return (
@@ -263,15 +278,17 @@ def driving_terms(params: CostParams) -> tuple[CostTerm, ...]:
 class DrivingCost:
     """Eq. 11 + eq. 12 with fixed ``params``: per-term values, their sum, and (as a
     :class:`gps_sumo.gps.cost.CostFunction`) the second-order expansion along a trajectory.
-    ``cost_terms`` is :func:`driving_terms` of ``params``."""
+    ``cost_terms`` is :func:`driving_terms` of ``params`` and ``layout`` (the state's layout;
+    None: the overtaking layout or one of its prefixes, see the module docstring)."""
 
     params: CostParams
+    layout: ObservationLayout | None = None
     cost_terms: tuple[CostTerm, ...] = field(init=False, repr=False, compare=False)
     _floats: tuple[tuple[str, Callable[[Sequence[float], Sequence[float]], float]], ...] = field(
         init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        terms = driving_terms(self.params)
+        terms = driving_terms(self.params, self.layout)
         object.__setattr__(self, "cost_terms", terms)
         object.__setattr__(self, "_floats", tuple((t.name, t.value_floats) for t in terms))
 

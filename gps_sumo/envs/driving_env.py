@@ -30,7 +30,13 @@ import gymnasium as gym
 import numpy as np
 
 from gps_sumo.envs.cost import DrivingCost
-from gps_sumo.envs.observation import DU, observation_layout, observe, observe_values
+from gps_sumo.envs.observation import (
+    DU,
+    PREVIEW_DISTANCES,
+    observation_layout,
+    observe,
+    observe_values,
+)
 from gps_sumo.errors import ActionError, ConfigError, EnvStateError
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
@@ -115,7 +121,6 @@ class DrivingEnv(gym.Env):
         self.cost_params = [spec.cost_params() for spec in self.specs]
         for spec, params in zip(self.specs, self.cost_params, strict=True):
             _check_front_detection(spec, params)
-        self.costs = [DrivingCost(params) for params in self.cost_params]
         kinds = sorted({spec.observation for spec in self.specs})
         if len(kinds) > 1:
             raise ConfigError(f"scenario {'+'.join(names)}: the scenarios' observation layouts "
@@ -127,6 +132,7 @@ class DrivingEnv(gym.Env):
                     raise ConfigError(f"{spec.yaml_path}: cost.{key} needs observation: "
                                       "overtaking (its features are in that state only)")
         self.layout = observation_layout(self.obstacle, self.observation_kind)
+        self.costs = [DrivingCost(params, self.layout) for params in self.cost_params]
         low, high = self.layout.low, self.layout.high
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self._low, self._high = low.astype(float), high.astype(float)
@@ -172,7 +178,9 @@ class DrivingEnv(gym.Env):
         if cosim is None:
             cosim = Cosimulation(self.specs[scenario_index], obstacle=self.obstacle,
                                  extra_sumo_args=self._sumo_args, sim=self._sim,
-                                 lane_features=self.observation_kind == "overtaking")
+                                 lane_features=self.observation_kind == "overtaking",
+                                 heading_preview=PREVIEW_DISTANCES
+                                 if self.observation_kind == "preview" else ())
             self._cosims[scenario_index] = cosim
         return cosim
 

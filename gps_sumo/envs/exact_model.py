@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gps_sumo.envs.cost import DrivingCost
-from gps_sumo.envs.observation import ObservationLayout
+from gps_sumo.envs.observation import PREVIEW_DISTANCES, PREVIEW_FEATURES, ObservationLayout
 from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.sim.collision import overlaps_any
@@ -68,7 +68,8 @@ class ExactEgoModel:
 
     ``layout`` (default: the paper's 3 features) is the observation it produces; features of
     the front vehicle / obstacle come from ``obstacle`` (None: "none" values), those of the
-    neighbouring lanes are "none" (no traffic).
+    neighbouring lanes are "none" (no traffic), the preview layout's heading ahead from the
+    path at the projected arc length (as the co-simulation computes it).
     """
 
     def __init__(self, path: ReferencePath, vehicle: VehicleParams, cost: CostParams,
@@ -78,13 +79,17 @@ class ExactEgoModel:
         self.path = path
         self.vehicle = vehicle
         self.cost = cost
-        self.cost_fn = DrivingCost(cost)
+        self.cost_fn = DrivingCost(cost, layout)
         self.dt = dt
         self.layout = layout
         self.obstacle = obstacle
         self.reference = reference or LaneReference(LaneLayout.single())
         self._simple = layout is None or layout.dim == 3
+        # the preview layout: the path's heading change ahead after the paper's features
+        self._preview = (PREVIEW_DISTANCES if layout is not None
+                         and PREVIEW_FEATURES[0].name in layout else ())
         self._dim = 3 if layout is None else layout.dim
+        self._base_dim = self._dim - len(self._preview)
 
     def step(self, w: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Next world state ``(4,)``; actions are clipped to [-1, 1] as the environment does."""
@@ -107,8 +112,10 @@ class ExactEgoModel:
             return np.array([proj.d, dphi, w[3]]), proj.s
         dy = proj.d - lane if self.reference.nearest else proj.d
         values = [dy, dphi, float(w[3])]
-        if self._dim > 3:
+        if self._base_dim > 3:
             values += self._front_and_obstacle(proj.s, proj.d, float(w[3]), t)
+        if self._preview:
+            values = [*values[: self._base_dim], *self.path.heading_ahead(proj.s, self._preview)]
         return np.array(values[: self._dim]), proj.s
 
     def _front_and_obstacle(self, s: float, d: float, v: float, t: int) -> list[float]:

@@ -5,7 +5,12 @@ The paper's state (``observation: paper``, the default): without obstacle ``x = 
 6``). The overtaking state (``observation: overtaking``, ``dx = 22``) adds ``LANE_FEATURES``
 after those six: the ego's offset from the route's lane, the obstacle wherever it is, and the
 nearest vehicles ahead and behind in the lanes left and right of the ego's. Each layout is a
-prefix of the next, so a feature's index is the same in all. The actions are
+prefix of the next, so a feature's index is the same in all. The preview state (``observation:
+preview``, not the paper's) is the paper's 3 (6 with obstacle) followed by ``PREVIEW_FEATURES``,
+the reference path's heading change over the next ``PREVIEW_DISTANCES`` metres: what tells the
+start of a turn from the straight road. It is *not* a prefix of the overtaking layout, so a
+reader must look its features up by name (the cost takes the layout, the PD controller and
+CEM already do). The actions are
 ``u = [u_acc, u_steer]`` (``du = 2``) in the environment's normalised units ([-1, 1] each).
 
 Everything that reads a state (the cost :mod:`gps_sumo.envs.cost`, the PD controller
@@ -150,19 +155,29 @@ LANE_FEATURES = (
     *_neighbour_features("right_front", "nearest vehicle ahead in the lane right of the ego's"),
     *_neighbour_features("right_rear", "nearest vehicle behind in the lane right of the ego's"),
 )
-LAYOUTS = ("paper", "overtaking")
+# The preview state (``observation: preview``): the paper's 3 (or 6) features, then these.
+PREVIEW_DISTANCES = (5.0, 15.0)  # m ahead of the ego's arc length
+PREVIEW_FEATURES = tuple(
+    Feature(f"heading_ahead_{d:g}", -math.pi, math.pi, 0.5,
+            f"the reference path's heading {d:g} m ahead of the ego's arc length minus its "
+            "heading there (rad, wrapped, left +; the turn to come; 0 on a straight road; "
+            "preview layout only)")
+    for d in PREVIEW_DISTANCES)
+LAYOUTS = ("paper", "overtaking", "preview")
 
 
 @functools.cache
 def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout:
     """``kind="paper"``: the 3-feature layout, or with ``obstacle`` the 6-feature one (its
     prefix is the former). ``"overtaking"``: the 22-feature layout (the 6 first, whether or
-    not there is an obstacle)."""
+    not there is an obstacle). ``"preview"``: the paper's layout followed by
+    ``PREVIEW_FEATURES`` (5 features, 8 with ``obstacle``)."""
     if kind == "overtaking":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES)
-    if kind != "paper":
+    if kind not in ("paper", "preview"):
         raise ConfigError(f"observation: unknown layout {kind!r} (valid: {', '.join(LAYOUTS)})")
-    return ObservationLayout(EGO_FEATURES + (FRONT_FEATURES if obstacle else ()))
+    paper = EGO_FEATURES + (FRONT_FEATURES if obstacle else ())
+    return ObservationLayout(paper + (PREVIEW_FEATURES if kind == "preview" else ()))
 
 
 def observe(snap: Snapshot, obstacle: bool, kind: str = "paper") -> np.ndarray:
@@ -179,6 +194,13 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper") -> list[
     v = float(snap.ego[3])
     if not obstacle and kind == "paper":
         return [snap.dy, snap.dphi, v]
+    if kind == "preview":
+        if len(snap.heading_ahead) != len(PREVIEW_DISTANCES):
+            raise ValueError("observe_values: the preview layout needs a snapshot with the "
+                             "heading ahead (Cosimulation(heading_preview=PREVIEW_DISTANCES))")
+        values = observe_values(snap, obstacle, "paper")
+        values.extend(snap.heading_ahead)
+        return values
     front = snap.front
     dv = front.speed - v if front.vehicle_id is not None else 0.0
     values = [snap.dy, snap.dphi, v, front.gap, dv, front.dlat]
@@ -217,6 +239,17 @@ def observation_markdown() -> str:
             "paper + obstacle, overtaking" if i < paper6 else "overtaking")
         lines.append(f"| {i} | `{f.name}` | {where} | {f.low:g} | {f.high:g} | {f.scale:g} | "
                      f"{f.doc} |")
+    lines += ["", "## The preview layout", "",
+              "`observation: preview` (not the paper's; an option for the global network) is "
+              "the paper's features, 3 or 6 with the obstacle, followed by the reference path's "
+              "heading change ahead. It is not a prefix of the overtaking layout: the cost, the "
+              "PD controller and CEM look its features up by name (the cost terms and PD gains "
+              "of these features are zero).", "",
+              "| # (no obstacle / obstacle) | feature | low | high | scale | meaning |",
+              "|---|---|---|---|---|---|"]
+    for i, f in enumerate(PREVIEW_FEATURES):
+        lines.append(f"| {3 + i} / {paper6 + i} | `{f.name}` | {f.low:g} | {f.high:g} | "
+                     f"{f.scale:g} | {f.doc} |")
     return "\n".join(lines) + "\n"
 
 

@@ -119,7 +119,7 @@ class GPSLearner:
                    for kind in inits]
         policies = [by_init[i][c] for c in range(env.num_conditions) for i in range(len(inits))]
         self.costs = [DrivingCost(env.cost_params[env.conditions[self.condition_of(k)]
-                                                  .scenario_index])
+                                                  .scenario_index], env.layout)
                       for k in range(len(policies))]
         # the local controllers of one condition drive the same system: one dynamics prior
         self.gps = GPS(self.settings, len(policies), policies, self.costs,

@@ -6,8 +6,9 @@ The paper's optional supervised step: after each GPS iteration, a time-invariant
 ``C_t^{-1}`` (confident controllers pull harder), as in cbfinn/gps's policy optimisation. States are
 kept in a buffer and re-labelled by the *current* controllers every iteration.
 
-It sees only the observation (no time index, no curvature preview), so on the turns it can only
-react; the gap to the local controllers is reported, not hidden.
+It sees only the observation (no time index; no preview of the path unless the env has
+``observation: preview``), so on the turns it can only react; the gap to the local controllers
+is reported, not hidden.
 
 The deployable artefact is a plain torch file (``global_policy.pt`` in a run folder, written by
 :func:`save_global_policy`): the MLP's state dict, its hidden sizes, the observation feature

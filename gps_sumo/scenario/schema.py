@@ -22,11 +22,12 @@ RANGE = "[lo, hi]"
 SCHEMA: dict[str, Any] = {
     "name": Key("string", "the scenario's name (runs/<name>/...)"),
     "description": Key("string", "free text for people; not used by the code"),
-    "observation": Key("paper or overtaking", "the state: paper (default) the paper's 3 "
-                       "features, 6 with the obstacle; overtaking the 22 of the observation "
-                       "table (the paper's 6, the ego's offset from the route lane, the "
-                       "obstacle wherever it is, and the nearest vehicles ahead and behind in "
-                       "the lanes left and right)"),
+    "observation": Key("paper, overtaking or preview", "the state: paper (default) the "
+                       "paper's 3 features, 6 with the obstacle; overtaking the 22 of the "
+                       "observation table (the paper's 6, the ego's offset from the route lane, "
+                       "the obstacle wherever it is, and the nearest vehicles ahead and behind "
+                       "in the lanes left and right); preview the paper's 3 (or 6) and the "
+                       "path's heading change 5 m and 15 m ahead"),
     "net": {
         "nodes": Key("file", "SUMO plain-XML nodes (*.nod.xml), relative to the folder", True),
         "edges": Key("file", "SUMO plain-XML edges (*.edg.xml)", True),

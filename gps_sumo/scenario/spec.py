@@ -86,7 +86,7 @@ class EgoSpec:
 
 
 REFERENCES = ("route_lane", "nearest_lane")
-OBSERVATIONS = ("paper", "overtaking")
+OBSERVATIONS = ("paper", "overtaking", "preview")
 
 
 @dataclass(frozen=True)

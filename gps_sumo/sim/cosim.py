@@ -107,7 +107,9 @@ class Snapshot:
     the lane it is in (:class:`~gps_sumo.sim.lanes.LaneTracker`) and ``dy`` the lateral error
     to the reference: ``y_route`` (``ego.reference: route_lane``) or ``y_route - lane``
     (``nearest_lane``); ``collided_with`` the ids whose boxes overlap the ego's;
-    ``obstacle_gap`` the obstacle's signed gap (see :class:`Neighbour`; None without one).
+    ``obstacle_gap`` the obstacle's signed gap (see :class:`Neighbour`; None without one);
+    ``heading_ahead`` the path's heading change ahead of ``s`` (:meth:`ReferencePath.heading_ahead`
+    at ``Cosimulation(heading_preview=...)``'s distances; empty without).
     """
 
     ego: np.ndarray
@@ -123,6 +125,7 @@ class Snapshot:
     lane: float = 0.0
     obstacle_gap: float | None = None
     lanes: LaneScene | None = None
+    heading_ahead: tuple[float, ...] = ()
 
 
 def _lane_offsets(lane: object) -> tuple[float, ...]:
@@ -214,10 +217,12 @@ class Cosimulation:
     def __init__(self, spec: ScenarioSpec, obstacle: bool = False, backend: str = "libsumo",
                  gui: bool = False, extra_sumo_args: list[str] | None = None,
                  geometry: ScenarioGeometry | None = None,
-                 sim: SumoSimulation | None = None, lane_features: bool = False) -> None:
+                 sim: SumoSimulation | None = None, lane_features: bool = False,
+                 heading_preview: tuple[float, ...] = ()) -> None:
         self.spec = spec
         self.obstacle = obstacle
         self.lane_features = lane_features
+        self.heading_preview = tuple(heading_preview)
         self.geometry = geometry or ScenarioGeometry.from_spec(spec)
         self.path = self.geometry.path
         ego = spec.ego
@@ -389,8 +394,10 @@ class Cosimulation:
             obstacle_gap = None if obstacle is None else obstacle.gap
         # the snapshot's array is the cosimulation's state (stepping uses the floats)
         self._state = ego = np.array(self._xs)
+        ahead = self.path.heading_ahead(s_ego, self.heading_preview) if self.heading_preview \
+            else ()
         return Snapshot(ego, s_ego, dy, dphi, front, collided, offroad, route_end, self._time,
-                        d_ego, lane, obstacle_gap, scene)
+                        d_ego, lane, obstacle_gap, scene, ahead)
 
     # ---- what a lane change needs -----------------------------------------------------------
     def _project_rows(self, s_ego: float, cx: float, cy: float, rows: list[tuple[Any, ...]]

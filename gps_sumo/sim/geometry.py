@@ -103,6 +103,17 @@ class ReferencePath:
             return self._heading_scalar(float(s))
         return np.interp(s, self._mid_s, self._mid_heading)
 
+    def heading_ahead(self, s: float, distances: tuple[float, ...]) -> tuple[float, ...]:
+        """The path's heading change (rad, wrapped to (-pi, pi], left +) from arc length ``s``
+        to ``s + d`` for each ``d`` of ``distances`` (heading clamped at the path's ends, as
+        :meth:`heading_at`): the preview observation's features."""
+        here = self._heading_scalar(float(s))
+        out = []
+        for d in distances:
+            w = (self._heading_scalar(float(s) + d) - here + math.pi) % (2 * math.pi) - math.pi
+            out.append(math.pi if w == -math.pi else w)
+        return tuple(out)
+
     def _heading_scalar(self, s: float) -> float:
         """:meth:`heading_at` of one float, in plain Python (same formula as ``np.interp``)."""
         return interp_scalar(s, self._mid_s_list, self._mid_heading_list)
