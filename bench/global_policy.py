@@ -40,12 +40,18 @@ RESULTS = REPO / "docs" / "results" / "global_policy"
 # samples each; 3c: three start positions per scenario (ego.condition_spacing apart), 2 samples
 # each; "r": one of the condition's episodes per iteration is driven by the network instead
 # (gps.global_rollouts=1, DAgger-style labels), the same env steps per iteration; "w": a wider
-# network trained longer
+# network trained longer; "p": the preview observation
 START_SETS = {
     "1c": [],
     "1cr": ["gps.samples_per_condition=3", "gps.global_rollouts=1"],
     "1crw": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=300",
              "gps.global_hidden=[128,128]"],
+    # "p": the preview observation (the paper's state + the path's heading change 5 m and 15 m
+    # ahead, env.observation=preview); the oracle is the same (its cost ignores those features)
+    "1cp": ["env.observation=preview"],
+    "1crp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview"],
+    "1crwp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=300",
+              "gps.global_hidden=[128,128]", "env.observation=preview"],
     "3c": ["env.ego.conditions=3", "gps.samples_per_condition=2"],
     "3cr": ["env.ego.conditions=3", "gps.samples_per_condition=1", "gps.global_rollouts=1"],
 }
