@@ -1,72 +1,28 @@
 """Shared helpers of the benchmark scripts: a pool of ``--jobs`` workers running training jobs
-(``bench/jobs.py``), cached (resumable) results, shared command-line options and tables.
+(``bench/jobs.py``) on the sweep runner of ``gps-sumo sweep``, cached (resumable) results,
+shared command-line options and tables.
 
-libsumo allows one simulation per process, so every training run is its own
-``python -m gps_sumo.cli train ...`` process; the pool only decides how many run at once. A job
-whose result folder already holds ``metrics.csv`` and ``config.yaml`` is skipped, so re-running a
-benchmark resumes it.
-
-Two backends run the jobs (``--backend``, see :func:`add_pool_args`): ``local`` (default) runs
-them as subprocesses of this machine; ``ray`` runs the same command as Ray tasks on whichever
-node of a Ray cluster has a free CPU, in a temporary run folder there, and sends the small files
-back (``bench/ray_backend.py``, ``docs/ray.md``). Either way the result folders come out the same.
+libsumo allows one simulation per process, so every training run gets a fresh worker process
+(:mod:`gps_sumo.experiment.sweep`: a local process pool, or one Ray task per run with
+``--backend ray``, ``docs/ray.md``); the pool only decides how many run at once. A job whose
+result folder already holds ``metrics.csv`` and ``config.yaml`` is skipped, so re-running a
+benchmark resumes it; a job interrupted mid-run resumes from its run folder's checkpoint. The
+run's small files come back from the worker, so the result folders come out the same on either
+backend.
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
+import dataclasses
 import json
 import math
-import sys
-import time
+import shutil
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from jobs import (
-    EVAL_FILE,
-    REPO,
-    RUN_INFO_FILE,
-    Job,
-    JobResult,
-    cached_steps,
-    finish_job,
-    is_done,
-    log,
-    run_eval,
-    run_training,
-    subprocess_env,
-)
-
-
-def execute_job(job: Job, n_jobs: int) -> JobResult:
-    """Run one job here (training, then eval if asked) and store its small files in ``job.dest``;
-    its run folder (checkpoints, policy) stays under ``job.runs_dir``."""
-    outcome = run_training(job.train_args(job.runs_dir), env=subprocess_env(n_jobs), cwd=REPO,
-                           eval_episodes=job.eval_episodes, timeout_s=job.timeout_s)
-    return finish_job(job, outcome, n_jobs)
-
-
-def retry_eval(dest: Path, episodes: int, n_jobs: int) -> str:
-    """For a cached result without eval.json whose source run folder still exists: evaluate."""
-    info_file = dest / RUN_INFO_FILE
-    try:
-        info = json.loads(info_file.read_text())
-    except (OSError, json.JSONDecodeError):
-        return "no bench_run.json"
-    src = Path(info.get("source_run", ""))
-    if not (src / "policy.pkl").is_file():
-        return f"source run {src} gone"
-    data, msg = run_eval(src, episodes, subprocess_env(n_jobs))
-    if data is not None:
-        (dest / EVAL_FILE).write_text(json.dumps(data, indent=2) + "\n")
-        info["eval"] = msg
-        info["eval_episodes"] = episodes
-        info_file.write_text(json.dumps(info, indent=2) + "\n")
-    return msg
-
+from jobs import EVAL_FILE, REPO, Job, is_done, log, store_outcome
 
 BACKENDS = ("local", "ray")
 
@@ -80,77 +36,63 @@ def add_pool_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--force", action="store_true",
                         help="re-run runs that are already stored")
     parser.add_argument("--backend", choices=BACKENDS, default="local",
-                        help="local: training processes on this machine (default); ray: Ray "
+                        help="local: worker processes on this machine (default); ray: Ray "
                              "tasks on a Ray cluster (docs/ray.md)")
     parser.add_argument("--ray-address", default=None, metavar="ADDRESS",
                         help="--backend ray: cluster to join, e.g. 'auto' or HOST:6379 (default: "
-                             "$RAY_ADDRESS, else start a local Ray with --jobs CPUs)")
+                             "start a local Ray with --jobs CPUs)")
 
 
-def run_pool(jobs: Sequence[Job], args: argparse.Namespace, *,
-             retry_missing_eval: bool = False) -> list[JobResult]:
-    """:func:`run_jobs` with the options of :func:`add_pool_args`; logs each failed job and
-    returns the failed results."""
-    results = run_jobs(jobs, args.jobs, force=args.force, retry_missing_eval=retry_missing_eval,
-                       backend=args.backend, ray_address=args.ray_address)
-    failed = [r for r in results if r.status == "failed"]
-    for r in failed:
-        log(f"FAILED {r.job.label}: {r.message}")
+def run_pool(jobs: Sequence[Job], args: argparse.Namespace, runs_dir: Path, *,
+             eval_episodes: int | None = None) -> list[str]:
+    """Run the ``jobs`` not stored yet (all with ``args.force``) on the sweep runner, with
+    their run folders under ``runs_dir``, ``args.jobs`` at once on ``args.backend``; with
+    ``eval_episodes`` each is then evaluated on that many held-out starts per condition in its
+    worker (``gps-sumo eval``'s eval.json), as is a stored result without eval.json whose run
+    folder is still there. Stores every finished job (:func:`jobs.store_outcome`), logs one line
+    per job and returns the labels of the failed ones. A bad backend: SystemExit, one line."""
+    from gps_sumo.errors import GpsSumoError
+    from gps_sumo.experiment.sweep import execute, finished, plan_entries
+
+    planned, invalid = plan_entries(runs_dir, {}, [job.entry() for job in jobs], "bench jobs")
+    todo, cached = [], 0
+    for sweep_job in planned:
+        job = jobs[sweep_job.index]
+        stored = is_done(job.dest)
+        if stored and not args.force:
+            if not eval_episodes or (job.dest / EVAL_FILE).is_file():
+                cached += 1
+                continue
+            if not finished(sweep_job):
+                log(f"[cached] {job.label}: no {EVAL_FILE} and its run folder "
+                    f"{sweep_job.run_dir} is gone; keeping it")
+                cached += 1
+                continue
+        elif args.force and sweep_job.run_dir.exists():
+            shutil.rmtree(sweep_job.run_dir)
+        todo.append(dataclasses.replace(sweep_job, eval_episodes=eval_episodes or 0))
+    where = " on Ray" if args.backend == "ray" else ""
+    log(f"{len(todo)} job(s) to run, {cached} cached, {args.jobs} worker(s){where}")
+    if not todo and not invalid:
+        return []
+    try:
+        outcomes = execute(todo, invalid, args.jobs, args.backend, args.ray_address)
+    except GpsSumoError as exc:
+        raise SystemExit(str(exc)) from None
+    failed = []
+    for outcome in outcomes:
+        job = jobs[outcome.job.index]
+        if outcome.status == "failed" or not outcome.files:
+            failed.append(job.label)
+            log(f"FAILED {job.label}: {outcome.error}")
+            continue
+        eval_msg = ("not requested" if not eval_episodes
+                    else outcome.eval_error or "ok")
+        store_outcome(job, outcome.job.run_dir, outcome.files, outcome.evaluation, {
+            "status": outcome.status, "process_wall_s": outcome.seconds,
+            "eval_s": outcome.eval_seconds, "eval": eval_msg, "eval_episodes": eval_episodes,
+            "host_jobs": args.jobs, "backend": args.backend})
     return failed
-
-
-def _progress(i: int, n: int, t0: float, res: JobResult) -> None:
-    log(f"[{i}/{n} {time.perf_counter() - t0:7.1f}s] {res.status:6s} "
-        f"{res.job.label} ({res.wall_s:.1f} s){' ' + res.message if res.message else ''}")
-
-
-def run_jobs(jobs: Sequence[Job], n_jobs: int = 2, *, force: bool = False,
-             retry_missing_eval: bool = False, backend: str = "local",
-             ray_address: str | None = None) -> list[JobResult]:
-    """Run ``jobs`` (started in the given order, at most ``n_jobs`` at once), skipping cached
-    ones, on the ``local`` or the ``ray`` backend (``ray_address``: see :func:`add_pool_args`)."""
-    if backend not in BACKENDS:
-        raise ValueError(f"backend {backend!r}: not one of {BACKENDS}")
-    results: list[JobResult] = []
-    todo: list[Job] = []
-    for job in jobs:
-        if is_done(job.dest) and not force:
-            steps = cached_steps(job.dest)
-            note = "" if steps == job.steps else f" (cached budget {steps} != requested {job.steps}"
-            note += "; keeping it, use --force to re-run)" if note else ""
-            if retry_missing_eval and job.eval_episodes and not (job.dest / EVAL_FILE).is_file():
-                note += f" eval retry: {retry_eval(job.dest, job.eval_episodes, n_jobs)}"
-            results.append(JobResult(job, "cached", message=note))
-            if note:
-                log(f"[cached] {job.label}{note}")
-        else:
-            todo.append(job)
-    where = " on Ray" if backend == "ray" else ""
-    log(f"{len(todo)} job(s) to run, {len(results)} cached, {n_jobs} worker(s){where}")
-    if not todo:
-        return results
-    t0 = time.perf_counter()
-    if backend == "ray":
-        if str(Path(__file__).resolve().parent) not in sys.path:
-            sys.path.insert(0, str(Path(__file__).resolve().parent))
-        import ray_backend  # lazy: Ray is optional
-
-        with contextlib.closing(ray_backend.run_on_ray(todo, n_jobs, ray_address)) as done:
-            for i, res in enumerate(done, start=1):
-                results.append(res)
-                _progress(i, len(todo), t0, res)
-        return results
-    with ThreadPoolExecutor(max_workers=max(1, n_jobs)) as pool:
-        futures = {pool.submit(execute_job, job, n_jobs): job for job in todo}
-        for i, fut in enumerate(as_completed(futures), start=1):
-            job = futures[fut]
-            try:
-                res = fut.result()
-            except Exception as exc:  # a bug in this script, not in the run: keep going
-                res = JobResult(job, "failed", message=f"{type(exc).__name__}: {exc}")
-            results.append(res)
-            _progress(i, len(todo), t0, res)
-    return results
 
 
 def load_json(path: Path) -> Any:

@@ -258,8 +258,8 @@ def main(argv: list[str] | None = None) -> int:
     failed = []
     if not args.only_report:
         jobs = [Job("gps", scen, False, seed, args.steps, args.results_dir / scen / f"seed{seed}",
-                    args.runs_dir, tuple(args.sets)) for seed in seeds for scen in scenarios]
-        failed = run_pool(jobs, args)
+                    tuple(args.sets)) for seed in seeds for scen in scenarios]
+        failed = run_pool(jobs, args, args.runs_dir)
     report(scenarios, seeds, args.results_dir, args.report_dir / "gps_benchmark.json",
            args.report_dir / "gps_benchmark.md", args.n_final, args.steps)
     return 1 if failed else 0

@@ -1,11 +1,14 @@
 """The paper's comparison reproduced: GPS vs CEM vs SAC on straight/junction/roundabout, without
 and with the front-vehicle obstacle (paper Figs. 3-5).
 
-Every (task, algorithm, seed) is one ``gps-sumo train`` process (``--jobs`` at once); a finished
-run's small files (metrics.csv, config.yaml, command.txt, eval.json from
-``gps-sumo eval RUN --episodes 5`` when that command works, bench_run.json) are kept in
+Every (task, algorithm, seed) is one run of ``gps-sumo sweep``'s runner (the runs of
+``sweeps/paper_comparison.yaml``; ``--jobs`` at once, each in a fresh worker process, locally or
+on Ray); a finished run's small files (metrics.csv, config.yaml, command.txt, eval.json: the
+policy on 5 held-out starts per condition, as ``gps-sumo eval RUN --episodes 5``, in the same
+worker; bench_run.json) are kept in
 ``docs/results/comparison/<scenario>[-obstacle]/<algo>/seed<N>/`` and a re-run skips what is
-there; checkpoints stay in the git-ignored ``bench/out/comparison``. The report
+there; run folders and checkpoints stay in the git-ignored ``bench/out/comparison``, where an
+interrupted run resumes from its checkpoint. The report
 (``docs/results.md`` + learning-curve PNGs under ``docs/figures/``) is regenerated from the
 stored files alone (``--only-report``) and shows missing cells as "not run yet".
 
@@ -96,15 +99,21 @@ class Plan:
     steps: dict[str, int]
 
 
-def make_jobs(plan: Plan, results_dir: Path, runs_dir: Path, sets: dict[str, tuple[str, ...]],
-              eval_episodes: int | None, timeout_s: float | None) -> list[Job]:
+def default_plan() -> Plan:
+    """The stored comparison: every algorithm, scenario and obstacle setting at the default
+    seeds and budgets (the runs of ``sweeps/paper_comparison.yaml``)."""
+    tasks = tuple((scen, obst) for obst in (False, True) for scen in SCENARIOS)
+    return Plan(ALGOS, tasks, {a: parse_list(DEFAULT_SEEDS[a], int) for a in ALGOS},
+                dict(DEFAULT_STEPS))
+
+
+def make_jobs(plan: Plan, results_dir: Path, sets: dict[str, tuple[str, ...]]) -> list[Job]:
     """Jobs in work order: GPS+CEM without the obstacle (seed by seed over the scenarios), then
     with it, then SAC without the obstacle (paper Fig. 5), then SAC with it."""
 
     def job(algo: str, scen: str, obst: bool, seed: int) -> Job:
         dest = results_dir / task_label(scen, obst) / algo / f"seed{seed}"
-        return Job(algo, scen, obst, seed, plan.steps[algo], dest, runs_dir, sets.get(algo, ()),
-                   eval_episodes, timeout_s)
+        return Job(algo, scen, obst, seed, plan.steps[algo], dest, sets.get(algo, ()))
 
     cheap = [a for a in plan.algos if a != "sac"]
     max_seeds = max((len(plan.seeds[a]) for a in cheap), default=0)
@@ -473,8 +482,8 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument(f"--set-{algo}", action="append", default=[], metavar="KEY=VALUE",
                        help=f"--set passed to gps-sumo train --algo {algo}")
     p.add_argument("--eval-episodes", type=int, default=5,
-                   help="gps-sumo eval RUN --episodes N after training (0: no eval)")
-    p.add_argument("--timeout", type=float, default=None, help="seconds per training process")
+                   help="after training, evaluate on N held-out starts per condition as "
+                        "gps-sumo eval RUN --episodes N does (0: no eval)")
     p.add_argument("--results-dir", type=Path, default=None,
                    help="stored results (docs/results/comparison)")
     p.add_argument("--runs-dir", type=Path, default=None,
@@ -523,8 +532,8 @@ def main(argv: list[str] | None = None) -> int:
             log("SAC: gps_sumo.learners.sac is not importable yet; skipping SAC jobs")
             run_algos = tuple(a for a in algos if a != "sac")
         run_plan = Plan(run_algos, plan.tasks, seeds, steps)
-        jobs = make_jobs(run_plan, results_dir, runs_dir, sets, eval_episodes, args.timeout)
-        failed = run_pool(jobs, args, retry_missing_eval=eval_episodes is not None)
+        jobs = make_jobs(run_plan, results_dir, sets)
+        failed = run_pool(jobs, args, runs_dir, eval_episodes=eval_episodes)
 
     stored = collect(results_dir)
     summary = summarise(stored, plan)

@@ -22,6 +22,12 @@ starts (a bad one is reported, the others go on). Each run gets a FIXED folder
 * one process per run (libsumo: one simulation per process); the training runs in the pool's
   or Ray's worker process itself, so it dies with that worker (its evaluation worker with it);
 * a failure is reported at the end with its one-line error and does not stop the others.
+
+The benchmark scripts drive the same runner from Python (:func:`plan_entries`,
+:func:`execute`): a job can also evaluate its run on held-out starts in its worker
+(``eval_episodes``), and every outcome carries the run's small files (:data:`RESULT_FILES`) and
+that evaluation back to the caller, so results can be stored where the caller runs even when a
+Ray task ran on another node.
 """
 
 from __future__ import annotations
@@ -50,17 +56,21 @@ from gps_sumo.run_config import RunConfig
 SWEEP_KEYS = ("out", "set", "grid", "grids", "runs")
 NAMED_KEYS = ("algo", "scenario", "obstacle", "seed", "steps")
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GPS_SUMO_THREADS")
+RESULT_FILES = ("metrics.csv", "config.yaml", "command.txt")  # a run's small files
+EVAL_SEED = 7_000_000  # the held-out starts of ``gps-sumo eval`` (its --seed default)
 
 
 @dataclass(frozen=True)
 class SweepJob:
     """One run of a sweep: its ``overrides`` (dotted config keys), its validated ``config``
-    (None when the overrides are invalid) and its fixed folder."""
+    (None when the overrides are invalid) and its fixed folder; ``eval_episodes`` > 0: then
+    evaluate the run's policy on that many held-out starts per condition (``gps-sumo eval``)."""
 
     index: int
     overrides: tuple[tuple[str, Any], ...]
     run_dir: Path
     config: RunConfig | None = None
+    eval_episodes: int = 0
 
     @property
     def label(self) -> str:
@@ -75,13 +85,20 @@ class SweepJob:
 
 @dataclass(frozen=True)
 class JobOutcome:
-    """What happened to a job: ``status`` is done, resumed, skipped or failed."""
+    """What happened to a job: ``status`` is done, resumed, skipped or failed; ``seconds`` the
+    training (or skip) time, ``files`` the run's :data:`RESULT_FILES` (bytes), ``evaluation``
+    :func:`~gps_sumo.experiment.evaluate.evaluate_run`'s result when the job asked for one
+    (None if it failed: ``eval_error``)."""
 
     job: SweepJob
     status: str
     seconds: float = 0.0
     final_cost: float | None = None
     error: str = ""
+    files: Mapping[str, bytes] | None = None
+    evaluation: Mapping[str, Any] | None = None
+    eval_seconds: float = 0.0
+    eval_error: str = ""
 
 
 def _mapping(value: Any, where: str) -> dict[str, Any]:
@@ -154,7 +171,14 @@ def plan(path: Path, out: Path | None = None
          ) -> tuple[list[SweepJob], list[JobOutcome]]:
     """The valid jobs of a sweep file and the invalid ones as failed outcomes."""
     root, common, entries = load_sweep(path)
-    root = Path(out) if out is not None else root
+    return plan_entries(Path(out) if out is not None else root, common, entries, str(path))
+
+
+def plan_entries(root: Path, common: Mapping[str, Any], entries: Sequence[Mapping[str, Any]],
+                 where: str = "sweep") -> tuple[list[SweepJob], list[JobOutcome]]:
+    """Jobs of run ``entries`` (the keys of each run; ``common``: those of every run) with
+    folders under ``root``; the invalid entries as failed outcomes (ConfigError naming
+    ``where`` when two entries are the same run)."""
     jobs, invalid = [], []
     seen: dict[Path, int] = {}
     for i, entry in enumerate(entries):
@@ -162,12 +186,12 @@ def plan(path: Path, out: Path | None = None
         try:
             config = resolve_config(None, overrides)
         except GpsSumoError as exc:
-            job = SweepJob(i, tuple(overrides.items()), root)
+            job = SweepJob(i, tuple(overrides.items()), Path(root))
             invalid.append(JobOutcome(job, "failed", error=str(exc)))
             continue
-        run_dir = run_folder_of(root, config, entry)
+        run_dir = run_folder_of(Path(root), config, entry)
         if run_dir in seen:
-            raise ConfigError(f"{path}: runs {seen[run_dir]} and {i} are the same run "
+            raise ConfigError(f"{where}: runs {seen[run_dir]} and {i} are the same run "
                               f"({run_dir})")
         seen[run_dir] = i
         jobs.append(SweepJob(i, tuple(overrides.items()), run_dir, config))
@@ -184,8 +208,21 @@ def _finished(run_dir: Path, steps: int) -> bool:
     return len(metrics["env_steps"]) > 0 and metrics["env_steps"][-1] >= steps
 
 
+def finished(job: SweepJob) -> bool:
+    """Whether the job's run folder holds a run that has used its whole budget."""
+    return job.config is not None and _finished(job.run_dir, job.config.steps)
+
+
+def _one_line(exc: BaseException) -> str:
+    if isinstance(exc, GpsSumoError):
+        return str(exc)
+    line = str(exc).splitlines()[0] if str(exc) else ""
+    return f"{type(exc).__name__}: {line}"
+
+
 def run_job(job: SweepJob) -> JobOutcome:
-    """Run (or skip, or resume) one job in THIS process; never raises for the job's own errors."""
+    """Run (or skip, or resume) one job in THIS process, then evaluate it if the job asks;
+    never raises for the job's own errors."""
     from gps_sumo.experiment.loop import CHECKPOINT_FILE, resume_run, start_run
     from gps_sumo.experiment.metrics import read_metrics
 
@@ -207,13 +244,22 @@ def run_job(job: SweepJob) -> JobOutcome:
             start_run(config, run_dir.parent, argv, run_dir=run_dir)
             status = "done"
         cost = float(read_metrics(run_dir / "metrics.csv")["cost_mean"][-1])
-        return JobOutcome(job, status, time.perf_counter() - t0, cost)
-    except GpsSumoError as exc:
-        return JobOutcome(job, "failed", time.perf_counter() - t0, error=str(exc))
-    except Exception as exc:  # a bug or a crash: one line, the others go on
-        line = str(exc).splitlines()[0] if str(exc) else ""
-        return JobOutcome(job, "failed", time.perf_counter() - t0,
-                          error=f"{type(exc).__name__}: {line}")
+        files = {name: (run_dir / name).read_bytes() for name in RESULT_FILES
+                 if (run_dir / name).is_file()}
+    except Exception as exc:  # a user error, a bug or a crash: one line, the others go on
+        return JobOutcome(job, "failed", time.perf_counter() - t0, error=_one_line(exc))
+    seconds = time.perf_counter() - t0
+    if job.eval_episodes <= 0:
+        return JobOutcome(job, status, seconds, cost, files=files)
+    from gps_sumo.experiment.evaluate import evaluate_run
+
+    t1 = time.perf_counter()
+    try:
+        evaluation, eval_error = evaluate_run(run_dir, job.eval_episodes, EVAL_SEED), ""
+    except Exception as exc:
+        evaluation, eval_error = None, _one_line(exc)
+    return JobOutcome(job, status, seconds, cost, files=files, evaluation=evaluation,
+                      eval_seconds=time.perf_counter() - t1, eval_error=eval_error)
 
 
 def _single_thread_env() -> dict[str, str]:
@@ -283,11 +329,27 @@ def run_ray(jobs: Sequence[SweepJob], workers: int, address: str | None,
 def run_sweep(path: Path, workers: int = 2, backend: str = "local",
               address: str | None = None, out: Path | None = None) -> list[JobOutcome]:
     """Plan and run a sweep; prints one line per finished job and a summary to stderr."""
+    _check_runner(workers, backend)
+    jobs, invalid = plan(path, out)
+    return execute(jobs, invalid, workers, backend, address)
+
+
+def _check_runner(workers: int, backend: str) -> None:
     if workers < 1:
         raise ConfigError(f"--workers: must be >= 1, got {workers}")
-    if backend not in ("local", "ray"):
+    if backend not in BACKENDS:
         raise ConfigError(f"--backend: 'local' or 'ray', got {backend!r}")
-    jobs, invalid = plan(path, out)
+
+
+BACKENDS = ("local", "ray")
+
+
+def execute(jobs: Sequence[SweepJob], invalid: Sequence[JobOutcome] = (), workers: int = 2,
+            backend: str = "local", address: str | None = None) -> list[JobOutcome]:
+    """Run planned ``jobs`` (``workers`` at once, on the ``local`` pool or Ray) and report
+    them and the ``invalid`` ones, one line each and a summary on stderr; the outcomes in the
+    order of the jobs' indices."""
+    _check_runner(workers, backend)
     total = len(jobs) + len(invalid)
     count = [0]
 
@@ -295,8 +357,11 @@ def run_sweep(path: Path, workers: int = 2, backend: str = "local",
         count[0] += 1
         what = (f"cost {outcome.final_cost:.3f}" if outcome.final_cost is not None
                 else outcome.error)
+        if outcome.eval_error:
+            what += f"; eval failed: {outcome.eval_error}"
         print(f"[{count[0]}/{total}] {outcome.status:8s} {outcome.job.label}: {what} "
-              f"({outcome.seconds:.0f} s) {outcome.job.run_dir}", file=sys.stderr, flush=True)
+              f"({outcome.seconds + outcome.eval_seconds:.0f} s) {outcome.job.run_dir}",
+              file=sys.stderr, flush=True)
 
     for outcome in invalid:
         report(outcome)
