@@ -23,7 +23,9 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--obstacle", action="store_true", default=None,
                    help="the front-vehicle variant")
     p.add_argument("--seed", type=int, help="seeds SUMO, numpy and torch (default 0)")
-    p.add_argument("--steps", type=int, help="env-step budget for learning")
+    p.add_argument("--steps", type=int, help="env-step budget for learning, used in full "
+                   "(default: the learner's cap, GPS 6000, CEM 12000, SAC 100000; GPS and CEM "
+                   "then stop once converged, see stop.patience)")
     p.add_argument("--out", type=Path, default=Path("runs"), help="root of run folders (runs/)")
     p.add_argument("--config", type=Path, help="YAML run configuration")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",

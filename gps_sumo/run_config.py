@@ -28,6 +28,22 @@ class EvalSettings:
 
 
 @dataclass(frozen=True)
+class StopSettings:
+    """The convergence rule (:mod:`gps_sumo.experiment.stopping`): stop when no round of the
+    last ``patience`` improved the evaluation cost by more than ``rel_tol``; ``patience`` 0: off,
+    None (unset): the learner's ``default_patience`` when the run sets no ``steps``, else 0
+    (resolved when the config is built)."""
+
+    patience: int | None = None
+    rel_tol: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.patience is not None:
+            check_in("stop.patience", self.patience, 0, 10_000)
+        check_in("stop.rel_tol", self.rel_tol, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
 class RunConfig:
     """A validated run configuration (build it with :func:`resolve_config`)."""
 
@@ -38,6 +54,7 @@ class RunConfig:
     steps: int
     eval: EvalSettings
     pd: PDGains
+    stop: StopSettings
     env: tuple[tuple[str, Any], ...]  # scenario.yaml overrides, (dotted key, value)
     learners: tuple[tuple[str, Any], ...]  # (learner name, its Settings), every learner
     # scenario folders that replace ``scenario`` when the env is built: a stored run's copies
@@ -70,6 +87,7 @@ class RunConfig:
         """The YAML tree of ``config.yaml`` (:func:`config_from_dict` reads it back)."""
         return {"algo": self.algo, "scenario": self.scenario, "obstacle": self.obstacle,
                 "seed": self.seed, "steps": self.steps, "eval": section_dict(self.eval),
+                "stop": section_dict(self.stop),
                 "env": self.env_overrides, "pd": section_dict(self.pd),
                 **{name: section_dict(s) for name, s in self.learners}}
 

@@ -115,8 +115,8 @@ def test_progress_lines_without_a_terminal_and_the_final_count(
     assert "gps straight: 0/100 env steps" in err
     assert "gps straight: 80/100 env steps, round 1, cost" in err
     # GPS samples whole batches: 2 rounds of 80 steps, the last started at 80
-    assert ("gps straight: done: 160 env steps in 2 rounds (budget 100; a round is never cut "
-            "short, the last one started at 80)") in err
+    assert ("gps straight: done: 160 env steps in 2 rounds, stopped at the budget 100 (a round "
+            "is never cut short, the last one started at 80)") in err
 
 
 def test_progress_bar_on_a_terminal() -> None:

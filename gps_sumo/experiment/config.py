@@ -9,6 +9,7 @@ Layout (every key is checked; unknown keys are errors naming the key and the sou
     seed: 0                # seeds SUMO, numpy and torch
     steps: null            # env-step budget for learning (null: the learner's default_steps)
     eval: {episodes: 2, seed: 100000}   # EvalSettings: fixed, seeded starts per condition
+    stop: {patience: null, rel_tol: 0.01}  # StopSettings: stop early once converged
     env: {}                # scenario.yaml overrides, dotted keys: {"sim.horizon": 40}
     pd: {k_dy: 0.3, ...}   # gps_sumo.envs.controllers.PDGains: the initial controller (GPS, CEM)
     gps: {...}             # one section per learner: its Settings dataclass
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +33,7 @@ from gps_sumo.envs.controllers import PDGains
 from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.run_folder import read_run_config_file
 from gps_sumo.learners import TRAINERS
-from gps_sumo.run_config import EvalSettings, RunConfig
+from gps_sumo.run_config import EvalSettings, RunConfig, StopSettings
 from gps_sumo.sections import check_in, convert, parse_section
 from gps_sumo.yaml_io import load_yaml
 
@@ -52,7 +54,7 @@ LEGACY_KEYS: dict[tuple[str, str], tuple[str, str] | None] = {
 def default_tree() -> dict[str, Any]:
     """The default YAML tree: top-level values and one empty mapping per section."""
     return {"algo": "gps", "scenario": "straight", "obstacle": False, "seed": 0, "steps": None,
-            "eval": {}, "env": {}, "pd": {}, **{name: {} for name in TRAINERS}}
+            "eval": {}, "stop": {}, "env": {}, "pd": {}, **{name: {} for name in TRAINERS}}
 
 
 def parse_set(items: Sequence[str]) -> dict[str, Any]:
@@ -158,10 +160,14 @@ def build_config(tree: Mapping[str, Any]) -> RunConfig:
         raise ConfigError(f"scenario: must be a name or a path, got {scenario!r}")
     learners = tuple((name, parse_section(cls.Settings, tree[name], name))
                      for name, cls in TRAINERS.items())
+    stop = parse_section(StopSettings, tree["stop"], "stop")
+    if stop.patience is None:  # the rule is the default only where the budget is
+        default = getattr(TRAINERS[algo], "default_patience", 0)
+        stop = replace(stop, patience=default if steps is None else 0)
     return RunConfig(
         algo=algo, scenario=str(scenario), obstacle=obstacle, seed=seed,
         steps=TRAINERS[algo].default_steps if steps is None else steps,
-        eval=parse_section(EvalSettings, tree["eval"], "eval"),
+        eval=parse_section(EvalSettings, tree["eval"], "eval"), stop=stop,
         pd=parse_section(PDGains, tree["pd"], "pd"),
         env=tuple(sorted(dict(tree["env"]).items())), learners=learners)
 
@@ -181,8 +187,6 @@ def config_from_dict(data: Mapping[str, Any], source: str) -> RunConfig:
 def load_run_config(run_dir: Path) -> RunConfig:
     """The :class:`RunConfig` of a run folder (GpsSumoError if it is not one); its scenario is
     the run's copy if the source changed since (:mod:`gps_sumo.experiment.snapshot`)."""
-    from dataclasses import replace
-
     from gps_sumo.experiment.snapshot import snapshot_paths
 
     data = read_run_config_file(run_dir)

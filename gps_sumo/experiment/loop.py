@@ -23,7 +23,9 @@ rebuilt from the checkpoint, which holds them too. A run killed before its first
 restarts from step 0 in its folder (saying so). A process training in a folder holds its
 :class:`~gps_sumo.experiment.run_folder.RunLock`: a second ``--resume`` of it is refused.
 Row 0 evaluates the initial policy. Rounds are whole (GPS and CEM sample fixed-length episodes
-in batches), so a run ends at or after its budget; the closing stderr line gives the count.
+in batches), so a run ends at or after its budget, or earlier once converged
+(``config.stop``, :mod:`gps_sumo.experiment.stopping`; a converged run that is resumed stops at
+once); the closing stderr line says which and gives the count.
 Nothing here knows an algorithm by name: the learner comes from
 :data:`gps_sumo.learners.TRAINERS`.
 """
@@ -53,6 +55,7 @@ from gps_sumo.experiment.run_folder import (
     write_run_files,
 )
 from gps_sumo.experiment.snapshot import snapshot_scenarios
+from gps_sumo.experiment.stopping import converged
 from gps_sumo.experiment.tensorboard import ScalarLog, tensorboard_dir
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Learner
@@ -244,9 +247,12 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
                         {**learner.metrics_at_start(), **scenario_costs(env, summary)}, extra))
         else:
             writer.truncate_after(env_steps)
+        costs = ([float(r["cost_mean"]) for r in rows] if rows is not None
+                 else list(read_metrics(run_dir / METRICS_FILE)["cost_mean"]))
+        stop = converged(costs, config.stop.patience, config.stop.rel_tol)
         progress = Progress(budget, env_steps, f"{config.algo} {config.scenario_label}")
 
-        while env_steps < budget:
+        while env_steps < budget and stop is None:
             t0 = time.perf_counter()
             last_start = env_steps
             result = learner.learn_round(round_index, budget - env_steps, progress.steps)
@@ -256,13 +262,20 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             summary, eval_s = export_and_evaluate()
             record(_row(env_steps, summary, wall, round_index, eval_s,
                         {**result.metrics, **scenario_costs(env, summary)}, extra))
+            costs.append(summary.cost_mean)
+            stop = converged(costs, config.stop.patience, config.stop.rel_tol)
             atomic_pickle(run_dir / CHECKPOINT_FILE, {"trainer": learner.state_dict(),
                                                       "env_steps": env_steps,
                                                       "round": round_index, "wall_s": wall,
                                                       "rows": rows})
             progress.round_done(env_steps, round_index, summary.cost_mean)
-        final = (f"done: {env_steps} env steps in {round_index} rounds (budget {budget}; a "
-                 f"round is never cut short, the last one started at {last_start})")
+        if stop is not None:
+            final = (f"done: {env_steps} env steps in {round_index} rounds, stopped before the "
+                     f"budget {budget}: {stop}")
+        else:
+            final = (f"done: {env_steps} env steps in {round_index} rounds, stopped at the "
+                     f"budget {budget} (a round is never cut short, the last one started at "
+                     f"{last_start})")
     finally:
         if progress is not None:
             progress.close(final)

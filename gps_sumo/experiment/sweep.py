@@ -198,19 +198,24 @@ def plan_entries(root: Path, common: Mapping[str, Any], entries: Sequence[Mappin
     return jobs, invalid
 
 
-def _finished(run_dir: Path, steps: int) -> bool:
+def _finished(run_dir: Path, config: RunConfig) -> bool:
+    """Whether the run folder's run has used its budget or stopped converged."""
     from gps_sumo.experiment.metrics import read_metrics
+    from gps_sumo.experiment.stopping import converged
 
     try:
         metrics = read_metrics(run_dir / "metrics.csv")
     except GpsSumoError:
         return False
-    return len(metrics["env_steps"]) > 0 and metrics["env_steps"][-1] >= steps
+    if len(metrics["env_steps"]) == 0:
+        return False
+    return bool(metrics["env_steps"][-1] >= config.steps or converged(
+        list(metrics["cost_mean"]), config.stop.patience, config.stop.rel_tol) is not None)
 
 
 def finished(job: SweepJob) -> bool:
-    """Whether the job's run folder holds a run that has used its whole budget."""
-    return job.config is not None and _finished(job.run_dir, job.config.steps)
+    """Whether the job's run folder holds a finished run (its budget used, or converged)."""
+    return job.config is not None and _finished(job.run_dir, job.config)
 
 
 def _one_line(exc: BaseException) -> str:
@@ -232,7 +237,7 @@ def run_job(job: SweepJob) -> JobOutcome:
         if config is None:
             raise GpsSumoError(f"sweep run #{job.index}: not validated (use plan())")
         run_dir = job.run_dir
-        if _finished(run_dir, config.steps):
+        if _finished(run_dir, config):
             status = "skipped"
         elif (run_dir / CHECKPOINT_FILE).is_file():
             resume_run(run_dir)

@@ -47,6 +47,9 @@ class Learner(Protocol):
     # loop evaluates the exported payload in a worker process with its own SUMO.
     evaluate_in_worker: ClassVar[bool]
     default_steps: ClassVar[int]  # env-step budget when the run sets none
+    # Optional: ``default_patience`` (int, 0 when absent): a run that sets no budget stops once
+    # converged, no round better by over 1% in this many (gps_sumo.experiment.stopping), so
+    # default_steps is then a cap; an explicit budget is used in full unless stop.patience.
     # Optional: ``export_files(env_steps) -> {file name: bytes}``: files the loop writes into the
     # run folder (atomically) beside policy.pkl every time it saves the policy (GPS: the global
     # network as a plain torch file, gps_sumo.nn.global_policy.load_global_policy reads it).

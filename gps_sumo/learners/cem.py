@@ -100,7 +100,8 @@ class CEMLearner:
 
     Settings = CEMSettings
     evaluate_in_worker = False
-    default_steps = 3000
+    default_steps = 12_000  # a cap: a run without --steps stops once converged
+    default_patience = 10  # noisy: its mean policy's cost bounces between rounds
     extra_columns = ("sample_cost", "best_sample_cost", "param_std", "sample_s")
 
     def __init__(self, env: DrivingEnv, config: RunConfig) -> None:

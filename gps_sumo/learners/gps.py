@@ -104,7 +104,8 @@ class GPSLearner:
 
     Settings = GPSSettings
     evaluate_in_worker = False
-    default_steps = 1500
+    default_steps = 6000  # a cap: a run without --steps stops once converged
+    default_patience = 3
     extra_columns = ("sample_cost", "kl", "epsilon", "eta", "step_mult", "predicted_cost",
                      "sample_s", "fit_s", "opt_s", "global_cost_mean", "global_fit_loss",
                      "global_s")

@@ -123,6 +123,7 @@ class SACLearner:
     Settings = SACSettings
     evaluate_in_worker = True
     default_steps = 100_000
+    default_patience = 0  # its evaluations spike: the whole budget unless stop.patience
     extra_columns = ("episodes", "train_cost_mean", "fps", "gradient_steps", "actor_loss",
                      "critic_loss", "ent_coef")
 
