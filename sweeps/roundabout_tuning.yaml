@@ -1,0 +1,15 @@
+# What limits GPS on the roundabout (issue #14: final cost <= 1.05x the oracle): the defaults
+# against one change each, and the defaults with a narrower start spread (is it the time-indexed
+# controllers meeting starts at other speeds?). 3,000 env steps, no global network, 2 seeds.
+#   python bench/roundabout_tuning.py   (runs this sweep, writes docs/bench/roundabout_tuning.json)
+out: bench/out/roundabout_tuning
+set: {algo: gps, scenario: roundabout, steps: 3000, gps.global_policy: false}
+grids:
+  - {seed: [0, 1]}
+  - {seed: [0, 1], gps.kl_step: [0.5, 1.0]}
+  - {seed: [0, 1], gps.samples_per_condition: 8}
+  - {seed: [0, 1], gps.init_variance: 0.3}
+  - {seed: [0, 1], gps.prior_strength: 0.1}
+  - {seed: [0, 1], gps.use_prior: false}
+  - {seed: [0, 1], env.ego.randomize.speed: [[7.9, 8.1]]}
+  - {seed: [0, 1], env.ego.randomize.speed: [[7.9, 8.1]], env.ego.randomize.pos: [[-0.1, 0.1]]}
