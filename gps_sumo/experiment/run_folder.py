@@ -28,11 +28,13 @@ import numpy as np
 import yaml
 
 from gps_sumo.errors import ConfigError, GpsSumoError
+from gps_sumo.nn import GLOBAL_POLICY_FILE  # a run folder file, named where the network is
 from gps_sumo.yaml_io import load_yaml
 
 __all__ = [
     "COMMAND_FILE",
     "CONFIG_FILE",
+    "GLOBAL_POLICY_FILE",
     "RunLock",
     "atomic_pickle",
     "atomic_write_bytes",
@@ -46,7 +48,6 @@ __all__ = [
 CONFIG_FILE = "config.yaml"
 COMMAND_FILE = "command.txt"
 POLICY_FILE = "policy.pkl"  # the saved policy that eval and replay load
-GLOBAL_POLICY_FILE = "global_policy.pt"  # GPS's global network, a plain torch file (deployable)
 _MAX_SUFFIX = 10_000
 
 

@@ -333,7 +333,7 @@ class GPSLearner:
         if self.global_policy is None:
             return {}
         from gps_sumo.envs.observation import ACTION_NAMES
-        from gps_sumo.experiment.run_folder import GLOBAL_POLICY_FILE
+        from gps_sumo.nn import GLOBAL_POLICY_FILE
         from gps_sumo.nn.global_policy import global_policy_bytes
 
         specs = self.env.specs
