@@ -52,6 +52,11 @@ START_SETS = {
     "1crp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview"],
     "1crwp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=300",
               "gps.global_hidden=[128,128]", "env.observation=preview"],
+    # "x": the wide network trained far longer; "2r": two of the four episodes network-driven
+    "1crxp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
+              "gps.global_hidden=[128,128]", "env.observation=preview"],
+    "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",
+               "gps.global_hidden=[128,128]", "env.observation=preview"],
     "3c": ["env.ego.conditions=3", "gps.samples_per_condition=2"],
     "3cr": ["env.ego.conditions=3", "gps.samples_per_condition=1", "gps.global_rollouts=1"],
 }

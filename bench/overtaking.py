@@ -36,7 +36,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import fmt, load_json, markdown_table
-from jobs import REPO, RESULT_FILES, log, write_result
+from jobs import REPO, log, write_result
+
+from gps_sumo.experiment.sweep import RESULT_FILES
 
 SWEEPS = (REPO / "sweeps" / "overtaking.yaml", REPO / "sweeps" / "overtaking_long.yaml")
 RUN_ROOTS = (REPO / "bench" / "out" / "overtaking", REPO / "bench" / "out" / "overtaking_long")

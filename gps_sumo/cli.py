@@ -45,7 +45,8 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("eval", help="evaluate a run's saved policy on held-out starts (JSON)")
     p.add_argument("run", type=Path)
     p.add_argument("--episodes", type=int, default=5, help="episodes per condition (5)")
-    p.add_argument("--seed", type=int, default=7_000_000, help="seed of the held-out starts")
+    p.add_argument("--seed", type=int, default=None,
+                   help="seed of the held-out starts (default 7000000: never a training start)")
     p.add_argument("--policy", choices=("local", "global"), default="local",
                    help="local: the per-condition controllers of policy.pkl (default); global: "
                    "GPS's network global_policy.pt")
@@ -171,9 +172,10 @@ def _oracle_reference(run_dir: Path) -> dict[str, dict[str, float]]:
 
 
 def _eval(args: argparse.Namespace) -> int:
-    from gps_sumo.experiment.evaluate import evaluate_run
+    from gps_sumo.experiment.evaluate import HELD_OUT_SEED, evaluate_run
 
-    print(json.dumps(evaluate_run(args.run, args.episodes, args.seed,
+    seed = HELD_OUT_SEED if args.seed is None else args.seed
+    print(json.dumps(evaluate_run(args.run, args.episodes, seed,
                                    video=args.video, policy=args.policy), indent=2))
     return 0
 

@@ -35,6 +35,7 @@ from gps_sumo.experiment.config import RunConfig, load_run_config
 from gps_sumo.experiment.run_folder import GLOBAL_POLICY_FILE, POLICY_FILE, load_pickle
 
 POLICY_CHOICES = ("local", "global")
+HELD_OUT_SEED = 7_000_000  # the default starts of gps-sumo eval: never a training-time start
 
 
 def load_run_policy(run_dir: Path) -> tuple[RunConfig, dict[str, Any]]:

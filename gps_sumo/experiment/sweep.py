@@ -57,7 +57,6 @@ SWEEP_KEYS = ("out", "set", "grid", "grids", "runs")
 NAMED_KEYS = ("algo", "scenario", "obstacle", "seed", "steps")
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "GPS_SUMO_THREADS")
 RESULT_FILES = ("metrics.csv", "config.yaml", "command.txt")  # a run's small files
-EVAL_SEED = 7_000_000  # the held-out starts of ``gps-sumo eval`` (its --seed default)
 
 
 @dataclass(frozen=True)
@@ -256,11 +255,11 @@ def run_job(job: SweepJob) -> JobOutcome:
     seconds = time.perf_counter() - t0
     if job.eval_episodes <= 0:
         return JobOutcome(job, status, seconds, cost, files=files)
-    from gps_sumo.experiment.evaluate import evaluate_run
+    from gps_sumo.experiment.evaluate import HELD_OUT_SEED, evaluate_run
 
     t1 = time.perf_counter()
     try:
-        evaluation, eval_error = evaluate_run(run_dir, job.eval_episodes, EVAL_SEED), ""
+        evaluation, eval_error = evaluate_run(run_dir, job.eval_episodes, HELD_OUT_SEED), ""
     except Exception as exc:
         evaluation, eval_error = None, _one_line(exc)
     return JobOutcome(job, status, seconds, cost, files=files, evaluation=evaluation,
