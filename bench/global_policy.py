@@ -15,6 +15,11 @@ printed table are rebuilt from the stored files every time.
 
     python bench/global_policy.py                      # the default grid (modes x start sets)
     python bench/global_policy.py --seeds 0 1 --only-report
+    python bench/global_policy.py --variants cem sac   # the baselines, same task and starts
+
+The baselines (variants ``cem``, ``sac``: ``gps-sumo train --algo cem|sac`` at the paper
+comparison's budgets, 6,000 and 100,000 env steps) are one policy each, evaluated the same way
+(the ``local`` column; no network).
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import subprocess
 import sys
 import time
@@ -62,23 +68,31 @@ START_SETS = {
 }
 MODES = ("distil", "mdgps")
 MAX_STEPS = 5000  # issue #10's budget
+# the baselines on the same task and held-out starts, at the paper comparison's budgets (their
+# one policy is the "local" column; they have no network): variant name -> env steps
+BASELINES = {"cem": 6000, "sac": 100_000}
 
 
 def variant_sets(variant: str) -> list[str]:
-    """``--set`` overrides of a variant ``<mode>-<start set>``."""
+    """``--set`` overrides of a variant ``<mode>-<start set>`` (none for a baseline)."""
+    if variant in BASELINES:
+        return []
     mode, starts = variant.split("-")
     return [f"gps.global_mode={mode}", *START_SETS[starts]]
 
 
 def oracle_key(variant: str) -> str:
     """The start set whose oracle a variant shares (the env's conditions)."""
-    return variant.split("-")[1][:2]
+    return "1c" if variant in BASELINES else variant.split("-")[1][:2]
 
 
 def budget(variant: str, scenario: str, obstacle: bool, max_steps: int) -> int:
     """A ``--steps`` budget that ends the run after the most whole iterations within
     ``max_steps`` (an iteration is never cut short: with the budget half an iteration below
-    k iterations, a run whose episodes all last their horizon stops after exactly k)."""
+    k iterations, a run whose episodes all last their horizon stops after exactly k); a
+    baseline's own budget (:data:`BASELINES`)."""
+    if variant in BASELINES:
+        return BASELINES[variant]
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.experiment.config import parse_set
 
@@ -100,7 +114,8 @@ def budget(variant: str, scenario: str, obstacle: bool, max_steps: int) -> int:
 def train(variant: str, seed: int, scenario: str, obstacle: bool, steps: int,
           runs: Path = OUT) -> tuple[Path, float]:
     """Train one run in a subprocess; ``(run folder, wall seconds)``."""
-    argv = [sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps", "--scenario",
+    algo = variant if variant in BASELINES else "gps"
+    argv = [sys.executable, "-m", "gps_sumo.cli", "train", "--algo", algo, "--scenario",
             scenario, "--seed", str(seed), "--steps", str(steps), "--out", str(runs / variant)]
     if obstacle:
         argv.append("--obstacle")
@@ -171,6 +186,9 @@ def summarise(folder: Path) -> list[dict[str, Any]]:
         orc = json.loads(orc_path.read_text()) if orc_path.is_file() else {}
         for name in runs[0]["local"]:
             loc = [r["local"][name]["cost_mean"] for r in runs]
+            nan = {"cost_mean": math.nan, "success_rate": math.nan, "collision_rate": math.nan}
+            for r in runs:  # a baseline has no network
+                r["global"] = r.get("global") or {n: nan for n in r["local"]}
             glo = [r["global"][name]["cost_mean"] for r in runs]
             o = orc.get(name, {}).get("cost_mean", float("nan"))
             rows.append({
@@ -194,10 +212,12 @@ def markdown(rows: list[dict[str, Any]]) -> str:
              "| network / oracle | network success (min) | collisions (max) | env steps |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['variant']} | {r['scenario']} | {r['seeds']} | {r['local']:.2f} | "
-                     f"{r['global']:.2f} | {r['oracle']:.2f} | {r['global_over_local']:.2f} "
-                     f"({r['global_over_local_max']:.2f}) | {r['global_over_oracle']:.2f} | "
-                     f"{r['global_success_min']:.2f} | {r['global_collision_max']:.2f} | "
+        f = {k: "–" if isinstance(v, float) and math.isnan(v) else f"{v:.2f}"
+             for k, v in r.items() if isinstance(v, float)}
+        lines.append(f"| {r['variant']} | {r['scenario']} | {r['seeds']} | {f['local']} | "
+                     f"{f['global']} | {f['oracle']} | {f['global_over_local']} "
+                     f"({f['global_over_local_max']}) | {f['global_over_oracle']} | "
+                     f"{f['global_success_min']} | {f['global_collision_max']} | "
                      f"{r['env_steps']} |")
     return "\n".join(lines) + "\n"
 
@@ -219,8 +239,9 @@ def main() -> int:
     args = parser.parse_args()
     for variant in args.variants:
         mode, _, starts = variant.partition("-")
-        if mode not in MODES or starts not in START_SETS:
-            parser.error(f"variant {variant!r}: <{'|'.join(MODES)}>-<{'|'.join(START_SETS)}>")
+        if variant not in BASELINES and (mode not in MODES or starts not in START_SETS):
+            parser.error(f"variant {variant!r}: <{'|'.join(MODES)}>-<{'|'.join(START_SETS)}> "
+                         f"or one of {', '.join(BASELINES)}")
     label = f"{args.scenario}-obstacle" if args.obstacle else args.scenario
     folder = args.results / label
     if not args.only_report:
@@ -245,7 +266,8 @@ def main() -> int:
                     "env_steps": int(metrics["env_steps"][-1]),
                     "eval": {"episodes_per_condition": args.episodes, "seed": args.eval_seed},
                     "local": per_scenario(run, "local", args.episodes, args.eval_seed),
-                    "global": per_scenario(run, "global", args.episodes, args.eval_seed)})
+                    "global": None if variant in BASELINES
+                    else per_scenario(run, "global", args.episodes, args.eval_seed)})
     rows = summarise(folder)
     if not rows:
         print(f"no results under {folder}")
