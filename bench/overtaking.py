@@ -168,8 +168,8 @@ READING = [
     "early in the episode cheaper than colliding later and stays there; one seed passes on "
     "the straight road, two in the bend.",
     "- **SAC** (same state, 100,000 steps) moves into the passing lane in every held-out "
-    "episode but does not get past the slow car within the 10 s (overtake 0%); its cost is "
-    "~10× the oracle's.",
+    "episode but does not get past the slow car within the 10 s (overtake 0%, all 3 seeds); "
+    "its cost is ~15× the oracle's.",
     "- **overtake_blocked**: changing lane at once hits the blocker; the collision ends the "
     "episode after ~1.5 s and its penalty is no term of the cost expansion the LQG sees, so "
     "GPS learns from few, short samples. No seed overtakes; with 4 or 8 samples per "
