@@ -197,6 +197,7 @@ def summarise(folder: Path) -> list[dict[str, Any]]:
                 "global_over_local": float(np.mean(np.array(glo) / np.array(loc))),
                 "global_over_local_max": float(np.max(np.array(glo) / np.array(loc))),
                 "global_over_oracle": float(np.mean(glo) / o),
+                "local_over_oracle": float(np.mean(loc) / o),
                 "global_success_min": min(r["global"][name]["success_rate"] for r in runs),
                 "global_collision_max": max(r["global"][name]["collision_rate"] for r in runs),
                 "local_success_min": min(r["local"][name]["success_rate"] for r in runs),
@@ -208,17 +209,19 @@ def summarise(folder: Path) -> list[dict[str, Any]]:
 
 def markdown(rows: list[dict[str, Any]]) -> str:
     """The summary as a Markdown table (docs/global_policy.md)."""
-    lines = ["| variant | scenario | seeds | local | network | oracle | network / local (max) "
-             "| network / oracle | network success (min) | collisions (max) | env steps |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| variant | scenario | seeds | local | network | oracle | local / oracle "
+             "| network / local (max) | network / oracle | local success (min) "
+             "| network success (min) | collisions (max) | env steps |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         f = {k: "–" if isinstance(v, float) and math.isnan(v) else f"{v:.2f}"
              for k, v in r.items() if isinstance(v, float)}
         lines.append(f"| {r['variant']} | {r['scenario']} | {r['seeds']} | {f['local']} | "
-                     f"{f['global']} | {f['oracle']} | {f['global_over_local']} "
+                     f"{f['global']} | {f['oracle']} | {f['local_over_oracle']} | "
+                     f"{f['global_over_local']} "
                      f"({f['global_over_local_max']}) | {f['global_over_oracle']} | "
-                     f"{f['global_success_min']} | {f['global_collision_max']} | "
-                     f"{r['env_steps']} |")
+                     f"{f['local_success_min']} | {f['global_success_min']} | "
+                     f"{f['global_collision_max']} | {r['env_steps']} |")
     return "\n".join(lines) + "\n"
 
 
