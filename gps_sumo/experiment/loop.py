@@ -269,13 +269,13 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
                                                       "round": round_index, "wall_s": wall,
                                                       "rows": rows})
             progress.round_done(env_steps, round_index, summary.cost_mean)
-        if stop is not None:
+        if stop is not None and env_steps < budget:
             final = (f"done: {env_steps} env steps in {round_index} rounds, stopped before the "
                      f"budget {budget}: {stop}")
         else:
             final = (f"done: {env_steps} env steps in {round_index} rounds, stopped at the "
                      f"budget {budget} (a round is never cut short, the last one started at "
-                     f"{last_start})")
+                     f"{last_start})" + ("" if stop is None else f"; also {stop}"))
     finally:
         if progress is not None:
             progress.close(final)
