@@ -22,7 +22,7 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from jobs import EVAL_FILE, REPO, Job, is_done, log, store_outcome
+from jobs import EVAL_FILE, REPO, Job, add_evaluation, is_done, log, store_outcome
 
 BACKENDS = ("local", "ray")
 
@@ -88,6 +88,10 @@ def run_pool(jobs: Sequence[Job], args: argparse.Namespace, runs_dir: Path, *,
             continue
         eval_msg = ("not requested" if not eval_episodes
                     else outcome.eval_error or "ok")
+        if outcome.status == "skipped" and is_done(job.dest) and not args.force:
+            # a stored result evaluated late: keep what was stored, add the evaluation
+            add_evaluation(job.dest, outcome.evaluation, eval_msg, eval_episodes or 0)
+            continue
         store_outcome(job, outcome.job.run_dir, outcome.files, outcome.evaluation, {
             "status": outcome.status, "process_wall_s": outcome.seconds,
             "eval_s": outcome.eval_seconds, "eval": eval_msg, "eval_episodes": eval_episodes,

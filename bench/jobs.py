@@ -117,3 +117,20 @@ def store_outcome(job: Job, run_dir: Path, files: Mapping[str, bytes],
         (tmp / RUN_INFO_FILE).write_text(json.dumps(record, indent=2) + "\n")
 
     _atomic_dir(job.dest, fill)
+
+
+def add_evaluation(dest: Path, evaluation: Mapping[str, Any] | None, message: str,
+                   episodes: int) -> None:
+    """A stored result's late evaluation: ``eval.json`` (when there is one) and the ``eval``
+    fields of its ``bench_run.json``, each written atomically; the rest is kept."""
+    from gps_sumo.experiment.run_folder import atomic_write_bytes
+
+    if evaluation is not None:
+        atomic_write_bytes(dest / EVAL_FILE, (json.dumps(evaluation, indent=2) + "\n").encode())
+    info_file = dest / RUN_INFO_FILE
+    try:
+        info = json.loads(info_file.read_text())
+    except (OSError, json.JSONDecodeError):
+        info = {}
+    info.update(eval=message, eval_episodes=episodes)
+    atomic_write_bytes(info_file, (json.dumps(info, indent=2) + "\n").encode())

@@ -99,11 +99,15 @@ def test_a_stored_result_without_eval_is_evaluated_from_its_run_folder(
     assert common.run_pool([job], _args("local"), runs) == []
     assert jobs.is_done(job.dest) and not (job.dest / jobs.EVAL_FILE).exists()
     metrics = (job.dest / "metrics.csv").read_bytes()
+    info = json.loads((job.dest / jobs.RUN_INFO_FILE).read_text())
     assert common.run_pool([job], _args("local"), runs, eval_episodes=1) == []
     err = capsys.readouterr().err
     assert "1 job(s) to run, 0 cached" in err and "skipped" in err, err[-2000:]
     assert json.loads((job.dest / jobs.EVAL_FILE).read_text())["episodes"] == 1
     assert (job.dest / "metrics.csv").read_bytes() == metrics, "the run was not trained again"
+    late = json.loads((job.dest / jobs.RUN_INFO_FILE).read_text())
+    assert late["eval"] == "ok" and late["eval_episodes"] == 1
+    assert late["process_wall_s"] == info["process_wall_s"], "what was stored is kept"
 
 
 def test_ray_missing_is_one_clear_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
