@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
 
     from gps_sumo.experiment.metrics import read_metrics
-    from gps_sumo.experiment.oracle import oracle_costs
+    from gps_sumo.experiment.oracle import run_oracle_costs
     from gps_sumo.experiment.stats import steps_to_stay_below
     from gps_sumo.experiment.sweep import execute, plan
 
@@ -47,12 +47,7 @@ def main(argv: list[str] | None = None) -> int:
                    if k not in ("algo", "scenario", "steps", "seed", "gps.global_policy")}
         env_key = json.dumps(config.env_overrides, sort_keys=True)
         if env_key not in oracle:
-            env = config.make_env()
-            try:
-                oracle[env_key] = oracle_costs(env, config.eval.episodes, config.eval.seed,
-                                               config.pd).cost_mean
-            finally:
-                env.close()
+            oracle[env_key] = run_oracle_costs(config).cost_mean
         m = read_metrics(job.run_dir / "metrics.csv")
         final = float(m["cost_mean"][-1])
         stay = steps_to_stay_below(m["env_steps"], m["cost_mean"], 1.10 * final)

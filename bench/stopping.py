@@ -34,14 +34,9 @@ LONG = {"scenario": "roundabout", "env.ego.start_pos": 30, "env.sim.horizon": 22
 def oracle_cost(overrides: dict[str, Any]) -> float:
     """The oracle's mean cost on the default evaluation starts of a run with ``overrides``."""
     from gps_sumo.experiment.config import resolve_config
-    from gps_sumo.experiment.oracle import oracle_costs
+    from gps_sumo.experiment.oracle import run_oracle_costs
 
-    config = resolve_config(None, overrides)
-    env = config.make_env()
-    try:
-        return oracle_costs(env, config.eval.episodes, config.eval.seed, config.pd).cost_mean
-    finally:
-        env.close()
+    return run_oracle_costs(resolve_config(None, overrides)).cost_mean
 
 
 def task_of(entry: dict[str, Any]) -> dict[str, Any]:

@@ -158,16 +158,12 @@ def _train(args: argparse.Namespace, argv: list[str]) -> int:
 def _oracle_reference(run_dir: Path) -> dict[str, dict[str, float]]:
     """``{panel: {"oracle (iLQR, exact model)": cost}}`` for a no-obstacle run, else ``{}``."""
     from gps_sumo.experiment.config import load_run_config
-    from gps_sumo.experiment.oracle import oracle_costs
+    from gps_sumo.experiment.oracle import run_oracle_costs
 
     config = load_run_config(run_dir)
     if config.obstacle:
         return {}
-    env = config.make_env()
-    try:
-        result = oracle_costs(env, config.eval.episodes, config.eval.seed, config.pd)
-    finally:
-        env.close()
+    result = run_oracle_costs(config)
     return {config.scenario_label: {"oracle (iLQR, exact model)": result.cost_mean}}
 
 

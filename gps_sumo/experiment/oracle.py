@@ -16,7 +16,7 @@ cost including the collision / off-road penalty where the trajectory has one.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from gymnasium.utils.seeding import np_random
@@ -30,6 +30,9 @@ from gps_sumo.gps.ilqr import ilqr
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.sim.cosim import EgoStart
 from gps_sumo.sim.lanes import LaneTracker
+
+if TYPE_CHECKING:
+    from gps_sumo.run_config import RunConfig
 
 
 @dataclass(frozen=True)
@@ -139,3 +142,13 @@ def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
                             extra_inits=tuple(extra[c]))[0]
              for c, s in starts]
     return OracleResult(tuple(costs), tuple(starts))
+
+
+def run_oracle_costs(config: RunConfig) -> OracleResult:
+    """:func:`oracle_costs` on a run's own evaluation starts (``config.eval``), from its PD
+    gains, on its env (built here and closed)."""
+    env = config.make_env()
+    try:
+        return oracle_costs(env, config.eval.episodes, config.eval.seed, config.pd)
+    finally:
+        env.close()

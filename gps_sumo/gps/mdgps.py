@@ -117,9 +117,10 @@ def regression_data(batches: Sequence[SampleBatch], policies: Sequence[LinearGau
         for i in range(batch.N):
             t = np.flatnonzero(valid[i])
             X = batch.X[i, t]
+            U, P = policy.regression_targets(X, t)
             xs.append(X)
-            us.append(np.einsum("tij,tj->ti", policy.K[t], X) + policy.k[t])
-            ps.append(policy.inv_cov[t])
+            us.append(U)
+            ps.append(P)
     return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)
 
 

@@ -81,6 +81,11 @@ class LinearGaussianPolicy:
         """Mean action ``(du,)`` at step t for state ``x (dx,)``."""
         return self.K[t] @ np.asarray(x, dtype=float) + self.k[t]
 
+    def regression_targets(self, X: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Mean actions ``U (n, du)`` and precisions ``P (n, du, du)`` at states ``X (n, dx)``
+        of time steps ``t (n,)``: what a global policy is regressed onto at those states."""
+        return np.einsum("tij,tj->ti", self.K[t], X) + self.k[t], self.inv_cov[t]
+
     def act(self, t: int, x: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
         """Action ``(du,)``: mean plus ``chol_t @ noise`` for standard-normal ``noise (du,)``."""
         u = self.mean_action(t, x)

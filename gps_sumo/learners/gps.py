@@ -195,30 +195,11 @@ class GPSLearner:
     def _distil(self, batches: list[Any]) -> dict[str, float]:
         """Fit the global MLP to the new local controllers on the buffered visited states and
         evaluate it on the evaluation starts (those steps are not learning steps)."""
-        from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
-
         t0 = time.perf_counter()
-        for k in self.chosen:  # the local controllers that drive the conditions
-            batch = batches[k]
-            self.visited.append((k, [batch.X[i, : batch.terminated_at[i]]
-                                     for i in range(batch.N)]))
-        keep = self.settings.global_buffer_iterations * len(self.chosen)
-        self.visited = self.visited[-keep:]
-        xs, us, ps = [], [], []
-        for c, trajectories in self.visited:
-            policy = self.gps.policies[c]
-            for X in trajectories:
-                t = np.arange(len(X))
-                xs.append(X)
-                us.append(np.einsum("tij,tj->ti", policy.K[t], X) + policy.k[t])
-                ps.append(policy.inv_cov[t])
+        self._buffer_visited(batches)
         if self.global_policy is None:
-            self.global_policy = GlobalPolicy(self.env.observation_space.shape[0], 2,
-                                              GlobalPolicyConfig(
-                                                  hidden=self.settings.global_hidden,
-                                                  epochs=self.settings.global_epochs,
-                                                  seed=self.seed))
-        loss = self.global_policy.fit(np.concatenate(xs), np.concatenate(us), np.concatenate(ps))
+            self.global_policy = self._new_global_policy()
+        loss = self.global_policy.fit(*self._global_targets())
         t1 = time.perf_counter()
         summary = self._evaluate_global()
         return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
@@ -236,16 +217,11 @@ class GPSLearner:
         first fitted to the initial controllers. Returns the GPS condition logs and the global
         metrics (with ``global_rollout_steps``)."""
         from gps_sumo.gps.mdgps import linearisations, regression_data
-        from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
         t0 = time.perf_counter()
         anchored = self.settings.global_mode == "mdgps"
         if self.global_policy is None:
-            self.global_policy = GlobalPolicy(self.env.observation_space.shape[0], 2,
-                                              GlobalPolicyConfig(
-                                                  hidden=self.settings.global_hidden,
-                                                  epochs=self.settings.global_epochs,
-                                                  seed=self.seed))
+            self.global_policy = self._new_global_policy()
             if anchored:  # catch up with the controllers that drive the conditions
                 self.global_policy.fit(*regression_data(
                     [batches[k] for k in self.chosen],
@@ -257,10 +233,7 @@ class GPSLearner:
         logs = self.gps.iteration(batches, anchors=anchors).conditions
         self._choose(batches)
         t2 = time.perf_counter()
-        entries = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
-                        for i in range(batches[k].N)]) for k in self.chosen]
-        self.visited.extend(entries)
-        self.visited = self.visited[-self.settings.global_buffer_iterations * len(entries):]
+        entries = self._buffer_visited(batches)
         rollout_steps = 0
         if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
             act = self.global_act_for(0)
@@ -281,6 +254,24 @@ class GPSLearner:
                       "global_eval_s": time.perf_counter() - t4,
                       "global_rollout_steps": float(rollout_steps)}
 
+    def _new_global_policy(self) -> GlobalPolicy:
+        """The untrained network of the run's ``global_hidden`` / ``global_epochs`` / seed."""
+        from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
+
+        return GlobalPolicy(self.env.observation_space.shape[0], 2, GlobalPolicyConfig(
+            hidden=self.settings.global_hidden, epochs=self.settings.global_epochs,
+            seed=self.seed))
+
+    def _buffer_visited(self, batches: list[Any]) -> list[tuple[int, list[np.ndarray]]]:
+        """Add the real (not padded) states of the chosen controllers' batches to
+        :attr:`visited`, keeping the last ``global_buffer_iterations`` iterations; returns this
+        iteration's entries ``(local controller, [states (n, dx)])`` (the lists it holds)."""
+        entries = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
+                        for i in range(batches[k].N)]) for k in self.chosen]
+        self.visited.extend(entries)
+        self.visited = self.visited[-self.settings.global_buffer_iterations * len(entries):]
+        return entries
+
     def _evaluate_global(self) -> Any:
         """The network's :class:`~gps_sumo.envs.rollout.EvalSummary` on the evaluation starts;
         keeps its per-scenario costs (``global_cost_<scenario>``, mixed only)."""
@@ -290,15 +281,14 @@ class GPSLearner:
 
     def _global_targets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The buffered states ``X (n, dx)`` with the current controllers' mean actions
-        ``U (n, du)`` and precisions ``P (n, du, du)`` (the regression of :meth:`_mdgps`)."""
+        ``U (n, du)`` and precisions ``P (n, du, du)`` (the regression of both modes)."""
         xs, us, ps = [], [], []
         for c, trajectories in self.visited:
-            policy = self.gps.policies[c]
             for X in trajectories:
-                t = np.arange(len(X))
+                U, P = self.gps.policies[c].regression_targets(X, np.arange(len(X)))
                 xs.append(X)
-                us.append(np.einsum("tij,tj->ti", policy.K[t], X) + policy.k[t])
-                ps.append(policy.inv_cov[t])
+                us.append(U)
+                ps.append(P)
         return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)
 
     def global_act_for(self, condition: int) -> ActFn:

@@ -48,6 +48,15 @@ def build_mlp(dx: int, du: int, hidden: Sequence[int]) -> nn.Sequential:
     return nn.Sequential(*layers).double()
 
 
+def standardised_forward(net: nn.Module, x_mean: np.ndarray, x_std: np.ndarray,
+                         X: np.ndarray) -> np.ndarray:
+    """The MLP's actions ``(n, du)`` at observations ``X (n, dx)``, standardised by the
+    training data's ``x_mean`` / ``x_std (dx,)`` first (no gradients)."""
+    z = torch.from_numpy((np.asarray(X, dtype=float) - x_mean) / x_std)
+    with torch.no_grad():
+        return net(z).numpy()
+
+
 @dataclass(frozen=True)
 class GlobalPolicyConfig:
     """MLP size and the regression's optimiser settings."""
@@ -117,15 +126,11 @@ class GlobalPolicy:
 
     def act(self, x: np.ndarray) -> np.ndarray:
         """Action ``(du,)`` for one observation ``x (dx,)``."""
-        z = torch.from_numpy((np.asarray(x, dtype=float) - self.x_mean) / self.x_std)
-        with torch.no_grad():
-            return self.net(z[None])[0].numpy()
+        return standardised_forward(self.net, self.x_mean, self.x_std, np.asarray(x)[None])[0]
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         """Actions ``(n, du)`` for observations ``X (n, dx)``."""
-        z = torch.from_numpy((np.asarray(X, dtype=float) - self.x_mean) / self.x_std)
-        with torch.no_grad():
-            return self.net(z).numpy()
+        return standardised_forward(self.net, self.x_mean, self.x_std, X)
 
     def loss(self, X: np.ndarray, U: np.ndarray, precision: np.ndarray) -> float:
         """Mean precision-weighted squared error ``r^T P r`` of :meth:`predict` on ``X (n, dx)``
@@ -220,15 +225,11 @@ class DeployedGlobalPolicy:
         if x.shape != (self.dx,):
             raise GpsSumoError(f"global policy: observation of shape {x.shape}, expected "
                                f"({self.dx},) = {list(self.observation_names)}")
-        z = torch.from_numpy((x - self.x_mean) / self.x_std)
-        with torch.no_grad():
-            return self.net(z[None])[0].numpy()
+        return standardised_forward(self.net, self.x_mean, self.x_std, x[None])[0]
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         """Actions ``(n, du)`` for observations ``X (n, dx)``."""
-        z = torch.from_numpy((np.asarray(X, dtype=float) - self.x_mean) / self.x_std)
-        with torch.no_grad():
-            return self.net(z).numpy()
+        return standardised_forward(self.net, self.x_mean, self.x_std, X)
 
 
 def load_global_policy(path: str | Path) -> DeployedGlobalPolicy:
