@@ -61,6 +61,12 @@ START_SETS = {
     # "x": the wide network trained far longer; "2r": two of the four episodes network-driven
     "1crxp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
               "gps.global_hidden=[128,128]", "env.observation=preview"],
+    # "c": the regression targets clipped to the action bounds (gps.global_clip_targets)
+    "1crxpc": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
+               "gps.global_hidden=[128,128]", "env.observation=preview",
+               "gps.global_clip_targets=true"],
+    "1cxpc": ["gps.global_epochs=1000", "gps.global_hidden=[128,128]", "env.observation=preview",
+              "gps.global_clip_targets=true"],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",
                "gps.global_hidden=[128,128]", "env.observation=preview"],
     "3c": ["env.ego.conditions=3", "gps.samples_per_condition=2"],

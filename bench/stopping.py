@@ -7,7 +7,11 @@ and why, and its final cost against the iLQR oracle on the same evaluation start
 learner's cost at the stop, and its best over the run).
 
     python bench/stopping.py [--algos gps,cem] [--scenarios straight,junction,roundabout]
-        [--seeds 0-2] [--no-long] [--workers 1] [--out docs/bench/stopping.json]
+        [--seeds 0-2] [--no-long] [--workers 1] [--set KEY=VALUE ...]
+        [--out docs/bench/stopping.json]
+
+``--set`` adds a setting to every run (e.g. ``--set env.observation=preview``; a task's name
+shows it).
 
 Runs go through the sweep runner (resumable: finished runs under the git-ignored
 ``bench/out/stopping`` are skipped); prints a table and writes the JSON.
@@ -56,19 +60,23 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", default="0-2")
     p.add_argument("--no-long", action="store_true", help="without the longer-horizon roundabout")
     p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="a setting for every run (repeatable)")
     p.add_argument("--out", type=Path, default=REPO / "docs" / "bench" / "stopping.json")
     args = p.parse_args(argv)
 
+    from gps_sumo.experiment.config import parse_set
     from gps_sumo.experiment.metrics import read_metrics
     from gps_sumo.experiment.stopping import converged
     from gps_sumo.experiment.sweep import execute, plan_entries
 
     algos, scenarios = parse_list(args.algos), parse_list(args.scenarios)
     seeds = parse_list(args.seeds, int)
-    entries = [{"algo": a, "scenario": s, "seed": seed} for a in algos for s in scenarios
-               for seed in seeds]
+    extra = parse_set(args.sets)
+    entries = [{"algo": a, "scenario": s, **extra, "seed": seed} for a in algos
+               for s in scenarios for seed in seeds]
     if not args.no_long and "gps" in algos:
-        entries += [{"algo": "gps", **LONG, "seed": seed} for seed in seeds]
+        entries += [{"algo": "gps", **LONG, **extra, "seed": seed} for seed in seeds]
     jobs, invalid = plan_entries(RUNS, {}, entries, "bench/stopping.py")
     outcomes = execute(jobs, invalid, args.workers)
     if any(o.status == "failed" for o in outcomes):

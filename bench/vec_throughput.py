@@ -25,11 +25,13 @@ the load average before each repeat is stored. Writes ``docs/bench/vec_env.json`
 from __future__ import annotations
 
 import argparse
+import cProfile
 import functools
 import multiprocessing as mp
 import os
 import pickle
 import platform
+import pstats
 import statistics
 import time
 from pathlib import Path
@@ -47,6 +49,7 @@ from gps_sumo.envs.driving_env import DrivingEnv
 ENV_ID = "gps_sumo:gps_sumo/Junction-v0"
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "bench" / "vec_env.json"
 LABELS = ("real", "spin_our_info", "spin_empty_info", "spin_free_resets")
+SPIN_SCALES = (2, 4, 8)  # spin_slower_xK: our step and reset times times K, our info
 KINDS = (("dummy1", DummyVecEnv, 1), ("subproc1", SubprocVecEnv, 1),
          ("subproc2", SubprocVecEnv, 2))
 
@@ -74,6 +77,29 @@ class Clock(gym.Wrapper):
 
     def clock(self) -> list[float]:
         return list(self.busy)
+
+
+class Profiled(Clock):
+    """A :class:`Clock` that also runs cProfile around ``step``; ``split`` is the us per step
+    spent inside libsumo's C++ and in everything else."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.profile = cProfile.Profile()
+
+    def step(self, action: Any) -> Any:
+        self.profile.enable()
+        try:
+            return super().step(action)
+        finally:
+            self.profile.disable()
+
+    def split(self) -> dict[str, float]:
+        stats = pstats.Stats(self.profile).stats  # type: ignore[attr-defined]
+        sumo = sum(v[2] for k, v in stats.items() if "libsumo" in k[2])
+        steps = max(self.busy[1], 1)
+        return {"libsumo_us": sumo / steps * 1e6,
+                "rest_us": (self.busy[0] - sumo) / steps * 1e6}
 
 
 class Spin(gym.Env):
@@ -132,6 +158,18 @@ def measure(make: Any, cls: type, n: int, steps: int) -> dict[str, float]:
 
 def real(cls: type, n: int) -> Any:
     return make_vec_env(ENV_ID, n_envs=n, vec_env_cls=cls, seed=0, wrapper_class=Clock)
+
+
+def libsumo_split(cls: type, steps: int) -> dict[str, float]:
+    """us per ``step`` inside libsumo and outside it, with one env in ``cls``."""
+    venv = make_vec_env(ENV_ID, n_envs=1, vec_env_cls=cls, seed=0, wrapper_class=Profiled)
+    venv.reset()
+    act = np.zeros((1, 2), dtype=np.float32)
+    for _ in range(steps):
+        venv.step(act)
+    split = venv.env_method("split")[0]
+    venv.close()
+    return split
 
 
 def spin_vec(step_us: float, reset_ms: float, length: int, info: dict, cls: type, n: int
@@ -226,6 +264,7 @@ def main() -> None:
     args = parser.parse_args()
 
     info, info_us, info_bytes = sample_info()
+    labels = LABELS + tuple(f"spin_slower_x{k}" for k in SPIN_SCALES)
     repeats = []
     for r in range(args.repeats):
         load = os.getloadavg()[0]
@@ -238,7 +277,13 @@ def main() -> None:
                                  ("spin_free_resets", info, 0.0)):
             make = functools.partial(spin_vec, step_us, r_ms, round(length), inf)
             row[label] = {k: measure(make, c, n, args.steps) for k, c, n in KINDS}
-        for label in LABELS:
+        for scale in SPIN_SCALES:
+            make = functools.partial(spin_vec, step_us * scale, reset_ms * scale, round(length),
+                                     info)
+            row[f"spin_slower_x{scale}"] = {k: measure(make, c, n, args.steps)
+                                            for k, c, n in KINDS}
+        row["libsumo_split"] = {k: libsumo_split(c, args.steps) for k, c, n in KINDS if n == 1}
+        for label in labels:
             rates = {k: v["steps_per_s"] for k, v in row[label].items()}
             row[label]["ratio_subproc1"] = rates["subproc1"] / rates["dummy1"]
             row[label]["ratio_subproc2"] = rates["subproc2"] / rates["dummy1"]
@@ -246,20 +291,23 @@ def main() -> None:
         repeats.append(row)
         print(f"repeat {r}: load {load:.2f}  " + "  ".join(
             f"{label}: sub1 {row[label]['ratio_subproc1']:.2f}x sub2 "
-            f"{row[label]['ratio_subproc2']:.2f}x" for label in LABELS)
+            f"{row[label]['ratio_subproc2']:.2f}x" for label in labels)
             + f"  dummy1 {row['real']['dummy1']['steps_per_s']:.0f}/s", flush=True)
     frames = frame_cost(args.steps)
     print(f"frame {frames['frame_ms']:.2f} ms; step without frames rgb_array/None "
           f"{frames['ratio_step_rgb_array_over_none']:.3f}", flush=True)
 
-    summary = {}
-    for label in LABELS:
+    summary: dict[str, Any] = {}
+    for label in labels:
         summary[label] = {key: summarise([row[label][key] for row in repeats])
                           for key in ("ratio_subproc1", "ratio_subproc2")}
         for kind, _, _ in KINDS:
             for key in ("steps_per_s", "busy_fraction", "startup_s", "step_us", "reset_ms"):
                 summary[label][f"{kind}_{key}"] = summarise([row[label][kind][key]
                                                              for row in repeats])
+    summary["libsumo_split"] = {
+        f"{kind}_{key}": summarise([row["libsumo_split"][kind][key] for row in repeats])
+        for kind in ("dummy1", "subproc1") for key in ("libsumo_us", "rest_us")}
     result = {
         "benchmark": "vec_throughput",
         "target": "SubprocVecEnv(2) >= 1.6x DummyVecEnv(1) on 2 cores (issue 13)",
@@ -272,7 +320,10 @@ def main() -> None:
             "busy_fraction": "mean over envs of time in step+reset / wall time",
             "ratio_*": "steps/s over DummyVecEnv(1)'s in the same repeat",
             "spin_*": "synthetic env spinning for dummy1's step_us and reset_ms (real's, same "
-                      "repeat) with our info dict or an empty one; spin_free_resets: 0 ms resets",
+                      "repeat) with our info dict or an empty one; spin_free_resets: 0 ms resets; "
+                      "spin_slower_xK: K times real's step and reset times, our info",
+            "libsumo_split": "us per env.step inside libsumo's C++ (cProfile) and in the "
+                             "rest, one env in-process (dummy1) and in a worker (subproc1)",
         },
         "machine": {"cpu_count": os.cpu_count(), "python": platform.python_version(),
                     "platform": platform.platform(),

@@ -13,3 +13,6 @@ grids:
   - {seed: [0, 1], gps.use_prior: false}
   - {seed: [0, 1], env.ego.randomize.speed: [[7.9, 8.1]]}
   - {seed: [0, 1], env.ego.randomize.speed: [[7.9, 8.1]], env.ego.randomize.pos: [[-0.1, 0.1]]}
+  # the observation: the paper's 3 features cannot tell where the ring's curvature starts and
+  # ends; the preview adds the path's heading change ahead (and v_ref), for the dynamics fit too
+  - {seed: [0, 1], env.observation: preview}

@@ -219,3 +219,29 @@ def test_an_mdgps_run_resumed_from_its_checkpoint_gives_the_same_metrics(
     assert list(a["env_steps"]) == [0, 80, 160, 240]
     for column in ("cost_mean", "kl", "eta", "global_cost_mean", "global_fit_loss"):
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
+
+
+@pytest.mark.sumo
+def test_clipped_targets_are_the_local_actions_the_env_applies() -> None:
+    """``gps.global_clip_targets``: the network's targets are the local controllers' mean
+    actions clipped to [-1, 1] (the same states and precisions), unclipped without it."""
+    from gps_sumo.experiment.config import resolve_config
+    from gps_sumo.experiment.loop import make_learner
+
+    targets = {}
+    for clip in (False, True):
+        config = resolve_config(overrides={
+            "algo": "gps", "scenario": "junction", "steps": 240,
+            "gps.global_clip_targets": clip, "gps.init_variance": 1.0})
+        env = config.make_env()
+        try:
+            learner = make_learner(env, config)
+            learner.learn_round(0, 240, lambda n: None)
+            targets[clip] = learner._global_targets()
+        finally:
+            env.close()
+    (X0, U0, P0), (X1, U1, P1) = targets[False], targets[True]
+    np.testing.assert_array_equal(X0, X1)
+    np.testing.assert_array_equal(P0, P1)
+    assert np.abs(U0).max() > 1.0  # the wide initial controller's actions leave the bounds
+    np.testing.assert_array_equal(U1, np.clip(U0, -1.0, 1.0))

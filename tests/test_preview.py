@@ -23,9 +23,9 @@ PARAMS = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5, alpha_lat=1.0, 
                     gap_threshold=20.0, lane_corridor=1.5)
 
 
-def test_preview_layout_is_the_paper_state_then_the_heading_ahead() -> None:
+def test_preview_layout_is_the_paper_state_then_the_heading_ahead_and_v_ref() -> None:
     heading = tuple(f.name for f in PREVIEW_FEATURES)
-    assert heading == ("heading_ahead_5", "heading_ahead_15")
+    assert heading == ("heading_ahead_5", "heading_ahead_15", "v_ref")
     assert observation_layout(False, "preview").names == ("dy", "dphi", "v", *heading)
     assert observation_layout(True, "preview").names == (
         observation_layout(True).names + heading)
@@ -74,8 +74,9 @@ def test_cost_on_the_preview_layout_is_the_paper_cost_of_its_paper_features(obst
 def test_exact_model_sees_the_preview_as_the_cosimulation_does(obstacle) -> None:
     """On every mixed scenario: the model's observation of the env's ego states equals the
     env's in every feature (without obstacle; with it, the ego's and the path's), the heading
-    ahead is 0 on the straight road and not on the others, and (without obstacle) the model's
-    episode cost equals the env's."""
+    ahead is 0 on the straight road and not on the others, ``v_ref`` is the scenario's own
+    (7 m/s on the junction, 8 on the others: what the network cannot tell from the rest of the
+    state), and (without obstacle) the model's episode cost equals the env's."""
     env = DrivingEnv("mixed", obstacle=obstacle, config={"observation": "preview"})
     try:
         assert env.layout == observation_layout(obstacle, "preview")
@@ -93,11 +94,15 @@ def test_exact_model_sees_the_preview_as_the_cosimulation_does(obstacle) -> None
             # (the paper layout's features are compared in tests/test_overtaking.py): the ego's
             # and the path's features are compared here
             own = [env.layout.index(n) for n in ("dy", "dphi", "v", "heading_ahead_5",
-                                                 "heading_ahead_15")]
+                                                 "heading_ahead_15", "v_ref")]
             np.testing.assert_allclose(X if not obstacle else X[:, own],
                                        episode.X if not obstacle else episode.X[:, own],
                                        atol=1e-6)
-            name = env.specs[env.conditions[condition].scenario_index].name
+            spec = env.specs[env.conditions[condition].scenario_index]
+            name = spec.name
+            np.testing.assert_array_equal(episode.X[:, env.layout.index("v_ref")],
+                                          spec.ego.v_ref)
+            assert spec.ego.v_ref == (7.0 if name == "junction" else 8.0)
             if name == "straight":
                 assert np.abs(episode.X[:, [h5, h15]]).max() < 1e-6
             else:  # a turn ahead somewhere in the episode, never more than a half turn

@@ -89,7 +89,7 @@ class ExactEgoModel:
         self._preview = (PREVIEW_DISTANCES if layout is not None
                          and PREVIEW_FEATURES[0].name in layout else ())
         self._dim = 3 if layout is None else layout.dim
-        self._base_dim = self._dim - len(self._preview)
+        self._base_dim = self._dim - (len(PREVIEW_FEATURES) if self._preview else 0)
 
     def step(self, w: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Next world state ``(4,)``; actions are clipped to [-1, 1] as the environment does."""
@@ -115,7 +115,8 @@ class ExactEgoModel:
         if self._base_dim > 3:
             values += self._front_and_obstacle(proj.s, proj.d, float(w[3]), t)
         if self._preview:
-            values = [*values[: self._base_dim], *self.path.heading_ahead(proj.s, self._preview)]
+            values = [*values[: self._base_dim], *self.path.heading_ahead(proj.s, self._preview),
+                      self.cost.v_ref]
         return np.array(values[: self._dim]), proj.s
 
     def _front_and_obstacle(self, s: float, d: float, v: float, t: int) -> list[float]:

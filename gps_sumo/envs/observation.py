@@ -7,10 +7,11 @@ after those six: the ego's offset from the route's lane, the obstacle wherever i
 nearest vehicles ahead and behind in the lanes left and right of the ego's. Each layout is a
 prefix of the next, so a feature's index is the same in all. The preview state (``observation:
 preview``, not the paper's) is the paper's 3 (6 with obstacle) followed by ``PREVIEW_FEATURES``,
-the reference path's heading change over the next ``PREVIEW_DISTANCES`` metres: what tells the
-start of a turn from the straight road. It is *not* a prefix of the overtaking layout, so a
-reader must look its features up by name (the cost takes the layout, the PD controller and
-CEM already do). The actions are
+the reference path's heading change over the next ``PREVIEW_DISTANCES`` metres (what tells the
+start of a turn from the straight road) and the route's reference speed (what tells one
+scenario's speed target from another's, for a network that drives several). It is *not* a
+prefix of the overtaking layout, so a reader must look its features up by name (the cost takes
+the layout, the PD controller and CEM already do). The actions are
 ``u = [u_acc, u_steer]`` (``du = 2``) in the environment's normalised units ([-1, 1] each).
 
 Everything that reads a state (the cost :mod:`gps_sumo.envs.cost`, the PD controller
@@ -157,12 +158,16 @@ LANE_FEATURES = (
 )
 # The preview state (``observation: preview``): the paper's 3 (or 6) features, then these.
 PREVIEW_DISTANCES = (5.0, 15.0)  # m ahead of the ego's arc length
-PREVIEW_FEATURES = tuple(
-    Feature(f"heading_ahead_{d:g}", -math.pi, math.pi, 0.5,
-            f"the reference path's heading {d:g} m ahead of the ego's arc length minus its "
-            "heading there (rad, wrapped, left +; the turn to come; 0 on a straight road; "
-            "preview layout only)")
-    for d in PREVIEW_DISTANCES)
+PREVIEW_FEATURES = (
+    *(Feature(f"heading_ahead_{d:g}", -math.pi, math.pi, 0.5,
+              f"the reference path's heading {d:g} m ahead of the ego's arc length minus its "
+              "heading there (rad, wrapped, left +; the turn to come; 0 on a straight road; "
+              "preview layout only)")
+      for d in PREVIEW_DISTANCES),
+    Feature("v_ref", 0.0, MAX_SPEED, 2.0,
+            "the route's reference speed, the scenario's ego.v_ref (m/s; the speed the cost "
+            "tracks, which differs between scenarios; preview layout only)"),
+)
 LAYOUTS = ("paper", "overtaking", "preview")
 
 
@@ -171,7 +176,7 @@ def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout
     """``kind="paper"``: the 3-feature layout, or with ``obstacle`` the 6-feature one (its
     prefix is the former). ``"overtaking"``: the 22-feature layout (the 6 first, whether or
     not there is an obstacle). ``"preview"``: the paper's layout followed by
-    ``PREVIEW_FEATURES`` (5 features, 8 with ``obstacle``)."""
+    ``PREVIEW_FEATURES`` (6 features, 9 with ``obstacle``)."""
     if kind == "overtaking":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES)
     if kind not in ("paper", "preview"):
@@ -200,6 +205,7 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper") -> list[
                              "heading ahead (Cosimulation(heading_preview=PREVIEW_DISTANCES))")
         values = observe_values(snap, obstacle, "paper")
         values.extend(snap.heading_ahead)
+        values.append(snap.v_ref)
         return values
     front = snap.front
     dv = front.speed - v if front.vehicle_id is not None else 0.0

@@ -65,6 +65,10 @@ class GPSSettings(GPSConfig):
     # states join the regression buffer labelled by the local controllers (DAgger-style: the
     # network learns where it actually goes); their env steps count towards the budget
     global_rollouts: int = 0
+    # regress the network onto the local controllers' mean actions clipped to the action
+    # bounds [-1, 1], i.e. what the environment applies (a linear controller's action far from
+    # its samples can be several times the bound; fitting it distorts the network elsewhere)
+    global_clip_targets: bool = False
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -223,9 +227,11 @@ class GPSLearner:
         if self.global_policy is None:
             self.global_policy = self._new_global_policy()
             if anchored:  # catch up with the controllers that drive the conditions
-                self.global_policy.fit(*regression_data(
-                    [batches[k] for k in self.chosen],
-                    [self.gps.policies[k] for k in self.chosen]))
+                X, U, P = regression_data([batches[k] for k in self.chosen],
+                                          [self.gps.policies[k] for k in self.chosen])
+                if self.settings.global_clip_targets:
+                    U = np.clip(U, -1.0, 1.0)
+                self.global_policy.fit(X, U, P)
         # every local controller is bounded to the network's linearisation at its samples
         anchors = (linearisations(self.global_policy, batches, self.gps.policies,
                                   self.settings.global_lin_strength) if anchored else None)
@@ -281,11 +287,14 @@ class GPSLearner:
 
     def _global_targets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The buffered states ``X (n, dx)`` with the current controllers' mean actions
-        ``U (n, du)`` and precisions ``P (n, du, du)`` (the regression of both modes)."""
+        ``U (n, du)`` (clipped to [-1, 1] with ``global_clip_targets``) and precisions
+        ``P (n, du, du)`` (the regression of both modes)."""
         xs, us, ps = [], [], []
         for c, trajectories in self.visited:
             for X in trajectories:
                 U, P = self.gps.policies[c].regression_targets(X, np.arange(len(X)))
+                if self.settings.global_clip_targets:
+                    U = np.clip(U, -1.0, 1.0)
                 xs.append(X)
                 us.append(U)
                 ps.append(P)

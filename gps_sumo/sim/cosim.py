@@ -109,7 +109,8 @@ class Snapshot:
     (``nearest_lane``); ``collided_with`` the ids whose boxes overlap the ego's;
     ``obstacle_gap`` the obstacle's signed gap (see :class:`Neighbour`; None without one);
     ``heading_ahead`` the path's heading change ahead of ``s`` (:meth:`ReferencePath.heading_ahead`
-    at ``Cosimulation(heading_preview=...)``'s distances; empty without).
+    at ``Cosimulation(heading_preview=...)``'s distances; empty without); ``v_ref`` the
+    route's reference speed (the scenario's ``ego.v_ref``, m/s).
     """
 
     ego: np.ndarray
@@ -126,6 +127,7 @@ class Snapshot:
     obstacle_gap: float | None = None
     lanes: LaneScene | None = None
     heading_ahead: tuple[float, ...] = ()
+    v_ref: float = 0.0
 
 
 def _lane_offsets(lane: object) -> tuple[float, ...]:
@@ -397,7 +399,7 @@ class Cosimulation:
         ahead = self.path.heading_ahead(s_ego, self.heading_preview) if self.heading_preview \
             else ()
         return Snapshot(ego, s_ego, dy, dphi, front, collided, offroad, route_end, self._time,
-                        d_ego, lane, obstacle_gap, scene, ahead)
+                        d_ego, lane, obstacle_gap, scene, ahead, self.spec.ego.v_ref)
 
     # ---- what a lane change needs -----------------------------------------------------------
     def _project_rows(self, s_ego: float, cx: float, cy: float, rows: list[tuple[Any, ...]]

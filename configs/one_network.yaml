@@ -1,0 +1,22 @@
+# One global network for the straight road, the junction turn and the roundabout (issue #10).
+#
+#   gps-sumo train --config configs/one_network.yaml            # add --obstacle for the
+#   gps-sumo eval RUN --policy global                           # front-vehicle variant
+#
+# The recipe measured best in docs/global_policy.md (bench/global_policy.py variant
+# distil-1crxp; tests/test_configs.py keeps the two the same): offline distillation onto the
+# local controllers, one network-driven episode per condition and iteration (DAgger-style
+# labels), a [128, 128] network trained 1,000 epochs per iteration, and the preview observation
+# (the paper's state + the path's heading change 5 m and 15 m ahead + the scenario's reference
+# speed, docs/observation.md). The network is RUN/global_policy.pt.
+algo: gps
+scenario: mixed
+steps: 4000          # 5 iterations (4,180 env steps: the first has no network episode)
+env:
+  observation: preview
+gps:
+  global_mode: distil
+  samples_per_condition: 3
+  global_rollouts: 1
+  global_epochs: 1000
+  global_hidden: [128, 128]
