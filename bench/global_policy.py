@@ -65,6 +65,13 @@ START_SETS = {
     "1crxpc": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
                "gps.global_hidden=[128,128]", "env.observation=preview",
                "gps.global_clip_targets=true"],
+    # "l": the local controllers on the paper's features only (gps.local_state=paper), the
+    # network on the whole preview observation
+    "1crxpcl": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
+                "gps.global_hidden=[128,128]", "env.observation=preview",
+                "gps.global_clip_targets=true", "gps.local_state=paper"],
+    "1crpcl": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
+               "gps.global_clip_targets=true", "gps.local_state=paper"],
     "1cxpc": ["gps.global_epochs=1000", "gps.global_hidden=[128,128]", "env.observation=preview",
               "gps.global_clip_targets=true"],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",

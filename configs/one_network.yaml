@@ -4,11 +4,12 @@
 #   gps-sumo eval RUN --policy global                           # front-vehicle variant
 #
 # The recipe measured best in docs/global_policy.md (bench/global_policy.py variant
-# distil-1crxp; tests/test_configs.py keeps the two the same): offline distillation onto the
+# distil-1crpcl; tests/test_configs.py keeps the two the same): offline distillation onto the
 # local controllers, one network-driven episode per condition and iteration (DAgger-style
-# labels), a [128, 128] network trained 1,000 epochs per iteration, and the preview observation
-# (the paper's state + the path's heading change 5 m and 15 m ahead + the scenario's reference
-# speed, docs/observation.md). The network is RUN/global_policy.pt.
+# labels, clipped to the action bounds), the default [64, 64] network on the preview
+# observation (the paper's state + the path's heading change 5 m and 15 m ahead + the
+# scenario's reference speed, docs/observation.md), while the local controllers see only the
+# paper's state. The network is RUN/global_policy.pt.
 algo: gps
 scenario: mixed
 steps: 4000          # 5 iterations (4,180 env steps: the first has no network episode)
@@ -18,5 +19,5 @@ gps:
   global_mode: distil
   samples_per_condition: 3
   global_rollouts: 1
-  global_epochs: 1000
-  global_hidden: [128, 128]
+  global_clip_targets: true
+  local_state: paper

@@ -16,3 +16,5 @@ grids:
   # the observation: the paper's 3 features cannot tell where the ring's curvature starts and
   # ends; the preview adds the path's heading change ahead (and v_ref), for the dynamics fit too
   - {seed: [0, 1], env.observation: preview}
+  # ... and with 3 samples an iteration (330 env steps instead of 440): fewer steps to converge?
+  - {seed: [0, 1], env.observation: preview, gps.samples_per_condition: [3, 2]}

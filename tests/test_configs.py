@@ -23,15 +23,16 @@ def test_every_shipped_config_resolves(path: Path) -> None:
         env.close()
 
 
-def test_one_network_is_the_benchmarks_distil_1crxp(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_one_network_is_the_benchmarks_distil_1crpcl(
+        monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.syspath_prepend(str(CONFIGS.parent / "bench"))
     import global_policy
 
     shipped = resolve_config(load_config_file(CONFIGS / "one_network.yaml"))
-    bench_steps = global_policy.budget("distil-1crxp", "mixed", False, global_policy.MAX_STEPS)
+    bench_steps = global_policy.budget("distil-1crpcl", "mixed", False, global_policy.MAX_STEPS)
     measured = resolve_config(overrides={
         "algo": "gps", "scenario": "mixed", "steps": bench_steps,
-        **parse_set(global_policy.variant_sets("distil-1crxp"))})
+        **parse_set(global_policy.variant_sets("distil-1crpcl"))})
     assert dataclasses.replace(shipped, steps=bench_steps) == measured
     # the same whole iterations: the first (local samples only) is 3 x 220 env steps, then
     # 4 x 220 each (3 local samples + 1 network episode per condition); rounds run until the

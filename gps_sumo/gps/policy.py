@@ -154,3 +154,18 @@ def pd_init(
     cov = np.broadcast_to(variance * np.eye(du), (T, du, du))
     return LinearGaussianPolicy(K=K, k=k, cov=cov)
 
+
+
+def restrict_policy(policy: LinearGaussianPolicy, features: np.ndarray) -> LinearGaussianPolicy:
+    """``policy`` on the state ``x[features]`` only: ``K[:, :, features]`` (the gains of the
+    other features dropped), the same ``k`` and ``cov``; ``features (m,)`` indices."""
+    return LinearGaussianPolicy(policy.K[:, :, features], policy.k, policy.cov)
+
+
+def embed_policy(policy: LinearGaussianPolicy, features: np.ndarray, dx: int
+                 ) -> LinearGaussianPolicy:
+    """A policy of the state ``x[features]`` as one of the whole ``x (dx,)``: zero gains on
+    the other features; the same ``k`` and ``cov``."""
+    K = np.zeros((policy.T, policy.du, dx))
+    K[:, :, features] = policy.K
+    return LinearGaussianPolicy(K, policy.k, policy.cov)

@@ -17,6 +17,7 @@ import numpy as np
 
 from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, initial_policies
 from gps_sumo.envs.cost import DrivingCost
+from gps_sumo.envs.observation import observation_layout
 from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
 from gps_sumo.envs.rollout import (
     ActFn,
@@ -28,6 +29,7 @@ from gps_sumo.envs.rollout import (
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS, GPSConfig
+from gps_sumo.gps.policy import LinearGaussianPolicy, embed_policy, restrict_policy
 from gps_sumo.learners.base import (
     Progress,
     RoundResult,
@@ -40,6 +42,9 @@ if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.nn.global_policy import GlobalPolicy
     from gps_sumo.run_config import RunConfig
+
+
+LOCAL_STATES = ("observation", "paper")
 
 
 @dataclass(frozen=True)
@@ -69,6 +74,11 @@ class GPSSettings(GPSConfig):
     # bounds [-1, 1], i.e. what the environment applies (a linear controller's action far from
     # its samples can be several times the bound; fitting it distorts the network elsewhere)
     global_clip_targets: bool = False
+    # what the local controllers see: "observation" (all of it) or "paper" (only the paper's
+    # features of it, 3 or 6 with the obstacle: their dynamics fit, cost and LQR run on those,
+    # while the network still sees the whole observation, e.g. the preview's path ahead; GPS's
+    # state vs observation)
+    local_state: str = "observation"
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -95,6 +105,12 @@ class GPSSettings(GPSConfig):
         check_in("gps.global_rollouts", self.global_rollouts, 0, 1000)
         check_range(self.global_rollouts == 0 or self.global_policy, "gps.global_rollouts",
                     "needs gps.global_policy: true", self.global_rollouts)
+        check_range(self.local_state in LOCAL_STATES, "gps.local_state",
+                    f"must be one of {', '.join(LOCAL_STATES)}", self.local_state)
+        check_range(self.local_state == "observation" or self.global_mode == "distil",
+                    "gps.local_state", "'paper' needs gps.global_mode: distil (MDGPS bounds "
+                    "the local controllers to the network's linearisation in their own state)",
+                    self.local_state)
 
 
 class GPSLearner:
@@ -123,8 +139,14 @@ class GPSLearner:
         by_init = [initial_policies(env, config.pd, self.settings.init_variance, kind)
                    for kind in inits]
         policies = [by_init[i][c] for c in range(env.num_conditions) for i in range(len(inits))]
+        # the local controllers' state: the observation's features at self._local (None: all)
+        layout, self._local = env.layout, None
+        if self.settings.local_state == "paper":
+            layout = observation_layout(env.obstacle, "paper")
+            self._local = np.array([env.layout.index(name) for name in layout.names])
+            policies = [restrict_policy(p, self._local) for p in policies]
         self.costs = [DrivingCost(env.cost_params[env.conditions[self.condition_of(k)]
-                                                  .scenario_index], env.layout)
+                                                  .scenario_index], layout)
                       for k in range(len(policies))]
         # the local controllers of one condition drive the same system: one dynamics prior
         self.gps = GPS(self.settings, len(policies), policies, self.costs,
@@ -145,7 +167,12 @@ class GPSLearner:
         return local // self.locals_per_condition
 
     def act_for(self, condition: int) -> ActFn:
-        return self.gps.policies[self.chosen[condition]].mean_action
+        return self._on_observation(self.gps.policies[self.chosen[condition]]).mean_action
+
+    def _on_observation(self, policy: LinearGaussianPolicy) -> LinearGaussianPolicy:
+        """A local controller as a policy of the whole observation (itself when it sees all)."""
+        return policy if self._local is None else embed_policy(
+            policy, self._local, self.env.observation_space.shape[0])
 
     def metrics_at_start(self) -> dict[str, float]:
         return {}
@@ -159,20 +186,27 @@ class GPSLearner:
         for k, policy in enumerate(self.gps.policies):
             for j in range(n):
                 rng = np.random.default_rng([self.seed, round_index, k, j, 1])
-                jobs.append((NoisyLinearGaussian(policy, policy.sample_noise(rng, 1)[0]),
+                jobs.append((NoisyLinearGaussian(self._on_observation(policy),
+                                                 policy.sample_noise(rng, 1)[0]),
                              self.condition_of(k), episode_seed(self.seed, round_index, k, j)))
         episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
         steps = sum(ep.steps for ep in episodes)
+        observed = None  # the whole observations, for the network, when the controllers see less
+        if self._local is not None:
+            observed = [[ep.X[: min(ep.steps, policy.T)] for ep in episodes[k * n:(k + 1) * n]]
+                        for k, policy in enumerate(self.gps.policies)]
+            episodes = [replace(ep, X=ep.X[:, self._local]) for ep in episodes]
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
                    for c, policy in enumerate(self.gps.policies)]
         t1 = time.perf_counter()
         if self.settings.global_mode == "mdgps" or self.settings.global_rollouts > 0:
-            logs, global_metrics = self._mdgps(batches, round_index, progress)
+            logs, global_metrics = self._mdgps(batches, round_index, progress, observed)
             steps += int(global_metrics.pop("global_rollout_steps"))
         else:
             logs = self.gps.iteration(batches).conditions
             self._choose(batches)
-            global_metrics = self._distil(batches) if self.settings.global_policy else {}
+            global_metrics = (self._distil(batches, observed) if self.settings.global_policy
+                              else {})
         eval_seconds = global_metrics.pop("global_eval_s", 0.0)
         return RoundResult(steps, eval_seconds=eval_seconds, metrics={
             **global_metrics,
@@ -196,11 +230,12 @@ class GPSLearner:
             self.chosen = [min(range(c * m, (c + 1) * m), key=costs.__getitem__)
                            for c in range(self.env.num_conditions)]
 
-    def _distil(self, batches: list[Any]) -> dict[str, float]:
+    def _distil(self, batches: list[Any], observed: list[list[np.ndarray]] | None = None
+                ) -> dict[str, float]:
         """Fit the global MLP to the new local controllers on the buffered visited states and
         evaluate it on the evaluation starts (those steps are not learning steps)."""
         t0 = time.perf_counter()
-        self._buffer_visited(batches)
+        self._buffer_visited(batches, observed)
         if self.global_policy is None:
             self.global_policy = self._new_global_policy()
         loss = self.global_policy.fit(*self._global_targets())
@@ -210,7 +245,8 @@ class GPSLearner:
                 "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1,
                 **self._global_scenario_costs}
 
-    def _mdgps(self, batches: list[Any], round_index: int, progress: Progress
+    def _mdgps(self, batches: list[Any], round_index: int, progress: Progress,
+               observed: list[list[np.ndarray]] | None = None
                ) -> tuple[tuple[Any, ...], dict[str, float]]:
         """Mirror-descent GPS (:mod:`gps_sumo.gps.mdgps`; with ``global_mode: distil`` and
         ``global_rollouts > 0`` the same without the anchors): the KL bound of each condition
@@ -239,7 +275,7 @@ class GPSLearner:
         logs = self.gps.iteration(batches, anchors=anchors).conditions
         self._choose(batches)
         t2 = time.perf_counter()
-        entries = self._buffer_visited(batches)
+        entries = self._buffer_visited(batches, observed)
         rollout_steps = 0
         if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
             act = self.global_act_for(0)
@@ -268,12 +304,17 @@ class GPSLearner:
             hidden=self.settings.global_hidden, epochs=self.settings.global_epochs,
             seed=self.seed))
 
-    def _buffer_visited(self, batches: list[Any]) -> list[tuple[int, list[np.ndarray]]]:
-        """Add the real (not padded) states of the chosen controllers' batches to
-        :attr:`visited`, keeping the last ``global_buffer_iterations`` iterations; returns this
-        iteration's entries ``(local controller, [states (n, dx)])`` (the lists it holds)."""
-        entries = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
-                        for i in range(batches[k].N)]) for k in self.chosen]
+    def _buffer_visited(self, batches: list[Any], observed: list[list[np.ndarray]] | None = None
+                        ) -> list[tuple[int, list[np.ndarray]]]:
+        """Add the real (not padded) states of the chosen controllers' batches (or their whole
+        observations ``observed[k]``, when the controllers see less) to :attr:`visited`,
+        keeping the last ``global_buffer_iterations`` iterations; returns this iteration's
+        entries ``(local controller, [observations (n, dx)])`` (the lists it holds)."""
+        if observed is not None:
+            entries = [(k, list(observed[k])) for k in self.chosen]
+        else:
+            entries = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
+                            for i in range(batches[k].N)]) for k in self.chosen]
         self.visited.extend(entries)
         self.visited = self.visited[-self.settings.global_buffer_iterations * len(entries):]
         return entries
@@ -292,7 +333,8 @@ class GPSLearner:
         xs, us, ps = [], [], []
         for c, trajectories in self.visited:
             for X in trajectories:
-                U, P = self.gps.policies[c].regression_targets(X, np.arange(len(X)))
+                local = X if self._local is None else X[:, self._local]
+                U, P = self.gps.policies[c].regression_targets(local, np.arange(len(X)))
                 if self.settings.global_clip_targets:
                     U = np.clip(U, -1.0, 1.0)
                 xs.append(X)
@@ -321,7 +363,8 @@ class GPSLearner:
                               else GlobalPolicy.from_state(state["global"]))
 
     def policy_payload(self) -> dict[str, Any]:
-        payload = linear_gaussian_payload([self.gps.policies[k] for k in self.chosen])
+        payload = linear_gaussian_payload([self._on_observation(self.gps.policies[k])
+                                           for k in self.chosen])
         if self.global_policy is not None:
             payload["global_policy"] = self.global_policy.state_dict()
         return payload

@@ -1,0 +1,83 @@
+"""``gps.local_state: paper``: GPS's local controllers (sampling, dynamics fit, cost, LQR) on the
+paper's features of the observation, the network on all of it (GPS's state vs observation)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from gps_sumo.envs.rollout import run_episode
+from gps_sumo.errors import ConfigError
+from gps_sumo.experiment.config import resolve_config
+from gps_sumo.experiment.loop import make_learner
+from gps_sumo.gps.policy import LinearGaussianPolicy, embed_policy, restrict_policy
+
+pytestmark = pytest.mark.sumo
+
+BASE = {"algo": "gps", "scenario": "junction", "steps": 480, "gps.samples_per_condition": 3,
+        "gps.global_rollouts": 1}
+
+
+def _rounds(overrides: dict, rounds: int = 3) -> tuple[list[dict], Any, Any]:
+    """``rounds`` GPS iterations: ``(metrics rows, learner, env)``; the caller closes env."""
+    config = resolve_config(overrides={**BASE, **overrides})
+    env = config.make_env()
+    learner = make_learner(env, config)
+    return [learner.learn_round(r, 480, lambda n: None).metrics for r in range(rounds)], \
+        learner, env
+
+
+def test_restrict_and_embed_are_inverse_and_act_alike() -> None:
+    rng = np.random.default_rng(0)
+    policy = LinearGaussianPolicy(rng.normal(size=(4, 2, 3)), rng.normal(size=(4, 2)),
+                                  np.broadcast_to(np.eye(2), (4, 2, 2)))
+    features = np.array([0, 2, 3])
+    whole = embed_policy(policy, features, 5)
+    assert whole.dx == 5 and not whole.K[:, :, [1, 4]].any()
+    np.testing.assert_array_equal(restrict_policy(whole, features).K, policy.K)
+    x = rng.normal(size=5)
+    np.testing.assert_allclose(whole.mean_action(2, x), policy.mean_action(2, x[features]),
+                               rtol=1e-12)
+
+
+def test_on_the_paper_observation_it_is_the_same_run() -> None:
+    """The paper's observation is the paper's state: the same samples, fits and network (up to
+    the last bits of the embedded gains' memory layout)."""
+    whole, _, env = _rounds({})
+    env.close()
+    paper, _, env = _rounds({"gps.local_state": "paper"})
+    env.close()
+    for a, b in zip(whole, paper, strict=True):
+        for key in ("sample_cost", "kl", "eta", "global_cost_mean", "global_fit_loss"):
+            assert b[key] == pytest.approx(a[key], rel=1e-9), key
+
+
+def test_with_the_preview_the_controllers_see_the_paper_state_and_the_network_all() -> None:
+    rows, learner, env = _rounds({"env.observation": "preview", "gps.local_state": "paper"},
+                                 rounds=2)
+    try:
+        assert env.layout.dim == 6
+        assert all(p.dx == 3 for p in learner.gps.policies)  # dy, dphi, v
+        assert learner.global_policy.dx == 6
+        assert learner._global_targets()[0].shape[1] == 6
+        payload = learner.policy_payload()  # the local controllers of the whole observation
+        K = np.asarray(payload["policies"][0]["K"])
+        assert K.shape[2] == 6 and not K[:, :, 3:].any()
+        # what gps-sumo eval --policy local plays: the controller the learner drives with
+        act = learner.act_for_payload(payload, env)(0)
+        episode = run_episode(env, act, 0, 5)
+        again = run_episode(env, learner.act_for(0), 0, 5)
+        np.testing.assert_array_equal(episode.U, again.U)
+        assert episode.success and np.isfinite(rows[-1]["global_cost_mean"])
+    finally:
+        env.close()
+
+
+def test_with_mdgps_it_is_a_clear_error() -> None:
+    with pytest.raises(ConfigError, match=r"gps\.local_state"):
+        resolve_config(overrides={**BASE, "gps.local_state": "paper",
+                                  "gps.global_mode": "mdgps"})
+    with pytest.raises(ConfigError, match=r"gps\.local_state"):
+        resolve_config(overrides={**BASE, "gps.local_state": "all"})
