@@ -72,6 +72,10 @@ START_SETS = {
                 "gps.global_clip_targets=true", "gps.local_state=paper"],
     "1crpcl": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
                "gps.global_clip_targets=true", "gps.local_state=paper"],
+    # "…2": 2 local samples (+ 1 network episode) per condition: 4 iterations of mixed_all's six
+    # conditions within 5,000 env steps instead of 3
+    "1crpcl2": ["gps.samples_per_condition=2", "gps.global_rollouts=1", "env.observation=preview",
+               "gps.global_clip_targets=true", "gps.local_state=paper"],
     "1cxpc": ["gps.global_epochs=1000", "gps.global_hidden=[128,128]", "env.observation=preview",
               "gps.global_clip_targets=true"],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",
@@ -102,8 +106,9 @@ def oracle_key(variant: str) -> str:
 def budget(variant: str, scenario: str, obstacle: bool, max_steps: int) -> int:
     """A ``--steps`` budget that ends the run after the most whole iterations within
     ``max_steps`` (an iteration is never cut short: with the budget half an iteration below
-    k iterations, a run whose episodes all last their horizon stops after exactly k); a
-    baseline's own budget (:data:`BASELINES`)."""
+    the end of the k-th, a run whose episodes all last their horizon stops after exactly k;
+    distillation's first iteration has no network episodes yet); a baseline's own budget
+    (:data:`BASELINES`)."""
     if variant in BASELINES:
         return BASELINES[variant]
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -117,11 +122,12 @@ def budget(variant: str, scenario: str, obstacle: bool, max_steps: int) -> int:
         per_episode = sum(env.horizon(c) for c in range(env.num_conditions))
     finally:
         env.close()
-    episodes = int(sets.get("gps.samples_per_condition", 4)) + int(
-        sets.get("gps.global_rollouts", 0))
-    per_iteration = per_episode * episodes
-    k = max(1, max_steps // per_iteration)
-    return k * per_iteration - per_iteration // 2
+    samples = int(sets.get("gps.samples_per_condition", 4))
+    rollouts = int(sets.get("gps.global_rollouts", 0))
+    per_iteration = per_episode * (samples + rollouts)
+    first = per_episode * samples if variant.startswith("distil-") else per_iteration
+    k = max(0, (max_steps - first) // per_iteration)  # iterations after the first
+    return first + k * per_iteration - (per_iteration if k else first) // 2
 
 
 def train(variant: str, seed: int, scenario: str, obstacle: bool, steps: int,
@@ -152,7 +158,7 @@ def per_scenario(run: Path, policy: str, episodes: int, seed: int) -> dict[str, 
     try:
         act_for = run_act_for(run, config, payload, env, policy)
         _, eps = evaluate(env, act_for, evaluation_starts(env.num_conditions, episodes, seed))
-        names = [spec.name for spec in env.specs]
+        names = list(env.scenario_names)
         scenario_of = [names[c.scenario_index] for c in env.conditions]
     finally:
         env.close()
@@ -168,7 +174,9 @@ def per_scenario(run: Path, policy: str, episodes: int, seed: int) -> dict[str, 
 
 
 def oracle(scenario: str, key: str, episodes: int, seed: int) -> dict[str, Any]:
-    """Per-scenario iLQR oracle on the same starts as :func:`per_scenario`."""
+    """Per-scenario iLQR oracle on the same starts as :func:`per_scenario` (no traffic, so none
+    for the obstacle tasks: ``mixed_all``'s first three conditions are ``mixed``'s, with the same
+    evaluation starts, and get ``mixed``'s oracle)."""
     from gps_sumo.envs.controllers import PDGains
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.experiment.config import parse_set
@@ -176,10 +184,10 @@ def oracle(scenario: str, key: str, episodes: int, seed: int) -> dict[str, Any]:
 
     overrides = parse_set([s.removeprefix("env.") for s in START_SETS[key]
                            if s.startswith("env.")])
-    env = DrivingEnv(scenario=scenario, config=overrides)
+    env = DrivingEnv(scenario="mixed" if scenario == "mixed_all" else scenario, config=overrides)
     try:
         result = oracle_costs(env, episodes, seed, PDGains())
-        names = [spec.name for spec in env.specs]
+        names = list(env.scenario_names)
         scenario_of = [names[c.scenario_index] for c in env.conditions]
     finally:
         env.close()

@@ -19,7 +19,8 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("train", help="train a learner; prints the run folder last")
     p.add_argument("--algo", help="the learner: a name in gps_sumo.learners.TRAINERS "
                    "(default: the config's algo)")
-    p.add_argument("--scenario", help="straight | junction | roundabout | mixed | PATH")
+    p.add_argument("--scenario", help="straight | junction | roundabout | mixed | mixed_all "
+                   "(the three without and with the obstacle) | PATH")
     p.add_argument("--obstacle", action="store_true", default=None,
                    help="the front-vehicle variant")
     p.add_argument("--seed", type=int, help="seeds SUMO, numpy and torch (default 0)")

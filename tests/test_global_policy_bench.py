@@ -47,3 +47,18 @@ def test_the_benchmark_measures_and_resumes(tmp_path: Path) -> None:
     assert second.stdout.splitlines()[-2:] == first.stdout.splitlines()[-2:]
     bad = _run(tmp_path, "--variants", "nope-1c")
     assert bad.returncode == 2 and "variant 'nope-1c'" in bad.stderr
+
+
+def test_the_budget_is_the_most_whole_iterations_within_the_cap(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """On the straight road (50-step episodes) with a 500-step cap: 3 local samples + 1 network
+    episode are 200 steps an iteration; distillation's first has no network episode (150), so
+    both fit 2 iterations (350 / 400 steps) and stop half an iteration past the first."""
+    monkeypatch.syspath_prepend(str(REPO / "bench"))
+    import global_policy
+
+    assert global_policy.budget("distil-1cr", "straight", False, 500) == 150 + 200 - 100
+    assert global_policy.budget("mdgps-1cr", "straight", False, 500) == 200 + 200 - 100
+    assert global_policy.budget("distil-1c", "straight", False, 500) == 200 + 200 - 100
+    assert global_policy.budget("distil-1c", "straight", False, 200) == 100  # one iteration
+    assert global_policy.budget("sac", "straight", False, 500) == 100_000

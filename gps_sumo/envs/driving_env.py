@@ -16,14 +16,17 @@
   returns a top-down frame (:mod:`gps_sumo.sim.render`); ``"human"``: sumo-gui.
 * Conditions: each scenario has ``ego.conditions`` start conditions (GPS trains one controller
   each); ``reset(options={"condition": i})`` picks one, otherwise one is drawn at random.
-  ``Mixed`` concatenates the conditions of straight, junction and roundabout.
+  ``Mixed`` concatenates the conditions of straight, junction and roundabout; ``mixed_all``
+  (``MixedAll``) those of the three without and with the obstacle, six tasks in one env with
+  the front-vehicle state (a task without the obstacle reads the traffic ahead, or the "no
+  vehicle" values, and its cost is eq. 11 alone, as in ``Mixed``).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import gymnasium as gym
@@ -53,6 +56,8 @@ from gps_sumo.sim.render import BLOCKER_RGB, OBSTACLE_RGB, TRAFFIC_RGB, TopDownR
 from gps_sumo.sim.sumo import SumoSimulation
 
 MIXED = ("straight", "junction", "roundabout")
+MIXED_ALL = "mixed_all"  # the three without and with the obstacle: six tasks
+OBSTACLE_SUFFIX = "_obstacle"  # a mixed_all task's name with the obstacle: straight_obstacle
 GUI_FOLLOW_RADIUS = 30.0  # m around the ego that render_mode="human" shows (the view follows it)
 
 
@@ -112,15 +117,33 @@ class DrivingEnv(gym.Env):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ConfigError(f"render_mode: unknown value '{render_mode}' "
                               "(use None, 'human' or 'rgb_array')")
-        names = list(MIXED) if scenario == "mixed" else (
+        names = list(MIXED) if scenario in ("mixed", MIXED_ALL) else (
             [scenario] if isinstance(scenario, str) else list(scenario))
+        # per scenario: whether it has the obstacle (mixed_all: each of the three twice)
+        with_obstacle = [bool(obstacle)] * len(names)
+        if scenario == MIXED_ALL:
+            with_obstacle = [False] * len(names) + [True] * len(names)
+            names = names * 2
+            obstacle = True  # one state for the six: the front-vehicle features
         overrides = flatten_config(config)
         self.specs = [load_scenario(name, overrides) for name in names]
-        self.obstacle = bool(obstacle)
+        self.obstacle = bool(obstacle)  # the state has the front vehicle's features
+        self.with_obstacle = tuple(with_obstacle)
+        # the scenarios' names (metrics columns, info["scenario"]): mixed_all marks its
+        # obstacle tasks, straight_obstacle
+        self.scenario_names = tuple(
+            spec.name + (OBSTACLE_SUFFIX if ob and scenario == MIXED_ALL else "")
+            for spec, ob in zip(self.specs, self.with_obstacle, strict=True))
         self.render_mode = render_mode
         self.cost_params = [spec.cost_params() for spec in self.specs]
         for spec, params in zip(self.specs, self.cost_params, strict=True):
             _check_front_detection(spec, params)
+        # a task without the obstacle in the front-vehicle state costs what it costs without
+        # it: eq. 11 (the traffic ahead is observed, not charged)
+        self.cost_params = [params if ob or not self.obstacle
+                            else replace(params, beta_gap=0.0, beta_dv=0.0)
+                            for params, ob in zip(self.cost_params, self.with_obstacle,
+                                                  strict=True)]
         kinds = sorted({spec.observation for spec in self.specs})
         if len(kinds) > 1:
             raise ConfigError(f"scenario {'+'.join(names)}: the scenarios' observation layouts "
@@ -176,7 +199,8 @@ class DrivingEnv(gym.Env):
             self._sim = SumoSimulation(backend=self._backend, gui=self.render_mode == "human")
         cosim = self._cosims[scenario_index]
         if cosim is None:
-            cosim = Cosimulation(self.specs[scenario_index], obstacle=self.obstacle,
+            cosim = Cosimulation(self.specs[scenario_index],
+                                 obstacle=self.with_obstacle[scenario_index],
                                  extra_sumo_args=self._sumo_args, sim=self._sim,
                                  lane_features=self.observation_kind == "overtaking",
                                  heading_preview=PREVIEW_DISTANCES
@@ -224,7 +248,7 @@ class DrivingEnv(gym.Env):
         if self.render_mode == "human" and self._sim is not None:
             self._sim.gui_follow(EGO_ID, GUI_FOLLOW_RADIUS)
         self._horizon = self.horizon()
-        self._scenario_name = self.spec_of_active.name
+        self._scenario_name = self.scenario_names[cond.scenario_index]
         self._steps = 0
         self._done = False
         obs = observe(snap, self.obstacle, self.observation_kind)

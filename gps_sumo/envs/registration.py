@@ -1,8 +1,10 @@
 """gymnasium ids, registered on ``import gps_sumo``.
 
 ``gps_sumo/{Straight,Junction,Roundabout,Mixed}-v0`` and the obstacle variants
-``gps_sumo/{...}Obstacle-v0`` (equivalent to passing ``obstacle=True``). The horizon is the
-scenario's ``sim.horizon`` and is enforced by the environment itself (``truncated``).
+``gps_sumo/{...}Obstacle-v0`` (equivalent to passing ``obstacle=True``), and
+``gps_sumo/MixedAll-v0``: the three scenarios without and with the obstacle in one env. The
+horizon is the scenario's ``sim.horizon`` and is enforced by the environment itself
+(``truncated``).
 ``gps_sumo/Scenario-v0`` takes your own folder: ``gym.make("gps_sumo/Scenario-v0",
 scenario="path/to/folder", obstacle=False)``.
 
@@ -21,6 +23,8 @@ import gymnasium as gym
 ENTRY_POINT = "gps_sumo.envs.driving_env:DrivingEnv"
 SCENARIO_IDS = {"Straight": "straight", "Junction": "junction", "Roundabout": "roundabout",
                 "Mixed": "mixed"}
+# the six tasks in one env (it has the obstacle tasks already: no Obstacle variant)
+MIXED_ALL_ID = "gps_sumo/MixedAll-v0"
 
 
 SCENARIO_ENTRY_POINT = "gps_sumo.envs.registration:scenario_env"
@@ -45,6 +49,9 @@ def register_envs() -> None:
             if env_id not in gym.registry:
                 gym.register(env_id, entry_point=ENTRY_POINT, disable_env_checker=True,
                              kwargs={"scenario": scenario, "obstacle": obstacle})
+    if MIXED_ALL_ID not in gym.registry:
+        gym.register(MIXED_ALL_ID, entry_point=ENTRY_POINT, disable_env_checker=True,
+                     kwargs={"scenario": "mixed_all"})
     if "gps_sumo/Scenario-v0" not in gym.registry:
         gym.register("gps_sumo/Scenario-v0", entry_point=SCENARIO_ENTRY_POINT,
                      disable_env_checker=True)

@@ -179,8 +179,8 @@ def scenario_costs(env: Any, summary: EvalSummary, prefix: str = "cost_"
     if len(env.specs) < 2:
         return {}
     out = {}
-    for k, spec in enumerate(env.specs):
+    for k, name in enumerate(env.scenario_names):
         costs = [summary.per_condition_cost[c] for c, cond in enumerate(env.conditions)
                  if cond.scenario_index == k]
-        out[f"{prefix}{spec.name}"] = float(sum(costs) / len(costs))
+        out[f"{prefix}{name}"] = float(sum(costs) / len(costs))
     return out

@@ -114,7 +114,7 @@ def _columns(config: RunConfig, rows: list[dict[str, float]] | None = None) -> l
 
 def scenario_columns(env: DrivingEnv) -> tuple[str, ...]:
     """``cost_<scenario>`` for each scenario of a multi-scenario env (mixed), else ()."""
-    names = [spec.name for spec in env.specs]
+    names = env.scenario_names
     return tuple(f"cost_{name}" for name in names) if len(names) > 1 else ()
 
 

@@ -61,12 +61,12 @@ class OracleResult:
 def exact_model(env: DrivingEnv, condition: int, start: EgoStart | None = None
                 ) -> ExactEgoModel:
     """The exact model of a condition's scenario: the env's state layout and lane reference,
-    and with ``env.obstacle`` the obstacle's track from ``start`` (needed then)."""
+    and when its scenario has the obstacle the obstacle's track from ``start`` (needed then)."""
     k = env.conditions[condition].scenario_index
     cosim = env.cosimulation(k)
     spec = env.specs[k]
     track = None
-    if env.obstacle:
+    if env.with_obstacle[k]:
         if start is None:
             raise ConfigError("exact_model: an obstacle task needs the start")
         ob = spec.obstacle
@@ -131,7 +131,7 @@ def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
     starts = evaluation_starts(env.num_conditions, episodes, seed)
     init = None if pd is None else initial_policies(env, pd, variance=1.0)  # means only
     extra: list[list[LinearGaussianPolicy]] = [[] for _ in range(env.num_conditions)]
-    if pd is not None and env.obstacle:
+    if pd is not None and any(env.with_obstacle):
         for kind in INITIAL_CONTROLLERS[1:]:
             try:
                 for c, p in enumerate(initial_policies(env, pd, variance=1.0, kind=kind)):

@@ -160,7 +160,7 @@ class GPSLearner:
         self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
         if len(env.specs) > 1 and self.settings.global_policy:  # mixed: the network per scenario
             self.extra_columns = GPSLearner.extra_columns + tuple(
-                f"global_cost_{spec.name}" for spec in env.specs)
+                f"global_cost_{name}" for name in env.scenario_names)
 
     def condition_of(self, local: int) -> int:
         """The env condition local controller ``local`` belongs to."""
@@ -381,7 +381,7 @@ class GPSLearner:
         specs = self.env.specs
         meta = {"env_steps": int(env_steps), "seed": int(self.seed),
                 "obstacle": bool(self.env.obstacle),
-                "scenarios": [spec.name for spec in specs],
+                "scenarios": list(self.env.scenario_names),
                 "accel_limit": [float(spec.ego.accel_limit) for spec in specs],
                 "steer_limit": [float(spec.ego.steer_limit) for spec in specs]}
         return {GLOBAL_POLICY_FILE: global_policy_bytes(
