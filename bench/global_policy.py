@@ -76,6 +76,12 @@ START_SETS = {
     # conditions within 5,000 env steps instead of 3
     "1crpcl2": ["gps.samples_per_condition=2", "gps.global_rollouts=1", "env.observation=preview",
                "gps.global_clip_targets=true", "gps.local_state=paper"],
+    # "k" / "K": a larger KL step, 0.5 / 1.0 (fewer iterations to converge: mixed_all's six
+    # conditions fit 3 in 5,000 env steps)
+    "1crpclk": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
+                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.kl_step=0.5"],
+    "1crpclK": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
+                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.kl_step=1.0"],
     "1cxpc": ["gps.global_epochs=1000", "gps.global_hidden=[128,128]", "env.observation=preview",
               "gps.global_clip_targets=true"],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",
