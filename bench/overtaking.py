@@ -6,8 +6,8 @@ measured on held-out starts against the obstacle oracle.
 
 Steps (each resumable; a re-run skips what is there):
 
-1. ``gps-sumo sweep sweeps/overtaking.yaml`` and ``sweeps/overtaking_long.yaml`` (runs under the
-   git-ignored ``bench/out/overtaking[_long]``);
+1. ``gps-sumo sweep`` of ``sweeps/overtaking.yaml``, ``overtaking_long.yaml`` and
+   ``overtaking_local.yaml`` (runs under the git-ignored ``bench/out/overtaking[_long]``);
 2. per finished run: its small files and ``eval.json`` (``gps-sumo eval RUN --episodes 10``, the
    held-out starts of seed 7000000) into ``docs/results/overtaking/<task>/<variant>/seed<N>/``;
 3. the oracle on the same held-out starts (``docs/results/overtaking/oracle.json``);
@@ -40,7 +40,8 @@ from jobs import REPO, log, write_result
 
 from gps_sumo.experiment.sweep import RESULT_FILES
 
-SWEEPS = (REPO / "sweeps" / "overtaking.yaml", REPO / "sweeps" / "overtaking_long.yaml")
+SWEEPS = (REPO / "sweeps" / "overtaking.yaml", REPO / "sweeps" / "overtaking_long.yaml",
+          REPO / "sweeps" / "overtaking_local.yaml")
 RUN_ROOTS = (REPO / "bench" / "out" / "overtaking", REPO / "bench" / "out" / "overtaking_long")
 RESULTS = REPO / "docs" / "results" / "overtaking"
 REPORT = REPO / "docs" / "overtaking.md"
@@ -52,6 +53,8 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     "gps-n8": ("GPS (PD start), 8 samples/iteration", "gps", ("lane_keep",)),
     "gps-prior-8k": ("GPS + lane-change prior, 8,000 steps", "gps",
                      ("lane_keep", "lane_change_left")),
+    "gps-prior-local": ("GPS + lane-change prior, local controllers on 10 features", "gps",
+                        ("lane_keep", "lane_change_left")),
     "cem": ("CEM", "cem", None),
     "sac": ("SAC", "sac", None),
 }
@@ -65,6 +68,8 @@ def variant_of(config: dict[str, Any]) -> str:
         return str(config["algo"])
     gps = config.get("gps", {})
     if len(gps.get("initial_controllers", ["lane_keep"])) > 1:
+        if gps.get("local_features"):
+            return "gps-prior-local"
         return "gps-prior-8k" if int(config["steps"]) == 8000 else "gps-prior"
     return "gps-n8" if gps.get("samples_per_condition", 4) == 8 else "gps"
 
@@ -164,6 +169,15 @@ READING = [
     "- **More steps do not close the gap**: the 8,000-step row ends where the 3,000-step one "
     "does (same held-out cost); the local controllers plateau 1.1-2× above the oracle, "
     "depending on the seed.",
+    "- **What closes it is the local controllers' state**: with `gps.local_features` the 10 "
+    "features the pass needs (the ego's, the front vehicle's, `y_route` and the obstacle's) "
+    "instead of all 22, the same runs (3,000 env steps, the same prior) end at 1.06× the "
+    "oracle on held-out starts, every seed within 1.18×, 100% overtakes and no collision; "
+    "in the bend 1.19× (2.2× before). The 12 neighbour features (4 vehicles that are mostly "
+    "absent here) made each controller's dynamics fit 22-dimensional from 4 samples an "
+    "iteration; the network and the env still see all 22. On the blocked task the same "
+    "controllers no longer collide (0% against 70%) but follow the slow car: they cannot see "
+    "the blocker, which is one of the left-lane neighbours they leave out.",
     "- **CEM** (same state, same PD start, 6,000 steps) mostly finds the off-road penalty "
     "early in the episode cheaper than colliding later and stays there; one seed passes on "
     "the straight road, two in the bend.",
@@ -198,8 +212,9 @@ def report(oracles: dict[str, Any]) -> str:
         "report alone with `.venv/bin/python bench/overtaking.py --only-report`). Runs: "
         "`sweeps/overtaking.yaml` (GPS 3,000 env steps, CEM 6,000, SAC 100,000, the budgets of "
         "the paper comparison; GPS/CEM 5 seeds, SAC 3; `eval.episodes = 4` training-evaluation "
-        "starts; two extra GPS rows: 8 samples per iteration on the blocked task, 8,000 steps "
-        "with the prior on the free one).", "",
+        "starts; extra GPS rows: 8 samples per iteration on the blocked task, 8,000 steps "
+        "with the prior on the free one, and the prior with the local controllers on 10 of the "
+        "22 features, `gps.local_features`, `sweeps/overtaking_local.yaml`).", "",
         "**Columns.** *final cost*: per seed the mean training evaluation in the last 20% of "
         "its env steps, IQM over seeds [95% bootstrap CI]. *held-out*: `gps-sumo eval RUN "
         f"--episodes {EVAL_EPISODES}` (starts of seed {EVAL_SEED}, never trained on), averaged "
@@ -297,12 +312,18 @@ def figures() -> None:
 
     task = "overtake"
     condition, seed = evaluation_starts(1, 1, EVAL_SEED)[0]
-    fig, ax = plt.subplots(figsize=(7, 3.2))
-    drawn = False
     lines = [(v, label, "median") for v, (label, _, _) in VARIANTS.items()]
     lines.insert(1, ("gps", f"{VARIANTS['gps'][0]}, best seed", "best"))
+    runs = {(v, which): _seed_run(task, v, which) for v, _, which in lines}
+    missing = sorted({v for (v, which), run in runs.items() if run is None and _seed_rows(task, v)})
+    if missing:  # a partial plot would drop algorithms silently: keep the stored one
+        log(f"{FIGURES / 'overtaking_lateral.png'} not redrawn: the runs of {', '.join(missing)} "
+            "are not on this machine")
+        return
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    drawn = False
     for variant, label, which in lines:
-        run = _seed_run(task, variant, which)
+        run = runs[(variant, which)]
         if run is None:
             continue
         config, payload = load_run_policy(run)

@@ -81,3 +81,34 @@ def test_with_mdgps_it_is_a_clear_error() -> None:
                                   "gps.global_mode": "mdgps"})
     with pytest.raises(ConfigError, match=r"gps\.local_state"):
         resolve_config(overrides={**BASE, "gps.local_state": "all"})
+
+
+OVERTAKE = {"algo": "gps", "scenario": "overtake", "obstacle": True}
+PASS_FEATURES = ["dy", "dphi", "v", "gap", "dv_front", "dlat_front", "y_route", "obst_gap",
+                 "obst_dv", "obst_dlat"]
+
+
+def test_local_features_name_the_controllers_state_and_must_keep_what_the_cost_reads() -> None:
+    config = resolve_config(overrides={**OVERTAKE, "gps.local_features": PASS_FEATURES})
+    env = config.make_env()
+    try:
+        learner = make_learner(env, config)
+        assert env.layout.dim == 22
+        assert all(p.dx == 10 for p in learner.gps.policies)
+        K = np.asarray(learner.policy_payload()["policies"][0]["K"])
+        assert K.shape[2] == 22 and not K[:, :, 10:].any()  # the neighbours' gains are zero
+    finally:
+        env.close()
+    # without dlat_front eq. 12's gate would never open: the cost would change
+    for features, match in ((PASS_FEATURES[:5] + PASS_FEATURES[6:], "the scenario's cost"),
+                            ([*PASS_FEATURES, "nope"], "no feature 'nope'")):
+        config = resolve_config(overrides={**OVERTAKE, "gps.local_features": features})
+        env = config.make_env()
+        try:
+            with pytest.raises(ConfigError, match=match):
+                make_learner(env, config)
+        finally:
+            env.close()
+    with pytest.raises(ConfigError, match="not both"):
+        resolve_config(overrides={**OVERTAKE, "gps.local_features": PASS_FEATURES,
+                                  "gps.local_state": "paper"})

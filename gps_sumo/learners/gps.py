@@ -17,7 +17,7 @@ import numpy as np
 
 from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, initial_policies
 from gps_sumo.envs.cost import DrivingCost
-from gps_sumo.envs.observation import observation_layout
+from gps_sumo.envs.observation import ObservationLayout, observation_layout
 from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
 from gps_sumo.envs.rollout import (
     ActFn,
@@ -79,6 +79,9 @@ class GPSSettings(GPSConfig):
     # while the network still sees the whole observation, e.g. the preview's path ahead; GPS's
     # state vs observation)
     local_state: str = "observation"
+    # the features the local controllers see, by name (empty: as local_state says); e.g. the
+    # overtaking layout without its neighbour vehicles
+    local_features: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -107,10 +110,31 @@ class GPSSettings(GPSConfig):
                     "needs gps.global_policy: true", self.global_rollouts)
         check_range(self.local_state in LOCAL_STATES, "gps.local_state",
                     f"must be one of {', '.join(LOCAL_STATES)}", self.local_state)
+        check_range(not (self.local_features and self.local_state != "observation"),
+                    "gps.local_features", "give gps.local_state or gps.local_features, not both",
+                    list(self.local_features))
+        check_range(not self.local_features or self.global_mode == "distil",
+                    "gps.local_features", "needs gps.global_mode: distil (as gps.local_state)",
+                    list(self.local_features))
         check_range(self.local_state == "observation" or self.global_mode == "distil",
                     "gps.local_state", "'paper' needs gps.global_mode: distil (MDGPS bounds "
                     "the local controllers to the network's linearisation in their own state)",
                     self.local_state)
+
+
+def same_cost_on(features: np.ndarray, cost: DrivingCost, local: DrivingCost,
+                 samples: int = 256) -> bool:
+    """Whether ``local`` (a cost on the states ``x[features]``) equals ``cost`` (on ``x`` of
+    ``cost.layout``) at random states within the layout's bounds and at its "no front vehicle"
+    values: what the local controllers are optimised for is what the env charges."""
+    layout = cost.layout
+    assert layout is not None
+    rng = np.random.default_rng(0)
+    low, high = layout.low.astype(float), layout.high.astype(float)
+    X = low + (high - low) * rng.uniform(size=(samples, layout.dim))
+    U = rng.uniform(-1.0, 1.0, size=(samples, 2))
+    return bool(np.allclose(cost.value(X, U), local.value(X[:, features], U), rtol=1e-12,
+                            atol=0.0))
 
 
 class GPSLearner:
@@ -143,8 +167,19 @@ class GPSLearner:
         layout, self._local = env.layout, None
         if self.settings.local_state == "paper":
             layout = observation_layout(env.obstacle, "paper")
+        elif self.settings.local_features:
+            layout = ObservationLayout(tuple(env.layout.features[env.layout.index(name)]
+                                             for name in self.settings.local_features))
+        if layout is not env.layout:
             self._local = np.array([env.layout.index(name) for name in layout.names])
             policies = [restrict_policy(p, self._local) for p in policies]
+            for params in env.cost_params:
+                check_range(same_cost_on(self._local, DrivingCost(params, env.layout),
+                                         DrivingCost(params, layout)),
+                            "gps.local_features" if self.settings.local_features
+                            else "gps.local_state", "leaves out features the scenario's cost "
+                            "reads (keep the paper's state and the features of the cost's "
+                            "extra terms)", list(layout.names))
         self.costs = [DrivingCost(env.cost_params[env.conditions[self.condition_of(k)]
                                                   .scenario_index], layout)
                       for k in range(len(policies))]
