@@ -82,6 +82,11 @@ START_SETS = {
                 "gps.global_clip_targets=true", "gps.local_state=paper", "gps.kl_step=0.5"],
     "1crpclK": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
                 "gps.global_clip_targets=true", "gps.local_state=paper", "gps.kl_step=1.0"],
+    # "e": the network trained 300 epochs an iteration; "v": initial variance 0.2
+    "1crpcle": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
+                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.global_epochs=300"],
+    "1crpclv": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
+                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.init_variance=0.2"],
     "1cxpc": ["gps.global_epochs=1000", "gps.global_hidden=[128,128]", "env.observation=preview",
               "gps.global_clip_targets=true"],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",

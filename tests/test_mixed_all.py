@@ -1,6 +1,7 @@
 """``mixed_all`` (``gps_sumo/MixedAll-v0``): the three scenarios without and with the obstacle,
 six tasks in one env with the front-vehicle state. Each task is the same episode as in ``Mixed``
-or ``MixedObstacle``: the same costs step for step, the same state where the two share it."""
+or ``MixedObstacle``: the same costs step for step, the same state where the two share it, and
+the documented "no front vehicle" values where ``Mixed`` has no such features."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import numpy as np
 import pytest
 
 from gps_sumo.envs.driving_env import DrivingEnv
+from gps_sumo.sim.detection import FRONT_RANGE
 
 pytestmark = pytest.mark.sumo
 
@@ -58,8 +60,10 @@ def test_each_of_the_six_tasks_is_its_mixed_or_mixed_obstacle_episode() -> None:
         X, costs, name = six[c]
         X0, costs0, name0 = free[c]
         assert name == name0
-        np.testing.assert_array_equal(costs, costs0)  # eq. 11 only: the traffic is not charged
+        np.testing.assert_array_equal(costs, costs0)  # eq. 11 only
         np.testing.assert_array_equal(X[:, :3], X0)
+        np.testing.assert_array_equal(X[:, 3:], np.broadcast_to([FRONT_RANGE, 0.0, 0.0],
+                                                                (len(X), 3)))  # "none"
         X1, costs1, name1 = ahead[c]
         X, costs, name = six[3 + c]
         assert name == f"{name1}_obstacle"

@@ -18,8 +18,8 @@
   each); ``reset(options={"condition": i})`` picks one, otherwise one is drawn at random.
   ``Mixed`` concatenates the conditions of straight, junction and roundabout; ``mixed_all``
   (``MixedAll``) those of the three without and with the obstacle, six tasks in one env with
-  the front-vehicle state (a task without the obstacle reads the traffic ahead, or the "no
-  vehicle" values, and its cost is eq. 11 alone, as in ``Mixed``).
+  the front-vehicle state (a task without the obstacle reads the documented "no front vehicle"
+  values, gap 50 and 0, 0, and its cost is eq. 11 alone: its ``Mixed`` episode).
 """
 
 from __future__ import annotations
@@ -129,6 +129,9 @@ class DrivingEnv(gym.Env):
         self.specs = [load_scenario(name, overrides) for name in names]
         self.obstacle = bool(obstacle)  # the state has the front vehicle's features
         self.with_obstacle = tuple(with_obstacle)
+        # whether a scenario's front-vehicle features (if the state has them) read what is ahead;
+        # mixed_all's tasks without the obstacle read "none"
+        self._front_observed = tuple(ob or scenario != MIXED_ALL for ob in with_obstacle)
         # the scenarios' names (metrics columns, info["scenario"]): mixed_all marks its
         # obstacle tasks, straight_obstacle
         self.scenario_names = tuple(
@@ -139,7 +142,7 @@ class DrivingEnv(gym.Env):
         for spec, params in zip(self.specs, self.cost_params, strict=True):
             _check_front_detection(spec, params)
         # a task without the obstacle in the front-vehicle state costs what it costs without
-        # it: eq. 11 (the traffic ahead is observed, not charged)
+        # it: eq. 11 (its front-vehicle features read "none")
         self.cost_params = [params if ob or not self.obstacle
                             else replace(params, beta_gap=0.0, beta_dv=0.0)
                             for params, ob in zip(self.cost_params, self.with_obstacle,
@@ -251,7 +254,8 @@ class DrivingEnv(gym.Env):
         self._scenario_name = self.scenario_names[cond.scenario_index]
         self._steps = 0
         self._done = False
-        obs = observe(snap, self.obstacle, self.observation_kind)
+        obs = observe(snap, self.obstacle, self.observation_kind,
+                      self._front_observed[cond.scenario_index])
         self._last_obs = obs
         self._last_x = obs.tolist()
         info = self._info(snap, {}, 0.0, obs)
@@ -276,7 +280,8 @@ class DrivingEnv(gym.Env):
         terminated = collision or snap.offroad or snap.route_end
         truncated = not terminated and self._steps >= self._horizon
         self._done = terminated or truncated
-        self._last_x = x = observe_values(snap, self.obstacle, self.observation_kind)
+        self._last_x = x = observe_values(snap, self.obstacle, self.observation_kind,
+                                          self._front_observed[self._active])
         self._last_obs = obs = np.array(x)
         info = self._info(snap, terms, cost, obs)
         if self._done:  # SB3 logs success rates from it (rollout.Episode.success: the same rule)

@@ -185,17 +185,21 @@ def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout
     return ObservationLayout(paper + (PREVIEW_FEATURES if kind == "preview" else ()))
 
 
-def observe(snap: Snapshot, obstacle: bool, kind: str = "paper") -> np.ndarray:
+def observe(snap: Snapshot, obstacle: bool, kind: str = "paper", front_vehicle: bool = True
+            ) -> np.ndarray:
     """Observation ``(dx,)`` float64 (unclipped) from a co-simulation snapshot."""
-    return np.array(observe_values(snap, obstacle, kind))
+    return np.array(observe_values(snap, obstacle, kind, front_vehicle))
 
 
 _NONE = (FRONT_RANGE, 0.0, 0.0)
 
 
-def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper") -> list[float]:
+def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
+                   front_vehicle: bool = True) -> list[float]:
     """:func:`observe` as a list of floats in the layout's order (the environment's per-step
-    path, hence plain floats)."""
+    path, hence plain floats). ``front_vehicle=False``: the front-vehicle features read their
+    "none" values whatever is ahead (a task without the obstacle in the front-vehicle state,
+    ``mixed_all``; paper and preview layouts)."""
     v = float(snap.ego[3])
     if not obstacle and kind == "paper":
         return [snap.dy, snap.dphi, v]
@@ -203,10 +207,15 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper") -> list[
         if len(snap.heading_ahead) != len(PREVIEW_DISTANCES):
             raise ValueError("observe_values: the preview layout needs a snapshot with the "
                              "heading ahead (Cosimulation(heading_preview=PREVIEW_DISTANCES))")
-        values = observe_values(snap, obstacle, "paper")
+        values = observe_values(snap, obstacle, "paper", front_vehicle)
         values.extend(snap.heading_ahead)
         values.append(snap.v_ref)
         return values
+    if not front_vehicle:
+        if kind != "paper":
+            raise ValueError("observe_values: front_vehicle=False needs the paper or preview "
+                             "layout")
+        return [snap.dy, snap.dphi, v, *_NONE]
     front = snap.front
     dv = front.speed - v if front.vehicle_id is not None else 0.0
     values = [snap.dy, snap.dphi, v, front.gap, dv, front.dlat]
