@@ -125,8 +125,8 @@ class GPSSettings(GPSConfig):
 def same_cost_on(features: np.ndarray, cost: DrivingCost, local: DrivingCost,
                  samples: int = 256) -> bool:
     """Whether ``local`` (a cost on the states ``x[features]``) equals ``cost`` (on ``x`` of
-    ``cost.layout``) at random states within the layout's bounds and at its "no front vehicle"
-    values: what the local controllers are optimised for is what the env charges."""
+    ``cost.layout``) at random states within the layout's bounds: what the local controllers
+    are optimised for is what the env charges."""
     layout = cost.layout
     assert layout is not None
     rng = np.random.default_rng(0)
@@ -300,9 +300,7 @@ class GPSLearner:
             if anchored:  # catch up with the controllers that drive the conditions
                 X, U, P = regression_data([batches[k] for k in self.chosen],
                                           [self.gps.policies[k] for k in self.chosen])
-                if self.settings.global_clip_targets:
-                    U = np.clip(U, -1.0, 1.0)
-                self.global_policy.fit(X, U, P)
+                self.global_policy.fit(X, self._as_target(U), P)
         # every local controller is bounded to the network's linearisation at its samples
         anchors = (linearisations(self.global_policy, batches, self.gps.policies,
                                   self.settings.global_lin_strength) if anchored else None)
@@ -370,12 +368,15 @@ class GPSLearner:
             for X in trajectories:
                 local = X if self._local is None else X[:, self._local]
                 U, P = self.gps.policies[c].regression_targets(local, np.arange(len(X)))
-                if self.settings.global_clip_targets:
-                    U = np.clip(U, -1.0, 1.0)
                 xs.append(X)
-                us.append(U)
+                us.append(self._as_target(U))
                 ps.append(P)
         return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)
+
+    def _as_target(self, U: np.ndarray) -> np.ndarray:
+        """Mean actions ``U (n, du)`` as regression targets: clipped to the action bounds with
+        ``global_clip_targets`` (what the env applies), else as they are."""
+        return np.clip(U, -1.0, 1.0) if self.settings.global_clip_targets else U
 
     def global_act_for(self, condition: int) -> ActFn:
         """The global policy (ignores the condition and the time index)."""
