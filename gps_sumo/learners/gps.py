@@ -17,7 +17,6 @@ import numpy as np
 
 from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, initial_policies
 from gps_sumo.envs.cost import DrivingCost
-from gps_sumo.envs.observation import ObservationLayout, observation_layout
 from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
 from gps_sumo.envs.rollout import (
     ActFn,
@@ -29,22 +28,20 @@ from gps_sumo.envs.rollout import (
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS, GPSConfig
-from gps_sumo.gps.policy import LinearGaussianPolicy, embed_policy, restrict_policy
+from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
     Progress,
     RoundResult,
     linear_gaussian_act_for,
     linear_gaussian_payload,
 )
+from gps_sumo.learners.local_state import LOCAL_STATES, local_state
 from gps_sumo.sections import check_in, check_range
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.nn.global_policy import GlobalPolicy
     from gps_sumo.run_config import RunConfig
-
-
-LOCAL_STATES = ("observation", "paper")
 
 
 @dataclass(frozen=True)
@@ -122,21 +119,6 @@ class GPSSettings(GPSConfig):
                     self.local_state)
 
 
-def same_cost_on(features: np.ndarray, cost: DrivingCost, local: DrivingCost,
-                 samples: int = 256) -> bool:
-    """Whether ``local`` (a cost on the states ``x[features]``) equals ``cost`` (on ``x`` of
-    ``cost.layout``) at random states within the layout's bounds: what the local controllers
-    are optimised for is what the env charges."""
-    layout = cost.layout
-    assert layout is not None
-    rng = np.random.default_rng(0)
-    low, high = layout.low.astype(float), layout.high.astype(float)
-    X = low + (high - low) * rng.uniform(size=(samples, layout.dim))
-    U = rng.uniform(-1.0, 1.0, size=(samples, 2))
-    return bool(np.allclose(cost.value(X, U), local.value(X[:, features], U), rtol=1e-12,
-                            atol=0.0))
-
-
 class GPSLearner:
     """GPS with local controllers per condition and a distilled global policy.
 
@@ -163,23 +145,12 @@ class GPSLearner:
         by_init = [initial_policies(env, config.pd, self.settings.init_variance, kind)
                    for kind in inits]
         policies = [by_init[i][c] for c in range(env.num_conditions) for i in range(len(inits))]
-        # the local controllers' state: the observation's features at self._local (None: all)
-        layout, self._local = env.layout, None
-        if self.settings.local_state == "paper":
-            layout = observation_layout(env.obstacle, "paper")
-        elif self.settings.local_features:
-            layout = ObservationLayout(tuple(env.layout.features[env.layout.index(name)]
-                                             for name in self.settings.local_features))
-        if layout is not env.layout:
-            self._local = np.array([env.layout.index(name) for name in layout.names])
-            policies = [restrict_policy(p, self._local) for p in policies]
-            for params in env.cost_params:
-                check_range(same_cost_on(self._local, DrivingCost(params, env.layout),
-                                         DrivingCost(params, layout)),
-                            "gps.local_features" if self.settings.local_features
-                            else "gps.local_state", "leaves out features the scenario's cost "
-                            "reads (keep the paper's state and the features of the cost's "
-                            "extra terms)", list(layout.names))
+        # what the local controllers see (None: the whole observation)
+        self._local = local_state(env.layout, env.obstacle, self.settings.local_state,
+                                  self.settings.local_features, env.cost_params)
+        layout = env.layout if self._local is None else self._local.layout
+        if self._local is not None:
+            policies = [self._local.restrict(p) for p in policies]
         self.costs = [DrivingCost(env.cost_params[env.conditions[self.condition_of(k)]
                                                   .scenario_index], layout)
                       for k in range(len(policies))]
@@ -206,8 +177,7 @@ class GPSLearner:
 
     def _on_observation(self, policy: LinearGaussianPolicy) -> LinearGaussianPolicy:
         """A local controller as a policy of the whole observation (itself when it sees all)."""
-        return policy if self._local is None else embed_policy(
-            policy, self._local, self.env.observation_space.shape[0])
+        return policy if self._local is None else self._local.embed(policy)
 
     def metrics_at_start(self) -> dict[str, float]:
         return {}
@@ -230,7 +200,7 @@ class GPSLearner:
         if self._local is not None:
             observed = [[ep.X[: min(ep.steps, policy.T)] for ep in episodes[k * n:(k + 1) * n]]
                         for k, policy in enumerate(self.gps.policies)]
-            episodes = [replace(ep, X=ep.X[:, self._local]) for ep in episodes]
+            episodes = [replace(ep, X=self._local.of(ep.X)) for ep in episodes]
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
                    for c, policy in enumerate(self.gps.policies)]
         t1 = time.perf_counter()
@@ -366,7 +336,7 @@ class GPSLearner:
         xs, us, ps = [], [], []
         for c, trajectories in self.visited:
             for X in trajectories:
-                local = X if self._local is None else X[:, self._local]
+                local = X if self._local is None else self._local.of(X)
                 U, P = self.gps.policies[c].regression_targets(local, np.arange(len(X)))
                 xs.append(X)
                 us.append(self._as_target(U))
