@@ -47,50 +47,42 @@ RESULTS = REPO / "docs" / "results" / "global_policy"
 # each; "r": one of the condition's episodes per iteration is driven by the network instead
 # (gps.global_rollouts=1, DAgger-style labels), the same env steps per iteration; "w": a wider
 # network trained longer; "p": the preview observation
+_R = ["gps.samples_per_condition=3", "gps.global_rollouts=1"]  # "r"
+_WIDE = ["gps.global_hidden=[128,128]"]
+_P = ["env.observation=preview"]  # "p"
+_C = ["gps.global_clip_targets=true"]  # "c"
+_L = ["gps.local_state=paper"]  # "l"
+_RPCL = [*_R, *_P, *_C, *_L]  # the recipe (configs/one_network.yaml)
 START_SETS = {
     "1c": [],
-    "1cr": ["gps.samples_per_condition=3", "gps.global_rollouts=1"],
-    "1crw": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=300",
-             "gps.global_hidden=[128,128]"],
+    "1cr": _R,
+    "1crw": [*_R, "gps.global_epochs=300", *_WIDE],
     # "p": the preview observation (the paper's state + the path's heading change 5 m and 15 m
-    # ahead, env.observation=preview); the oracle is the same (its cost ignores those features)
-    "1cp": ["env.observation=preview"],
-    "1crp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview"],
-    "1crwp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=300",
-              "gps.global_hidden=[128,128]", "env.observation=preview"],
+    # ahead and v_ref, env.observation=preview); the oracle is the same (its cost ignores them)
+    "1cp": _P,
+    "1crp": [*_R, *_P],
+    "1crwp": [*_R, "gps.global_epochs=300", *_WIDE, *_P],
     # "x": the wide network trained far longer; "2r": two of the four episodes network-driven
-    "1crxp": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
-              "gps.global_hidden=[128,128]", "env.observation=preview"],
+    "1crxp": [*_R, "gps.global_epochs=1000", *_WIDE, *_P],
     # "c": the regression targets clipped to the action bounds (gps.global_clip_targets)
-    "1crxpc": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
-               "gps.global_hidden=[128,128]", "env.observation=preview",
-               "gps.global_clip_targets=true"],
+    "1crxpc": [*_R, "gps.global_epochs=1000", *_WIDE, *_P, *_C],
     # "l": the local controllers on the paper's features only (gps.local_state=paper), the
     # network on the whole preview observation
-    "1crxpcl": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "gps.global_epochs=1000",
-                "gps.global_hidden=[128,128]", "env.observation=preview",
-                "gps.global_clip_targets=true", "gps.local_state=paper"],
-    "1crpcl": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
-               "gps.global_clip_targets=true", "gps.local_state=paper"],
+    "1crxpcl": [*_R, "gps.global_epochs=1000", *_WIDE, *_P, *_C, *_L],
+    "1crpcl": _RPCL,
     # "…2": 2 local samples (+ 1 network episode) per condition: 4 iterations of mixed_all's six
     # conditions within 5,000 env steps instead of 3
-    "1crpcl2": ["gps.samples_per_condition=2", "gps.global_rollouts=1", "env.observation=preview",
-               "gps.global_clip_targets=true", "gps.local_state=paper"],
+    "1crpcl2": ["gps.samples_per_condition=2", *_RPCL[1:]],
     # "k" / "K": a larger KL step, 0.5 / 1.0 (fewer iterations to converge: mixed_all's six
     # conditions fit 3 in 5,000 env steps)
-    "1crpclk": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
-                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.kl_step=0.5"],
-    "1crpclK": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
-                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.kl_step=1.0"],
+    "1crpclk": [*_RPCL, "gps.kl_step=0.5"],
+    "1crpclK": [*_RPCL, "gps.kl_step=1.0"],
     # "e": the network trained 300 epochs an iteration; "v": initial variance 0.2
-    "1crpcle": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
-                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.global_epochs=300"],
-    "1crpclv": ["gps.samples_per_condition=3", "gps.global_rollouts=1", "env.observation=preview",
-                "gps.global_clip_targets=true", "gps.local_state=paper", "gps.init_variance=0.2"],
-    "1cxpc": ["gps.global_epochs=1000", "gps.global_hidden=[128,128]", "env.observation=preview",
-              "gps.global_clip_targets=true"],
+    "1crpcle": [*_RPCL, "gps.global_epochs=300"],
+    "1crpclv": [*_RPCL, "gps.init_variance=0.2"],
+    "1cxpc": ["gps.global_epochs=1000", *_WIDE, *_P, *_C],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",
-               "gps.global_hidden=[128,128]", "env.observation=preview"],
+               *_WIDE, *_P],
     "3c": ["env.ego.conditions=3", "gps.samples_per_condition=2"],
     "3cr": ["env.ego.conditions=3", "gps.samples_per_condition=1", "gps.global_rollouts=1"],
 }
@@ -216,11 +208,11 @@ def summarise(folder: Path) -> list[dict[str, Any]]:
         runs = [json.loads(p.read_text()) for p in sorted(folder.glob(f"{variant}-seed*.json"))]
         orc_path = folder / f"oracle-{oracle_key(variant)}.json"
         orc = json.loads(orc_path.read_text()) if orc_path.is_file() else {}
+        nan = {"cost_mean": math.nan, "success_rate": math.nan, "collision_rate": math.nan}
+        for r in runs:  # a baseline has no network
+            r["global"] = r.get("global") or {n: nan for n in r["local"]}
         for name in runs[0]["local"]:
             loc = [r["local"][name]["cost_mean"] for r in runs]
-            nan = {"cost_mean": math.nan, "success_rate": math.nan, "collision_rate": math.nan}
-            for r in runs:  # a baseline has no network
-                r["global"] = r.get("global") or {n: nan for n in r["local"]}
             glo = [r["global"][name]["cost_mean"] for r in runs]
             o = orc.get(name, {}).get("cost_mean", float("nan"))
             rows.append({

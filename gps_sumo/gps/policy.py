@@ -155,7 +155,6 @@ def pd_init(
     return LinearGaussianPolicy(K=K, k=k, cov=cov)
 
 
-
 def restrict_policy(policy: LinearGaussianPolicy, features: np.ndarray) -> LinearGaussianPolicy:
     """``policy`` on the state ``x[features]`` only: ``K[:, :, features]`` (the gains of the
     other features dropped), the same ``k`` and ``cov``; ``features (m,)`` indices."""

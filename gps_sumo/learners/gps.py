@@ -189,10 +189,10 @@ class GPSLearner:
         n = self.settings.samples_per_condition
         jobs = []
         for k, policy in enumerate(self.gps.policies):
+            acting = self._on_observation(policy)  # once per controller, not per sample
             for j in range(n):
                 rng = np.random.default_rng([self.seed, round_index, k, j, 1])
-                jobs.append((NoisyLinearGaussian(self._on_observation(policy),
-                                                 policy.sample_noise(rng, 1)[0]),
+                jobs.append((NoisyLinearGaussian(acting, policy.sample_noise(rng, 1)[0]),
                              self.condition_of(k), episode_seed(self.seed, round_index, k, j)))
         episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
         steps = sum(ep.steps for ep in episodes)
