@@ -80,6 +80,10 @@ START_SETS = {
     # "e": the network trained 300 epochs an iteration; "v": initial variance 0.2
     "1crpcle": [*_RPCL, "gps.global_epochs=300"],
     "1crpclv": [*_RPCL, "gps.init_variance=0.2"],
+    # "a": 3 perturbed copies of every buffered state in the network's regression, labelled by
+    # the local controllers (gps.global_augment, along their predicted state spread); "A": 8
+    "1crpcla": [*_RPCL, "gps.global_augment=3"],
+    "1crpclA": [*_RPCL, "gps.global_augment=8"],
     "1cxpc": ["gps.global_epochs=1000", *_WIDE, *_P, *_C],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",
                *_WIDE, *_P],

@@ -1,5 +1,6 @@
 """The shipped run configurations under ``configs/`` load, validate and are what their
-comments say: ``one_network.yaml`` is ``bench/global_policy.py``'s measured variant."""
+comments say: ``one_network.yaml`` and ``six_tasks.yaml`` are ``bench/global_policy.py``'s
+measured variants."""
 
 from __future__ import annotations
 
@@ -40,3 +41,22 @@ def test_one_network_is_the_benchmarks_distil_1crpcl(
     first, per_iteration = 660, 880
     rounds = [1 + -(-(steps - first) // per_iteration) for steps in (shipped.steps, bench_steps)]
     assert rounds[0] == rounds[1] == 5
+
+
+def test_six_tasks_is_the_benchmarks_distil_1crpcla_on_mixed_all(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.syspath_prepend(str(CONFIGS.parent / "bench"))
+    import global_policy
+
+    shipped = resolve_config(load_config_file(CONFIGS / "six_tasks.yaml"))
+    bench_steps = global_policy.budget("distil-1crpcla", "mixed_all", False,
+                                       global_policy.MAX_STEPS)
+    measured = resolve_config(overrides={
+        "algo": "gps", "scenario": "mixed_all", "steps": bench_steps,
+        **parse_set(global_policy.variant_sets("distil-1crpcla"))})
+    assert dataclasses.replace(shipped, steps=bench_steps) == measured
+    # six conditions of 50 + 60 + 110 + 50 + 60 + 110 = 440 env steps an episode: the first
+    # iteration 3 x 440, then 4 x 440 each; both budgets stop after the same 3
+    first, per_iteration = 1320, 1760
+    rounds = [1 + -(-(steps - first) // per_iteration) for steps in (shipped.steps, bench_steps)]
+    assert rounds[0] == rounds[1] == 3

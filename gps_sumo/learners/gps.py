@@ -28,6 +28,7 @@ from gps_sumo.envs.rollout import (
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS, GPSConfig
+from gps_sumo.gps.augment import perturbations, state_spread
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
     Progress,
@@ -79,6 +80,12 @@ class GPSSettings(GPSConfig):
     # the features the local controllers see, by name (empty: as local_state says); e.g. the
     # overtaking layout without its neighbour vehicles
     local_features: tuple[str, ...] = ()
+    # perturbed copies of every buffered state in the network's regression, each labelled by
+    # its local controller: the state moved by delta ~ N(0, global_augment_scale^2 Sigma_t),
+    # Sigma_t the controller's predicted state spread under its fitted dynamics
+    # (gps_sumo/gps/augment.py); 0: the visited states only
+    global_augment: int = 0
+    global_augment_scale: float = 1.0
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -103,6 +110,11 @@ class GPSSettings(GPSConfig):
                     "'mdgps' needs gps.global_policy: true", self.global_mode)
         check_in("gps.global_lin_strength", self.global_lin_strength, 0.0, 1e6, lo_open=True)
         check_in("gps.global_rollouts", self.global_rollouts, 0, 1000)
+        check_in("gps.global_augment", self.global_augment, 0, 100)
+        check_in("gps.global_augment_scale", self.global_augment_scale, 0.0, 10.0,
+                 lo_open=True)
+        check_range(self.global_augment == 0 or self.global_policy, "gps.global_augment",
+                    "needs gps.global_policy: true", self.global_augment)
         check_range(self.global_rollouts == 0 or self.global_policy, "gps.global_rollouts",
                     "needs gps.global_policy: true", self.global_rollouts)
         check_range(self.local_state in LOCAL_STATES, "gps.local_state",
@@ -334,14 +346,40 @@ class GPSLearner:
         ``U (n, du)`` (clipped to [-1, 1] with ``global_clip_targets``) and precisions
         ``P (n, du, du)`` (the regression of both modes)."""
         xs, us, ps = [], [], []
+        copies = self.settings.global_augment
+        rng = np.random.default_rng([self.seed, self.gps.iteration_count, 3])
+        spreads: dict[int, np.ndarray] = {}  # local controller -> its state spread (T, m, m)
         for c, trajectories in self.visited:
+            policy = self.gps.policies[c]
             for X in trajectories:
                 local = X if self._local is None else self._local.of(X)
-                U, P = self.gps.policies[c].regression_targets(local, np.arange(len(X)))
+                t = np.arange(len(X))
+                U, P = policy.regression_targets(local, t)
                 xs.append(X)
                 us.append(self._as_target(U))
                 ps.append(P)
+                if copies and c not in spreads:
+                    spreads[c] = self._state_spread(c)
+                for _ in range(copies):
+                    delta = perturbations(spreads[c], t, rng,
+                                          self.settings.global_augment_scale)
+                    U, P = policy.regression_targets(local + delta, t)
+                    moved = X.copy()
+                    if self._local is None:
+                        moved += delta
+                    else:
+                        moved[:, self._local.features] += delta
+                    xs.append(moved)
+                    us.append(self._as_target(U))
+                    ps.append(P)
         return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)
+
+    def _state_spread(self, local: int) -> np.ndarray:
+        """Local controller ``local``'s predicted state spread (:func:`state_spread`) under its
+        latest fitted dynamics."""
+        dynamics = self.gps.states[local].dynamics
+        assert dynamics is not None, "the network is fitted after a GPS iteration"
+        return state_spread(self.gps.policies[local], dynamics)
 
     def _as_target(self, U: np.ndarray) -> np.ndarray:
         """Mean actions ``U (n, du)`` as regression targets: clipped to the action bounds with
