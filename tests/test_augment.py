@@ -83,7 +83,7 @@ def test_the_learner_labels_each_perturbed_state_with_its_controller() -> None:
             learner.learn_round(0, 240, lambda n: None)
             data[copies] = learner._global_targets()
             features = learner._local.features
-            (c, trajectories), = learner.visited
+            (c, trajectories), = learner.buffer.entries
             policy = learner.gps.policies[c]
         finally:
             env.close()

@@ -28,7 +28,6 @@ from gps_sumo.envs.rollout import (
     to_sample_batch,
 )
 from gps_sumo.gps.algorithm import GPS, GPSConfig
-from gps_sumo.gps.augment import perturbations, state_spread
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
     Progress,
@@ -37,6 +36,7 @@ from gps_sumo.learners.base import (
     linear_gaussian_payload,
 )
 from gps_sumo.learners.local_state import LOCAL_STATES, local_state
+from gps_sumo.learners.regression_buffer import RegressionBuffer
 from gps_sumo.sections import check_in, check_range
 
 if TYPE_CHECKING:
@@ -175,7 +175,10 @@ class GPSLearner:
                                         config.eval.seed)
         self.global_policy: GlobalPolicy | None = None
         self.runner = EpisodeRunner(env, config.make_env)
-        self.visited: list[tuple[int, list[np.ndarray]]] = []  # (condition, [states (n, dx)])
+        self.buffer = RegressionBuffer(
+            self.settings.global_buffer_iterations, self._local,
+            self.settings.global_clip_targets, self.settings.global_augment,
+            self.settings.global_augment_scale)
         if len(env.specs) > 1 and self.settings.global_policy:  # mixed: the network per scenario
             self.extra_columns = GPSLearner.extra_columns + tuple(
                 f"global_cost_{name}" for name in env.scenario_names)
@@ -252,7 +255,7 @@ class GPSLearner:
         """Fit the global MLP to the new local controllers on the buffered visited states and
         evaluate it on the evaluation starts (those steps are not learning steps)."""
         t0 = time.perf_counter()
-        self._buffer_visited(batches, observed)
+        self.buffer.add(batches, observed, self.chosen)
         if self.global_policy is None:
             self.global_policy = self._new_global_policy()
         loss = self.global_policy.fit(*self._global_targets())
@@ -282,7 +285,7 @@ class GPSLearner:
             if anchored:  # catch up with the controllers that drive the conditions
                 X, U, P = regression_data([batches[k] for k in self.chosen],
                                           [self.gps.policies[k] for k in self.chosen])
-                self.global_policy.fit(X, self._as_target(U), P)
+                self.global_policy.fit(X, self.buffer.as_target(U), P)
         # every local controller is bounded to the network's linearisation at its samples
         anchors = (linearisations(self.global_policy, batches, self.gps.policies,
                                   self.settings.global_lin_strength) if anchored else None)
@@ -290,7 +293,7 @@ class GPSLearner:
         logs = self.gps.iteration(batches, anchors=anchors).conditions
         self._choose(batches)
         t2 = time.perf_counter()
-        entries = self._buffer_visited(batches, observed)
+        entries = self.buffer.add(batches, observed, self.chosen)
         rollout_steps = 0
         if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
             act = self.global_act_for(0)
@@ -300,7 +303,7 @@ class GPSLearner:
                                      episode_seed(self.seed, round_index, c, j, 2))
                     progress(ep.steps)
                     rollout_steps += ep.steps
-                    # into this iteration's buffer entry (the same list self.visited holds)
+                    # into this iteration's buffer entry (the same list the buffer holds)
                     trajectories.append(ep.X[: min(ep.steps, self.gps.policies[k].T)])
         loss = self.global_policy.fit(*self._global_targets())
         t4 = time.perf_counter()
@@ -319,21 +322,6 @@ class GPSLearner:
             hidden=self.settings.global_hidden, epochs=self.settings.global_epochs,
             seed=self.seed))
 
-    def _buffer_visited(self, batches: list[Any], observed: list[list[np.ndarray]] | None = None
-                        ) -> list[tuple[int, list[np.ndarray]]]:
-        """Add the real (not padded) states of the chosen controllers' batches (or their whole
-        observations ``observed[k]``, when the controllers see less) to :attr:`visited`,
-        keeping the last ``global_buffer_iterations`` iterations; returns this iteration's
-        entries ``(local controller, [observations (n, dx)])`` (the lists it holds)."""
-        if observed is not None:
-            entries = [(k, list(observed[k])) for k in self.chosen]
-        else:
-            entries = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
-                            for i in range(batches[k].N)]) for k in self.chosen]
-        self.visited.extend(entries)
-        self.visited = self.visited[-self.settings.global_buffer_iterations * len(entries):]
-        return entries
-
     def _evaluate_global(self) -> Any:
         """The network's :class:`~gps_sumo.envs.rollout.EvalSummary` on the evaluation starts;
         keeps its per-scenario costs (``global_cost_<scenario>``, mixed only)."""
@@ -342,49 +330,12 @@ class GPSLearner:
         return summary
 
     def _global_targets(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The buffered states ``X (n, dx)`` with the current controllers' mean actions
-        ``U (n, du)`` (clipped to [-1, 1] with ``global_clip_targets``) and precisions
-        ``P (n, du, du)`` (the regression of both modes)."""
-        xs, us, ps = [], [], []
-        copies = self.settings.global_augment
+        """The network's regression data ``X (n, dx)``, ``U (n, du)``, ``P (n, du, du)``: the
+        buffer labelled by the current local controllers (:meth:`RegressionBuffer.targets`;
+        both modes)."""
         rng = np.random.default_rng([self.seed, self.gps.iteration_count, 3])
-        spreads: dict[int, np.ndarray] = {}  # local controller -> its state spread (T, m, m)
-        for c, trajectories in self.visited:
-            policy = self.gps.policies[c]
-            for X in trajectories:
-                local = X if self._local is None else self._local.of(X)
-                t = np.arange(len(X))
-                U, P = policy.regression_targets(local, t)
-                xs.append(X)
-                us.append(self._as_target(U))
-                ps.append(P)
-                if copies and c not in spreads:
-                    spreads[c] = self._state_spread(c)
-                for _ in range(copies):
-                    delta = perturbations(spreads[c], t, rng,
-                                          self.settings.global_augment_scale)
-                    U, P = policy.regression_targets(local + delta, t)
-                    moved = X.copy()
-                    if self._local is None:
-                        moved += delta
-                    else:
-                        moved[:, self._local.features] += delta
-                    xs.append(moved)
-                    us.append(self._as_target(U))
-                    ps.append(P)
-        return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)
-
-    def _state_spread(self, local: int) -> np.ndarray:
-        """Local controller ``local``'s predicted state spread (:func:`state_spread`) under its
-        latest fitted dynamics."""
-        dynamics = self.gps.states[local].dynamics
-        assert dynamics is not None, "the network is fitted after a GPS iteration"
-        return state_spread(self.gps.policies[local], dynamics)
-
-    def _as_target(self, U: np.ndarray) -> np.ndarray:
-        """Mean actions ``U (n, du)`` as regression targets: clipped to the action bounds with
-        ``global_clip_targets`` (what the env applies), else as they are."""
-        return np.clip(U, -1.0, 1.0) if self.settings.global_clip_targets else U
+        return self.buffer.targets(self.gps.policies, [s.dynamics for s in self.gps.states],
+                                   rng)
 
     def global_act_for(self, condition: int) -> ActFn:
         """The global policy (ignores the condition and the time index)."""
@@ -394,14 +345,15 @@ class GPSLearner:
         return lambda t, x: policy.act(x)
 
     def state_dict(self) -> Any:
-        return {"gps": self.gps.state_dict(), "visited": self.visited, "chosen": self.chosen,
+        return {"gps": self.gps.state_dict(), "visited": self.buffer.entries,
+                "chosen": self.chosen,
                 "global": None if self.global_policy is None else self.global_policy.state_dict()}
 
     def load_state_dict(self, state: Any) -> None:
         from gps_sumo.nn.global_policy import GlobalPolicy
 
         self.gps = GPS.from_state(state["gps"], self.costs)
-        self.visited = list(state["visited"])
+        self.buffer.entries = list(state["visited"])
         self.chosen = list(state.get("chosen", self.chosen))
         self.global_policy = (None if state["global"] is None
                               else GlobalPolicy.from_state(state["global"]))

@@ -1,0 +1,93 @@
+"""The global network's training set in GPS: the observations the driving local controllers
+(and, with ``gps.global_rollouts``, the network itself) visited in the last
+``gps.global_buffer_iterations`` iterations, re-labelled by the *current* local controllers
+every iteration (their mean actions and precisions), optionally with perturbed copies of each
+state (``gps.global_augment``, :mod:`gps_sumo.gps.augment`)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from gps_sumo.gps.augment import perturbations, state_spread
+from gps_sumo.gps.dynamics import LinearGaussianDynamics
+from gps_sumo.gps.policy import LinearGaussianPolicy
+from gps_sumo.learners.local_state import LocalState
+
+# one iteration's visited observations of one local controller: (controller, [X (n, dx)])
+Entry = tuple[int, list[np.ndarray]]
+
+
+@dataclass
+class RegressionBuffer:
+    """Visited observations per local controller and the regression targets on them.
+
+    ``local``: what the local controllers see of an observation (None: all of it);
+    ``clip_targets``: targets clipped to the action bounds [-1, 1] (what the env applies);
+    ``augment`` perturbed copies per state, moved by ``augment_scale`` times the controller's
+    predicted state spread."""
+
+    iterations: int
+    local: LocalState | None = None
+    clip_targets: bool = False
+    augment: int = 0
+    augment_scale: float = 1.0
+    entries: list[Entry] = field(default_factory=list)
+
+    def add(self, batches: Sequence[Any], observed: Sequence[Sequence[np.ndarray]] | None,
+            chosen: Sequence[int]) -> list[Entry]:
+        """Add the real (not padded) states of the ``chosen`` controllers' ``batches`` (or
+        their whole observations ``observed[k]``, when the controllers see less), keeping the
+        last :attr:`iterations` iterations; returns this iteration's entries (the lists the
+        buffer holds, so that the network's own episodes can join them)."""
+        if observed is not None:
+            added = [(k, list(observed[k])) for k in chosen]
+        else:
+            added = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
+                          for i in range(batches[k].N)]) for k in chosen]
+        self.entries.extend(added)
+        self.entries = self.entries[-self.iterations * len(added):]
+        return added
+
+    def as_target(self, U: np.ndarray) -> np.ndarray:
+        """Mean actions ``U (n, du)`` as regression targets (clipped with
+        :attr:`clip_targets`)."""
+        return np.clip(U, -1.0, 1.0) if self.clip_targets else U
+
+    def targets(self, policies: Sequence[LinearGaussianPolicy],
+                dynamics: Sequence[LinearGaussianDynamics | None], rng: np.random.Generator
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The buffered observations ``X (n, dx)`` with the current ``policies``' mean actions
+        ``U (n, du)`` and precisions ``P (n, du, du)``, each trajectory followed by its
+        :attr:`augment` perturbed copies (drawn from ``rng`` along the spread each controller
+        predicts under its latest fitted ``dynamics``)."""
+        xs, us, ps = [], [], []
+        spreads: dict[int, np.ndarray] = {}  # local controller -> its state spread (T, m, m)
+        for c, trajectories in self.entries:
+            policy = policies[c]
+            for X in trajectories:
+                local = X if self.local is None else self.local.of(X)
+                t = np.arange(len(X))
+                U, P = policy.regression_targets(local, t)
+                xs.append(X)
+                us.append(self.as_target(U))
+                ps.append(P)
+                if self.augment and c not in spreads:
+                    fitted = dynamics[c]
+                    assert fitted is not None, "the network is fitted after a GPS iteration"
+                    spreads[c] = state_spread(policy, fitted)
+                for _ in range(self.augment):
+                    delta = perturbations(spreads[c], t, rng, self.augment_scale)
+                    U, P = policy.regression_targets(local + delta, t)
+                    moved = X.copy()
+                    if self.local is None:
+                        moved += delta
+                    else:
+                        moved[:, self.local.features] += delta
+                    xs.append(moved)
+                    us.append(self.as_target(U))
+                    ps.append(P)
+        return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)
