@@ -41,7 +41,7 @@ from jobs import REPO, log, write_result
 from gps_sumo.experiment.sweep import RESULT_FILES
 
 SWEEPS = (REPO / "sweeps" / "overtaking.yaml", REPO / "sweeps" / "overtaking_long.yaml",
-          REPO / "sweeps" / "overtaking_local.yaml")
+          REPO / "sweeps" / "overtaking_local.yaml", REPO / "sweeps" / "overtaking_side.yaml")
 RUN_ROOTS = (REPO / "bench" / "out" / "overtaking", REPO / "bench" / "out" / "overtaking_long")
 RESULTS = REPO / "docs" / "results" / "overtaking"
 REPORT = REPO / "docs" / "overtaking.md"
@@ -55,6 +55,10 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                      ("lane_keep", "lane_change_left")),
     "gps-prior-local": ("GPS + lane-change prior, local controllers on 10 features", "gps",
                         ("lane_keep", "lane_change_left")),
+    "gps-prior-side10": ("GPS + lane-change prior, side term 10, local controllers on 18 "
+                         "features", "gps", ("lane_keep", "lane_change_left")),
+    "gps-prior-side30": ("GPS + lane-change prior, side term 30, local controllers on 18 "
+                         "features", "gps", ("lane_keep", "lane_change_left")),
     "cem": ("CEM", "cem", None),
     "sac": ("SAC", "sac", None),
 }
@@ -68,6 +72,9 @@ def variant_of(config: dict[str, Any]) -> str:
         return str(config["algo"])
     gps = config.get("gps", {})
     if len(gps.get("initial_controllers", ["lane_keep"])) > 1:
+        side = float(config.get("env", {}).get("cost.beta_side", 0.0))
+        if side > 0:
+            return f"gps-prior-side{side:g}"
         if gps.get("local_features"):
             return "gps-prior-local"
         return "gps-prior-8k" if int(config["steps"]) == 8000 else "gps-prior"
@@ -190,8 +197,60 @@ READING = [
     "iteration most seeds keep colliding or leave the road, and one seed of each (seed 2) "
     "brakes and follows the slow car on every held-out start "
 "(per-seed table). The oracle here ignores the blocker: it is a bound, not a reachable "
-    "target.", "",
+    "target. What is reachable is in the scripted reference below: the gap allows a pass "
+    "once the ego has out-accelerated the blocker (about 2 s at 10 m/s), which costs less "
+    "than half of following; the 10-feature controllers follow instead (588).",
+    "- **The side term does not teach GPS the timing** (`cost.beta_side` 10 or 30, the "
+    "local controllers on the 10 features and the gap and lateral offset of the 4 neighbour "
+    "slots it reads, `sweeps/overtaking_side.yaml`; held-out costs include the side term): "
+    "50% and 80% collisions, worse than without it. While the blocker is alongside, its gap "
+    "reads 0 (bumper to bumper, clipped at 0), so the fitted dynamics show no effect of "
+    "accelerating on the term until the cars no longer overlap, and the term's gradient only "
+    "says 'move back right'. (The side term does not change what the cost rewards: scripted, "
+    "the pass costs 233 / 251 with it against 531 for following, "
+    "docs/bench/scripted_manoeuvres_overtake_blocked_side10.json / _side30.json.)", "",
 ]
+SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
+
+
+def scripted_reference() -> list[str]:
+    """The scripted two-phase controllers' best following and best overtaking per task
+    (``bench/scripted_manoeuvres.py``), where stored."""
+    from gps_sumo.scenario.spec import load_scenario
+
+    rows = []
+    for task in TASKS:
+        path = Path(str(SCRIPTED).format(task=task))
+        if not path.exists():
+            continue
+        result = load_json(path)
+        for what, key in (("follows (no lane change)", "best_following"),
+                          ("overtakes on every start", "best_overtaking_every_start")):
+            r = result.get(key)
+            if r is None:
+                rows.append([task, what, "none of the grid", "–", "–", "–"])
+                continue
+            if r["v2"] is None:
+                phase = f"{r['v1']:g} m/s in lane"
+            elif r["t1"] == 0:
+                phase = f"the left lane at once, {r['v2']:g} m/s"
+            else:  # t1 in env steps
+                seconds = r["t1"] * load_scenario(task).sim.step_length
+                phase = (f"{r['v1']:g} m/s in lane for {seconds:g} s, then the left lane "
+                         f"at {r['v2']:g} m/s")
+            rows.append([task, what, phase, f"{r['cost_mean']:.0f}",
+                         f"{r['overtake_rate']:.0%}", f"{r['collision_rate']:.0%}"])
+    if not rows:
+        return []
+    return ["## Scripted reference (not learners)", "",
+            "`bench/scripted_manoeuvres.py`: a grid of two-phase PD controllers (a speed in the "
+            "ego's lane until a switch time, then a speed and a lane change to the left lane, "
+            "the lane-change prior's lateral law) on the same held-out starts; the cheapest "
+            "that never changes lane without a collision and the cheapest that overtakes on "
+            "every start (docs/bench/scripted_manoeuvres_<task>.json). They show what the cost "
+            "rewards where the oracle is only a bound.", "",
+            markdown_table(["task", "best that", "controller", "held-out cost", "overtake",
+                            "collision"], rows), ""]
 
 
 def _median_steps(values: list[float]) -> str:
@@ -214,7 +273,8 @@ def report(oracles: dict[str, Any]) -> str:
         "the paper comparison; GPS/CEM 5 seeds, SAC 3; `eval.episodes = 4` training-evaluation "
         "starts; extra GPS rows: 8 samples per iteration on the blocked task, 8,000 steps "
         "with the prior on the free one, and the prior with the local controllers on 10 of the "
-        "22 features, `gps.local_features`, `sweeps/overtaking_local.yaml`).", "",
+        "22 features, `gps.local_features`, `sweeps/overtaking_local.yaml`; on the blocked task "
+        "also with the side term of the cost, `sweeps/overtaking_side.yaml`).", "",
         "**Columns.** *final cost*: per seed the mean training evaluation in the last 20% of "
         "its env steps, IQM over seeds [95% bootstrap CI]. *held-out*: `gps-sumo eval RUN "
         f"--episodes {EVAL_EPISODES}` (starts of seed {EVAL_SEED}, never trained on), averaged "
@@ -279,6 +339,7 @@ def report(oracles: dict[str, Any]) -> str:
                                       "overtake", "collision", "train wall s"], per_seed),
                       "", "</details>", ""]
     lines += READING
+    lines += scripted_reference()
     for name, caption in (("overtaking_lateral.png", "The ego's offset from the route's lane "
                            "(m) on one held-out start, per algorithm (its median-cost seed; "
                            "for GPS from the PD start also its best)"),

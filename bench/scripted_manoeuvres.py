@@ -10,10 +10,11 @@ condition from seed 7,000,000, as ``gps-sumo eval RUN --episodes 10``); per cont
 episode cost, overtakes, lane changes, collisions and departures. These are **not learners**:
 nothing here is evaluated as GPS, CEM or SAC.
 
-    python bench/scripted_manoeuvres.py [--scenario overtake_blocked] [--episodes 10]
+    python bench/scripted_manoeuvres.py [--scenario overtake_blocked] [--episodes 10] \
+        [--set env.cost.beta_side=20 ...]
 
 Prints the best following controller, the best controller that overtakes on every start and
-the ten cheapest; writes ``docs/bench/scripted_manoeuvres_<scenario>.json``.
+the ten cheapest; writes ``docs/bench/scripted_manoeuvres_<scenario>[_<label>].json``.
 """
 
 from __future__ import annotations
@@ -56,14 +57,22 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scenario", default="overtake_blocked")
     p.add_argument("--episodes", type=int, default=10, help="held-out starts per condition")
+    p.add_argument("--set", action="append", default=[], metavar="env.KEY=VALUE",
+                   help="an env setting, as gps-sumo train --set (e.g. env.cost.beta_side=20)")
+    p.add_argument("--label", default="", help="suffix of the result file's name")
     p.add_argument("--out", type=Path, default=None)
     args = p.parse_args(argv)
 
     from gps_sumo.envs.controllers import PDGains, left_lane_offset
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.envs.rollout import evaluate, evaluation_starts
+    from gps_sumo.experiment.config import parse_set
 
-    env = DrivingEnv(scenario=args.scenario, obstacle=True)
+    sets = parse_set(args.set)
+    if any(not key.startswith("env.") for key in sets):
+        p.error("--set takes env.* settings only")
+    env = DrivingEnv(scenario=args.scenario, obstacle=True,
+                     config={k.removeprefix("env."): v for k, v in sets.items()})
     t0 = time.perf_counter()
     try:
         lane = left_lane_offset(env, 0)
@@ -91,7 +100,7 @@ def main(argv: list[str] | None = None) -> int:
     follow = [r for r in rows if r["lane_change_rate"] == 0 and r["collision_rate"] == 0]
     overtake = [r for r in rows if r["overtake_rate"] == 1.0]
     result = {
-        "benchmark": "scripted_manoeuvres", "scenario": args.scenario,
+        "benchmark": "scripted_manoeuvres", "scenario": args.scenario, "set": args.set,
         "command": "python bench/scripted_manoeuvres.py " + " ".join(argv or sys.argv[1:]),
         "held_out": {"episodes_per_condition": args.episodes, "seed": HELD_OUT_SEED},
         "controllers": len(rows), "wall_s": round(time.perf_counter() - t0, 1),
@@ -100,7 +109,8 @@ def main(argv: list[str] | None = None) -> int:
         "best_following": follow[0] if follow else None,
         "best_overtaking_every_start": overtake[0] if overtake else None,
         "cheapest": rows[:10], "all": rows}
-    out = args.out or REPO / "docs" / "bench" / f"scripted_manoeuvres_{args.scenario}.json"
+    suffix = f"_{args.label}" if args.label else ""
+    out = args.out or REPO / "docs" / "bench" / f"scripted_manoeuvres_{args.scenario}{suffix}.json"
     write_result(out, result)
 
     def line(name: str, r: dict[str, Any] | None) -> str:
