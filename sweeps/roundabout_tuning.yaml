@@ -18,3 +18,8 @@ grids:
   - {seed: [0, 1], env.observation: preview}
   # ... and with 3 samples an iteration (330 env steps instead of 440): fewer steps to converge?
   - {seed: [0, 1], env.observation: preview, gps.samples_per_condition: [3, 2]}
+  # ... and a larger first KL step (the step rule adapts it from then on): is the first
+  # iteration what keeps "stays within 10%" at 2 iterations (880 env steps)?
+  - {seed: [0, 1], env.observation: preview, gps.init_step_mult: [2.0, 4.0, 8.0]}
+  - {seed: [0, 1], env.observation: preview, gps.samples_per_condition: 3,
+     gps.init_step_mult: 3.0}
