@@ -24,39 +24,28 @@ def test_every_shipped_config_resolves(path: Path) -> None:
         env.close()
 
 
-def test_one_network_is_the_benchmarks_distil_1crpcl(
-        monkeypatch: pytest.MonkeyPatch) -> None:
+# shipped config, the benchmark variant and task it was measured as, and the rounds both run:
+# one_network: the first iteration (local samples only) is 3 x 220 env steps, then 4 x 220
+# each (3 local samples + 1 network episode per condition); six_tasks: six conditions of
+# 50 + 60 + 110 + 50 + 60 + 110 = 440 env steps an episode, 3 x 440 then 4 x 440 each
+MEASURED = [("one_network.yaml", "distil-1crpcl", "mixed", 660, 880, 5),
+            ("six_tasks.yaml", "distil-1crpcla", "mixed_all", 1320, 1760, 3)]
+
+
+@pytest.mark.parametrize(("name", "variant", "scenario", "first", "per_iteration", "rounds"),
+                         MEASURED, ids=[m[0] for m in MEASURED])
+def test_shipped_recipe_is_the_benchmarks_variant(
+        monkeypatch: pytest.MonkeyPatch, name: str, variant: str, scenario: str, first: int,
+        per_iteration: int, rounds: int) -> None:
     monkeypatch.syspath_prepend(str(CONFIGS.parent / "bench"))
     import global_policy
 
-    shipped = resolve_config(load_config_file(CONFIGS / "one_network.yaml"))
-    bench_steps = global_policy.budget("distil-1crpcl", "mixed", False, global_policy.MAX_STEPS)
+    shipped = resolve_config(load_config_file(CONFIGS / name))
+    bench_steps = global_policy.budget(variant, scenario, False, global_policy.MAX_STEPS)
     measured = resolve_config(overrides={
-        "algo": "gps", "scenario": "mixed", "steps": bench_steps,
-        **parse_set(global_policy.variant_sets("distil-1crpcl"))})
+        "algo": "gps", "scenario": scenario, "steps": bench_steps,
+        **parse_set(global_policy.variant_sets(variant))})
     assert dataclasses.replace(shipped, steps=bench_steps) == measured
-    # the same whole iterations: the first (local samples only) is 3 x 220 env steps, then
-    # 4 x 220 each (3 local samples + 1 network episode per condition); rounds run until the
-    # budget is reached
-    first, per_iteration = 660, 880
-    rounds = [1 + -(-(steps - first) // per_iteration) for steps in (shipped.steps, bench_steps)]
-    assert rounds[0] == rounds[1] == 5
-
-
-def test_six_tasks_is_the_benchmarks_distil_1crpcla_on_mixed_all(
-        monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.syspath_prepend(str(CONFIGS.parent / "bench"))
-    import global_policy
-
-    shipped = resolve_config(load_config_file(CONFIGS / "six_tasks.yaml"))
-    bench_steps = global_policy.budget("distil-1crpcla", "mixed_all", False,
-                                       global_policy.MAX_STEPS)
-    measured = resolve_config(overrides={
-        "algo": "gps", "scenario": "mixed_all", "steps": bench_steps,
-        **parse_set(global_policy.variant_sets("distil-1crpcla"))})
-    assert dataclasses.replace(shipped, steps=bench_steps) == measured
-    # six conditions of 50 + 60 + 110 + 50 + 60 + 110 = 440 env steps an episode: the first
-    # iteration 3 x 440, then 4 x 440 each; both budgets stop after the same 3
-    first, per_iteration = 1320, 1760
-    rounds = [1 + -(-(steps - first) // per_iteration) for steps in (shipped.steps, bench_steps)]
-    assert rounds[0] == rounds[1] == 3
+    # the same whole iterations: rounds run until the budget is reached
+    run = [1 + -(-(steps - first) // per_iteration) for steps in (shipped.steps, bench_steps)]
+    assert run[0] == run[1] == rounds
