@@ -84,6 +84,10 @@ START_SETS = {
     # the local controllers (gps.global_augment, along their predicted state spread); "A": 8
     "1crpcla": [*_RPCL, "gps.global_augment=3"],
     "1crpclA": [*_RPCL, "gps.global_augment=8"],
+    # "f": the local controllers start from lane keeping that also brakes for the front vehicle
+    # (gps.initial_controllers=[lane_keep_follow]; the lane-keeping PD hits the obstacle on the
+    # roundabout, and mixed_all's 3 iterations are not always enough to learn that away)
+    "1crpclaf": [*_RPCL, "gps.global_augment=3", "gps.initial_controllers=[lane_keep_follow]"],
     "1cxpc": ["gps.global_epochs=1000", *_WIDE, *_P, *_C],
     "1c2rwp": ["gps.samples_per_condition=2", "gps.global_rollouts=2", "gps.global_epochs=300",
                *_WIDE, *_P],

@@ -5,10 +5,14 @@
 #   gps-sumo eval RUN --policy global
 #
 # The recipe measured in docs/global_policy.md (bench/global_policy.py --scenario mixed_all,
-# variant distil-1crpcla; tests/test_configs.py keeps the two the same): configs/one_network.yaml
-# plus 3 perturbed copies of every training state in the network's regression, each labelled by
-# its local controller (gps.global_augment, along the controller's predicted state spread), so
-# that the network learns how the controllers correct a drift, not only where they went.
+# variant distil-1crpclaf; tests/test_configs.py keeps the two the same): configs/one_network.yaml
+# plus
+# - 3 perturbed copies of every training state in the network's regression, each labelled by
+#   its local controller (gps.global_augment, along the controller's predicted state spread),
+#   so that the network learns how the controllers correct a drift, not only where they went;
+# - local controllers that start from lane keeping which also brakes for the front vehicle
+#   (lane_keep_follow): from the lane-keeping PD, which hits the slow car on the roundabout,
+#   3 iterations were not always enough to learn that away.
 # The network is RUN/global_policy.pt.
 algo: gps
 scenario: mixed_all
@@ -22,3 +26,4 @@ gps:
   global_clip_targets: true
   local_state: paper
   global_augment: 3
+  initial_controllers: [lane_keep_follow]

@@ -49,6 +49,27 @@ def test_perturbations_have_the_spread_of_real_rollouts() -> None:
                                atol=0.02 * np.cov(rollouts[:, 4].T).max())
 
 
+def test_the_cap_bounds_each_features_spread_and_keeps_the_correlations() -> None:
+    """``max_std``: a feature whose predicted std exceeds its cap is scaled to it (a diverging
+    forward pass); the correlation between features is the uncapped one; uncapped features and
+    steps within the cap are as they were."""
+    rng = np.random.default_rng(3)
+    dyn = random_system(DX, DU, T, rng, noise=1e-2, x0_var=0.05)
+    policy = _policy(rng)
+    L = state_spread(policy, dyn)
+    sigma = L @ np.swapaxes(L, 1, 2)
+    std = np.sqrt(np.einsum("tii->ti", sigma))
+    cap = np.array([np.median(std[:, 0]), np.inf, np.inf])
+    capped = state_spread(policy, dyn, cap)
+    sigma_c = capped @ np.swapaxes(capped, 1, 2)
+    std_c = np.sqrt(np.einsum("tii->ti", sigma_c))
+    np.testing.assert_allclose(std_c[:, 0], np.minimum(std[:, 0], cap[0]), rtol=1e-10)
+    np.testing.assert_allclose(std_c[:, 1:], std[:, 1:], rtol=1e-10)
+    corr = sigma / (std[:, :, None] * std[:, None, :])
+    corr_c = sigma_c / (std_c[:, :, None] * std_c[:, None, :])
+    np.testing.assert_allclose(corr_c, corr, atol=1e-10)
+
+
 def test_a_feature_that_never_varies_is_not_perturbed() -> None:
     """Like an absent front vehicle's constant "none" values: no start spread, no noise and no
     input reach the third state, so its perturbations are zero."""
@@ -68,7 +89,8 @@ def test_a_feature_that_never_varies_is_not_perturbed() -> None:
 def test_the_learner_labels_each_perturbed_state_with_its_controller() -> None:
     """With ``gps.global_augment=2`` the regression data is the visited states (exactly those
     without it) plus two perturbed copies of each, moved only in the local controllers'
-    features, each labelled ``K_t x + k_t`` at the moved state with the same precision."""
+    features and within the observation space, each labelled ``K_t x + k_t`` at the moved
+    state with the same precision."""
     from gps_sumo.experiment.config import resolve_config
     from gps_sumo.experiment.loop import make_learner
 
@@ -83,6 +105,7 @@ def test_the_learner_labels_each_perturbed_state_with_its_controller() -> None:
             learner.learn_round(0, 240, lambda n: None)
             data[copies] = learner._global_targets()
             features = learner._local.features
+            low, high = env.layout.low, env.layout.high
             (c, trajectories), = learner.buffer.entries
             policy = learner.gps.policies[c]
         finally:
@@ -101,6 +124,7 @@ def test_the_learner_labels_each_perturbed_state_with_its_controller() -> None:
             moved = X2[block + j * n:block + (j + 1) * n]
             others = np.setdiff1d(np.arange(X0.shape[1]), features)
             np.testing.assert_array_equal(moved[:, others], base[:, others])
+            assert np.all(moved >= low) and np.all(moved <= high)  # the observation space
             assert np.abs(moved[:, features] - base[:, features]).max() > 0
             U, P = policy.regression_targets(moved[:, features], np.arange(n))
             np.testing.assert_allclose(U2[block + j * n:block + (j + 1) * n], U, atol=1e-12)

@@ -29,7 +29,7 @@ def test_every_shipped_config_resolves(path: Path) -> None:
 # each (3 local samples + 1 network episode per condition); six_tasks: six conditions of
 # 50 + 60 + 110 + 50 + 60 + 110 = 440 env steps an episode, 3 x 440 then 4 x 440 each
 MEASURED = [("one_network.yaml", "distil-1crpcl", "mixed", 660, 880, 5),
-            ("six_tasks.yaml", "distil-1crpcla", "mixed_all", 1320, 1760, 3)]
+            ("six_tasks.yaml", "distil-1crpclaf", "mixed_all", 1320, 1760, 3)]
 
 
 @pytest.mark.parametrize(("name", "variant", "scenario", "first", "per_iteration", "rounds"),

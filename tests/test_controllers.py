@@ -61,3 +61,57 @@ def test_gains_must_be_finite_numbers(bad: object) -> None:
     with pytest.raises(ConfigError, match=r"pd\.k_dy: must be a finite number"):
         PDGains(k_dy=bad)  # type: ignore[arg-type]
     assert PDGains(k_v=1) == PDGains(k_v=1.0)
+
+
+def test_follow_brakes_for_the_front_vehicle_and_is_lane_keeping_without_one() -> None:
+    """``follow``: ``u_acc += k_gap (gap - FRONT_RANGE) + k_dv_front dv_front``; with no front
+    vehicle (gap FRONT_RANGE, dv 0) the same actions as lane keeping."""
+    from gps_sumo.envs.observation import FRONT_RANGE
+
+    layout = observation_layout(True)
+    gains = PDGains(k_gap=0.05, k_dv_front=0.2)
+    keep = driving_pd_policy(10, layout, PARAMS.v_ref, gains, 0.1)
+    follow = driving_pd_policy(10, layout, PARAMS.v_ref, gains, 0.1, follow=True)
+    rng = np.random.default_rng(0)
+    x = np.array([0.3, -0.05, 7.0, FRONT_RANGE, 0.0, 0.0])
+    np.testing.assert_allclose(follow.mean_action(4, x), keep.mean_action(4, x), atol=1e-12)
+    for _ in range(5):
+        gap, dv = rng.uniform(0.0, FRONT_RANGE), rng.uniform(-5.0, 5.0)
+        y = x.copy()
+        y[layout.index("gap")], y[layout.index("dv_front")] = gap, dv
+        expected = keep.mean_action(4, y)[U_ACC] + 0.05 * (gap - FRONT_RANGE) + 0.2 * dv
+        assert follow.mean_action(4, y)[U_ACC] == pytest.approx(expected, abs=1e-12)
+        assert follow.mean_action(4, y)[U_STEER] == pytest.approx(keep.mean_action(4, y)[U_STEER])
+
+
+def test_follow_needs_the_front_vehicle() -> None:
+    from gps_sumo.envs.controllers import initial_policies
+    from gps_sumo.envs.driving_env import DrivingEnv
+
+    env = DrivingEnv("junction")
+    try:
+        with pytest.raises(ConfigError, match="lane_keep_follow: needs the front vehicle"):
+            initial_policies(env, PDGains(), 0.1, "lane_keep_follow")
+    finally:
+        env.close()
+
+
+@pytest.mark.sumo
+def test_follow_does_not_hit_the_roundabouts_slow_front_vehicle() -> None:
+    """Real SUMO runs from 3 random starts: the lane-keeping PD drives into the slow front
+    vehicle on the roundabout, the following one does not (the start GPS needs there)."""
+    from gps_sumo.envs.controllers import initial_policies
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.envs.rollout import run_episode
+
+    env = DrivingEnv("roundabout", obstacle=True)
+    try:
+        outcomes = {}
+        for kind in ("lane_keep", "lane_keep_follow"):
+            policy = initial_policies(env, PDGains(), 0.1, kind)[0]
+            outcomes[kind] = [run_episode(env, policy.mean_action, 0, seed).collision
+                              for seed in (11, 12, 13)]
+    finally:
+        env.close()
+    assert all(outcomes["lane_keep"])
+    assert not any(outcomes["lane_keep_follow"])

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from gps_sumo.envs.observation import DU, U_ACC, U_STEER, ObservationLayout
+from gps_sumo.envs.observation import DU, FRONT_RANGE, U_ACC, U_STEER, ObservationLayout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
 from gps_sumo.scenario.cost_params import CostParams
@@ -31,11 +31,19 @@ class PDGains:
     and a ~2.7 m wheelbase at ~8 m/s give a closed-loop lateral mode of ~1.1 rad/s with damping
     ~0.7. They keep the car on the road through the junction and roundabout but track loosely
     (cost ~6x the oracle's).
+
+    ``k_gap`` (per m the front vehicle is nearer than ``FRONT_RANGE``, i.e. zero when there is
+    none) and ``k_dv_front`` (per m/s it is slower) brake for the front vehicle; only the
+    ``lane_keep_follow`` initial controller uses them. 0.03 and 0.15 brake with 3.6 m/s^2 at a
+    20 m gap (0.9 normalised) and 0.6 m/s^2 per m/s of closing speed: the lane-keeping PD hits
+    the built-in roundabout's slow front vehicle, this one does not.
     """
 
     k_dy: float = 0.3
     k_dphi: float = 1.5
     k_v: float = 0.25
+    k_gap: float = 0.03
+    k_dv_front: float = 0.15
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -55,11 +63,11 @@ def set_point(layout: ObservationLayout, params: CostParams) -> np.ndarray:
     return np.array([float(targets.get(name, 0.0)) for name in layout.names])
 
 
-INITIAL_CONTROLLERS = ("lane_keep", "lane_change_left")
+INITIAL_CONTROLLERS = ("lane_keep", "lane_change_left", "lane_keep_follow")
 
 
 def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PDGains,
-                      variance: float, lane_target: float | None = None
+                      variance: float, lane_target: float | None = None, follow: bool = False
                       ) -> LinearGaussianPolicy:
     """PD initialisation ``u_acc = -k_v (v - v_ref)``, ``u_steer = -k_dy dy - k_dphi dphi``.
 
@@ -72,6 +80,10 @@ def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PD
     ``lane_target`` (m, needs the overtaking layout's ``y_route``): steer to the lane whose
     centre lies that far left of the route's lane instead (``u_steer = -k_dy (y_route -
     lane_target) - k_dphi dphi``): the lane-change prior, which neither times nor ends a pass.
+
+    ``follow`` (needs the front vehicle's ``gap`` and ``dv_front``): also brake for it, ``u_acc
+    += k_gap (gap - FRONT_RANGE) + k_dv_front dv_front`` (zero without a front vehicle, whose
+    features then read ``FRONT_RANGE`` and 0).
     """
     dx = layout.dim
     K = np.zeros((DU, dx))
@@ -83,6 +95,10 @@ def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PD
     x_target[layout.index("v")] = v_ref
     if lane_target is not None:
         x_target[layout.index("y_route")] = lane_target
+    if follow:
+        K[U_ACC, layout.index("gap")] = -gains.k_gap
+        K[U_ACC, layout.index("dv_front")] = -gains.k_dv_front
+        x_target[layout.index("gap")] = FRONT_RANGE
     return pd_init(T, dx, DU, K, variance, x_target)
 
 
@@ -99,7 +115,9 @@ def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
     """The paper's PD initialisation (``kind="lane_keep"``), one per condition of ``env`` (its
     horizon and its scenario's ``v_ref``); shared by GPS, CEM and the oracle's warm start.
     ``"lane_change_left"``: the lane-change prior to the lane left of the route's lane
-    (ConfigError when a condition has none or the state has no ``y_route``)."""
+    (ConfigError when a condition has none or the state has no ``y_route``);
+    ``"lane_keep_follow"``: lane keeping that also brakes for the front vehicle (ConfigError
+    when the state has no front vehicle)."""
     if kind not in INITIAL_CONTROLLERS:
         raise ConfigError(f"initial controller: unknown {kind!r} "
                           f"(valid: {', '.join(INITIAL_CONTROLLERS)})")
@@ -113,6 +131,9 @@ def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
                 raise ConfigError(f"initial controller lane_change_left: condition {c} "
                                   f"({env.specs[env.conditions[c].scenario_index].name}) needs "
                                   "a lane to its left and observation: overtaking")
+        if kind == "lane_keep_follow" and not {"gap", "dv_front"} <= set(env.layout.names):
+            raise ConfigError("initial controller lane_keep_follow: needs the front vehicle's "
+                              "features (the obstacle variant, --obstacle, or mixed_all)")
         policies.append(driving_pd_policy(env.horizon(c), env.layout, params.v_ref, gains,
-                                          variance, target))
+                                          variance, target, follow=kind == "lane_keep_follow"))
     return policies

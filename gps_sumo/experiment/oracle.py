@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from gymnasium.utils.seeding import np_random
 
-from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, PDGains, initial_policies
+from gps_sumo.envs.controllers import PDGains, initial_policies
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.envs.exact_model import ExactEgoModel, LaneReference, ObstacleTrack
 from gps_sumo.envs.rollout import evaluation_starts
@@ -33,6 +33,10 @@ from gps_sumo.sim.lanes import LaneTracker
 
 if TYPE_CHECKING:
     from gps_sumo.run_config import RunConfig
+
+# the initial controllers the oracle also starts iLQR from on the obstacle tasks, besides lane
+# keeping (where the state allows: the overtaking tasks' lane-change prior)
+LANE_CHANGE_STARTS = ("lane_change_left",)
 
 
 @dataclass(frozen=True)
@@ -132,7 +136,7 @@ def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
     init = None if pd is None else initial_policies(env, pd, variance=1.0)  # means only
     extra: list[list[LinearGaussianPolicy]] = [[] for _ in range(env.num_conditions)]
     if pd is not None and any(env.with_obstacle):
-        for kind in INITIAL_CONTROLLERS[1:]:
+        for kind in LANE_CHANGE_STARTS:
             try:
                 for c, p in enumerate(initial_policies(env, pd, variance=1.0, kind=kind)):
                     extra[c].append(p)

@@ -9,6 +9,10 @@ trajectory (how it corrects a drift), which a handful of samples per condition l
 unconstrained. The perturbation follows the fitted covariance, so features that do not vary at
 a step (an absent front vehicle's constant "none" values) are not perturbed, and correlated
 features (a lateral offset and the front vehicle's lateral offset to it) move together.
+
+The fitted dynamics are only trusted near the samples: where their forward pass diverges (a
+poor fit of few samples, an unstable step), the predicted spread can grow without bound, so
+each feature's standard deviation is capped (``max_std``); the correlations are kept.
 """
 
 from __future__ import annotations
@@ -20,12 +24,21 @@ from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.gps.traj_opt import forward
 
 
-def state_spread(policy: LinearGaussianPolicy, dyn: LinearGaussianDynamics) -> np.ndarray:
+def state_spread(policy: LinearGaussianPolicy, dyn: LinearGaussianDynamics,
+                 max_std: np.ndarray | None = None) -> np.ndarray:
     """Square-root factors ``L (T, dx, dx)`` with ``L_t L_t^T = Sigma_t``, the state marginal
-    of ``policy`` under ``dyn`` (eigen-decomposed, negative round-off clipped to 0)."""
+    of ``policy`` under ``dyn`` (eigen-decomposed, negative round-off clipped to 0). With
+    ``max_std (dx,)``, a feature whose standard deviation exceeds it at a step is scaled down
+    to it there (``D Sigma_t D``, ``D`` diagonal: its correlations with the others kept)."""
     _, sigma = forward(policy, dyn)
-    w, V = np.linalg.eigh(sigma[:, : dyn.dx, : dyn.dx])
-    return V * np.sqrt(np.clip(w, 0.0, None))[:, None, :]
+    sx = sigma[:, : dyn.dx, : dyn.dx]
+    w, V = np.linalg.eigh(sx)
+    L = V * np.sqrt(np.clip(w, 0.0, None))[:, None, :]
+    if max_std is None:
+        return L
+    std = np.sqrt(np.clip(np.einsum("tii->ti", sx), 0.0, None))
+    shrink = np.minimum(1.0, np.asarray(max_std, dtype=float) / np.maximum(std, 1e-300))
+    return L * shrink[:, :, None]
 
 
 def perturbations(spread: np.ndarray, t: np.ndarray, rng: np.random.Generator,

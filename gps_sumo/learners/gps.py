@@ -45,6 +45,11 @@ if TYPE_CHECKING:
     from gps_sumo.run_config import RunConfig
 
 
+# the cap of a perturbed feature's standard deviation, in its typical scales (observation
+# table): a diverging forward pass of a poor dynamics fit otherwise predicts any spread
+AUGMENT_MAX_SCALES = 3.0
+
+
 @dataclass(frozen=True)
 class GPSSettings(GPSConfig):
     """The ``gps`` section: :class:`GPSConfig` (the algorithm's hyper-parameters) plus what the
@@ -82,8 +87,10 @@ class GPSSettings(GPSConfig):
     local_features: tuple[str, ...] = ()
     # perturbed copies of every buffered state in the network's regression, each labelled by
     # its local controller: the state moved by delta ~ N(0, global_augment_scale^2 Sigma_t),
-    # Sigma_t the controller's predicted state spread under its fitted dynamics
-    # (gps_sumo/gps/augment.py); 0: the visited states only
+    # Sigma_t the controller's predicted state spread under its fitted dynamics, each
+    # feature's std capped at AUGMENT_MAX_SCALES of its typical scale (the observation
+    # table's), then clipped to the observation's bounds (gps_sumo/gps/augment.py); 0: the
+    # visited states only
     global_augment: int = 0
     global_augment_scale: float = 1.0
 
@@ -178,7 +185,8 @@ class GPSLearner:
         self.buffer = RegressionBuffer(
             self.settings.global_buffer_iterations, self._local,
             self.settings.global_clip_targets, self.settings.global_augment,
-            self.settings.global_augment_scale)
+            self.settings.global_augment_scale, AUGMENT_MAX_SCALES * layout.scales,
+            (env.layout.low.astype(float), env.layout.high.astype(float)))
         if len(env.specs) > 1 and self.settings.global_policy:  # mixed: the network per scenario
             self.extra_columns = GPSLearner.extra_columns + tuple(
                 f"global_cost_{name}" for name in env.scenario_names)

@@ -28,13 +28,17 @@ class RegressionBuffer:
     ``local``: what the local controllers see of an observation (None: all of it);
     ``clip_targets``: targets clipped to the action bounds [-1, 1] (what the env applies);
     ``augment`` perturbed copies per state, moved by ``augment_scale`` times the controller's
-    predicted state spread."""
+    predicted state spread, each feature's standard deviation capped at ``max_std (m,)`` (the
+    local controllers' features; None: uncapped), the moved observations clipped to
+    ``bounds = (low, high)`` (each ``(dx,)``: the observation space; None: unclipped)."""
 
     iterations: int
     local: LocalState | None = None
     clip_targets: bool = False
     augment: int = 0
     augment_scale: float = 1.0
+    max_std: np.ndarray | None = None
+    bounds: tuple[np.ndarray, np.ndarray] | None = None
     entries: list[Entry] = field(default_factory=list)
 
     def add(self, batches: Sequence[Any], observed: Sequence[Sequence[np.ndarray]] | None,
@@ -78,15 +82,18 @@ class RegressionBuffer:
                 if self.augment and c not in spreads:
                     fitted = dynamics[c]
                     assert fitted is not None, "the network is fitted after a GPS iteration"
-                    spreads[c] = state_spread(policy, fitted)
+                    spreads[c] = state_spread(policy, fitted, self.max_std)
                 for _ in range(self.augment):
                     delta = perturbations(spreads[c], t, rng, self.augment_scale)
-                    U, P = policy.regression_targets(local + delta, t)
                     moved = X.copy()
                     if self.local is None:
                         moved += delta
                     else:
                         moved[:, self.local.features] += delta
+                    if self.bounds is not None:
+                        moved = np.clip(moved, *self.bounds)
+                    U, P = policy.regression_targets(
+                        moved if self.local is None else self.local.of(moved), t)
                     xs.append(moved)
                     us.append(self.as_target(U))
                     ps.append(P)
