@@ -219,10 +219,11 @@ class GPSLearner:
                              self.condition_of(k), episode_seed(self.seed, round_index, k, j)))
         episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
         steps = sum(ep.steps for ep in episodes)
-        observed = None  # the whole observations, for the network, when the controllers see less
+        # per local controller, its samples' whole observations of the real (not padded)
+        # steps: the network's training states (the controllers may see less of them)
+        observed = [[ep.X[: min(ep.steps, policy.T)] for ep in episodes[k * n:(k + 1) * n]]
+                    for k, policy in enumerate(self.gps.policies)]
         if self._local is not None:
-            observed = [[ep.X[: min(ep.steps, policy.T)] for ep in episodes[k * n:(k + 1) * n]]
-                        for k, policy in enumerate(self.gps.policies)]
             episodes = [replace(ep, X=self._local.of(ep.X)) for ep in episodes]
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
                    for c, policy in enumerate(self.gps.policies)]
@@ -233,8 +234,7 @@ class GPSLearner:
         else:
             logs = self.gps.iteration(batches).conditions
             self._choose(batches)
-            global_metrics = (self._distil(batches, observed) if self.settings.global_policy
-                              else {})
+            global_metrics = self._distil(observed) if self.settings.global_policy else {}
         eval_seconds = global_metrics.pop("global_eval_s", 0.0)
         return RoundResult(steps, eval_seconds=eval_seconds, metrics={
             **global_metrics,
@@ -258,12 +258,12 @@ class GPSLearner:
             self.chosen = [min(range(c * m, (c + 1) * m), key=costs.__getitem__)
                            for c in range(self.env.num_conditions)]
 
-    def _distil(self, batches: list[Any], observed: list[list[np.ndarray]] | None = None
-                ) -> dict[str, float]:
-        """Fit the global MLP to the new local controllers on the buffered visited states and
-        evaluate it on the evaluation starts (those steps are not learning steps)."""
+    def _distil(self, observed: list[list[np.ndarray]]) -> dict[str, float]:
+        """Fit the global MLP to the new local controllers on the buffered visited states (this
+        iteration's: ``observed[k]``, local controller ``k``'s) and evaluate it on the evaluation
+        starts (those steps are not learning steps)."""
         t0 = time.perf_counter()
-        self.buffer.add(batches, observed, self.chosen)
+        self.buffer.add(observed, self.chosen)
         if self.global_policy is None:
             self.global_policy = self._new_global_policy()
         loss = self.global_policy.fit(*self._global_targets())
@@ -274,8 +274,7 @@ class GPSLearner:
                 **self._global_scenario_costs}
 
     def _mdgps(self, batches: list[Any], round_index: int, progress: Progress,
-               observed: list[list[np.ndarray]] | None = None
-               ) -> tuple[tuple[Any, ...], dict[str, float]]:
+               observed: list[list[np.ndarray]]) -> tuple[tuple[Any, ...], dict[str, float]]:
         """Mirror-descent GPS (:mod:`gps_sumo.gps.mdgps`; with ``global_mode: distil`` and
         ``global_rollouts > 0`` the same without the anchors): the KL bound of each condition
         is to the network's linearisation at its samples; then ``global_rollouts`` episodes per
@@ -301,7 +300,7 @@ class GPSLearner:
         logs = self.gps.iteration(batches, anchors=anchors).conditions
         self._choose(batches)
         t2 = time.perf_counter()
-        entries = self.buffer.add(batches, observed, self.chosen)
+        entries = self.buffer.add(observed, self.chosen)
         rollout_steps = 0
         if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
             act = self.global_act_for(0)

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -41,17 +40,13 @@ class RegressionBuffer:
     bounds: tuple[np.ndarray, np.ndarray] | None = None
     entries: list[Entry] = field(default_factory=list)
 
-    def add(self, batches: Sequence[Any], observed: Sequence[Sequence[np.ndarray]] | None,
-            chosen: Sequence[int]) -> list[Entry]:
-        """Add the real (not padded) states of the ``chosen`` controllers' ``batches`` (or
-        their whole observations ``observed[k]``, when the controllers see less), keeping the
-        last :attr:`iterations` iterations; returns this iteration's entries (the lists the
-        buffer holds, so that the network's own episodes can join them)."""
-        if observed is not None:
-            added = [(k, list(observed[k])) for k in chosen]
-        else:
-            added = [(k, [batches[k].X[i, : batches[k].terminated_at[i]]
-                          for i in range(batches[k].N)]) for k in chosen]
+    def add(self, observed: Sequence[Sequence[np.ndarray]], chosen: Sequence[int]
+            ) -> list[Entry]:
+        """Add the ``chosen`` local controllers' samples, ``observed[k]``: the whole observations
+        ``(n, dx)`` of controller ``k``'s real (not padded) steps, keeping the last
+        :attr:`iterations` iterations; returns this iteration's entries (the lists the buffer
+        holds, so that the network's own episodes can join them)."""
+        added = [(k, list(observed[k])) for k in chosen]
         self.entries.extend(added)
         self.entries = self.entries[-self.iterations * len(added):]
         return added
