@@ -23,3 +23,8 @@ grids:
   - {seed: [0, 1], env.observation: preview, gps.init_step_mult: [2.0, 4.0, 8.0]}
   - {seed: [0, 1], env.observation: preview, gps.samples_per_condition: 3,
      gps.init_step_mult: 3.0}
+  # ... around init_step_mult 4 (both targets missed by < 1% there): its neighbours, a longer
+  # prior history, and the step rule on the charged cost
+  - {seed: [0, 1], env.observation: preview, gps.init_step_mult: [3.0, 5.0]}
+  - {seed: [0, 1], env.observation: preview, gps.init_step_mult: 4.0, gps.max_prior_samples: 40}
+  - {seed: [0, 1], env.observation: preview, gps.init_step_mult: 4.0, gps.step_actual: mc}
