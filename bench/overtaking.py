@@ -41,12 +41,14 @@ from jobs import REPO, log, write_result
 from gps_sumo.experiment.sweep import RESULT_FILES
 
 SWEEPS = (REPO / "sweeps" / "overtaking.yaml", REPO / "sweeps" / "overtaking_long.yaml",
-          REPO / "sweeps" / "overtaking_local.yaml", REPO / "sweeps" / "overtaking_side.yaml")
+          REPO / "sweeps" / "overtaking_local.yaml", REPO / "sweeps" / "overtaking_side.yaml",
+          REPO / "sweeps" / "overtaking_near.yaml",
+          REPO / "sweeps" / "overtaking_curve_blocked.yaml")
 RUN_ROOTS = (REPO / "bench" / "out" / "overtaking", REPO / "bench" / "out" / "overtaking_long")
 RESULTS = REPO / "docs" / "results" / "overtaking"
 REPORT = REPO / "docs" / "overtaking.md"
 FIGURES = REPO / "docs" / "figures"
-TASKS = ("overtake", "overtake_blocked", "overtake_curve")
+TASKS = ("overtake", "overtake_blocked", "overtake_curve", "overtake_curve_blocked")
 VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     "gps": ("GPS (PD start)", "gps", ("lane_keep",)),
     "gps-prior": ("GPS + lane-change prior", "gps", ("lane_keep", "lane_change_left")),
@@ -59,10 +61,21 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                          "features", "gps", ("lane_keep", "lane_change_left")),
     "gps-prior-side30": ("GPS + lane-change prior, side term 30, local controllers on 18 "
                          "features", "gps", ("lane_keep", "lane_change_left")),
+    **{f"gps-prior-near{w}-full": (f"GPS + lane-change prior, passing state, near term {w} "
+                                   "(full gradient), local controllers on 13 features", "gps",
+                                   ("lane_keep", "lane_change_left")) for w in (100, 300)},
+    "gps-prior-follow-near100-full": ("GPS + lane-change prior + following start, passing "
+                                      "state, near term 100 (full gradient), local controllers "
+                                      "on 13 features", "gps",
+                                      ("lane_keep", "lane_change_left", "lane_keep_follow")),
+    **{f"gps-prior-near{w}": (f"GPS + lane-change prior, passing state, near term {w}, local "
+                              "controllers on 13 features, 6,000 steps", "gps",
+                              ("lane_keep", "lane_change_left")) for w in (300, 1000, 3000)},
     "cem": ("CEM", "cem", None),
     "sac": ("SAC", "sac", None),
 }
 EVAL_EPISODES = 10
+BLOCKED_SEQUENCE_VARIANT = "gps-prior-near1000"  # the frame strip of a pass of the blocker
 EVAL_SEED = 7_000_000
 
 
@@ -75,6 +88,12 @@ def variant_of(config: dict[str, Any]) -> str:
         side = float(config.get("env", {}).get("cost.beta_side", 0.0))
         if side > 0:
             return f"gps-prior-side{side:g}"
+        env = config.get("env", {})
+        near = float(env.get("cost.beta_near", 0.0))
+        if near > 0:
+            follow = "-follow" if "lane_keep_follow" in gps["initial_controllers"] else ""
+            full = "-full" if env.get("cost.near_gradient") == "full" else ""
+            return f"gps-prior{follow}-near{near:g}{full}"
         if gps.get("local_features"):
             return "gps-prior-local"
         return "gps-prior-8k" if int(config["steps"]) == 8000 else "gps-prior"
@@ -208,7 +227,32 @@ READING = [
     "accelerating on the term until the cars no longer overlap, and the term's gradient only "
     "says 'move back right'. (The side term does not change what the cost rewards: scripted, "
     "the pass costs 233 / 251 with it against 531 for following, "
-    "docs/bench/scripted_manoeuvres_overtake_blocked_side10.json / _side30.json.)", "",
+    "docs/bench/scripted_manoeuvres_overtake_blocked_side10.json / _side30.json.)",
+    "- **The passing state and the near term make GPS overtake the blocker, in 2 of 5 "
+    "seeds** (`observation: passing`, `cost.beta_near`, the local controllers on the 10 "
+    "features and the 3 of the nearest car beside the ego, `sweeps/overtaking_near.yaml`; "
+    "held-out costs include the near term). `near_ds` is the blocker's signed centre-to-centre "
+    "offset, so it keeps changing while the cars overlap, where the side term's gap reads 0. "
+    "With the term's full gradient (Gauss-Newton, 100 or 300) GPS learns to steer back and "
+    "follow: 0 overtakes, 0-20% collisions. With its gradient along the road only (the "
+    "default `near_gradient: along`: the lateral overlap held at the expansion point, as "
+    "eq. 12's lane gate has no lateral gradient) and weight 1000, over 6,000 env steps, seeds 2 "
+    "and 3 learn to out-accelerate the blocker and pass on all 10 held-out starts without a "
+    "collision (held-out 413 and 359). The cheapest scripted pass under the same cost costs "
+    "489, and following 531 (docs/bench/scripted_manoeuvres_overtake_blocked_near1000.json), "
+    "so those two seeds beat the whole scripted grid. Seeds 0 and 1 follow; seed 4 leaves the "
+    "road on every start. Weight 300 never passes; 3000 passes in one seed. So the "
+    "manoeuvre can be found from GPS's own samples, but not reliably. The pass is a narrow "
+    "target: in the scripted grid only 2 s at 10 m/s, then the lane change, passes on every "
+    "start for less than following. A third local solution that brakes for the front "
+    "vehicle (`lane_keep_follow`) gives no collision in any seed, but then no seed passes "
+    "within 8,000 steps (probe, not stored).",
+    "- **overtake_curve_blocked** (the blocker in the bend) is harder: no GPS variant and "
+    "no CEM seed overtakes. With the lane-change prior and all 22 features 72% of the "
+    "held-out episodes collide, with the 10 features 42%, with the passing state and the "
+    "near term (1000, 6,000 steps) 60%. The gap does allow a pass there too: scripted, 2 s "
+    "at 10 m/s and then the lane change passes on every start at 228, against 497 for "
+    "following.", "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 
@@ -274,7 +318,9 @@ def report(oracles: dict[str, Any]) -> str:
         "starts; extra GPS rows: 8 samples per iteration on the blocked task, 8,000 steps "
         "with the prior on the free one, and the prior with the local controllers on 10 of the "
         "22 features, `gps.local_features`, `sweeps/overtaking_local.yaml`; on the blocked task "
-        "also with the side term of the cost, `sweeps/overtaking_side.yaml`).", "",
+        "also with the side term of the cost, `sweeps/overtaking_side.yaml`, and on the "
+        "passing state with the near term, `sweeps/overtaking_near.yaml`; the blocker in the "
+        "bend, `overtake_curve_blocked`: `sweeps/overtaking_curve_blocked.yaml`).", "",
         "**Columns.** *final cost*: per seed the mean training evaluation in the last 20% of "
         "its env steps, IQM over seeds [95% bootstrap CI]. *held-out*: `gps-sumo eval RUN "
         f"--episodes {EVAL_EPISODES}` (starts of seed {EVAL_SEED}, never trained on), averaged "
@@ -344,7 +390,11 @@ def report(oracles: dict[str, Any]) -> str:
                            "(m) on one held-out start, per algorithm (its median-cost seed; "
                            "for GPS from the PD start also its best)"),
                           ("overtaking_sequence.png", "One GPS overtake, top-down frames "
-                           "(`render_mode='rgb_array'`): ego red, obstacle blue")):
+                           "(`render_mode='rgb_array'`): ego red, obstacle blue"),
+                          ("overtaking_blocked_sequence.png", "GPS passing the blocker on "
+                           "`overtake_blocked` (passing state, near term 1000, its best seed; "
+                           "the same held-out start): ego red, obstacle blue, blocker "
+                           "orange")):
         if (FIGURES / name).exists():
             lines += [f"![{caption}](figures/{name})", "", f"*{caption}.*", ""]
     return "\n".join(lines)
@@ -368,8 +418,7 @@ def figures() -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gps_sumo.envs.rollout import evaluation_starts, run_episode
-    from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
+    from gps_sumo.envs.rollout import evaluation_starts
 
     task = "overtake"
     condition, seed = evaluation_starts(1, 1, EVAL_SEED)[0]
@@ -380,7 +429,22 @@ def figures() -> None:
     if missing:  # a partial plot would drop algorithms silently: keep the stored one
         log(f"{FIGURES / 'overtaking_lateral.png'} not redrawn: the runs of {', '.join(missing)} "
             "are not on this machine")
-        return
+    else:
+        _lateral_plot(task, lines, runs, condition, seed, plt)
+    run = _seed_run(task, "gps-prior") or _seed_run(task, "gps")
+    if run is not None:
+        _frames(run, condition, seed, plt, "overtaking_sequence.png")
+    run = _seed_run("overtake_blocked", BLOCKED_SEQUENCE_VARIANT, "best")
+    if run is not None:
+        _frames(run, condition, seed, plt, "overtaking_blocked_sequence.png")
+
+
+def _lateral_plot(task: str, lines: list[tuple[str, str, str]],
+                  runs: dict[tuple[str, str], Path | None], condition: int, seed: int,
+                  plt: Any) -> None:
+    from gps_sumo.envs.rollout import run_episode
+    from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
+
     fig, ax = plt.subplots(figsize=(7, 3.2))
     drawn = False
     for variant, label, which in lines:
@@ -410,12 +474,9 @@ def figures() -> None:
         fig.savefig(FIGURES / "overtaking_lateral.png", dpi=110)
         log(f"wrote {FIGURES / 'overtaking_lateral.png'}")
     plt.close(fig)
-    run = _seed_run(task, "gps-prior") or _seed_run(task, "gps")
-    if run is not None:
-        _frames(run, condition, seed, plt)
 
 
-def _frames(run: Path, condition: int, seed: int, plt: Any) -> None:
+def _frames(run: Path, condition: int, seed: int, plt: Any, name: str) -> None:
     from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
 
     config, payload = load_run_policy(run)
@@ -442,9 +503,9 @@ def _frames(run: Path, condition: int, seed: int, plt: Any) -> None:
         ax.axis("off")
     fig.suptitle(f"{config.algo.upper()} on {config.scenario_label} ({run.name})", fontsize=10)
     fig.tight_layout()
-    fig.savefig(FIGURES / "overtaking_sequence.png", dpi=90)
+    fig.savefig(FIGURES / name, dpi=90)
     plt.close(fig)
-    log(f"wrote {FIGURES / 'overtaking_sequence.png'}")
+    log(f"wrote {FIGURES / name}")
 
 
 def main() -> int:

@@ -15,7 +15,7 @@ from gps_sumo.scenario.cost_params import CostParams
 PARAMS = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5)
 TERM_NAMES = ["lateral", "yaw", "speed", "accel", "steer", "front_gap", "front_speed",
               "keep_right", "side_left_front", "side_left_rear", "side_right_front",
-              "side_right_rear"]
+              "side_right_rear", "near"]
 
 
 def _fd_expansion(cost: DrivingCost, x: np.ndarray, u: np.ndarray, h: float = 1e-4

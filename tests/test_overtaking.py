@@ -6,6 +6,7 @@ it says), the side term's derivatives, and short GPS runs writing the new column
 
 from __future__ import annotations
 
+import itertools
 import shutil
 from pathlib import Path
 
@@ -126,12 +127,82 @@ def test_neighbour_features_of_vehicles_placed_at_known_positions(quiet_overtake
         env.close()
 
 
+def test_near_features_of_a_car_alongside_keep_changing_while_they_overlap(
+        quiet_overtake: Path) -> None:
+    """The passing layout: a car placed in the left lane with its front 1 m ahead of the ego's
+    and one 30 m ahead in the ego's lane. The near car is the one alongside; its offset is
+    centre to centre and signed, and it moves by (its speed - the ego's) dt every step while the
+    bumper-to-bumper neighbour slots read 0 (overlapping)."""
+    env = DrivingEnv(str(quiet_overtake), obstacle=False,
+                     config={"observation": "passing",
+                             "ego.randomize": {"pos": [0, 0], "lateral": [0, 0],
+                                               "heading": [0, 0], "speed": [8, 8]}})
+    layout = observation_layout(True, "passing")
+    assert env.layout == layout and layout.names[:LAYOUT.dim] == LAYOUT.names  # a prefix
+    try:
+        env.reset(seed=0)
+        cosim = env.cosimulation(0)
+        ego_front = 30.0
+        ego_len = env.specs[0].ego.length
+        for vid, (lane, pos, speed) in {"beside": (1, ego_front + 1.0, 6.0),
+                                        "ahead": (0, ego_front + 30.0, 8.0)}.items():
+            cosim.sim.add_vehicle(vid, ["fwd"], length=4.5, width=1.8, depart_lane=lane,
+                                  depart_pos=pos, depart_speed=speed, controlled=True)
+            cosim.sim.set_speed(vid, speed)
+        steps = [dict(zip(layout.names, env.step(np.array([0.0, 0.0]))[4]["obs_raw"],
+                          strict=True)) for _ in range(4)]
+        v = steps[0]["v"]
+        # centre offsets: the ego's centre is ego_len / 2 behind its front, the car's 2.25 m
+        expected = 1.0 - 2.25 + 0.5 * ego_len - v * 0.1
+        assert steps[0]["near_ds"] == pytest.approx(expected, abs=0.02)
+        for before, after in itertools.pairwise(steps):
+            assert after["near_ds"] - before["near_ds"] == pytest.approx(
+                (6.0 - after["v"]) * 0.1, abs=0.02)
+            # the slot it is in reads a bumper-to-bumper gap of 0, the other one "none"
+            assert sorted((after["left_front_gap"], after["left_rear_gap"])) == [0.0, FRONT_RANGE]
+        x = steps[-1]
+        assert x["near_dv"] == pytest.approx(6.0 - x["v"], abs=1e-6)
+        assert x["near_dlat"] == pytest.approx(LANE - x["y_route"], abs=0.02)
+        assert x["gap"] < FRONT_RANGE  # the car ahead is the front vehicle, not the near one
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("task", ["overtake_blocked", "overtake_curve_blocked"])
+def test_the_blocker_starts_beside_the_ego_and_a_lane_change_at_once_hits_it(task: str) -> None:
+    """Both blocked tasks in real SUMO, on the passing state: the near car is the blocker in the
+    left lane, level with the ego (its front placed at the ego's front, so the centres are within
+    the start's randomisation), at 7 m/s; steering left at once collides with it."""
+    from gps_sumo.sim.cosim import BLOCKER_ID
+
+    env = DrivingEnv(task, obstacle=True, config={"observation": "passing"})
+    layout = env.layout
+    try:
+        _, info = env.reset(seed=4)
+        x = dict(zip(layout.names, info["obs_raw"], strict=True))
+        assert abs(x["near_ds"]) < 2.5
+        assert x["near_dlat"] == pytest.approx(LANE - x["y_route"], abs=0.1)
+        assert x["near_dv"] + x["v"] == pytest.approx(7.0, abs=0.05)
+        hit = ()
+        for _ in range(40):
+            _, _, term, _, info = env.step(np.array([0.0, 0.4]))
+            if term:
+                hit = info["collided_with"]
+                break
+        assert BLOCKER_ID in hit
+    finally:
+        env.close()
+
+
 # ---- the exact model and the oracle ------------------------------------------------------------
 
-def test_exact_model_sees_the_obstacle_as_the_cosimulation_does(quiet_overtake: Path) -> None:
+@pytest.mark.parametrize("kind", ["overtaking", "passing"])
+def test_exact_model_sees_the_obstacle_as_the_cosimulation_does(quiet_overtake: Path,
+                                                                kind: str) -> None:
     """The lane-change prior driven in SUMO: the model's observation of the same ego states
-    equals the env's in every feature, and its episode cost equals the env's."""
-    env = DrivingEnv(str(quiet_overtake), obstacle=True)
+    equals the env's in every feature (in the passing layout also the near car's "none"), and
+    its episode cost equals the env's."""
+    env = DrivingEnv(str(quiet_overtake), obstacle=True, config={"observation": kind})
     try:
         policy = initial_policies(env, PDGains(), 1.0, "lane_change_left")[0]
         episode = run_episode(env, policy.mean_action, 0, 5)
@@ -199,6 +270,54 @@ def test_side_term_value_and_gradient_against_finite_differences() -> None:
             assert d.lx[0, i] == pytest.approx(float(fd), abs=1e-5)
 
 
+@pytest.mark.parametrize("gradient", ["along", "full"])
+def test_near_term_value_and_its_expansion(gradient: str) -> None:
+    """``w (a b)^2`` against its formula. ``"full"``: its gradient against central differences
+    and its Hessian ``2 w J J^T``, ``J`` the finite-difference gradient of ``a b`` (positive
+    semi-definite, with the cross term). ``"along"``: the exact first and second derivatives
+    along the road of ``w b0^2 a^2`` (the overlap held), nothing across it."""
+    from gps_sumo.envs.cost import Derivatives, SquaredProximityTerm
+
+    w = 7.0
+    term = SquaredProximityTerm("near", w, 0, 1, 10.0, 2.6, gradient)  # type: ignore[arg-type]
+    rng = np.random.default_rng(1)
+    u = np.zeros(2)
+
+    def ab(z: np.ndarray) -> float:
+        return max(0, 1 - abs(z[0]) / 10) * max(0, 1 - abs(z[1]) / 2.6)
+
+    checked = 0
+    h = 1e-6
+    eye = np.eye(2) * h
+    for _ in range(200):
+        x = np.array([rng.uniform(-12, 12), rng.uniform(-3, 3)])
+        assert term.value_floats(x.tolist(), [0, 0]) == pytest.approx(w * ab(x) ** 2, abs=1e-12)
+        assert float(term.value(x, u)) == term.value_floats(x.tolist(), [0, 0])
+        d = Derivatives.zeros(1, 2, 2)
+        term.add_derivatives(x[None], u[None], d)
+        if abs(abs(x[0]) - 10) < 0.01 or abs(abs(x[1]) - 2.6) < 0.01 or min(abs(x)) < 0.01:
+            continue  # a kink of a or b within the difference step
+        fd = np.array([(term.value(x + e, u) - term.value(x - e, u)) / (2 * h) for e in eye])
+        J = np.array([(ab(x + e) - ab(x - e)) / (2 * h) for e in eye])
+        if gradient == "full":
+            np.testing.assert_allclose(d.lx[0], fd, atol=1e-5)
+            np.testing.assert_allclose(d.lxx[0], 2 * w * np.outer(J, J), atol=1e-6)
+        else:
+            assert d.lx[0, 0] == pytest.approx(float(fd[0]), abs=1e-5)
+            # a is linear in |ds|: w b0^2 a^2 has the exact curvature 2 w (b0 a')^2
+            e = np.array([1e-3, 0.0])
+            second = (term.value(x + e, u) - 2 * term.value(x, u) + term.value(x - e, u)) / 1e-6
+            assert d.lxx[0, 0, 0] == pytest.approx(float(second), rel=1e-4, abs=1e-8)
+            assert d.lx[0, 1] == d.lxx[0, 1, 1] == d.lxx[0, 0, 1] == d.lxx[0, 1, 0] == 0.0
+        assert np.linalg.eigvalsh(d.lxx[0]).min() >= -1e-12
+        checked += ab(x) > 0
+    assert checked > 20  # enough states where the term is active
+    # a car in the next lane (|dlat| = 3.2 > lane_corridor) or far along the road costs nothing
+    assert term.value_floats([0.0, 3.2], [0, 0]) == term.value_floats([11.0, 0.0], [0, 0]) == 0
+    with pytest.raises(ConfigError, match="gradient must be"):
+        SquaredProximityTerm("near", w, 0, 1, 10.0, 2.6, "sideways")  # type: ignore[arg-type]
+
+
 def test_keep_right_and_side_terms_read_the_overtaking_state() -> None:
     cost = DrivingCost(CostParams(v_ref=8, accel_limit=4, steer_limit=0.5,
                                   alpha_keep_right=0.5, beta_side=2.0))
@@ -223,6 +342,13 @@ def test_bad_overtaking_settings_are_one_line_errors(tmp_path: Path) -> None:
         load_scenario("overtake", {"observation": "all"})
     with pytest.raises(ConfigError, match="alpha_keep_right needs observation: overtaking"):
         DrivingEnv("straight", config={"cost.alpha_keep_right": 1.0})
+    with pytest.raises(ConfigError, match="beta_near needs observation: passing"):
+        DrivingEnv("overtake", config={"cost.beta_near": 1.0})  # the 22-feature state
+    with pytest.raises(ConfigError, match=r"cost\.near_range: must be positive"):
+        DrivingEnv("overtake", config={"observation": "passing", "cost.near_range": 0})
+    with pytest.raises(ConfigError, match="near_gradient: unknown value 'sideways'"):
+        DrivingEnv("overtake", config={"observation": "passing",
+                                       "cost.near_gradient": "sideways"})
     with pytest.raises(ConfigError, match="lane_change_left"):
         initial_policies(DrivingEnv("junction"), PDGains(), 0.1, "lane_change_left")
     with pytest.raises(ConfigError, match="observation layouts differ"):

@@ -130,7 +130,8 @@ def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
             if target is None or "y_route" not in env.layout:
                 raise ConfigError(f"initial controller lane_change_left: condition {c} "
                                   f"({env.specs[env.conditions[c].scenario_index].name}) needs "
-                                  "a lane to its left and observation: overtaking")
+                                  "a lane to its left and observation: overtaking or "
+                                  "passing")
         if kind == "lane_keep_follow" and not {"gap", "dv_front"} <= set(env.layout.names):
             raise ConfigError("initial controller lane_keep_follow: needs the front vehicle's "
                               "features (the obstacle variant, --obstacle, or mixed_all)")

@@ -12,18 +12,20 @@ Eq. 12 (only when ``gap < gap_threshold`` and ``|dlat_front| < lane_corridor``):
 ``beta_gap (gap_threshold - gap) + beta_dv (v - v_front)``; ``v - v_front = -dv_front``.
 Eq. 12 is piecewise linear: its derivatives are those of the active piece.
 Not in the paper: ``alpha_keep_right y_route^2`` (the overtaking state's offset from the route's
-lane; zero by default and in the paper's states).
+lane), the side term (:class:`ProximityTerm` on the four neighbour slots) and the near term
+(:class:`SquaredProximityTerm` on the passing state's nearest car); all zero by default and in
+the paper's states.
 
 Users: the environment's per-step cost (:meth:`DrivingCost.terms_floats`), the GPS trajectory
 cost (:class:`DrivingCost` is a :class:`gps_sumo.gps.cost.CostFunction`) and the oracle's exact
 model (:mod:`gps_sumo.envs.exact_model`). A new term is one entry in :func:`driving_terms`.
 Terms on a feature the state does not have (the front vehicle's without obstacle) are zero.
 
-Feature indices: with ``layout=None`` (the default) every term indexes the overtaking layout,
+Feature indices: with ``layout=None`` (the default) every term indexes the passing layout,
 which is right for the layouts that are its prefixes (``paper`` with or without obstacle,
-``overtaking``). Any other layout (``preview``: the paper's features then the path's heading
-ahead) must be passed: the terms then look their features up by name in it, and a term whose
-feature the layout lacks is zero.
+``overtaking``, ``passing``). Any other layout (``preview``: the paper's features then the
+path's heading ahead) must be passed: the terms then look their features up by name in it,
+and a term whose feature the layout lacks is zero.
 """
 
 from __future__ import annotations
@@ -39,8 +41,8 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.scenario.cost_params import CostParams
 
-# Every term indexes the overtaking layout; the paper's layouts are its prefixes.
-_LAYOUT = observation_layout(obstacle=True, kind="overtaking")
+# Every term indexes the passing layout; the paper's and the overtaking layouts are its prefixes.
+_LAYOUT = observation_layout(obstacle=True, kind="passing")
 # The index of a feature a layout lacks: beyond every state, so its terms are zero.
 _ABSENT = 1 << 30
 
@@ -242,10 +244,73 @@ class ProximityTerm:
                        / self.lateral_range, 0.0))
 
 
+@dataclass(frozen=True)
+class SquaredProximityTerm:
+    """``weight * (a * b)^2`` with ``a = max(0, 1 - |x[ds]| / ds_range)`` (closeness along the
+    road, ``ds`` a signed centre-to-centre offset) and ``b = max(0, 1 - |x[dlat]| /
+    lateral_range)`` (lateral overlap). Zero when the state has no such features.
+
+    ``gradient="along"`` (the default): the expansion is that of ``weight b0^2 a^2`` with the
+    overlap ``b0`` fixed at the expansion point, so it is exact along the road (gradient ``2
+    weight b0^2 a a'``, curvature ``2 weight b0^2 a'^2``, ``a' = -sign(ds) / ds_range``) and has
+    nothing across it: like eq. 12's lane gate, the term tells the LQG that moving along the
+    road clears the car, not that steering back does. ``"full"``: the gradient in both and the
+    Gauss-Newton Hessian ``2 weight J J^T`` with ``J = (b a', a b')`` (its cross term
+    included), ``b' = -sign(dlat) / lateral_range``.
+    """
+
+    name: str
+    weight: float
+    ds_index: int
+    dlat_index: int
+    ds_range: float
+    lateral_range: float
+    gradient: Literal["along", "full"] = "along"
+
+    def __post_init__(self) -> None:
+        if self.gradient not in ("along", "full"):
+            raise ConfigError(f"cost term {self.name}: gradient must be 'along' or 'full', got "
+                              f"{self.gradient!r}")
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        if max(self.ds_index, self.dlat_index) >= x.shape[-1]:
+            return np.zeros(x.shape[:-1])
+        a = np.maximum(0.0, 1.0 - np.abs(x[..., self.ds_index]) / self.ds_range)
+        b = np.maximum(0.0, 1.0 - np.abs(x[..., self.dlat_index]) / self.lateral_range)
+        ab = a * b
+        return self.weight * (ab * ab)
+
+    def value_floats(self, x: Sequence[float], u: Sequence[float]) -> float:
+        if max(self.ds_index, self.dlat_index) >= len(x):
+            return 0.0
+        a = max(0.0, 1.0 - abs(x[self.ds_index]) / self.ds_range)
+        b = max(0.0, 1.0 - abs(x[self.dlat_index]) / self.lateral_range)
+        ab = a * b
+        return self.weight * (ab * ab)
+
+    def add_derivatives(self, x: np.ndarray, u: np.ndarray, d: Derivatives) -> None:
+        i, j = self.ds_index, self.dlat_index
+        if max(i, j) >= x.shape[-1]:
+            return
+        a = np.maximum(0.0, 1.0 - np.abs(x[:, i]) / self.ds_range)
+        b = np.maximum(0.0, 1.0 - np.abs(x[:, j]) / self.lateral_range)
+        active = (a > 0) & (b > 0)
+        ja = np.where(active, -b * np.sign(x[:, i]) / self.ds_range, 0.0)  # b a'
+        c = 2 * self.weight
+        d.add("lx", (i,), c * a * b * ja)
+        d.add("lxx", (i, i), c * ja * ja)
+        if self.gradient == "full":
+            jb = np.where(active, -a * np.sign(x[:, j]) / self.lateral_range, 0.0)  # a b'
+            d.add("lx", (j,), c * a * b * jb)
+            d.add("lxx", (j, j), c * jb * jb)
+            d.add("lxx", (i, j), c * ja * jb)
+            d.add("lxx", (j, i), c * ja * jb)
+
+
 def driving_terms(params: CostParams, layout: ObservationLayout | None = None
                   ) -> tuple[CostTerm, ...]:
     """The terms of eq. 11 and eq. 12, in the order they are summed, on states of ``layout``
-    (None: the overtaking layout and its prefixes). A term on a feature ``layout`` lacks is
+    (None: the passing layout and its prefixes). A term on a feature ``layout`` lacks is
     kept (same names) and is zero."""
     if layout is None:
         idx = _LAYOUT.index
@@ -271,6 +336,10 @@ def driving_terms(params: CostParams, layout: ObservationLayout | None = None
         *(ProximityTerm(f"side_{which}", params.beta_side, idx(f"{which}_gap"),
                         idx(f"{which}_dlat"), params.side_gap, params.lane_corridor)
           for which in ("left_front", "left_rear", "right_front", "right_rear")),
+        # not the paper's: the nearest car beside the ego, on the signed centre-to-centre
+        # offset that still changes while the cars overlap (passing state only)
+        SquaredProximityTerm("near", params.beta_near, idx("near_ds"), idx("near_dlat"),
+                             params.near_range, params.lane_corridor, params.near_gradient),
     )
 
 
@@ -279,7 +348,7 @@ class DrivingCost:
     """Eq. 11 + eq. 12 with fixed ``params``: per-term values, their sum, and (as a
     :class:`gps_sumo.gps.cost.CostFunction`) the second-order expansion along a trajectory.
     ``cost_terms`` is :func:`driving_terms` of ``params`` and ``layout`` (the state's layout;
-    None: the overtaking layout or one of its prefixes, see the module docstring)."""
+    None: the passing layout or one of its prefixes, see the module docstring)."""
 
     params: CostParams
     layout: ObservationLayout | None = None

@@ -35,6 +35,7 @@ import numpy as np
 from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.observation import (
     DU,
+    LANE_KINDS,
     PREVIEW_DISTANCES,
     observation_layout,
     observe,
@@ -153,10 +154,12 @@ class DrivingEnv(gym.Env):
                               f"differ ({', '.join(kinds)}); one env needs one state")
         self.observation_kind = kinds[0]
         for spec, params in zip(self.specs, self.cost_params, strict=True):
-            for key in ("alpha_keep_right", "beta_side"):
-                if getattr(params, key) > 0 and spec.observation != "overtaking":
+            for key, kinds_with in (("alpha_keep_right", LANE_KINDS), ("beta_side", LANE_KINDS),
+                                    ("beta_near", ("passing",))):
+                if getattr(params, key) > 0 and spec.observation not in kinds_with:
                     raise ConfigError(f"{spec.yaml_path}: cost.{key} needs observation: "
-                                      "overtaking (its features are in that state only)")
+                                      f"{' or '.join(kinds_with)} (its features are in that "
+                                      "state only)")
         self.layout = observation_layout(self.obstacle, self.observation_kind)
         self.costs = [DrivingCost(params, self.layout) for params in self.cost_params]
         low, high = self.layout.low, self.layout.high
@@ -205,7 +208,7 @@ class DrivingEnv(gym.Env):
             cosim = Cosimulation(self.specs[scenario_index],
                                  obstacle=self.with_obstacle[scenario_index],
                                  extra_sumo_args=self._sumo_args, sim=self._sim,
-                                 lane_features=self.observation_kind == "overtaking",
+                                 lane_features=self.observation_kind in LANE_KINDS,
                                  heading_preview=PREVIEW_DISTANCES
                                  if self.observation_kind == "preview" else ())
             self._cosims[scenario_index] = cosim

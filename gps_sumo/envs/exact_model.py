@@ -121,7 +121,8 @@ class ExactEgoModel:
 
     def _front_and_obstacle(self, s: float, d: float, v: float, t: int) -> list[float]:
         """The features after ``[dy, dphi, v]``: front vehicle (the obstacle when it is ahead
-        within the corridor), ``y_route``, the obstacle, and 4 empty neighbours."""
+        within the corridor), ``y_route``, the obstacle, 4 empty neighbours and no near car
+        (the passing layout's; :meth:`observe` trims what its layout lacks)."""
         front = [FRONT_RANGE, 0.0, 0.0]
         obst = [FRONT_RANGE, 0.0, 0.0]
         track = self.obstacle
@@ -135,7 +136,7 @@ class ExactEgoModel:
             obst = [max(min(gap, FRONT_RANGE), -FRONT_RANGE), dv, dlat]
             if ds > 0 and abs(dlat) < FRONT_CORRIDOR and max(gap, 0.0) < FRONT_RANGE:
                 front = [max(gap, 0.0), dv, dlat]
-        return [*front, d, *obst, *([FRONT_RANGE, 0.0, 0.0] * 4)]
+        return [*front, d, *obst, *([FRONT_RANGE, 0.0, 0.0] * 5)]
 
     def observe_trajectory(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``W (T, 4)`` -> observations ``(T, dx)`` and arc lengths ``(T,)``, projected in order

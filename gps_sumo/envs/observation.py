@@ -4,8 +4,10 @@ The paper's state (``observation: paper``, the default): without obstacle ``x = 
 (``dx = 3``); with obstacle it adds the front vehicle's ``[gap, dv_front, dlat_front]`` (``dx =
 6``). The overtaking state (``observation: overtaking``, ``dx = 22``) adds ``LANE_FEATURES``
 after those six: the ego's offset from the route's lane, the obstacle wherever it is, and the
-nearest vehicles ahead and behind in the lanes left and right of the ego's. Each layout is a
-prefix of the next, so a feature's index is the same in all. The preview state (``observation:
+nearest vehicles ahead and behind in the lanes left and right of the ego's. The passing state
+(``observation: passing``, ``dx = 25``) adds ``NEAR_FEATURES``: the nearest other car beside or
+near the ego with a signed centre-to-centre offset. Each layout is a prefix of the next, so a
+feature's index is the same in all. The preview state (``observation:
 preview``, not the paper's) is the paper's 3 (6 with obstacle) followed by ``PREVIEW_FEATURES``,
 the reference path's heading change over the next ``PREVIEW_DISTANCES`` metres (what tells the
 start of a turn from the straight road) and the route's reference speed (what tells one
@@ -36,7 +38,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from gps_sumo.errors import ConfigError
-from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
+from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE, NEAR_LATERAL
 
 if TYPE_CHECKING:
     from gps_sumo.sim.cosim import Snapshot
@@ -156,6 +158,23 @@ LANE_FEATURES = (
     *_neighbour_features("right_front", "nearest vehicle ahead in the lane right of the ego's"),
     *_neighbour_features("right_rear", "nearest vehicle behind in the lane right of the ego's"),
 )
+# The passing state (``observation: passing``): the overtaking layout's 22 features, then these.
+# Unlike the neighbour slots (bumper-to-bumper gaps, 0 while the cars overlap), the offset is
+# centre to centre, so it keeps changing while a car is alongside: what tells a controller
+# that accelerating (or braking) clears it.
+NEAR_FEATURES = (
+    Feature("near_ds", -FRONT_RANGE, FRONT_RANGE, 5.0,
+            "the nearest same-direction vehicle other than the obstacle within "
+            f"{NEAR_LATERAL:g} m laterally, in any lane: its centre's arc length minus the "
+            "ego's (m, > 0 ahead; signed and centre to centre, so it changes while the two "
+            "overlap; FRONT_RANGE when there is none; passing layout only)"),
+    Feature("near_dv", -MAX_SPEED, MAX_SPEED, 2.0,
+            "that vehicle's speed minus the ego's (m/s; 0 when there is none; passing layout "
+            "only)"),
+    Feature("near_dlat", -MAX_LATERAL, MAX_LATERAL, 1.0,
+            "that vehicle's lateral offset minus the ego's (m; 0 when there is none; passing "
+            "layout only)"),
+)
 # The preview state (``observation: preview``): the paper's 3 (or 6) features, then these.
 PREVIEW_DISTANCES = (5.0, 15.0)  # m ahead of the ego's arc length
 PREVIEW_FEATURES = (
@@ -168,7 +187,9 @@ PREVIEW_FEATURES = (
             "the route's reference speed, the scenario's ego.v_ref (m/s; the speed the cost "
             "tracks, which differs between scenarios; preview layout only)"),
 )
-LAYOUTS = ("paper", "overtaking", "preview")
+LAYOUTS = ("paper", "overtaking", "passing", "preview")
+# the layouts that read the lanes beside the ego (Cosimulation(lane_features=True))
+LANE_KINDS = ("overtaking", "passing")
 
 
 @functools.cache
@@ -176,9 +197,12 @@ def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout
     """``kind="paper"``: the 3-feature layout, or with ``obstacle`` the 6-feature one (its
     prefix is the former). ``"overtaking"``: the 22-feature layout (the 6 first, whether or
     not there is an obstacle). ``"preview"``: the paper's layout followed by
-    ``PREVIEW_FEATURES`` (6 features, 9 with ``obstacle``)."""
+    ``PREVIEW_FEATURES`` (6 features, 9 with ``obstacle``). ``"passing"``: the overtaking
+    layout followed by ``NEAR_FEATURES`` (25 features)."""
     if kind == "overtaking":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES)
+    if kind == "passing":
+        return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES + NEAR_FEATURES)
     if kind not in ("paper", "preview"):
         raise ConfigError(f"observation: unknown layout {kind!r} (valid: {', '.join(LAYOUTS)})")
     paper = EGO_FEATURES + (FRONT_FEATURES if obstacle else ())
@@ -224,11 +248,14 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
     values.append(snap.y_route)
     scene = snap.lanes
     if scene is None:
-        raise ValueError("observe_values: the overtaking layout needs a snapshot with lanes "
+        raise ValueError(f"observe_values: the {kind} layout needs a snapshot with lanes "
                          "(Cosimulation(lane_features=True))")
     for n in (scene.obstacle, scene.left_front, scene.left_rear, scene.right_front,
               scene.right_rear):
         values.extend(_NONE if n is None else (n.gap, n.dv, n.dlat))
+    if kind == "passing":
+        near = scene.near
+        values.extend(_NONE if near is None else (near.gap, near.dv, near.dlat))
     return values
 
 
@@ -237,21 +264,24 @@ OBSERVATION_DOC = "docs/observation.md"
 
 def observation_markdown() -> str:
     """The observation table of every layout (``docs/observation.md``), from the features."""
-    full = observation_layout(True, "overtaking")
+    full = observation_layout(True, "passing")
+    overtaking = observation_layout(True, "overtaking").dim
     paper6 = observation_layout(True).dim
     lines = ["# The observation table", "",
              "Generated by `python -m gps_sumo.envs.observation` from "
              "`gps_sumo/envs/observation.py`; `tests/test_overtaking.py` fails if this file is "
              "stale. Each layout is a prefix of the next: `observation: paper` (the default) has "
-             f"the first 3 features, 6 with the obstacle; `observation: overtaking` all {full.dim}"
-             " (whether or not there is an obstacle). Observations are clipped to [low, high]; "
-             f"*none* values: a gap of {FRONT_RANGE:g} m (the detection range), 0 for the "
-             "relative speed and lateral offset.", "",
+             f"the first 3 features, 6 with the obstacle; `observation: overtaking` the first "
+             f"{overtaking} (whether or not there is an obstacle); `observation: passing` all "
+             f"{full.dim}. Observations are clipped to [low, high]; *none* values: a gap of "
+             f"{FRONT_RANGE:g} m (the detection range), 0 for the relative speed and lateral "
+             "offset.", "",
              "| # | feature | layouts | low | high | scale | meaning |",
              "|---|---|---|---|---|---|---|"]
     for i, f in enumerate(full.features):
-        where = "paper, overtaking" if i < 3 else (
-            "paper + obstacle, overtaking" if i < paper6 else "overtaking")
+        where = ("paper, overtaking, passing" if i < 3 else
+                 "paper + obstacle, overtaking, passing" if i < paper6 else
+                 "overtaking, passing" if i < overtaking else "passing")
         lines.append(f"| {i} | `{f.name}` | {where} | {f.low:g} | {f.high:g} | {f.scale:g} | "
                      f"{f.doc} |")
     lines += ["", "## The preview layout", "",

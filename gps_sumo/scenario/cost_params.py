@@ -10,6 +10,9 @@ import numpy as np
 
 from gps_sumo.errors import ConfigError
 
+# how the near term's expansion treats the lateral overlap (envs.cost.SquaredProximityTerm)
+NEAR_GRADIENTS = ("along", "full")
+
 
 @dataclass(frozen=True)
 class CostParams:
@@ -34,13 +37,22 @@ class CostParams:
     alpha_keep_right: float = 0.0
     beta_side: float = 0.0
     side_gap: float = 10.0
+    beta_near: float = 0.0
+    near_range: float = 10.0
+    near_gradient: str = "along"
     collision_cost: float = 1000.0
     offroad_cost: float = 1000.0
 
     def __post_init__(self) -> None:
+        if self.near_gradient not in NEAR_GRADIENTS:
+            raise ConfigError(f"cost.near_gradient: one of {', '.join(NEAR_GRADIENTS)}, got "
+                              f"{self.near_gradient!r}")
         for name, value in self.__dict__.items():
+            if name == "near_gradient":
+                continue
             if not np.isfinite(value):
                 raise ConfigError(f"cost.{name}: must be a finite number, got {value!r}")
-        for name in ("accel_limit", "steer_limit", "gap_threshold", "lane_corridor", "side_gap"):
+        for name in ("accel_limit", "steer_limit", "gap_threshold", "lane_corridor", "side_gap",
+                     "near_range"):
             if getattr(self, name) <= 0:
                 raise ConfigError(f"cost.{name}: must be positive, got {getattr(self, name)!r}")

@@ -22,12 +22,14 @@ RANGE = "[lo, hi]"
 SCHEMA: dict[str, Any] = {
     "name": Key("string", "the scenario's name (runs/<name>/...)"),
     "description": Key("string", "free text for people; not used by the code"),
-    "observation": Key("paper, overtaking or preview", "the state: paper (default) the "
-                       "paper's 3 features, 6 with the obstacle; overtaking the 22 of the "
-                       "observation table (the paper's 6, the ego's offset from the route lane, "
-                       "the obstacle wherever it is, and the nearest vehicles ahead and behind "
-                       "in the lanes left and right); preview the paper's 3 (or 6) and the "
-                       "path's heading change 5 m and 15 m ahead"),
+    "observation": Key("paper, overtaking, passing or preview", "the state: paper (default) "
+                       "the paper's 3 features, 6 with the obstacle; overtaking the first 22 of "
+                       "the observation table (the paper's 6, the ego's offset from the route "
+                       "lane, the obstacle wherever it is, and the nearest vehicles ahead and "
+                       "behind in the lanes left and right); passing all 25 (the overtaking "
+                       "state and the nearest car beside the ego, centre to centre); preview "
+                       "the paper's 3 (or 6) and the path's heading change 5 m and 15 m "
+                       "ahead"),
     "net": {
         "nodes": Key("file", "SUMO plain-XML nodes (*.nod.xml), relative to the folder", True),
         "edges": Key("file", "SUMO plain-XML edges (*.edg.xml)", True),
@@ -115,13 +117,24 @@ SCHEMA: dict[str, Any] = {
                              "(the front vehicle counts as in the ego's lane)"),
         "alpha_keep_right": Key("number >= 0", "weight of y_route^2, the ego's offset (m) from "
                                 "the route's lane: rewards returning to it after a lane "
-                                "change (default 0; needs observation: overtaking)"),
+                                "change (default 0; needs observation: overtaking or passing)"),
         "beta_side": Key("number >= 0", "weight of the side term: for each neighbour ahead and "
                          "behind in the lanes beside the ego, beta_side (1 - gap/side_gap) "
                          "(1 - |dlat|/lane_corridor) while both are positive (near, and "
                          "laterally in the ego's way); default 0; needs observation: "
-                         "overtaking"),
+                         "overtaking or passing"),
         "side_gap": Key("number > 0 (m)", "range of the side term along the road"),
+        "beta_near": Key("number >= 0", "weight of the near term: beta_near ((1 - |near_ds|/"
+                         "near_range) (1 - |near_dlat|/lane_corridor))^2 while both are "
+                         "positive, on the nearest car beside the ego and its signed centre-to-"
+                         "centre offset near_ds (which, unlike a gap, changes while the cars "
+                         "overlap); default 0; needs observation: passing"),
+        "near_range": Key("number > 0 (m)", "range of the near term along the road"),
+        "near_gradient": Key("along or full", "what the LQG sees of the near term: along "
+                             "(default) its exact expansion along the road with the lateral "
+                             "overlap held fixed, as eq. 12's lane gate (clearing the car means "
+                             "moving along the road); full also its lateral gradient "
+                             "(Gauss-Newton)"),
         "collision_cost": Key("number >= 0", "charged once on the step that collides"),
         "offroad_cost": Key("number >= 0", "charged once on the step that leaves the road"),
     },

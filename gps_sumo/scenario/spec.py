@@ -22,7 +22,7 @@ import yaml
 
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.interp import interp_scalar
-from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.cost_params import NEAR_GRADIENTS, CostParams
 from gps_sumo.scenario.schema import SCHEMA
 from gps_sumo.yaml_io import load_yaml
 
@@ -86,7 +86,7 @@ class EgoSpec:
 
 
 REFERENCES = ("route_lane", "nearest_lane")
-OBSERVATIONS = ("paper", "overtaking", "preview")
+OBSERVATIONS = ("paper", "overtaking", "passing", "preview")
 
 
 @dataclass(frozen=True)
@@ -149,7 +149,7 @@ class ScenarioSpec:
     ego: EgoSpec
     sim: SimSpec
     obstacle: ObstacleSpec
-    cost: dict[str, float]
+    cost: dict[str, float | str]
     observation: str = "paper"
     blocker: BlockerSpec | None = None
 
@@ -510,7 +510,9 @@ def load_scenario(
 
     cost_sec = top.section("cost")
     # every weight and penalty >= 0: a negative one rewards what the cost should punish
-    cost = {key: cost_sec.num(key, lo=0.0) for key in cost_sec.data}
+    cost: dict[str, float | str] = {
+        key: (cost_sec.choice(key, "along", NEAR_GRADIENTS) if key == "near_gradient"
+              else cost_sec.num(key, lo=0.0)) for key in cost_sec.data}
     spec = ScenarioSpec(
         folder=folder,
         name=top.text("name", folder.name),

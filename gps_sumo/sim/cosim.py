@@ -27,7 +27,7 @@ from gps_sumo.scenario.build import scenario_reference
 from gps_sumo.scenario.reference import load_net
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.collision import overlaps_any
-from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE  # re-exported
+from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE, NEAR_LATERAL  # re-exported
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.lanes import LaneLayout, LaneTracker
 from gps_sumo.sim.render import Box
@@ -89,13 +89,17 @@ class LaneScene:
     """What a lane change needs (``Cosimulation(lane_features=True)``): the obstacle wherever it
     is (None when there is none or it left) and the nearest vehicle ahead and behind in the
     lanes left and right of the ego's current lane (None when there is none within
-    ``FRONT_RANGE`` or no such lane)."""
+    ``FRONT_RANGE`` or no such lane). ``near``: the same-direction vehicle other than the
+    obstacle whose centre is nearest to the ego's in the path frame (``hypot(ds, dlat)``, within
+    ``NEAR_LATERAL`` m laterally and ``FRONT_RANGE`` along the path), in any lane; its ``gap``
+    is the signed centre-to-centre offset ``ds`` (> 0 ahead), not bumper to bumper."""
 
     obstacle: Neighbour | None
     left_front: Neighbour | None
     left_rear: Neighbour | None
     right_front: Neighbour | None
     right_rear: Neighbour | None
+    near: Neighbour | None = None
 
 
 @dataclass(frozen=True)
@@ -450,9 +454,16 @@ class Cosimulation:
         left, right = self.geometry.lanes.neighbours(s_ego, lane)
         found: dict[str, Neighbour] = {}
         best: dict[str, float] = {}
+        near: Neighbour | None = None
+        near_distance = math.inf
         for r, s_other, d_other in self._project_rows(s_ego, cx, cy, rows):
             if r[0] == OBSTACLE_ID:
                 continue
+            ds, dlat = s_other - s_ego, d_other - d_ego
+            distance = math.hypot(ds, dlat)
+            if abs(dlat) < NEAR_LATERAL and abs(ds) < FRONT_RANGE and distance < near_distance:
+                near_distance = distance
+                near = Neighbour(ds, r[6] - self._xs[3], dlat)
             for side, centre in (("left", left), ("right", right)):
                 # in that lane: nearer its centre than half the distance between the centres
                 if centre is None or abs(d_other - centre) >= 0.5 * abs(centre - lane):
@@ -465,7 +476,7 @@ class Cosimulation:
                     found[key] = Neighbour(distance, rel.dv, rel.dlat)
         return LaneScene(self._obstacle(s_ego, d_ego, cx, cy, rows), found.get("left_front"),
                          found.get("left_rear"), found.get("right_front"),
-                         found.get("right_rear"))
+                         found.get("right_rear"), near)
 
     def _front_vehicle_rows(self, s_ego: float, d_ego: float, cx: float, cy: float,
                             cos_psi: float, sin_psi: float,

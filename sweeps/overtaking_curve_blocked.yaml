@@ -1,0 +1,31 @@
+# Issue #9: the unsafe gap on the second geometry (overtake_curve_blocked: the bend of
+# overtake_curve with the blocker of overtake_blocked). GPS with the lane-change prior (all 22
+# features; the 10 of sweeps/overtaking_local.yaml), GPS on the passing state with the near term
+# (as sweeps/overtaking_near.yaml's default-gradient rows) and CEM, at the budgets of the
+# straight blocked task. bench/overtaking.py runs this sweep with sweeps/overtaking.yaml.
+out: bench/out/overtaking
+set: {eval.episodes: 4}
+grids:
+  - algo: gps
+    steps: 3000
+    scenario: overtake_curve_blocked
+    obstacle: true
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[], [dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap,
+                              obst_dv, obst_dlat]]
+    seed: [0, 1, 2, 3, 4]
+  - algo: gps
+    steps: 6000
+    scenario: overtake_curve_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    seed: [0, 1, 2, 3, 4]
+  - algo: cem
+    steps: 6000
+    scenario: overtake_curve_blocked
+    obstacle: true
+    seed: [0, 1, 2, 3, 4]

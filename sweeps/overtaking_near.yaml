@@ -1,0 +1,44 @@
+# Issue #9, the blocked variant: GPS with the lane-change prior on the passing state
+# (observation: passing, the overtaking state plus the nearest car beside the ego with a signed
+# centre-to-centre offset, near_ds, that keeps changing while the cars overlap) and the near
+# term of the cost (cost.beta_near: the blocker beside the ego costs while the cars overlap),
+# its local controllers on the 10 features of sweeps/overtaking_local.yaml plus the 3 near
+# features (13). bench/overtaking.py runs this sweep with sweeps/overtaking.yaml.
+out: bench/out/overtaking
+set: {eval.episodes: 4}
+grids:
+  # the term's full gradient (Gauss-Newton): steering back into the lane is what it teaches
+  - algo: gps
+    steps: 3000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: [100.0, 300.0]
+    env.cost.near_gradient: full
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: &near13 [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap,
+                                  obst_dv, obst_dlat, near_ds, near_dv, near_dlat]]
+    seed: [0, 1, 2, 3, 4]
+  # ... and with the lane-keeping start that brakes for the front vehicle as a third local
+  # solution (it follows from the first iteration on)
+  - algo: gps
+    steps: 3000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 100.0
+    env.cost.near_gradient: full
+    gps.initial_controllers: [[lane_keep, lane_change_left, lane_keep_follow]]
+    gps.local_features: *near13
+    seed: [0, 1, 2, 3, 4]
+  # the default: the gradient along the road only (the overlap held at the expansion point,
+  # as eq. 12's lane gate): clearing the blocker means out-accelerating it (or dropping back)
+  - algo: gps
+    steps: 6000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: [300.0, 1000.0, 3000.0]
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: *near13
+    seed: [0, 1, 2, 3, 4]
