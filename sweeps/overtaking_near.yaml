@@ -38,7 +38,17 @@ grids:
     scenario: overtake_blocked
     obstacle: true
     env.observation: passing
-    env.cost.beta_near: [300.0, 1000.0, 3000.0]
+    env.cost.beta_near: [300.0, 3000.0]
     gps.initial_controllers: [[lane_keep, lane_change_left]]
     gps.local_features: *near13
     seed: [0, 1, 2, 3, 4]
+  # ... weight 1000, the one that passes: 10 seeds
+  - algo: gps
+    steps: 6000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: *near13
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
