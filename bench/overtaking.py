@@ -72,6 +72,7 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                               "controllers on 13 features, 6,000 steps", "gps",
                               ("lane_keep", "lane_change_left")) for w in (300, 1000, 3000)},
     "cem": ("CEM", "cem", None),
+    "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
 }
 EVAL_EPISODES = 10
@@ -81,15 +82,15 @@ EVAL_SEED = 7_000_000
 
 def variant_of(config: dict[str, Any]) -> str:
     """The result folder name of a run's config.yaml."""
+    env = config.get("env", {})
+    near = float(env.get("cost.beta_near", 0.0))
     if config["algo"] != "gps":
-        return str(config["algo"])
+        return f"{config['algo']}-near{near:g}" if near > 0 else str(config["algo"])
     gps = config.get("gps", {})
     if len(gps.get("initial_controllers", ["lane_keep"])) > 1:
-        side = float(config.get("env", {}).get("cost.beta_side", 0.0))
+        side = float(env.get("cost.beta_side", 0.0))
         if side > 0:
             return f"gps-prior-side{side:g}"
-        env = config.get("env", {})
-        near = float(env.get("cost.beta_near", 0.0))
         if near > 0:
             follow = "-follow" if "lane_keep_follow" in gps["initial_controllers"] else ""
             full = "-full" if env.get("cost.near_gradient") == "full" else ""
@@ -244,7 +245,8 @@ READING = [
     "so those two seeds beat the whole scripted grid. Six seeds follow (one of them, seed 9, "
     "passed in training, not held-out); seed 4 leaves the road and seed 6 hits the blocker on "
     "every start. Weight 300 never passes; 3000 passes in one of 5 seeds. So the manoeuvre "
-    "can be found from GPS's own samples, but not reliably. The pass is a narrow "
+    "can be found from GPS's own samples, but not reliably. CEM on the same state and cost "
+    "(6,000 steps, 5 seeds) never passes and collides in 60% of the held-out episodes. The pass is a narrow "
     "target: in the scripted grid only 2 s at 10 m/s, then the lane change, passes on every "
     "start for less than following. A third local solution that brakes for the front "
     "vehicle (`lane_keep_follow`) gives no collision in any seed, but then no seed passes "

@@ -39,7 +39,7 @@ import numpy as np
 from gps_sumo.envs.observation import U_ACC, U_STEER, ObservationLayout, observation_layout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostExpansion
-from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.cost_params import NEAR_GRADIENTS, CostParams
 
 # Every term indexes the passing layout; the paper's and the overtaking layouts are its prefixes.
 _LAYOUT = observation_layout(obstacle=True, kind="passing")
@@ -268,9 +268,9 @@ class SquaredProximityTerm:
     gradient: Literal["along", "full"] = "along"
 
     def __post_init__(self) -> None:
-        if self.gradient not in ("along", "full"):
-            raise ConfigError(f"cost term {self.name}: gradient must be 'along' or 'full', got "
-                              f"{self.gradient!r}")
+        if self.gradient not in NEAR_GRADIENTS:
+            raise ConfigError(f"cost term {self.name}: gradient must be one of "
+                              f"{', '.join(NEAR_GRADIENTS)}, got {self.gradient!r}")
 
     def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         if max(self.ds_index, self.dlat_index) >= x.shape[-1]:
