@@ -85,6 +85,30 @@ def test_local_sweep_matches_single_runs_reports_failures_and_skips(
 
 
 @pytest.mark.sumo
+def test_a_larger_budget_extends_the_finished_run_to_the_single_runs_result(
+        tmp_path: Path) -> None:
+    """The run folder does not hash ``steps``: the same sweep with a larger budget resumes the
+    finished run and trains on to the new budget (it used to stop at the stored one and report
+    the old result), to what one run with that budget gives."""
+    common = "set: {eval.episodes: 1, gps.global_policy: false}\n"
+    short = _write(tmp_path / "short.yaml", common + "runs: [{algo: gps, steps: 200}]\n")
+    long = _write(tmp_path / "long.yaml", common + "runs: [{algo: gps, steps: 500}]\n")
+    first = run_sweep(short, workers=1, out=tmp_path / "sweep")
+    assert [o.status for o in first] == ["done"]
+    extended = run_sweep(long, workers=1, out=tmp_path / "sweep")
+    assert [o.status for o in extended] == ["resumed"]
+    run = extended[0].job.run_dir
+    assert run == first[0].job.run_dir
+    a = read_metrics(run / "metrics.csv")
+    assert a["env_steps"][-1] >= 500
+    whole = run_sweep(long, workers=1, out=tmp_path / "whole")
+    b = read_metrics(whole[0].job.run_dir / "metrics.csv")
+    for column in COMPARED:
+        np.testing.assert_array_equal(a[column], b[column])
+    assert [o.status for o in run_sweep(long, workers=1, out=tmp_path / "sweep")] == ["skipped"]
+
+
+@pytest.mark.sumo
 @pytest.mark.slow
 def test_a_killed_sweep_resumes_to_the_uninterrupted_result(tmp_path: Path) -> None:
     text = ("set: {eval.episodes: 1, gps.global_epochs: 5}\n"

@@ -19,6 +19,8 @@ starts (a bad one is reported, the others go on). Each run gets a FIXED folder
 
 * re-running a sweep skips finished runs and resumes interrupted ones from their checkpoint
   (:func:`gps_sumo.experiment.loop.resume_run`), which is also what a retried Ray task does;
+  a larger ``steps`` than a finished run's (the hash leaves ``steps`` out) extends that run
+  from its checkpoint to the new budget;
 * one process per run (libsumo: one simulation per process); the training runs in the pool's
   or Ray's worker process itself, so it dies with that worker (its evaluation worker with it);
 * a failure is reported at the end with its one-line error and does not stop the others.
@@ -50,7 +52,7 @@ from typing import Any
 import yaml
 
 from gps_sumo.errors import ConfigError, GpsSumoError
-from gps_sumo.experiment.config import resolve_config
+from gps_sumo.experiment.config import load_run_config, resolve_config
 from gps_sumo.run_config import RunConfig
 
 SWEEP_KEYS = ("out", "set", "grid", "grids", "runs")
@@ -239,7 +241,10 @@ def run_job(job: SweepJob) -> JobOutcome:
         if _finished(run_dir, config):
             status = "skipped"
         elif (run_dir / CHECKPOINT_FILE).is_file():
-            resume_run(run_dir)
+            # a larger budget than the stored run's (the folder does not hash ``steps``)
+            # extends it; otherwise the run was interrupted and continues to its budget
+            stored = load_run_config(run_dir).steps
+            resume_run(run_dir, steps=config.steps if config.steps > stored else None)
             status = "resumed"
         else:
             if run_dir.exists():  # started but stopped before its first checkpoint
