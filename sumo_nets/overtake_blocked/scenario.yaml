@@ -2,8 +2,8 @@ name: overtake_blocked
 description: >-
   The overtaking task of 'overtake' with an unsafe gap: a scripted car (the blocker) starts
   beside the ego in the passing lane, its front level with the ego's, and drives at 7 m/s
-  without braking for the ego. Changing lanes at once hits it; the ego has to drop back behind
-  it (or follow the slow vehicle) and change lanes once the gap behind the blocker is open.
+  without braking for the ego. Changing lanes at once hits it; the ego has to get clear of it
+  first (out-accelerate it, the cheap way, or drop back behind it) or follow the slow vehicle.
   The passing lane's sparse background traffic is there as in 'overtake'. Run it with
   --obstacle.
 net:
