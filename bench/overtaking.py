@@ -249,9 +249,7 @@ READING = [
     "(6,000 steps, 5 seeds) never passes and collides in 60% of the held-out episodes. "
     "The pass is a narrow "
     "target: in the scripted grid only 2 s at 10 m/s, then the lane change, passes on every "
-    "start for less than following. A third local solution that brakes for the front "
-    "vehicle (`lane_keep_follow`) gives no collision in any seed, but then no seed passes "
-    "within 8,000 steps (probe, not stored).",
+    "start for less than following.",
     "- **overtake_curve_blocked** (the blocker in the bend) is harder: no GPS variant and "
     "no CEM seed overtakes. With the lane-change prior and all 22 features 72% of the "
     "held-out episodes collide, with the 10 features 42%, with the passing state and the "

@@ -12,7 +12,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from gps_sumo.envs.observation import DU, FRONT_RANGE, U_ACC, U_STEER, ObservationLayout
+from gps_sumo.envs.observation import (
+    DU,
+    FRONT_RANGE,
+    LANE_KINDS,
+    U_ACC,
+    U_STEER,
+    ObservationLayout,
+)
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
 from gps_sumo.scenario.cost_params import CostParams
@@ -130,8 +137,8 @@ def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
             if target is None or "y_route" not in env.layout:
                 raise ConfigError(f"initial controller lane_change_left: condition {c} "
                                   f"({env.specs[env.conditions[c].scenario_index].name}) needs "
-                                  "a lane to its left and observation: overtaking or "
-                                  "passing")
+                                  f"a lane to its left and observation: "
+                                  f"{' or '.join(LANE_KINDS)}")
         if kind == "lane_keep_follow" and not {"gap", "dv_front"} <= set(env.layout.names):
             raise ConfigError("initial controller lane_keep_follow: needs the front vehicle's "
                               "features (the obstacle variant, --obstacle, or mixed_all)")

@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -39,7 +40,7 @@ class CostParams:
     side_gap: float = 10.0
     beta_near: float = 0.0
     near_range: float = 10.0
-    near_gradient: str = "along"
+    near_gradient: Literal["along", "full"] = "along"
     collision_cost: float = 1000.0
     offroad_cost: float = 1000.0
 
