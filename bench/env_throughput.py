@@ -62,7 +62,7 @@ class RawLibsumo:
     """
 
     def __init__(self, scenario: str, speed: float = 8.0,
-                 match_radius: float | None = None) -> None:
+                 match_radius: float | None = None, subscribe_radius: float | None = None) -> None:
         import libsumo
 
         self.libsumo = libsumo
@@ -73,6 +73,8 @@ class RawLibsumo:
         self.speed = speed
         # moveToXY's matchThreshold: None = SUMO's default (100 m)
         self.move_kwargs = {} if match_radius is None else {"matchThreshold": match_radius}
+        # a context subscription around the ego fetched every step, as the env's (None: none)
+        self.subscribe_radius = subscribe_radius
         s0 = spec.ego.start_pos
         n_episode = max(int((path.length - s0 - 1.0) / (speed * dt)), 1)
         # front-bumper poses along the lane (SUMO's navigation angle), precomputed
@@ -101,6 +103,12 @@ class RawLibsumo:
               departLane=str(self.lane_index), departPos="0", departSpeed="0")
         v.setLaneChangeMode(EGO_ID, 0)
         v.setSpeedMode(EGO_ID, 0)
+        fetch = None
+        if self.subscribe_radius is not None:
+            c = libsumo.constants
+            v.subscribeContext(EGO_ID, c.CMD_GET_VEHICLE_VARIABLE, self.subscribe_radius,
+                               [c.VAR_POSITION, c.VAR_ANGLE, c.VAR_SPEED])
+            fetch = v.getContextSubscriptionResults
         steps = self.track[:max_steps]
         speed = self.speed
         move = v.moveToXY
@@ -108,10 +116,17 @@ class RawLibsumo:
         sim_step = libsumo.simulationStep
         kwargs = self.move_kwargs
         t = time.perf_counter()
-        for x, y, angle in steps:
-            move(EGO_ID, "", -1, x, y, angle, keepRoute=2, **kwargs)
-            set_speed(EGO_ID, speed)
-            sim_step()
+        if fetch is None:
+            for x, y, angle in steps:
+                move(EGO_ID, "", -1, x, y, angle, keepRoute=2, **kwargs)
+                set_speed(EGO_ID, speed)
+                sim_step()
+        else:
+            for x, y, angle in steps:
+                move(EGO_ID, "", -1, x, y, angle, keepRoute=2, **kwargs)
+                set_speed(EGO_ID, speed)
+                sim_step()
+                fetch(EGO_ID)
         return len(steps), time.perf_counter() - t
 
 

@@ -13,7 +13,9 @@ For each run: the command's wall time; from its ``metrics.csv`` the learning tim
 per iteration ``sample_s`` / ``fit_s`` / ``opt_s`` / ``global_s`` and the evaluations
 (``eval_s``); ``other_s`` = command - learning - evaluations (start-up, imports, the global
 policy's evaluation, checkpoints). ``import_s`` is a separate ``python -c`` importing what the
-command imports. The slowdown is pair / alone, medians, measured in this one run; the machine is
+command imports; ``import_s_by_package`` splits it by top-level package (``python -X
+importtime``: each package's modules' own times, so a package imported by another counts as
+itself). The slowdown is pair / alone, medians, measured in this one run; the machine is
 shared with other engineers, so the spread (min, max) is kept. Writes
 ``docs/bench/gps_command.json``.
 
@@ -102,6 +104,37 @@ def import_seconds(repeats: int) -> float:
     return round(float(np.median(times)), 3)
 
 
+def libraries_of(importtime_log: str) -> dict[str, float]:
+    """Seconds per top-level package from ``python -X importtime`` stderr: each package's
+    modules' own (self) times summed, so nested imports count once, where they happen."""
+    seconds: dict[str, float] = {}
+    for line in importtime_log.splitlines():
+        if not line.startswith("import time:") or "|" not in line:
+            continue
+        self_us, _, name = (part.strip() for part in line[len("import time:"):].split("|"))
+        if not self_us.isdigit():
+            continue  # the header line
+        package = name.split(".")[0]
+        seconds[package] = seconds.get(package, 0.0) + int(self_us) / 1e6
+    return seconds
+
+
+def import_breakdown(repeats: int, top: int = 8) -> dict[str, float]:
+    """Median seconds per top-level package of the command's imports (:data:`IMPORTS`), the
+    ``top`` largest, the rest summed as ``other``."""
+    runs = []
+    for _ in range(repeats):
+        done = subprocess.run([sys.executable, "-X", "importtime", "-c", IMPORTS], check=True,
+                              env=_env(None), cwd=REPO, capture_output=True, text=True)
+        runs.append(libraries_of(done.stderr))
+    names = {name for run in runs for name in run}
+    median = {name: float(np.median([run.get(name, 0.0) for run in runs])) for name in names}
+    ranked = sorted(median.items(), key=lambda kv: -kv[1])
+    out = {name: round(value, 3) for name, value in ranked[:top]}
+    out["other"] = round(sum(value for _, value in ranked[top:]), 3)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
@@ -131,6 +164,7 @@ def main(argv: list[str] | None = None) -> int:
                   + ("" if not unpinned else f", pair with 2 threads "
                      f"{unpinned[-1]['command_s']:.1f} s"), flush=True)
     result["import_s"] = import_seconds(args.repeats)  # after the runs: a warm file cache
+    result["import_s_by_package"] = import_breakdown(args.repeats)
     result["alone"] = summary(alone)
     result["pair"] = summary(pair)
     ratios = [p["command_s"] / a["command_s"] for p, a in zip(pair, alone, strict=True)]
@@ -143,7 +177,8 @@ def main(argv: list[str] | None = None) -> int:
         result["pair_threads2_over_alone_spread"] = [round(min(ratios), 3), round(max(ratios), 3)]
     a = result["alone"]
     print(f"alone: command {a['command_s']:.2f} s = learning {a['learning_s']:.2f} + evaluations "
-          f"{a['eval_s']:.2f} + other {a['other_s']:.2f} (imports alone {result['import_s']:.2f})"
+          f"{a['eval_s']:.2f} + other {a['other_s']:.2f} (imports alone {result['import_s']:.2f}: "
+          + ", ".join(f"{k} {v:.2f}" for k, v in result["import_s_by_package"].items()) + ")"
           f"; per iteration sample {a['sample_s_per_iter']:.3f} / fit {a['fit_s_per_iter']:.3f}"
           f" / opt {a['opt_s_per_iter']:.3f} / global {a['global_s_per_iter']:.3f} s | pair / "
           f"alone {result['pair_over_alone']:.2f}x"

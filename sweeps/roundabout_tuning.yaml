@@ -28,3 +28,12 @@ grids:
   - {seed: [0, 1], env.observation: preview, gps.init_step_mult: [3.0, 5.0]}
   - {seed: [0, 1], env.observation: preview, gps.init_step_mult: 4.0, gps.max_prior_samples: 40}
   - {seed: [0, 1], env.observation: preview, gps.init_step_mult: 4.0, gps.step_actual: mc}
+  # ... and more samples an iteration with a larger first step: with 5-7 samples one iteration
+  # is 550-770 env steps, so "stays within 10%" can be met after the first one (<= 800)
+  - {seed: [0, 1], env.observation: preview, gps.samples_per_condition: [5, 6, 7],
+     gps.init_step_mult: [1.0, 2.0, 3.0, 4.0]}
+  # the candidates closest to both targets on seeds 0 and 1, on 3 more seeds
+  - {seed: [2, 3, 4], env.observation: preview}
+  - {seed: [2, 3, 4], env.observation: preview, gps.init_step_mult: 4.0}
+  - {seed: [2, 3, 4], env.observation: preview, gps.samples_per_condition: [6, 7],
+     gps.init_step_mult: [2.0, 3.0]}
