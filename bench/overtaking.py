@@ -64,6 +64,9 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     **{f"gps-prior-near{w}-full": (f"GPS + lane-change prior, passing state, near term {w} "
                                    "(full gradient), local controllers on 13 features", "gps",
                                    ("lane_keep", "lane_change_left")) for w in (100, 300)},
+    "gps-prior-near1000-full": ("GPS + lane-change prior, passing state, near term 1000 (full "
+                                "gradient), local controllers on 13 features, 6,000 steps",
+                                "gps", ("lane_keep", "lane_change_left")),
     "gps-prior-follow-near100-full": ("GPS + lane-change prior + following start, passing "
                                       "state, near term 100 (full gradient), local controllers "
                                       "on 13 features", "gps",
@@ -235,7 +238,9 @@ READING = [
     "held-out costs include the near term). `near_ds` is the blocker's signed centre-to-centre "
     "offset, so it keeps changing while the cars overlap, where the side term's gap reads 0. "
     "With the term's full gradient (Gauss-Newton, 100 or 300) GPS learns to steer back and "
-    "follow: 0 overtakes, 0-20% collisions. With its gradient along the road only (the "
+    "follow: 0 overtakes, 0-20% collisions; at weight 1000 over 6,000 env steps too (10 seeds, "
+    "the weight and budget of the row that passes): 0 overtakes held-out, 16% collisions "
+    "(seeds 1 and 3). With its gradient along the road only (the "
     "default `near_gradient: along`: the lateral overlap held at the expansion point, as "
     "eq. 12's lane gate has no lateral gradient) and weight 1000, over 6,000 env steps (10 "
     "seeds), seeds 2 and 3 learn to out-accelerate the blocker and pass on all 10 held-out "

@@ -52,6 +52,18 @@ grids:
     gps.initial_controllers: [[lane_keep, lane_change_left]]
     gps.local_features: *near13
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and the full gradient at that weight and budget (the rows above differ from it in the
+  # gradient only)
+  - algo: gps
+    steps: 6000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    env.cost.near_gradient: full
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: *near13
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # CEM on the same state and cost, at its budget of the comparison
   - algo: cem
     steps: 6000
