@@ -74,6 +74,10 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     **{f"gps-prior-near{w}": (f"GPS + lane-change prior, passing state, near term {w}, local "
                               "controllers on 13 features, 6,000 steps", "gps",
                               ("lane_keep", "lane_change_left")) for w in (300, 1000, 3000)},
+    **{f"gps-prior-near1000-delay{d}": (f"GPS + lane-change prior after {d} s in lane, passing "
+                                        "state, near term 1000, local controllers on 13 "
+                                        "features, 6,000 steps", "gps",
+                                        ("lane_keep", "lane_change_left")) for d in (2, 3, 4)},
     "cem": ("CEM", "cem", None),
     "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
@@ -97,7 +101,9 @@ def variant_of(config: dict[str, Any]) -> str:
         if near > 0:
             follow = "-follow" if "lane_keep_follow" in gps["initial_controllers"] else ""
             full = "-full" if env.get("cost.near_gradient") == "full" else ""
-            return f"gps-prior{follow}-near{near:g}{full}"
+            delay = float(config.get("pd", {}).get("lane_change_delay", 0.0))
+            late = f"-delay{delay:g}" if delay > 0 else ""
+            return f"gps-prior{follow}-near{near:g}{full}{late}"
         if gps.get("local_features"):
             return "gps-prior-local"
         return "gps-prior-8k" if int(config["steps"]) == 8000 else "gps-prior"
@@ -150,6 +156,44 @@ def oracle() -> dict[str, Any]:
         env = DrivingEnv(task, obstacle=True)
         try:
             cached[task] = oracle_costs(env, EVAL_EPISODES, EVAL_SEED, PDGains()).as_dict()
+        finally:
+            env.close()
+        write_result(path, cached)
+    return cached
+
+
+PRIOR_DELAYS = (0.0, 2.0, 3.0, 4.0)  # s, pd.lane_change_delay of the priors evaluated alone
+PRIOR_TASKS = ("overtake_blocked", "overtake_curve_blocked")
+
+
+def priors_alone() -> dict[str, Any]:
+    """The lane-change prior on its own (its mean actions, no learning) per delay, on the
+    held-out starts of the blocked tasks under the near-term cost the GPS rows use (cached in
+    priors.json): what GPS starts from, not what it learns."""
+    from gps_sumo.envs.controllers import PDGains, initial_policies
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.envs.rollout import evaluate, evaluation_starts
+
+    path = RESULTS / "priors.json"
+    cached = load_json(path) if path.exists() else {}
+    for task in PRIOR_TASKS:
+        if task in cached:
+            continue
+        log(f"lane-change priors alone on {task} ({EVAL_EPISODES} held-out starts)")
+        env = DrivingEnv(task, obstacle=True, config={"observation": "passing",
+                                                      "cost.beta_near": 1000.0})
+        try:
+            starts = evaluation_starts(env.num_conditions, EVAL_EPISODES, EVAL_SEED)
+            rows = {}
+            for delay in PRIOR_DELAYS:
+                prior = initial_policies(env, PDGains(lane_change_delay=delay), 0.1,
+                                         "lane_change_left")
+                summary, _ = evaluate(env, lambda c, prior=prior: prior[c].mean_action, starts)
+                rows[f"{delay:g}"] = {"cost": summary.cost_mean,
+                                      "overtake": summary.overtake_rate,
+                                      "collision": summary.collision_rate,
+                                      "offroad": summary.offroad_rate}
+            cached[task] = rows
         finally:
             env.close()
         write_result(path, cached)
@@ -255,12 +299,26 @@ READING = [
     "The pass is a narrow "
     "target: in the scripted grid only 2 s at 10 m/s, then the lane change, passes on every "
     "start for less than following.",
-    "- **overtake_curve_blocked** (the blocker in the bend) is harder: no GPS variant and "
-    "no CEM seed overtakes. With the lane-change prior and all 22 features 72% of the "
-    "held-out episodes collide, with the 10 features 42%, with the passing state and the "
-    "near term (1000, 6,000 steps) 60%. The gap does allow a pass there too: scripted, 2 s "
-    "at 10 m/s and then the lane change passes on every start at 228, against 497 for "
-    "following.", "",
+    "- **A lane-change prior that keeps its lane for 3 s first makes it the rule: 7 of 10 "
+    "seeds** (`pd.lane_change_delay: 3`, the near-term rows otherwise; 10 seeds) pass on all "
+    "10 held-out starts without a collision (held-out 390-544, against 489 for the cheapest "
+    "scripted pass under this cost); seed 8 hits the blocker, seed 6 leaves the road, seed 9 "
+    "follows (held-out: 70% overtakes, 10% collisions). The prior on its own is no pass: it "
+    "hits the blocker or the obstacle on 70% of the held-out starts (the table below). "
+    "Changing lanes 3 s in, after the ego has gained on the blocker, some of its samples get "
+    "past it and some clip it, and from those GPS learns to accelerate first. The delay "
+    "matters: after 2 s two seeds pass on every held-out start and one on 9 of 10 (11% "
+    "collisions), after 4 s three seeds (10% collisions). So the timing of the exploration "
+    "is what was missing; it is a setting of this task, chosen from 3 measured values, not "
+    "something GPS found.",
+    "- **overtake_curve_blocked** (the blocker in the bend) is harder. Without the delay no "
+    "GPS variant and no CEM seed overtakes: with the lane-change prior and all 22 features "
+    "72% of the held-out episodes collide, with the 10 features 42%, with the passing state "
+    "and the near term (1000, 6,000 steps) 60%. With the 3 s delay 3 of 10 seeds pass on "
+    "every held-out start (30% overtakes); one hits the blocker (10% collisions), two leave "
+    "the road and four follow. The gap does allow a pass there "
+    "too: scripted, 2 s at 10 m/s and then the lane change passes on every start at 228, "
+    "against 497 for following.", "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 
@@ -394,6 +452,7 @@ def report(oracles: dict[str, Any]) -> str:
                       "", "</details>", ""]
     lines += READING
     lines += scripted_reference()
+    lines += prior_reference()
     for name, caption in (("overtaking_lateral.png", "The ego's offset from the route's lane "
                            "(m) on one held-out start, per algorithm (its median-cost seed; "
                            "for GPS from the PD start also its best)"),
@@ -406,6 +465,23 @@ def report(oracles: dict[str, Any]) -> str:
         if (FIGURES / name).exists():
             lines += [f"![{caption}](figures/{name})", "", f"*{caption}.*", ""]
     return "\n".join(lines)
+
+
+def prior_reference() -> list[str]:
+    """The table of the lane-change priors on their own (priors.json), if stored."""
+    path = RESULTS / "priors.json"
+    if not path.exists():
+        return []
+    rows = [[task, f"{float(delay):g} s", fmt(r["cost"]), f"{r['overtake']:.0%}",
+             f"{r['collision']:.0%}", f"{r['offroad']:.0%}"]
+            for task, by_delay in load_json(path).items() for delay, r in by_delay.items()]
+    return ["## The lane-change prior on its own", "",
+            "What GPS's `lane_change_left` start does before any learning: its mean actions "
+            f"(no noise) on the {EVAL_EPISODES} held-out starts, per `pd.lane_change_delay`, "
+            "under the passing state's near-term cost (1000) "
+            "(`docs/results/overtaking/priors.json`):", "",
+            markdown_table(["task", "delay", "cost", "overtake", "collision", "off road"], rows),
+            ""]
 
 
 def _seed_run(task: str, variant: str, which: str = "median") -> Path | None:
@@ -530,6 +606,7 @@ def main() -> int:
                                 "--workers", str(args.workers)], check=False, cwd=REPO)
         collect()
         oracles = oracle()
+        priors_alone()
         figures()
     else:
         path = RESULTS / "oracle.json"

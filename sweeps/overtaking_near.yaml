@@ -52,6 +52,20 @@ grids:
     gps.initial_controllers: [[lane_keep, lane_change_left]]
     gps.local_features: *near13
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... with the lane-change prior keeping its lane for 2, 3 or 4 s first (pd.lane_change_delay;
+  # on its own, noiseless, it hits the blocker or the obstacle on 100 / 70 / 40% of the
+  # held-out starts): its early samples then reach the left lane beside or past the blocker,
+  # not into it at once
+  - algo: gps
+    steps: 6000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: *near13
+    pd.lane_change_delay: [2.0, 3.0, 4.0]
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # ... and the full gradient at that weight and budget (the rows above differ from it in the
   # gradient only)
   - algo: gps

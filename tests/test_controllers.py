@@ -115,3 +115,60 @@ def test_follow_does_not_hit_the_roundabouts_slow_front_vehicle() -> None:
         env.close()
     assert all(outcomes["lane_keep"])
     assert not any(outcomes["lane_keep_follow"])
+
+
+def test_lane_change_delay_keeps_the_lane_first_then_is_the_lane_change_prior() -> None:
+    """``lane_change_after``: the lane-keeping gains and set point for the first steps, the
+    lane-change prior's from then on; 0 is the prior itself, array for array."""
+    layout = observation_layout(True, "overtaking")
+    gains = PDGains()
+    keep = driving_pd_policy(30, layout, PARAMS.v_ref, gains, 0.1)
+    change = driving_pd_policy(30, layout, PARAMS.v_ref, gains, 0.1, lane_target=3.2)
+    late = driving_pd_policy(30, layout, PARAMS.v_ref, gains, 0.1, lane_target=3.2,
+                             lane_change_after=12)
+    for a, b in ((late.K[:12], keep.K[:12]), (late.k[:12], keep.k[:12]),
+                 (late.K[12:], change.K[12:]), (late.k[12:], change.k[12:]),
+                 (late.cov, change.cov)):
+        np.testing.assert_array_equal(a, b)
+    at_once = driving_pd_policy(30, layout, PARAMS.v_ref, gains, 0.1, lane_target=3.2,
+                                lane_change_after=0)
+    for a, b in ((at_once.K, change.K), (at_once.k, change.k), (at_once.cov, change.cov)):
+        np.testing.assert_array_equal(a, b)
+    # in the route's lane, centred: no steer while it keeps its lane, left once it changes
+    x = set_point(layout, PARAMS)
+    assert late.mean_action(11, x)[U_STEER] == 0.0
+    assert late.mean_action(12, x)[U_STEER] > 0.0
+
+
+@pytest.mark.sumo
+def test_lane_change_delay_in_sumo_and_its_bad_value() -> None:
+    """On ``overtake`` (free passing lane; real SUMO, 3 starts) the delayed prior stays within
+    half a lane of the route's lane for its delay and is in the left lane by the horizon's end;
+    a delay as long as the horizon is a one-line ConfigError; the oracle's lane-change warm
+    start does not move with the delay."""
+    from gps_sumo.envs.controllers import initial_policies
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.envs.rollout import run_episode
+
+    env = DrivingEnv("overtake", obstacle=True)
+    try:
+        delay_s = 3.0
+        steps = round(delay_s / env.specs[0].sim.step_length)
+        policy = initial_policies(env, PDGains(lane_change_delay=delay_s), 0.1,
+                                  "lane_change_left")[0]
+        y_route = env.layout.index("y_route")
+        for seed in (1, 2, 3):
+            ep = run_episode(env, policy.mean_action, 0, seed)
+            assert ep.steps > steps
+            assert np.all(np.abs(ep.X[: steps + 1, y_route]) < 1.6)
+            assert ep.X[ep.steps, y_route] > 1.6
+        horizon_s = env.horizon(0) * env.specs[0].sim.step_length
+        with pytest.raises(ConfigError, match=r"^pd\.lane_change_delay: 10 s is not shorter than "
+                                              r"condition 0's horizon \(overtake: 100 steps"):
+            initial_policies(env, PDGains(lane_change_delay=horizon_s), 0.1, "lane_change_left")
+        from gps_sumo.experiment.oracle import oracle_costs
+
+        assert (oracle_costs(env, 1, 5, PDGains(lane_change_delay=delay_s)).costs
+                == oracle_costs(env, 1, 5, PDGains()).costs)
+    finally:
+        env.close()

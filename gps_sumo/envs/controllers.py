@@ -44,6 +44,10 @@ class PDGains:
     ``lane_keep_follow`` initial controller uses them. 0.03 and 0.15 brake with 3.6 m/s^2 at a
     20 m gap (0.9 normalised) and 0.6 m/s^2 per m/s of closing speed: the lane-keeping PD hits
     the built-in roundabout's slow front vehicle, this one does not.
+
+    ``lane_change_delay`` (s) is not a gain: the ``lane_change_left`` prior keeps its lane (the
+    lane-keeping gains and set point) for that long before it steers to the left lane; 0, the
+    default, steers at once.
     """
 
     k_dy: float = 0.3
@@ -51,6 +55,7 @@ class PDGains:
     k_v: float = 0.25
     k_gap: float = 0.03
     k_dv_front: float = 0.15
+    lane_change_delay: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -74,8 +79,8 @@ INITIAL_CONTROLLERS = ("lane_keep", "lane_change_left", "lane_keep_follow")
 
 
 def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PDGains,
-                      variance: float, lane_target: float | None = None, follow: bool = False
-                      ) -> LinearGaussianPolicy:
+                      variance: float, lane_target: float | None = None, follow: bool = False,
+                      lane_change_after: int = 0) -> LinearGaussianPolicy:
     """PD initialisation ``u_acc = -k_v (v - v_ref)``, ``u_steer = -k_dy dy - k_dphi dphi``.
 
     ``T`` steps, states of ``layout`` (``dx = layout.dim``), actions ``u = [u_acc, u_steer]``
@@ -86,7 +91,8 @@ def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PD
 
     ``lane_target`` (m, needs the overtaking layout's ``y_route``): steer to the lane whose
     centre lies that far left of the route's lane instead (``u_steer = -k_dy (y_route -
-    lane_target) - k_dphi dphi``): the lane-change prior, which neither times nor ends a pass.
+    lane_target) - k_dphi dphi``): the lane-change prior, which neither times nor ends a pass;
+    from step ``lane_change_after`` on (before it: the lane-keeping gains and set point).
 
     ``follow`` (needs the front vehicle's ``gap`` and ``dv_front``): also brake for it, ``u_acc
     += k_gap (gap - FRONT_RANGE) + k_dv_front dv_front`` (zero without a front vehicle, whose
@@ -106,7 +112,14 @@ def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PD
         K[U_ACC, layout.index("gap")] = -gains.k_gap
         K[U_ACC, layout.index("dv_front")] = -gains.k_dv_front
         x_target[layout.index("gap")] = FRONT_RANGE
-    return pd_init(T, dx, DU, K, variance, x_target)
+    policy = pd_init(T, dx, DU, K, variance, x_target)
+    if lane_target is None or lane_change_after <= 0:
+        return policy
+    keep = driving_pd_policy(T, layout, v_ref, gains, variance, follow=follow)
+    K_t, k_t = np.array(policy.K), np.array(policy.k)
+    K_t[:lane_change_after] = keep.K[:lane_change_after]
+    k_t[:lane_change_after] = keep.k[:lane_change_after]
+    return LinearGaussianPolicy(K=K_t, k=k_t, cov=policy.cov)
 
 
 def left_lane_offset(env: DrivingEnv, condition: int) -> float | None:
@@ -121,8 +134,9 @@ def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
                      kind: str = "lane_keep") -> list[LinearGaussianPolicy]:
     """The paper's PD initialisation (``kind="lane_keep"``), one per condition of ``env`` (its
     horizon and its scenario's ``v_ref``); shared by GPS, CEM and the oracle's warm start.
-    ``"lane_change_left"``: the lane-change prior to the lane left of the route's lane
-    (ConfigError when a condition has none or the state has no ``y_route``);
+    ``"lane_change_left"``: the lane-change prior to the lane left of the route's lane, after
+    ``gains.lane_change_delay`` s (ConfigError when a condition has none, the state has no
+    ``y_route`` or the delay is not shorter than the condition's horizon);
     ``"lane_keep_follow"``: lane keeping that also brakes for the front vehicle (ConfigError
     when the state has no front vehicle)."""
     if kind not in INITIAL_CONTROLLERS:
@@ -132,16 +146,23 @@ def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
     for c in range(env.num_conditions):
         params = env.cost_params[env.conditions[c].scenario_index]
         target = None
+        after = 0
         if kind == "lane_change_left":
+            spec = env.specs[env.conditions[c].scenario_index]
             target = left_lane_offset(env, c)
             if target is None or "y_route" not in env.layout:
                 raise ConfigError(f"initial controller lane_change_left: condition {c} "
-                                  f"({env.specs[env.conditions[c].scenario_index].name}) needs "
-                                  f"a lane to its left and observation: "
+                                  f"({spec.name}) needs a lane to its left and observation: "
                                   f"{' or '.join(LANE_KINDS)}")
+            after = round(gains.lane_change_delay / spec.sim.step_length)
+            if after >= env.horizon(c):
+                raise ConfigError(f"pd.lane_change_delay: {gains.lane_change_delay:g} s is not "
+                                  f"shorter than condition {c}'s horizon ({spec.name}: "
+                                  f"{env.horizon(c)} steps of {spec.sim.step_length:g} s)")
         if kind == "lane_keep_follow" and not {"gap", "dv_front"} <= set(env.layout.names):
             raise ConfigError("initial controller lane_keep_follow: needs the front vehicle's "
                               "features (the obstacle variant, --obstacle, or mixed_all)")
         policies.append(driving_pd_policy(env.horizon(c), env.layout, params.v_ref, gains,
-                                          variance, target, follow=kind == "lane_keep_follow"))
+                                          variance, target, follow=kind == "lane_keep_follow",
+                                          lane_change_after=after))
     return policies

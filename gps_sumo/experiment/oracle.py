@@ -15,7 +15,7 @@ cost including the collision / off-road penalty where the trajectory has one.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -136,9 +136,10 @@ def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
     init = None if pd is None else initial_policies(env, pd, variance=1.0)  # means only
     extra: list[list[LinearGaussianPolicy]] = [[] for _ in range(env.num_conditions)]
     if pd is not None and any(env.with_obstacle):
+        at_once = replace(pd, lane_change_delay=0.0)  # the oracle's starts do not move with it
         for kind in LANE_CHANGE_STARTS:
             try:
-                for c, p in enumerate(initial_policies(env, pd, variance=1.0, kind=kind)):
+                for c, p in enumerate(initial_policies(env, at_once, variance=1.0, kind=kind)):
                     extra[c].append(p)
             except ConfigError:  # no lane to the left / no y_route: lane keeping only
                 pass
