@@ -78,6 +78,10 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                                         "state, near term 1000, local controllers on 13 "
                                         "features, 6,000 steps", "gps",
                                         ("lane_keep", "lane_change_left")) for d in (2, 3, 4)},
+    **{f"gps-prior-near1000-delays{'-'.join(d)}": (
+        f"GPS + one lane-change prior per delay ({', '.join(d)} s), passing state, near term "
+        "1000, local controllers on 13 features, 6,000 steps", "gps",
+        ("lane_keep", "lane_change_left")) for d in (("2", "3", "4"), ("0", "2", "4"))},
     "cem": ("CEM", "cem", None),
     "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
@@ -102,7 +106,10 @@ def variant_of(config: dict[str, Any]) -> str:
             follow = "-follow" if "lane_keep_follow" in gps["initial_controllers"] else ""
             full = "-full" if env.get("cost.near_gradient") == "full" else ""
             delay = float(config.get("pd", {}).get("lane_change_delay", 0.0))
+            delays = config.get("pd", {}).get("lane_change_delays") or []
             late = f"-delay{delay:g}" if delay > 0 else ""
+            if delays:
+                late = "-delays" + "-".join(f"{float(d):g}" for d in delays)
             return f"gps-prior{follow}-near{near:g}{full}{late}"
         if gps.get("local_features"):
             return "gps-prior-local"

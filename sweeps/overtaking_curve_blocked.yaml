@@ -37,6 +37,18 @@ grids:
                           obst_dlat, near_ds, near_dv, near_dlat]]
     pd.lane_change_delay: 3.0
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and with one lane-change local solution per delay (pd.lane_change_delays)
+  - algo: gps
+    steps: 6000
+    scenario: overtake_curve_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   - algo: cem
     steps: 6000
     scenario: overtake_curve_blocked

@@ -66,6 +66,18 @@ grids:
     gps.local_features: *near13
     pd.lane_change_delay: [2.0, 3.0, 4.0]
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... with one lane-change local solution per delay (pd.lane_change_delays), GPS's samples
+  # choosing among them
+  - algo: gps
+    steps: 6000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: *near13
+    pd.lane_change_delays: [[2.0, 3.0, 4.0], [0.0, 2.0, 4.0]]
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # ... and the full gradient at that weight and budget (the rows above differ from it in the
   # gradient only)
   - algo: gps

@@ -172,3 +172,17 @@ def test_lane_change_delay_in_sumo_and_its_bad_value() -> None:
                 == oracle_costs(env, 1, 5, PDGains()).costs)
     finally:
         env.close()
+
+
+def test_initial_starts_give_one_lane_change_start_per_delay() -> None:
+    from gps_sumo.envs.controllers import initial_starts
+
+    kinds = ["lane_keep", "lane_change_left", "lane_keep_follow"]
+    assert initial_starts(kinds, PDGains()) == [(k, PDGains()) for k in kinds]
+    gains = PDGains(k_dy=0.2, lane_change_delays=(2.0, 3.0))
+    starts = initial_starts(kinds, gains)
+    assert [k for k, _ in starts] == ["lane_keep", "lane_change_left", "lane_change_left",
+                                      "lane_keep_follow"]
+    assert [g.lane_change_delay for _, g in starts] == [0.0, 2.0, 3.0, 0.0]
+    assert starts[1][1] == PDGains(k_dy=0.2, lane_change_delay=2.0)
+    assert starts[0][1] is gains and starts[3][1] is gains

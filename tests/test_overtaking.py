@@ -385,3 +385,32 @@ def test_the_stored_observation_table_is_current() -> None:
 
     stored = (Path(__file__).resolve().parents[1] / OBSERVATION_DOC).read_text()
     assert stored == observation_markdown(), "run: python -m gps_sumo.envs.observation"
+
+
+def test_gps_starts_one_lane_change_local_per_delay() -> None:
+    """``pd.lane_change_delays``: the lane-change start is one local solution per delay, each
+    the prior of that ``pd.lane_change_delay``, after the lane-keeping one, per condition."""
+    from gps_sumo.experiment.config import resolve_config
+    from gps_sumo.experiment.loop import make_learner
+
+    config = resolve_config(overrides={
+        "algo": "gps", "scenario": "overtake", "obstacle": True, "steps": 100,
+        "gps.global_policy": False,
+        "gps.initial_controllers": ["lane_keep", "lane_change_left"],
+        "pd.lane_change_delays": [2.0, 3.5]})
+    env = config.make_env()
+    try:
+        learner = make_learner(env, config)
+        expected = [initial_policies(env, PDGains(), config.settings().init_variance,
+                                     "lane_keep")[0]]
+        expected += [initial_policies(env, PDGains(lane_change_delay=d),
+                                      config.settings().init_variance, "lane_change_left")[0]
+                     for d in (2.0, 3.5)]
+        assert learner.locals_per_condition == 3
+        assert len(learner.gps.policies) == 3 * env.num_conditions
+        for got, want in zip(learner.gps.policies[:3], expected, strict=True):
+            np.testing.assert_array_equal(got.K, want.K)
+            np.testing.assert_array_equal(got.k, want.k)
+        assert [learner.condition_of(k) for k in range(3)] == [0, 0, 0]
+    finally:
+        env.close()

@@ -7,7 +7,8 @@ name, so features without a gain here (the front vehicle's) get zero gain.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from collections.abc import Sequence
+from dataclasses import dataclass, fields, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -47,7 +48,9 @@ class PDGains:
 
     ``lane_change_delay`` (s) is not a gain: the ``lane_change_left`` prior keeps its lane (the
     lane-keeping gains and set point) for that long before it steers to the left lane; 0, the
-    default, steers at once.
+    default, steers at once. ``lane_change_delays`` (s, default none): GPS then starts one
+    ``lane_change_left`` local solution per delay instead (:func:`initial_starts`), and its
+    samples choose among them.
     """
 
     k_dy: float = 0.3
@@ -56,15 +59,24 @@ class PDGains:
     k_gap: float = 0.03
     k_dv_front: float = 0.15
     lane_change_delay: float = 0.0
+    lane_change_delays: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            value = getattr(self, f.name)
-            if (isinstance(value, bool) or not isinstance(value, int | float)
-                    or not math.isfinite(value)):
-                raise ConfigError(f"pd.{f.name}: must be a finite number, got {value!r}")
-            # gains oppose the error (the sign is in the policy); 100 saturates any error
-            check_in(f"pd.{f.name}", value, 0.0, 100.0)
+            values = getattr(self, f.name)
+            many = f.name == "lane_change_delays"
+            for i, value in enumerate(values if many else (values,)):
+                key = f"pd.{f.name}[{i}]" if many else f"pd.{f.name}"
+                if (isinstance(value, bool) or not isinstance(value, int | float)
+                        or not math.isfinite(value)):
+                    raise ConfigError(f"{key}: must be a finite number, got {value!r}")
+                # gains oppose the error (the sign is in the policy); 100 saturates any error
+                check_in(key, value, 0.0, 100.0)
+        if self.lane_change_delays and self.lane_change_delay != 0.0:
+            raise ConfigError("pd.lane_change_delays: set it or pd.lane_change_delay, not both")
+        if len(set(self.lane_change_delays)) != len(self.lane_change_delays):
+            raise ConfigError(f"pd.lane_change_delays: must be distinct, got "
+                              f"{list(self.lane_change_delays)}")
 
 
 def set_point(layout: ObservationLayout, params: CostParams) -> np.ndarray:
@@ -120,6 +132,20 @@ def driving_pd_policy(T: int, layout: ObservationLayout, v_ref: float, gains: PD
     K_t[:lane_change_after] = keep.K[:lane_change_after]
     k_t[:lane_change_after] = keep.k[:lane_change_after]
     return LinearGaussianPolicy(K=K_t, k=k_t, cov=policy.cov)
+
+
+def initial_starts(kinds: Sequence[str], gains: PDGains) -> list[tuple[str, PDGains]]:
+    """GPS's local solutions per condition as ``(initial controller, its gains)``: each of
+    ``kinds`` once, except ``lane_change_left`` once per ``gains.lane_change_delays`` (in that
+    order, each as its ``lane_change_delay``) when there are some."""
+    starts: list[tuple[str, PDGains]] = []
+    for kind in kinds:
+        if kind == "lane_change_left" and gains.lane_change_delays:
+            starts += [(kind, replace(gains, lane_change_delay=float(d), lane_change_delays=()))
+                       for d in gains.lane_change_delays]
+        else:
+            starts.append((kind, gains))
+    return starts
 
 
 def left_lane_offset(env: DrivingEnv, condition: int) -> float | None:

@@ -136,7 +136,8 @@ def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
     init = None if pd is None else initial_policies(env, pd, variance=1.0)  # means only
     extra: list[list[LinearGaussianPolicy]] = [[] for _ in range(env.num_conditions)]
     if pd is not None and any(env.with_obstacle):
-        at_once = replace(pd, lane_change_delay=0.0)  # the oracle's starts do not move with it
+        # the oracle's lane-change warm start does not move with the prior's delays
+        at_once = replace(pd, lane_change_delay=0.0, lane_change_delays=())
         for kind in LANE_CHANGE_STARTS:
             try:
                 for c, p in enumerate(initial_policies(env, at_once, variance=1.0, kind=kind)):

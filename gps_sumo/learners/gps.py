@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, initial_policies
+from gps_sumo.envs.controllers import INITIAL_CONTROLLERS, initial_policies, initial_starts
 from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.pool import EpisodeRunner, NoisyLinearGaussian
 from gps_sumo.envs.rollout import (
@@ -27,6 +27,7 @@ from gps_sumo.envs.rollout import (
     scenario_costs,
     to_sample_batch,
 )
+from gps_sumo.errors import ConfigError
 from gps_sumo.gps.algorithm import GPS, GPSConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
@@ -142,7 +143,8 @@ class GPSLearner:
     """GPS with local controllers per condition and a distilled global policy.
 
     With several ``initial_controllers`` each condition has one local controller per entry
-    (GPS's "local solutions": ``local = condition * len(initial_controllers) + entry``), all
+    (GPS's "local solutions": ``local = condition * len(initial_controllers) + entry``;
+    ``lane_change_left`` counts once per ``pd.lane_change_delays``, :func:`initial_starts`), all
     sampled and improved alike; the condition is driven (evaluated, saved, distilled) by the one
     whose latest samples cost least (:attr:`chosen`), a choice made from GPS's own samples.
     """
@@ -159,10 +161,14 @@ class GPSLearner:
         self.env = env
         self.seed = config.seed
         self.settings: GPSSettings = replace(config.settings(), seed=config.seed)
-        inits = self.settings.initial_controllers
+        if ((config.pd.lane_change_delays or config.pd.lane_change_delay)
+                and "lane_change_left" not in self.settings.initial_controllers):
+            raise ConfigError("pd.lane_change_delay(s): only GPS's lane_change_left start has a "
+                              "delay; add it to gps.initial_controllers")
+        inits = initial_starts(self.settings.initial_controllers, config.pd)
         self.locals_per_condition = len(inits)
-        by_init = [initial_policies(env, config.pd, self.settings.init_variance, kind)
-                   for kind in inits]
+        by_init = [initial_policies(env, gains, self.settings.init_variance, kind)
+                   for kind, gains in inits]
         policies = [by_init[i][c] for c in range(env.num_conditions) for i in range(len(inits))]
         # what the local controllers see (None: the whole observation)
         self._local = local_state(env.layout, env.obstacle, self.settings.local_state,
