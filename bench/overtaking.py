@@ -85,9 +85,10 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     "cem": ("CEM", "cem", None),
     "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
+    "sac-near1000": ("SAC, passing state, near term 1000", "sac", None),
 }
 EVAL_EPISODES = 10
-BLOCKED_SEQUENCE_VARIANT = "gps-prior-near1000"  # the frame strip of a pass of the blocker
+BLOCKED_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4"  # the frame strip of a pass
 EVAL_SEED = 7_000_000
 
 
@@ -316,14 +317,25 @@ READING = [
     "past it and some clip it, and from those GPS learns to accelerate first. The delay "
     "matters: after 2 s two seeds pass on every held-out start and one on 9 of 10 (11% "
     "collisions), after 4 s three seeds (10% collisions). So the timing of the exploration "
-    "is what was missing; it is a setting of this task, chosen from 3 measured values, not "
-    "something GPS found.",
+    "is what was missing.",
+    "- **One lane-change start per delay lets GPS pick the timing: 9 of 10 seeds pass, no "
+    "collision** (`pd.lane_change_delays: [2, 3, 4]`, a local solution for each, GPS's "
+    "samples choosing among them; 6,000 env steps, 10 seeds). 9 seeds pass on all 10 "
+    "held-out starts (held-out 339-444); seed 9 follows the slow car (584). None of the 100 "
+    "held-out episodes collides or leaves the road, so the issue's target for this variant "
+    "(no collisions, overtaking only when the gap allows) holds here: the learned "
+    "controllers stay in lane while the blocker is beside the ego, out-accelerate it, and "
+    "change lanes once it is clear. With delays 0, 2 and 4 s, 7 of 10 seeds pass, no "
+    "collision, at higher cost (held-out 559 against 415): the timing grid matters, but GPS "
+    "chooses within it from its own samples.",
     "- **overtake_curve_blocked** (the blocker in the bend) is harder. Without the delay no "
     "GPS variant and no CEM seed overtakes: with the lane-change prior and all 22 features "
     "72% of the held-out episodes collide, with the 10 features 42%, with the passing state "
     "and the near term (1000, 6,000 steps) 60%. With the 3 s delay 3 of 10 seeds pass on "
     "every held-out start (30% overtakes); one hits the blocker (10% collisions), two leave "
-    "the road and four follow. The gap does allow a pass there "
+    "the road and four follow. With one start per delay of 2, 3 and 4 s, 7 of 10 seeds pass "
+    "on every held-out start, two follow, and seed 1 collides on every start (10% "
+    "collisions): not yet collision-free in the bend. The gap does allow a pass there "
     "too: scripted, 2 s at 10 m/s and then the lane change passes on every start at 228, "
     "against 497 for following.", "",
 ]
@@ -466,7 +478,8 @@ def report(oracles: dict[str, Any]) -> str:
                           ("overtaking_sequence.png", "One GPS overtake, top-down frames "
                            "(`render_mode='rgb_array'`): ego red, obstacle blue"),
                           ("overtaking_blocked_sequence.png", "GPS passing the blocker on "
-                           "`overtake_blocked` (passing state, near term 1000, its best seed; "
+                           "`overtake_blocked` (passing state, near term 1000, one lane-change "
+                           "start per delay of 2, 3 and 4 s; its best seed; "
                            "the same held-out start): ego red, obstacle blue, blocker "
                            "orange")):
         if (FIGURES / name).exists():

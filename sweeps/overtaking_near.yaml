@@ -98,3 +98,11 @@ grids:
     env.observation: passing
     env.cost.beta_near: 1000.0
     seed: [0, 1, 2, 3, 4]
+  # SAC on the same state and cost, at its budget of the comparison (about 30 min a run here)
+  - algo: sac
+    steps: 100000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    seed: [0, 1, 2]
