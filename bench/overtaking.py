@@ -28,6 +28,7 @@ import json
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -149,25 +150,33 @@ def collect() -> list[Path]:
     return stored
 
 
+def _cached_per_task(name: str, tasks: tuple[str, ...],
+                     compute: Callable[[str], Any]) -> dict[str, Any]:
+    """``RESULTS / name``: ``compute(task)`` per task, computed only for tasks not stored yet
+    (the file is rewritten after each)."""
+    path = RESULTS / name
+    cached = load_json(path) if path.exists() else {}
+    for task in tasks:
+        if task not in cached:
+            cached[task] = compute(task)
+            write_result(path, cached)
+    return cached
+
+
 def oracle() -> dict[str, Any]:
     """Oracle costs on the held-out starts, per task (cached in oracle.json)."""
     from gps_sumo.envs.controllers import PDGains
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.experiment.oracle import oracle_costs
 
-    path = RESULTS / "oracle.json"
-    cached = load_json(path) if path.exists() else {}
-    for task in TASKS:
-        if task in cached:
-            continue
+    def compute(task: str) -> dict[str, Any]:
         log(f"oracle {task} ({EVAL_EPISODES} held-out starts)")
         env = DrivingEnv(task, obstacle=True)
         try:
-            cached[task] = oracle_costs(env, EVAL_EPISODES, EVAL_SEED, PDGains()).as_dict()
+            return oracle_costs(env, EVAL_EPISODES, EVAL_SEED, PDGains()).as_dict()
         finally:
             env.close()
-        write_result(path, cached)
-    return cached
+    return _cached_per_task("oracle.json", TASKS, compute)
 
 
 PRIOR_DELAYS = (0.0, 2.0, 3.0, 4.0)  # s, pd.lane_change_delay of the priors evaluated alone
@@ -182,11 +191,7 @@ def priors_alone() -> dict[str, Any]:
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.envs.rollout import evaluate, evaluation_starts
 
-    path = RESULTS / "priors.json"
-    cached = load_json(path) if path.exists() else {}
-    for task in PRIOR_TASKS:
-        if task in cached:
-            continue
+    def compute(task: str) -> dict[str, Any]:
         log(f"lane-change priors alone on {task} ({EVAL_EPISODES} held-out starts)")
         env = DrivingEnv(task, obstacle=True, config={"observation": "passing",
                                                       "cost.beta_near": 1000.0})
@@ -201,11 +206,10 @@ def priors_alone() -> dict[str, Any]:
                                       "overtake": summary.overtake_rate,
                                       "collision": summary.collision_rate,
                                       "offroad": summary.offroad_rate}
-            cached[task] = rows
+            return rows
         finally:
             env.close()
-        write_result(path, cached)
-    return cached
+    return _cached_per_task("priors.json", PRIOR_TASKS, compute)
 
 
 def _seed_rows(task: str, variant: str) -> list[dict[str, Any]]:
