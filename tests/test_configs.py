@@ -1,6 +1,6 @@
 """The shipped run configurations under ``configs/`` load, validate and are what their
 comments say: ``one_network.yaml`` and ``six_tasks.yaml`` are ``bench/global_policy.py``'s
-measured variants."""
+measured variants, ``overtake_blocked.yaml`` a run of ``sweeps/overtaking_near.yaml``."""
 
 from __future__ import annotations
 
@@ -49,3 +49,17 @@ def test_shipped_recipe_is_the_benchmarks_variant(
     # the same whole iterations: rounds run until the budget is reached
     run = [1 + -(-(steps - first) // per_iteration) for steps in (shipped.steps, bench_steps)]
     assert run[0] == run[1] == rounds
+
+
+def test_shipped_overtaking_recipe_is_the_sweeps_variant() -> None:
+    """``overtake_blocked.yaml`` is the run of ``sweeps/overtaking_near.yaml`` that
+    docs/overtaking.md reports for ``pd.lane_change_delays: [2, 3, 4]`` (seed 0)."""
+    from gps_sumo.experiment.sweep import plan
+
+    sweep = CONFIGS.parent / "sweeps" / "overtaking_near.yaml"
+    jobs, invalid = plan(sweep, Path("unused"))
+    assert not invalid
+    measured = [job.config for job in jobs if job.config is not None and job.config.seed == 0
+                and job.config.pd.lane_change_delays == (2.0, 3.0, 4.0)]
+    shipped = resolve_config(load_config_file(CONFIGS / "overtake_blocked.yaml"))
+    assert measured == [shipped]
