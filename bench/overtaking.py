@@ -331,7 +331,11 @@ READING = [
     "controllers out-accelerate the blocker before they change lanes (the frame strip below "
     "shows one). With delays 0, 2 and 4 s, 7 of 10 seeds pass, no "
     "collision, at higher cost (held-out 559 against 415): the timing grid matters, but GPS "
-    "chooses within it from its own samples.",
+    "chooses within it from its own samples. The distilled network does not pass yet: its "
+    "last training evaluations cost 593-1871 in these runs, where the local controllers "
+    "cost 335-575. SAC on the same state and cost (100,000 env steps, 3 seeds, about 30 min "
+    "a run) follows the slow car as in the paper: no overtake, no collision, held-out 546; "
+    "one seed changes lanes without passing.",
     "- **overtake_curve_blocked** (the blocker in the bend) is harder. Without the delay no "
     "GPS variant and no CEM seed overtakes: with the lane-change prior and all 22 features "
     "72% of the held-out episodes collide, with the 10 features 42%, with the passing state "
