@@ -62,16 +62,16 @@ class PDGains:
     lane_change_delays: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            values = getattr(self, f.name)
-            many = f.name == "lane_change_delays"
-            for i, value in enumerate(values if many else (values,)):
-                key = f"pd.{f.name}[{i}]" if many else f"pd.{f.name}"
-                if (isinstance(value, bool) or not isinstance(value, int | float)
-                        or not math.isfinite(value)):
-                    raise ConfigError(f"{key}: must be a finite number, got {value!r}")
-                # gains oppose the error (the sign is in the policy); 100 saturates any error
-                check_in(key, value, 0.0, 100.0)
+        numbers = [(f"pd.{f.name}", getattr(self, f.name)) for f in fields(self)
+                   if f.name != "lane_change_delays"]
+        numbers += [(f"pd.lane_change_delays[{i}]", d)
+                    for i, d in enumerate(self.lane_change_delays)]
+        for key, value in numbers:
+            if (isinstance(value, bool) or not isinstance(value, int | float)
+                    or not math.isfinite(value)):
+                raise ConfigError(f"{key}: must be a finite number, got {value!r}")
+            # gains oppose the error (the sign is in the policy); 100 saturates any error
+            check_in(key, value, 0.0, 100.0)
         if self.lane_change_delays and self.lane_change_delay != 0.0:
             raise ConfigError("pd.lane_change_delays: set it or pd.lane_change_delay, not both")
         if len(set(self.lane_change_delays)) != len(self.lane_change_delays):
