@@ -40,6 +40,7 @@ from common import fmt, load_json, markdown_table
 from jobs import REPO, log, write_result
 
 from gps_sumo.experiment.sweep import RESULT_FILES
+from gps_sumo.nn import GLOBAL_POLICY_FILE
 
 SWEEPS = (REPO / "sweeps" / "overtaking.yaml", REPO / "sweeps" / "overtaking_long.yaml",
           REPO / "sweeps" / "overtaking_local.yaml", REPO / "sweeps" / "overtaking_side.yaml",
@@ -83,6 +84,15 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
         f"GPS + one lane-change prior per delay ({', '.join(d)} s), passing state, near term "
         "1000, local controllers on 13 features, 6,000 steps", "gps",
         ("lane_keep", "lane_change_left")) for d in (("2", "3", "4"), ("0", "2", "4"))},
+    "gps-prior-near1000-delays2-3-4-dagger15k": (
+        "GPS + one lane-change prior per delay (2, 3, 4 s), passing state, near term 1000, "
+        "local controllers on 13 features, the network also on its own states (1 episode an "
+        "iteration, clipped targets), 15,000 steps", "gps", ("lane_keep", "lane_change_left")),
+    "gps-prior-near1000-delays2-3-4-dagger15k-aug3": (
+        "GPS + one lane-change prior per delay (2, 3, 4 s), passing state, near term 1000, "
+        "local controllers on 13 features, the network also on its own states (1 episode an "
+        "iteration, clipped targets) and on 3 perturbed copies of each state, 15,000 steps",
+        "gps", ("lane_keep", "lane_change_left")),
     "cem": ("CEM", "cem", None),
     "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
@@ -90,6 +100,11 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
 }
 EVAL_EPISODES = 10
 BLOCKED_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4"  # the frame strip of a pass
+# the variants whose distilled network is also evaluated on the held-out starts
+# (NETWORK_EVAL beside eval.json; the network's own frame strip from the last one)
+NETWORK_VARIANTS = ("gps-prior-near1000-delays2-3-4", "gps-prior-near1000-delays2-3-4-dagger15k",
+                    "gps-prior-near1000-delays2-3-4-dagger15k-aug3")
+NETWORK_EVAL = "eval_global.json"
 EVAL_SEED = 7_000_000
 
 
@@ -112,6 +127,10 @@ def variant_of(config: dict[str, Any]) -> str:
             late = f"-delay{delay:g}" if delay > 0 else ""
             if delays:
                 late = "-delays" + "-".join(f"{float(d):g}" for d in delays)
+            if int(gps.get("global_rollouts", 0)) > 0:  # DAgger-style network episodes
+                late += f"-dagger{int(config['steps']) // 1000}k"
+                if int(gps.get("global_augment", 0)) > 0:
+                    late += f"-aug{int(gps['global_augment'])}"
             return f"gps-prior{follow}-near{near:g}{full}{late}"
         if gps.get("local_features"):
             return "gps-prior-local"
@@ -140,11 +159,15 @@ def collect() -> list[Path]:
         for name in RESULT_FILES:
             if (run / name).exists():
                 shutil.copy2(run / name, dest / name)
-        if not (dest / "eval.json").exists():
-            log(f"eval {run}")
-            result = evaluate_run(run, EVAL_EPISODES, EVAL_SEED)
-            result["run"] = str(run.relative_to(REPO))
-            write_result(dest / "eval.json", result)
+        evals = [("eval.json", "local")]
+        if dest.parent.name in NETWORK_VARIANTS and (run / GLOBAL_POLICY_FILE).exists():
+            evals.append((NETWORK_EVAL, "global"))
+        for name, policy in evals:
+            if not (dest / name).exists():
+                log(f"eval {run} ({policy} policy)")
+                result = evaluate_run(run, EVAL_EPISODES, EVAL_SEED, policy=policy)
+                result["run"] = str(run.relative_to(REPO))
+                write_result(dest / name, result)
         (dest / "run_folder.txt").write_text(str(run.relative_to(REPO)) + "\n")
         stored.append(dest)
     return stored
@@ -220,12 +243,14 @@ def _seed_rows(task: str, variant: str) -> list[dict[str, Any]]:
     for folder in sorted((RESULTS / task / variant).glob("seed*")):
         m = read_metrics(folder / "metrics.csv")
         ev = load_json(folder / "eval.json") if (folder / "eval.json").exists() else None
+        net = folder / NETWORK_EVAL
         over = np.flatnonzero(m["overtake_rate"] > 0)
         rows.append({
             "seed": folder.name, "final": final_window_cost(m["env_steps"], m["cost_mean"]),
             "initial": float(m["cost_mean"][0]),
             "first_overtake": float(m["env_steps"][over[0]]) if over.size else float("nan"),
             "wall": float(m["wall_s"][-1]), "eval": ev,
+            "network": load_json(net) if net.exists() else None,
         })
     return rows
 
@@ -478,6 +503,7 @@ def report(oracles: dict[str, Any]) -> str:
                                       "overtake", "collision", "train wall s"], per_seed),
                       "", "</details>", ""]
     lines += READING
+    lines += network_reference()
     lines += scripted_reference()
     lines += prior_reference()
     for name, caption in (("overtaking_lateral.png", "The ego's offset from the route's lane "
@@ -489,10 +515,50 @@ def report(oracles: dict[str, Any]) -> str:
                            "`overtake_blocked` (passing state, near term 1000, one lane-change "
                            "start per delay of 2, 3 and 4 s; its best seed; "
                            "the same held-out start): ego red, obstacle blue, blocker "
-                           "orange")):
+                           "orange"),
+                          ("overtaking_blocked_network_sequence.png", "The distilled network "
+                           "of GPS passing the blocker on `overtake_blocked` (the same runs "
+                           "with the network also on its own states, 15,000 steps; its seed of "
+                           "lowest network held-out cost; the same held-out start)")):
         if (FIGURES / name).exists():
             lines += [f"![{caption}](figures/{name})", "", f"*{caption}.*", ""]
     return "\n".join(lines)
+
+
+def network_reference() -> list[str]:
+    """The table of the distilled networks on the held-out starts (NETWORK_EVAL), if stored:
+    per task and variant, the network against the local controllers of the same runs."""
+    table = []
+    for task in TASKS:
+        for variant in NETWORK_VARIANTS:
+            rows = [r for r in _seed_rows(task, variant) if r["network"] and r["eval"]]
+            if not rows:
+                continue
+            nets = [r["network"] for r in rows]
+
+            def passing(evs: list[dict[str, Any]]) -> int:
+                return sum(e["overtake_rate"] == 1.0 for e in evs)
+
+            table.append([
+                task, VARIANTS[variant][0], f"{len(rows)}",
+                fmt(float(np.mean([e["cost_mean"] for e in nets]))),
+                f"{np.mean([e['overtake_rate'] for e in nets]):.0%}",
+                f"{np.mean([e['collision_rate'] for e in nets]):.0%}",
+                f"{np.mean([e['offroad_rate'] for e in nets]):.0%}",
+                f"{passing(nets)}",
+                fmt(float(np.mean([r["eval"]["cost_mean"] for r in rows]))),
+                f"{passing([r['eval'] for r in rows])}",
+            ])
+    if not table:
+        return []
+    return ["## The distilled network", "",
+            "The global MLP of the same runs (`gps-sumo eval RUN --policy global --episodes "
+            f"{EVAL_EPISODES}`, the held-out starts above), against their local controllers "
+            f"(`{NETWORK_EVAL}` beside `eval.json`). *passing seeds*: seeds that overtake on "
+            "every held-out start.", "",
+            markdown_table(["task", "algo", "seeds", "network held-out cost", "overtake",
+                            "collision", "off road", "passing seeds", "local held-out cost",
+                            "local passing seeds"], table), ""]
 
 
 def prior_reference() -> list[str]:
@@ -549,6 +615,19 @@ def figures() -> None:
     run = _seed_run("overtake_blocked", BLOCKED_SEQUENCE_VARIANT, "best")
     if run is not None:
         _frames(run, condition, seed, plt, "overtaking_blocked_sequence.png")
+    run = _best_network_run("overtake_blocked", NETWORK_VARIANTS[-1])
+    if run is not None:
+        _frames(run, condition, seed, plt, "overtaking_blocked_network_sequence.png", "global")
+
+
+def _best_network_run(task: str, variant: str) -> Path | None:
+    """The run folder of the seed whose network costs least held-out, if kept."""
+    rows = [r for r in _seed_rows(task, variant) if r["network"]]
+    if not rows:
+        return None
+    best = min(rows, key=lambda r: r["network"]["cost_mean"])
+    run = REPO / (RESULTS / task / variant / best["seed"] / "run_folder.txt").read_text().strip()
+    return run if (run / GLOBAL_POLICY_FILE).exists() else None
 
 
 def _lateral_plot(task: str, lines: list[tuple[str, str, str]],
@@ -588,15 +667,16 @@ def _lateral_plot(task: str, lines: list[tuple[str, str, str]],
     plt.close(fig)
 
 
-def _frames(run: Path, condition: int, seed: int, plt: Any, name: str) -> None:
-    from gps_sumo.experiment.evaluate import load_run_policy, policy_act_for
+def _frames(run: Path, condition: int, seed: int, plt: Any, name: str,
+            policy: str = "local") -> None:
+    from gps_sumo.experiment.evaluate import load_run_policy, run_act_for
 
     config, payload = load_run_policy(run)
     env = config.make_env(render_mode="rgb_array")
     times = (0.0, 2.0, 4.0, 6.0, 8.0)
     frames = []
     try:
-        act = policy_act_for(config, payload, env)(condition)
+        act = run_act_for(run, config, payload, env, policy)(condition)
         _, info = env.reset(seed=seed, options={"condition": condition})
         x = info["obs_raw"]
         for t in range(int(times[-1] * 10) + 1):
@@ -613,7 +693,8 @@ def _frames(run: Path, condition: int, seed: int, plt: Any, name: str) -> None:
         ax.imshow(img)
         ax.set_title(f"t = {t:.0f} s, obstacle gap {gap:+.0f} m", fontsize=9)
         ax.axis("off")
-    fig.suptitle(f"{config.algo.upper()} on {config.scenario_label} ({run.name})", fontsize=10)
+    who = config.algo.upper() + (" network" if policy == "global" else "")
+    fig.suptitle(f"{who} on {config.scenario_label} ({run.name})", fontsize=10)
     fig.tight_layout()
     fig.savefig(FIGURES / name, dpi=90)
     plt.close(fig)

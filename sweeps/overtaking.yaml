@@ -27,7 +27,7 @@ grids:
     seed: [0, 1, 2, 3, 4]
   - algo: sac
     steps: 100000
-    scenario: overtake
+    scenario: [overtake, overtake_curve]
     obstacle: true
     seed: [0, 1, 2]
   - algo: gps

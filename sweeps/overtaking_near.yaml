@@ -78,6 +78,40 @@ grids:
     gps.local_features: *near13
     pd.lane_change_delays: [[2.0, 3.0, 4.0], [0.0, 2.0, 4.0]]
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and with the network also on its own states (DAgger-style: one network-driven episode
+  # per iteration, labelled by the local controllers, targets clipped to the action bounds, as
+  # configs/one_network.yaml) over 15,000 env steps: the distilled network's row (its held-out
+  # evaluation is bench/overtaking.py's eval_global.json)
+  - algo: gps
+    steps: 15000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 1
+    gps.global_clip_targets: true
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and with 3 perturbed copies of every buffered state in the network's regression
+  # (gps.global_augment, labelled by their local controller as in configs/one_network.yaml's
+  # measurements, docs/global_policy.md)
+  - algo: gps
+    steps: 15000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 1
+    gps.global_clip_targets: true
+    gps.global_augment: 3
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # ... and the full gradient at that weight and budget (the rows above differ from it in the
   # gradient only)
   - algo: gps

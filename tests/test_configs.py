@@ -53,13 +53,17 @@ def test_shipped_recipe_is_the_benchmarks_variant(
 
 def test_shipped_overtaking_recipe_is_the_sweeps_variant() -> None:
     """``overtake_blocked.yaml`` is the run of ``sweeps/overtaking_near.yaml`` that
-    docs/overtaking.md reports for ``pd.lane_change_delays: [2, 3, 4]`` (seed 0)."""
+    docs/overtaking.md reports for ``pd.lane_change_delays: [2, 3, 4]`` with the network on its
+    own states (``gps.global_rollouts: 1``; seed 0)."""
     from gps_sumo.experiment.sweep import plan
 
     sweep = CONFIGS.parent / "sweeps" / "overtaking_near.yaml"
     jobs, invalid = plan(sweep, Path("unused"))
     assert not invalid
     measured = [job.config for job in jobs if job.config is not None and job.config.seed == 0
-                and job.config.pd.lane_change_delays == (2.0, 3.0, 4.0)]
+                and job.config.pd.lane_change_delays == (2.0, 3.0, 4.0)
+                and job.config.scenario == "overtake_blocked"
+                and job.config.settings().global_rollouts == 1
+                and job.config.settings().global_augment == 0]
     shipped = resolve_config(load_config_file(CONFIGS / "overtake_blocked.yaml"))
     assert measured == [shipped]
