@@ -84,15 +84,16 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
         f"GPS + one lane-change prior per delay ({', '.join(d)} s), passing state, near term "
         "1000, local controllers on 13 features, 6,000 steps", "gps",
         ("lane_keep", "lane_change_left")) for d in (("2", "3", "4"), ("0", "2", "4"))},
-    "gps-prior-near1000-delays2-3-4-dagger15k": (
+    **{f"gps-prior-near1000-delays2-3-4-{suffix}": (
         "GPS + one lane-change prior per delay (2, 3, 4 s), passing state, near term 1000, "
-        "local controllers on 13 features, the network also on its own states (1 episode an "
-        "iteration, clipped targets), 15,000 steps", "gps", ("lane_keep", "lane_change_left")),
-    "gps-prior-near1000-delays2-3-4-dagger15k-aug3": (
-        "GPS + one lane-change prior per delay (2, 3, 4 s), passing state, near term 1000, "
-        "local controllers on 13 features, the network also on its own states (1 episode an "
-        "iteration, clipped targets) and on 3 perturbed copies of each state, 15,000 steps",
-        "gps", ("lane_keep", "lane_change_left")),
+        f"local controllers on 13 features, {network}", "gps", ("lane_keep", "lane_change_left"))
+       for suffix, network in (
+           ("clip15k", "clipped network targets, 15,000 steps"),
+           ("dagger15k", "the network also on its own states (1 episode an iteration, clipped "
+                         "targets), 15,000 steps"),
+           ("dagger15k-aug3", "the network also on its own states (1 episode an iteration, "
+                              "clipped targets) and on 3 perturbed copies of each state, "
+                              "15,000 steps"))},
     "cem": ("CEM", "cem", None),
     "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
@@ -101,10 +102,18 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
 EVAL_EPISODES = 10
 BLOCKED_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4"  # the frame strip of a pass
 # the variants whose distilled network is also evaluated on the held-out starts
-# (NETWORK_EVAL beside eval.json; the network's own frame strip from the last one)
-NETWORK_VARIANTS = ("gps-prior-near1000-delays2-3-4", "gps-prior-near1000-delays2-3-4-dagger15k",
-                    "gps-prior-near1000-delays2-3-4-dagger15k-aug3")
+# (NETWORK_EVAL beside eval.json)
+NETWORK_VARIANTS = {  # result folder name -> its short label in the network's table
+    "gps-prior-near1000-delays2-3-4": "regressed on the local controllers' samples, 6,000 steps",
+    "gps-prior-near1000-delays2-3-4-clip15k": "regressed on the local controllers' samples, "
+                                              "clipped targets, 15,000 steps",
+    "gps-prior-near1000-delays2-3-4-dagger15k": "also on its own states (clipped), 15,000 steps",
+    "gps-prior-near1000-delays2-3-4-dagger15k-aug3": "also on its own states and 3 perturbed "
+                                                     "copies of each state (clipped), "
+                                                     "15,000 steps",
+}
 NETWORK_EVAL = "eval_global.json"
+NETWORK_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4-dagger15k"  # configs/overtake_blocked
 EVAL_SEED = 7_000_000
 
 
@@ -131,6 +140,8 @@ def variant_of(config: dict[str, Any]) -> str:
                 late += f"-dagger{int(config['steps']) // 1000}k"
                 if int(gps.get("global_augment", 0)) > 0:
                     late += f"-aug{int(gps['global_augment'])}"
+            elif gps.get("global_clip_targets"):
+                late += f"-clip{int(config['steps']) // 1000}k"
             return f"gps-prior{follow}-near{near:g}{full}{late}"
         if gps.get("local_features"):
             return "gps-prior-local"
@@ -356,11 +367,10 @@ READING = [
     "controllers out-accelerate the blocker before they change lanes (the frame strip below "
     "shows one). With delays 0, 2 and 4 s, 7 of 10 seeds pass, no "
     "collision, at higher cost (held-out 559 against 415): the timing grid matters, but GPS "
-    "chooses within it from its own samples. The distilled network does not pass yet: its "
-    "last training evaluations cost 593-1871 in these runs, where the local controllers "
-    "cost 335-575. SAC on the same state and cost (100,000 env steps, 3 seeds, about 30 min "
-    "a run) follows the slow car as in the paper: no overtake, no collision, held-out 546; "
-    "one seed changes lanes without passing.",
+    "chooses within it from its own samples. The distilled network of these runs does not "
+    "pass (the table of the network below). SAC on the same state and cost (100,000 env "
+    "steps, 3 seeds, about 30 min a run) follows the slow car as in the paper: no "
+    "overtake, no collision, held-out 546; one seed changes lanes without passing.",
     "- **overtake_curve_blocked** (the blocker in the bend) is harder. Without the delay no "
     "GPS variant and no CEM seed overtakes: with the lane-change prior and all 22 features "
     "72% of the held-out episodes collide, with the 10 features 42%, with the passing state "
@@ -370,7 +380,24 @@ READING = [
     "on every held-out start, two follow, and seed 1 collides on every start (10% "
     "collisions): not yet collision-free in the bend. The gap does allow a pass there "
     "too: scripted, 2 s at 10 m/s and then the lane change passes on every start at 228, "
-    "against 497 for following.", "",
+    "against 497 for following.",
+    "- **The distilled network passes the blocker with a longer budget, clipped targets and "
+    "its own states** (the `[2, 3, 4]` runs over 15,000 env steps with "
+    "`gps.global_clip_targets` and `gps.global_rollouts: 1`: one network-driven episode an "
+    "iteration whose states the local controllers label, as `configs/one_network.yaml`; 10 "
+    "seeds; the table of the network below). At 6,000 steps, regressed on the local "
+    "controllers' samples alone, it passes on no seed's every start and drifts into the "
+    "blocker, the obstacle or off the road (25% collisions, 42% off road). Over 15,000 steps "
+    "with clipped targets it passes on every held-out start in 6 of 10 seeds (13% "
+    "collisions, 10% off road); also on its own states in 7 (82% of the episodes, 8% "
+    "collisions in seeds 2 and 3, none off the road; seed 9 follows, as its local "
+    "controllers do); with 3 perturbed copies of each state as well in 6 (4% collisions, 2% "
+    "off road). Budget and clipping were not measured apart. The network stays above its "
+    "local controllers, which pass in 9 seeds without a collision in all these runs. In the "
+    "bend, on its own states over 15,000 steps, the network passes in 5 seeds and collides "
+    "in 21% of the episodes; its local controllers pass in 6 seeds, follow in 3 and collide "
+    "on one start of seed 7 (1%; seed 1, which collided on every start at 6,000 steps, now "
+    "passes): the bend is still not collision-free.", "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 
@@ -530,7 +557,7 @@ def network_reference() -> list[str]:
     per task and variant, the network against the local controllers of the same runs."""
     table = []
     for task in TASKS:
-        for variant in NETWORK_VARIANTS:
+        for variant, label in NETWORK_VARIANTS.items():
             rows = [r for r in _seed_rows(task, variant) if r["network"] and r["eval"]]
             if not rows:
                 continue
@@ -540,7 +567,7 @@ def network_reference() -> list[str]:
                 return sum(e["overtake_rate"] == 1.0 for e in evs)
 
             table.append([
-                task, VARIANTS[variant][0], f"{len(rows)}",
+                task, label, f"{len(rows)}",
                 fmt(float(np.mean([e["cost_mean"] for e in nets]))),
                 f"{np.mean([e['overtake_rate'] for e in nets]):.0%}",
                 f"{np.mean([e['collision_rate'] for e in nets]):.0%}",
@@ -552,11 +579,13 @@ def network_reference() -> list[str]:
     if not table:
         return []
     return ["## The distilled network", "",
-            "The global MLP of the same runs (`gps-sumo eval RUN --policy global --episodes "
-            f"{EVAL_EPISODES}`, the held-out starts above), against their local controllers "
+            "The global MLP of the runs of GPS with one lane-change start per delay of 2, 3 and "
+            "4 s (passing state, near term 1000, local controllers on 13 features; "
+            f"`gps-sumo eval RUN --policy global --episodes {EVAL_EPISODES}`, the held-out "
+            "starts above), against the local controllers of the same runs "
             f"(`{NETWORK_EVAL}` beside `eval.json`). *passing seeds*: seeds that overtake on "
             "every held-out start.", "",
-            markdown_table(["task", "algo", "seeds", "network held-out cost", "overtake",
+            markdown_table(["task", "the network", "seeds", "network held-out cost", "overtake",
                             "collision", "off road", "passing seeds", "local held-out cost",
                             "local passing seeds"], table), ""]
 
@@ -615,7 +644,7 @@ def figures() -> None:
     run = _seed_run("overtake_blocked", BLOCKED_SEQUENCE_VARIANT, "best")
     if run is not None:
         _frames(run, condition, seed, plt, "overtaking_blocked_sequence.png")
-    run = _best_network_run("overtake_blocked", NETWORK_VARIANTS[-1])
+    run = _best_network_run("overtake_blocked", NETWORK_SEQUENCE_VARIANT)
     if run is not None:
         _frames(run, condition, seed, plt, "overtaking_blocked_network_sequence.png", "global")
 

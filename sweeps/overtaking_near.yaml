@@ -95,6 +95,21 @@ grids:
     gps.global_rollouts: 1
     gps.global_clip_targets: true
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and the same without the network's own states (15,000 env steps, the targets clipped):
+  # what the two rows above differ in besides the budget
+  - algo: gps
+    steps: 15000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 0
+    gps.global_clip_targets: true
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # ... and with 3 perturbed copies of every buffered state in the network's regression
   # (gps.global_augment, labelled by their local controller as in configs/one_network.yaml's
   # measurements, docs/global_policy.md)
