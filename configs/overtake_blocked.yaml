@@ -17,7 +17,7 @@
 #   besides lane keeping: GPS's samples choose among them;
 # - the network also regressed on its own states (one network-driven episode an iteration,
 #   labelled by the local controllers, the targets clipped to the action bounds), over 15,000
-#   env steps (about 70 s here).
+#   env steps (25-50 s of training on these shared 2 cores, metrics.csv wall_s).
 algo: gps
 scenario: overtake_blocked
 obstacle: true

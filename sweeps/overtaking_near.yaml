@@ -89,8 +89,7 @@ grids:
     env.observation: passing
     env.cost.beta_near: 1000.0
     gps.initial_controllers: [[lane_keep, lane_change_left]]
-    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
-                          obst_dlat, near_ds, near_dv, near_dlat]]
+    gps.local_features: *near13
     pd.lane_change_delays: [[2.0, 3.0, 4.0]]
     gps.global_rollouts: 1
     gps.global_clip_targets: true
@@ -104,8 +103,7 @@ grids:
     env.observation: passing
     env.cost.beta_near: 1000.0
     gps.initial_controllers: [[lane_keep, lane_change_left]]
-    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
-                          obst_dlat, near_ds, near_dv, near_dlat]]
+    gps.local_features: *near13
     pd.lane_change_delays: [[2.0, 3.0, 4.0]]
     gps.global_rollouts: 0
     gps.global_clip_targets: true
@@ -120,8 +118,7 @@ grids:
     env.observation: passing
     env.cost.beta_near: 1000.0
     gps.initial_controllers: [[lane_keep, lane_change_left]]
-    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
-                          obst_dlat, near_ds, near_dv, near_dlat]]
+    gps.local_features: *near13
     pd.lane_change_delays: [[2.0, 3.0, 4.0]]
     gps.global_rollouts: 1
     gps.global_clip_targets: true
