@@ -47,3 +47,27 @@ def test_the_network_rows_are_their_own_variant(overtaking: ModuleType) -> None:
     assert names == {"gps-prior-near1000-delays2-3-4", "gps-prior-near1000-delays2-3-4-dagger15k",
                      "gps-prior-near1000-delays2-3-4-dagger15k-aug3",
                      "gps-prior-near1000-delays2-3-4-clip15k"}
+
+
+def test_the_network_table_counts_the_seeds_that_pass_every_start(
+        overtaking: ModuleType, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Three seeds of known held-out results: the row's means and passing-seed counts."""
+    monkeypatch.setattr(overtaking, "RESULTS", tmp_path)
+    variant = "gps-prior-near1000-delays2-3-4-dagger15k"
+    header = "env_steps,cost_mean,cost_std,wall_s,overtake_rate\n"
+    for seed, (net, local) in enumerate([((1.0, 0.0, 400.0), (1.0, 0.0, 350.0)),
+                                         ((0.9, 0.1, 600.0), (1.0, 0.0, 380.0)),
+                                         ((0.0, 0.0, 530.0), (0.0, 0.0, 520.0))]):
+        folder = tmp_path / "overtake_blocked" / variant / f"seed{seed}"
+        folder.mkdir(parents=True)
+        (folder / "metrics.csv").write_text(header + "0,1500,0,0,0\n15000,400,0,30,1\n")
+        for name, (over, coll, cost) in (("eval_global.json", net), ("eval.json", local)):
+            (folder / name).write_text(
+                f'{{"cost_mean": {cost}, "overtake_rate": {over}, "collision_rate": {coll}, '
+                '"offroad_rate": 0.0}')
+    lines = "\n".join(overtaking.network_reference()).splitlines()
+    rows = [line for line in lines if line.startswith("| overtake_blocked")]
+    assert len(rows) == 1
+    cells = [c.strip() for c in rows[0].strip("|").split("|")]
+    # seeds, network cost, overtake, collision, off road, passing, local cost, local passing
+    assert cells[2:] == ["3", "510", "63%", "3%", "0%", "1", "417", "2"]
