@@ -305,7 +305,11 @@ READING = [
     "the straight road, two in the bend.",
     "- **SAC** (same state, 100,000 steps) moves into the passing lane in every held-out "
     "episode but does not get past the slow car within the 10 s (overtake 0%, all 3 seeds); "
-    "its cost is ~15× the oracle's.",
+    "its cost is ~15× the oracle's. In the bend (`overtake_curve`) SAC does overtake, in one "
+    "seed of 3: seed 2 passes on every held-out start (79, against 14.3 for GPS with the "
+    "prior on 10 features), seeds 0 and 1 change lanes without passing (218 and 205); no "
+    "collision. On `overtake_curve_blocked` (passing state, near term 1000, 3 seeds) SAC "
+    "follows the slow car on every held-out start: no lane change, no collision, held-out 508.",
     "- **overtake_blocked**: changing lane at once hits the blocker; the collision ends the "
     "episode after ~1.5 s and its penalty is no term of the cost expansion the LQG sees, so "
     "GPS learns from few, short samples. No seed overtakes; with 4 or 8 samples per "
