@@ -556,6 +556,11 @@ def report(oracles: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _passing_seeds(evals: list[dict[str, Any]]) -> int:
+    """How many of these held-out evaluations (one per seed) overtake on every start."""
+    return sum(e["overtake_rate"] == 1.0 for e in evals)
+
+
 def network_reference() -> list[str]:
     """The table of the distilled networks on the held-out starts (NETWORK_EVAL), if stored:
     per task and variant, the network against the local controllers of the same runs."""
@@ -566,19 +571,15 @@ def network_reference() -> list[str]:
             if not rows:
                 continue
             nets = [r["network"] for r in rows]
-
-            def passing(evs: list[dict[str, Any]]) -> int:
-                return sum(e["overtake_rate"] == 1.0 for e in evs)
-
             table.append([
                 task, label, f"{len(rows)}",
                 fmt(float(np.mean([e["cost_mean"] for e in nets]))),
                 f"{np.mean([e['overtake_rate'] for e in nets]):.0%}",
                 f"{np.mean([e['collision_rate'] for e in nets]):.0%}",
                 f"{np.mean([e['offroad_rate'] for e in nets]):.0%}",
-                f"{passing(nets)}",
+                f"{_passing_seeds(nets)}",
                 fmt(float(np.mean([r["eval"]["cost_mean"] for r in rows]))),
-                f"{passing([r['eval'] for r in rows])}",
+                f"{_passing_seeds([r['eval'] for r in rows])}",
             ])
     if not table:
         return []
@@ -611,16 +612,23 @@ def prior_reference() -> list[str]:
             ""]
 
 
-def _seed_run(task: str, variant: str, which: str = "median") -> Path | None:
-    """The run folder of the median-cost (or ``which="best"``) seed of a variant, if kept."""
+def _seed_run(task: str, variant: str, which: str = "median",
+              policy: str = "local") -> Path | None:
+    """The run folder of the median-cost (or ``which="best"``) seed of a variant, if kept:
+    ranked by the final training cost, or with ``policy="global"`` by the network's held-out
+    cost (seeds with a NETWORK_EVAL; the run must keep its GLOBAL_POLICY_FILE)."""
     rows = _seed_rows(task, variant)
+    if policy == "global":
+        rows = [r for r in rows if r["network"]]
     if not rows:
         return None
-    order = np.argsort([r["final"] for r in rows])
+    order = np.argsort([r["network"]["cost_mean"] if policy == "global" else r["final"]
+                        for r in rows])
     pick = order[0] if which == "best" else order[len(order) // 2]
     folder = RESULTS / task / variant / rows[int(pick)]["seed"]
     run = REPO / (folder / "run_folder.txt").read_text().strip()
-    return run if (run / "policy.pkl").exists() else None
+    kept = GLOBAL_POLICY_FILE if policy == "global" else "policy.pkl"
+    return run if (run / kept).exists() else None
 
 
 def figures() -> None:
@@ -648,19 +656,9 @@ def figures() -> None:
     run = _seed_run("overtake_blocked", BLOCKED_SEQUENCE_VARIANT, "best")
     if run is not None:
         _frames(run, condition, seed, plt, "overtaking_blocked_sequence.png")
-    run = _best_network_run("overtake_blocked", NETWORK_SEQUENCE_VARIANT)
+    run = _seed_run("overtake_blocked", NETWORK_SEQUENCE_VARIANT, "best", "global")
     if run is not None:
         _frames(run, condition, seed, plt, "overtaking_blocked_network_sequence.png", "global")
-
-
-def _best_network_run(task: str, variant: str) -> Path | None:
-    """The run folder of the seed whose network costs least held-out, if kept."""
-    rows = [r for r in _seed_rows(task, variant) if r["network"]]
-    if not rows:
-        return None
-    best = min(rows, key=lambda r: r["network"]["cost_mean"])
-    run = REPO / (RESULTS / task / variant / best["seed"] / "run_folder.txt").read_text().strip()
-    return run if (run / GLOBAL_POLICY_FILE).exists() else None
 
 
 def _lateral_plot(task: str, lines: list[tuple[str, str, str]],
