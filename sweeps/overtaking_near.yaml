@@ -78,10 +78,11 @@ grids:
     gps.local_features: *near13
     pd.lane_change_delays: [[2.0, 3.0, 4.0], [0.0, 2.0, 4.0]]
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
-  # ... and with the network also on its own states (DAgger-style: one network-driven episode
-  # per iteration, labelled by the local controllers, targets clipped to the action bounds, as
-  # configs/one_network.yaml) over 15,000 env steps: the distilled network's row (its held-out
-  # evaluation is bench/overtaking.py's eval_global.json)
+  # ... over 15,000 env steps with the network's targets clipped to the action bounds, and
+  # with the network also on its own states (gps.global_rollouts 1, DAgger-style: one
+  # network-driven episode per iteration, labelled by the local controllers, as
+  # configs/one_network.yaml) or not (0): the distilled network's rows (its held-out evaluation
+  # is bench/overtaking.py's eval_global.json)
   - algo: gps
     steps: 15000
     scenario: overtake_blocked
@@ -91,21 +92,7 @@ grids:
     gps.initial_controllers: [[lane_keep, lane_change_left]]
     gps.local_features: *near13
     pd.lane_change_delays: [[2.0, 3.0, 4.0]]
-    gps.global_rollouts: 1
-    gps.global_clip_targets: true
-    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
-  # ... and the same without the network's own states (15,000 env steps, the targets clipped):
-  # what the two rows above differ in besides the budget
-  - algo: gps
-    steps: 15000
-    scenario: overtake_blocked
-    obstacle: true
-    env.observation: passing
-    env.cost.beta_near: 1000.0
-    gps.initial_controllers: [[lane_keep, lane_change_left]]
-    gps.local_features: *near13
-    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
-    gps.global_rollouts: 0
+    gps.global_rollouts: [1, 0]
     gps.global_clip_targets: true
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   # ... and with 3 perturbed copies of every buffered state in the network's regression
