@@ -5,6 +5,10 @@ Runs ``python -m gps_sumo.cli train --algo gps --scenario junction --steps 1000`
 changes it) as subprocesses:
 
 * ``alone``: one at a time, ``--repeats`` times;
+* ``in_process``: the same with ``--set gps.global_worker=false`` (the network fitted and
+  evaluated in the trainer process, as before gps_sumo/nn/remote.py), interleaved with
+  ``alone`` so that ``worker_speedup`` (in_process / alone, medians of per-repeat ratios)
+  compares runs that shared the machine's load;
 * ``pair``: two identical runs started together, ``--repeats`` times (each pair's slowest run);
 * the same two with ``GPS_SUMO_THREADS=2`` (``pair_threads2``: numpy's and torch's default of a
   thread per core, what runs used before ``gps_sumo/threads.py``), unless ``--no-unpinned``.
@@ -42,8 +46,11 @@ from gps_sumo.experiment.metrics import read_metrics
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "docs" / "bench" / "gps_command.json"
 DEFAULT_ARGS = "--algo gps --scenario junction --steps 1000"
+# what the trainer process imports (torch is the network worker's, gps_sumo/nn/remote.py)
 IMPORTS = ("import gps_sumo.cli, gps_sumo.experiment.loop, gps_sumo.learners.gps, "
-           "gps_sumo.nn.global_policy, sklearn.mixture, libsumo")
+           "gps_sumo.nn.remote, sklearn.mixture, libsumo, "
+           "tensorboard.summary.writer.event_file_writer")
+IN_PROCESS = " --set gps.global_worker=false"
 SPLIT = ("sample_s", "fit_s", "opt_s", "global_s")
 
 
@@ -151,21 +158,27 @@ def main(argv: list[str] | None = None) -> int:
                               "note": "2 cores shared with other engineers' work; compare the "
                                       "ratios measured in this run"}
     with tempfile.TemporaryDirectory() as tmp:
-        alone, pair, unpinned = [], [], []
+        alone, in_process, pair, unpinned = [], [], [], []
         for r in range(args.repeats):  # interleaved, so all share the machine's load
             alone += run_together(1, args.args, Path(tmp) / f"a{r}", None)
+            in_process += run_together(1, args.args + IN_PROCESS, Path(tmp) / f"i{r}", None)
             pair.append(max(run_together(2, args.args, Path(tmp) / f"p{r}", None),
                             key=lambda row: row["command_s"]))
             if not args.no_unpinned:
                 unpinned.append(max(run_together(2, args.args, Path(tmp) / f"u{r}", 2),
                                     key=lambda row: row["command_s"]))
-            print(f"repeat {r}: alone {alone[-1]['command_s']:.1f} s, pair "
+            print(f"repeat {r}: alone {alone[-1]['command_s']:.1f} s, network in the trainer "
+                  f"{in_process[-1]['command_s']:.1f} s, pair "
                   f"{pair[-1]['command_s']:.1f} s"
                   + ("" if not unpinned else f", pair with 2 threads "
                      f"{unpinned[-1]['command_s']:.1f} s"), flush=True)
     result["import_s"] = import_seconds(args.repeats)  # after the runs: a warm file cache
     result["import_s_by_package"] = import_breakdown(args.repeats)
     result["alone"] = summary(alone)
+    result["in_process"] = summary(in_process)
+    speedups = [i["command_s"] / a["command_s"] for i, a in zip(in_process, alone, strict=True)]
+    result["worker_speedup"] = round(float(np.median(speedups)), 3)
+    result["worker_speedup_spread"] = [round(min(speedups), 3), round(max(speedups), 3)]
     result["pair"] = summary(pair)
     ratios = [p["command_s"] / a["command_s"] for p, a in zip(pair, alone, strict=True)]
     result["pair_over_alone"] = round(float(np.median(ratios)), 3)
@@ -180,7 +193,9 @@ def main(argv: list[str] | None = None) -> int:
           f"{a['eval_s']:.2f} + other {a['other_s']:.2f} (imports alone {result['import_s']:.2f}: "
           + ", ".join(f"{k} {v:.2f}" for k, v in result["import_s_by_package"].items()) + ")"
           f"; per iteration sample {a['sample_s_per_iter']:.3f} / fit {a['fit_s_per_iter']:.3f}"
-          f" / opt {a['opt_s_per_iter']:.3f} / global {a['global_s_per_iter']:.3f} s | pair / "
+          f" / opt {a['opt_s_per_iter']:.3f} / global {a['global_s_per_iter']:.3f} s | network in "
+          f"the trainer {result['in_process']['command_s']:.2f} s "
+          f"({result['worker_speedup']:.2f}x the worker's) | pair / "
           f"alone {result['pair_over_alone']:.2f}x"
           + (f", with 2 threads {result['pair_threads2_over_alone']:.2f}x" if unpinned else ""))
     write_result(args.out, result)

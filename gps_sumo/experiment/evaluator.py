@@ -26,31 +26,16 @@ from typing import Any
 from gps_sumo.envs.rollout import EvalSummary
 from gps_sumo.experiment.config import RunConfig
 from gps_sumo.learners.base import Learner
+from gps_sumo.worker_process import die_with_parent
 
 EVAL_TIMEOUT_S = 600.0  # one evaluation; far above what any scenario needs
-PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
-
-
-def _die_with_parent(parent_pid: int) -> None:
-    """Have the kernel SIGKILL this process when the trainer dies, even by SIGKILL (Linux
-    ``PR_SET_PDEATHSIG``; it fires when the thread that started us ends, the trainer's main
-    thread). Elsewhere the worker notices the closed pipe after its current evaluation."""
-    import ctypes
-    import os
-    import signal
-
-    if sys.platform.startswith("linux"):
-        with contextlib.suppress(OSError, AttributeError):
-            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL))
-    if os.getppid() != parent_pid:  # the trainer died before the call above
-        os._exit(1)
 
 
 def _worker_main(conn: Any, config: RunConfig, learner: type[Learner], parent_pid: int) -> None:
     """The evaluation process: one env (its own SUMO), evaluations on request."""
     import signal
 
-    _die_with_parent(parent_pid)
+    die_with_parent(parent_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the trainer's; it closes us
     env = None
     try:

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -58,7 +59,7 @@ from gps_sumo.experiment.snapshot import snapshot_scenarios
 from gps_sumo.experiment.stopping import converged
 from gps_sumo.experiment.tensorboard import ScalarLog, tensorboard_dir
 from gps_sumo.learners import TRAINERS
-from gps_sumo.learners.base import Learner
+from gps_sumo.learners.base import Learner, SavedRound
 
 CHECKPOINT_FILE = "checkpoint.pkl"
 BASE_COLUMNS = ("env_steps", "cost_mean", "cost_std", "wall_s", "round", "success_rate",
@@ -217,23 +218,33 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             evaluator = PolicyEvaluator(config, type(learner))
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
         runner = getattr(learner, "runner", None)  # its episode pool, if it has one
+        pipelined = bool(getattr(learner, "pipelined", False))
         writer = MetricsWriter(run_dir / METRICS_FILE, list(BASE_COLUMNS + extra))
         scalars = ScalarLog(tensorboard_dir(run_dir, tensorboard),
                             purge_after=None if state is None else env_steps)
 
-        def export_and_evaluate() -> tuple[EvalSummary, float]:
-            payload = {"config": config.to_dict(), "algo": config.algo, "env_steps": env_steps,
-                       **learner.policy_payload()}
-            atomic_pickle(run_dir / POLICY_FILE, payload)
+        def saver() -> Callable[[], SavedRound]:
+            """The round just learnt, captured now; its SavedRound once the learner is done."""
+            round_saver = getattr(learner, "round_saver", None)
+            if round_saver is not None:
+                return round_saver(env_steps)
             export_files = getattr(learner, "export_files", None)
-            for name, data in ({} if export_files is None else export_files(env_steps)).items():
-                atomic_write_bytes(run_dir / name, data)
+            saved = SavedRound({}, learner.policy_payload(),
+                               {} if export_files is None else export_files(env_steps),
+                               learner.state_dict())
+            return lambda: saved
+
+        def evaluate_round(finish: Callable[[], SavedRound]) -> tuple[EvalSummary, float]:
             t0 = time.perf_counter()
-            if evaluator is not None:
-                summary = evaluator.evaluate(payload)
+            if evaluator is not None:  # a learner evaluated from its payload is not pipelined
+                summary = evaluator.evaluate(policy_file(finish().payload, env_steps))
             else:
                 summary, _ = evaluate(env, learner.act_for, starts, runner)
             return summary, time.perf_counter() - t0
+
+        def policy_file(payload: dict[str, Any], steps: int) -> dict[str, Any]:
+            return {"config": config.to_dict(), "algo": config.algo, "env_steps": steps,
+                    **payload}
 
         def record(row: dict[str, float]) -> None:
             writer.write(row)
@@ -241,34 +252,61 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             if rows is not None:
                 rows.append(row)
 
+        def save(finish: Callable[[], SavedRound], steps: int, done: int, round_wall: float,
+                 summary: EvalSummary, eval_s: float, metrics: dict[str, float]) -> float:
+            """Write a round: its policy files, metrics row and checkpoint; returns the seconds
+            spent waiting for the learner's background work (learning time)."""
+            t0 = time.perf_counter()
+            saved = finish()
+            waited = time.perf_counter() - t0 if pipelined else 0.0
+            atomic_pickle(run_dir / POLICY_FILE, policy_file(saved.payload, steps))
+            for name, data in saved.files.items():
+                atomic_write_bytes(run_dir / name, data)
+            record(_row(steps, summary, round_wall + waited, done, eval_s,
+                        {**metrics, **saved.metrics, **scenario_costs(env, summary)}, extra))
+            if done > 0:
+                atomic_pickle(run_dir / CHECKPOINT_FILE, {
+                    "trainer": saved.state, "env_steps": steps, "round": done,
+                    "wall_s": round_wall + waited, "rows": rows})
+            return waited
+
         if state is None:
-            summary, eval_s = export_and_evaluate()
-            record(_row(0, summary, 0.0, 0, eval_s,
-                        {**learner.metrics_at_start(), **scenario_costs(env, summary)}, extra))
+            finish = saver()
+            summary, eval_s = evaluate_round(finish)
+            save(finish, 0, 0, 0.0, summary, eval_s, learner.metrics_at_start())
         else:
             writer.truncate_after(env_steps)
         costs = ([float(r["cost_mean"]) for r in rows] if rows is not None
                  else list(read_metrics(run_dir / METRICS_FILE)["cost_mean"]))
         stop = converged(costs, config.stop.patience, config.stop.rel_tol)
         progress = Progress(budget, env_steps, f"{config.algo} {config.scenario_label}")
+        pending: tuple[Any, ...] | None = None  # a pipelined round not written yet
 
         while env_steps < budget and stop is None:
             t0 = time.perf_counter()
             last_start = env_steps
-            result = learner.learn_round(round_index, budget - env_steps, progress.steps)
+            try:
+                result = learner.learn_round(round_index, budget - env_steps, progress.steps)
+            except BaseException:  # Ctrl-C, a failure: the round before is whole, keep it
+                if pending is not None:
+                    save(*pending)
+                raise
             round_index += 1
             env_steps += result.env_steps
             wall += time.perf_counter() - t0 - result.eval_seconds  # learning time only
-            summary, eval_s = export_and_evaluate()
-            record(_row(env_steps, summary, wall, round_index, eval_s,
-                        {**result.metrics, **scenario_costs(env, summary)}, extra))
+            finish = saver()
+            if pending is not None:  # the previous round's background work overlapped this one
+                wall += save(*pending)
+            summary, eval_s = evaluate_round(finish)
+            pending = (finish, env_steps, round_index, wall, summary, eval_s, result.metrics)
+            if not pipelined:
+                wall += save(*pending)
+                pending = None
             costs.append(summary.cost_mean)
             stop = converged(costs, config.stop.patience, config.stop.rel_tol)
-            atomic_pickle(run_dir / CHECKPOINT_FILE, {"trainer": learner.state_dict(),
-                                                      "env_steps": env_steps,
-                                                      "round": round_index, "wall_s": wall,
-                                                      "rows": rows})
             progress.round_done(env_steps, round_index, summary.cost_mean)
+        if pending is not None:
+            wall += save(*pending)
         if stop is not None and env_steps < budget:
             final = (f"done: {env_steps} env steps in {round_index} rounds, stopped before the "
                      f"budget {budget}: {stop}")

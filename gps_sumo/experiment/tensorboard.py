@@ -12,6 +12,7 @@ runs/`` shows every run); ``gps-sumo train --tensorboard DIR`` puts them under
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -27,21 +28,34 @@ def tensorboard_dir(run_dir: Path, root: Path | None) -> Path:
 
 
 class ScalarLog:
-    """A :class:`torch.utils.tensorboard.SummaryWriter` taking metrics rows."""
+    """TensorBoard's own event-file writer taking metrics rows (the events
+    ``torch.utils.tensorboard.SummaryWriter.add_scalar`` writes, without importing torch: the
+    trainer process may never need it, :mod:`gps_sumo.nn.remote`)."""
 
     def __init__(self, log_dir: Path, purge_after: int | None = None) -> None:
-        from torch.utils.tensorboard import SummaryWriter
+        from tensorboard.compat.proto.event_pb2 import Event, SessionLog
+        from tensorboard.compat.proto.summary_pb2 import Summary
+        from tensorboard.summary.writer.event_file_writer import EventFileWriter
 
+        self._event, self._summary = Event, Summary
         self.log_dir = Path(log_dir)
-        purge = None if purge_after is None else int(purge_after) + 1
-        self._writer = SummaryWriter(log_dir=str(self.log_dir), purge_step=purge)
+        self._writer = EventFileWriter(str(self.log_dir))
+        if purge_after is not None:  # TensorBoard drops the older events after this step
+            step = int(purge_after) + 1
+            self._writer.add_event(Event(step=step, wall_time=time.time(),
+                                         file_version="brain.Event:2"))
+            self._writer.add_event(Event(step=step, wall_time=time.time(),
+                                         session_log=SessionLog(status=SessionLog.START)))
 
     def write(self, row: Mapping[str, float]) -> None:
         """Log every column of ``row`` (NaN ones skipped) at step ``row["env_steps"]``."""
         step = int(row["env_steps"])
         for name, value in row.items():
             if name != "env_steps" and not math.isnan(float(value)):
-                self._writer.add_scalar(name, float(value), global_step=step)
+                summary = self._summary(value=[self._summary.Value(tag=name,
+                                                                  simple_value=float(value))])
+                self._writer.add_event(self._event(summary=summary, step=step,
+                                                   wall_time=time.time()))
         self._writer.flush()
 
     def close(self) -> None:

@@ -37,6 +37,18 @@ class RoundResult:
     eval_seconds: float = 0.0
 
 
+@dataclass(frozen=True)
+class SavedRound:
+    """What the loop writes for a round once the learner's work on it is done: the learner's
+    metrics that came last (extra columns), the policy payload (``policy.pkl``), the files of
+    ``export_files`` and the state for ``checkpoint.pkl``."""
+
+    metrics: dict[str, float]
+    payload: dict[str, Any]
+    files: dict[str, bytes]
+    state: Any
+
+
 class Learner(Protocol):
     """One learning algorithm. Construct with ``cls(env, config)``; the env is the loop's (one
     SUMO simulation per process) and is closed by the loop."""
@@ -53,6 +65,12 @@ class Learner(Protocol):
     # Optional: ``export_files(env_steps) -> {file name: bytes}``: files the loop writes into the
     # run folder (atomically) beside policy.pkl every time it saves the policy (GPS: the global
     # network as a plain torch file, gps_sumo.nn.global_policy.load_global_policy reads it).
+    # Optional: ``round_saver(env_steps) -> finish``, called right after each round: it captures
+    # the round (the learner may move on), and ``finish() -> SavedRound`` blocks until the
+    # round's background work is done (GPS's network in its worker process). With
+    # ``pipelined = True`` the loop calls ``finish`` only after the next round, so that work
+    # overlaps it. Without round_saver the loop saves policy_payload(), export_files() and
+    # state_dict() at once.
     # Optional: a ``runner`` attribute with ``run(jobs)`` (gps_sumo/envs/pool.py) makes the loop
     # run the evaluation episodes through it too (its act_for must then return picklables).
     extra_columns: ClassVar[tuple[str, ...]]  # metrics.csv columns after the loop's own

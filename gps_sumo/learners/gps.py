@@ -8,6 +8,8 @@ what an uninterrupted one would have.
 
 from __future__ import annotations
 
+import copy
+import os
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
@@ -33,16 +35,21 @@ from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
     Progress,
     RoundResult,
+    SavedRound,
     linear_gaussian_act_for,
     linear_gaussian_payload,
 )
 from gps_sumo.learners.local_state import LOCAL_STATES, local_state
 from gps_sumo.learners.regression_buffer import RegressionBuffer
+from gps_sumo.nn import GLOBAL_POLICY_FILE
 from gps_sumo.sections import check_in, check_range
 
 if TYPE_CHECKING:
+    from concurrent.futures import Future
+
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.nn.global_policy import GlobalPolicy
+    from gps_sumo.nn.remote import RemoteGlobalPolicy
     from gps_sumo.run_config import RunConfig
 
 
@@ -94,6 +101,10 @@ class GPSSettings(GPSConfig):
     # visited states only
     global_augment: int = 0
     global_augment_scale: float = 1.0
+    # distil mode without global_rollouts: fit and evaluate the network in a worker process of
+    # its own (gps_sumo/nn/remote.py), overlapping the next iteration on another core; the same
+    # numbers. Only on a machine with 2 or more cores.
+    global_worker: bool = True
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -165,6 +176,27 @@ class GPSLearner:
                 and "lane_change_left" not in self.settings.initial_controllers):
             raise ConfigError("pd.lane_change_delay(s): only GPS's lane_change_left start has a "
                               "delay; add it to gps.initial_controllers")
+        # the network in its own process (None: in this one, as self.global_policy), started
+        # first so that its start-up overlaps the rest of this one's
+        self._remote: RemoteGlobalPolicy | None = None
+        self._inflight: tuple[Future[Any], Future[Any]] | None = None  # its fit, evaluation
+        self.pipelined = (self.settings.global_policy and self.settings.global_worker
+                          and self.settings.global_mode == "distil"
+                          and self.settings.global_rollouts == 0 and (os.cpu_count() or 1) > 1)
+        if self.pipelined:
+            from gps_sumo.nn.remote import RemoteGlobalPolicy
+
+            self._remote = RemoteGlobalPolicy(config.make_env, env.observation_space.shape[0],
+                                              2, self._network_config())
+        try:
+            self._build(env, config)
+        except BaseException:
+            self.close()
+            raise
+
+    def _build(self, env: DrivingEnv, config: RunConfig) -> None:
+        """The local controllers, their costs, GPS, the evaluation starts, the episode runner
+        and the network's buffer."""
         inits = initial_starts(self.settings.initial_controllers, config.pd)
         self.locals_per_condition = len(inits)
         by_init = [initial_policies(env, gains, self.settings.init_variance, kind)
@@ -270,6 +302,10 @@ class GPSLearner:
         starts (those steps are not learning steps)."""
         t0 = time.perf_counter()
         self.buffer.add(observed, self.chosen)
+        if self._remote is not None:  # its metrics come with round_saver's SavedRound
+            self._inflight = (self._remote.fit(*self._global_targets()),
+                              self._remote.evaluate(self.starts))
+            return {}
         if self.global_policy is None:
             self.global_policy = self._new_global_policy()
         loss = self.global_policy.fit(*self._global_targets())
@@ -327,13 +363,18 @@ class GPSLearner:
                       "global_eval_s": time.perf_counter() - t4,
                       "global_rollout_steps": float(rollout_steps)}
 
+    def _network_config(self) -> dict[str, Any]:
+        """The fields of the network's GlobalPolicyConfig: the run's ``global_hidden`` /
+        ``global_epochs`` / seed (the optimiser's defaults)."""
+        return {"hidden": tuple(self.settings.global_hidden),
+                "epochs": self.settings.global_epochs, "seed": self.seed}
+
     def _new_global_policy(self) -> GlobalPolicy:
-        """The untrained network of the run's ``global_hidden`` / ``global_epochs`` / seed."""
+        """The untrained network of :meth:`_network_config`."""
         from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
-        return GlobalPolicy(self.env.observation_space.shape[0], 2, GlobalPolicyConfig(
-            hidden=self.settings.global_hidden, epochs=self.settings.global_epochs,
-            seed=self.seed))
+        return GlobalPolicy(self.env.observation_space.shape[0], 2,
+                            GlobalPolicyConfig(**self._network_config()))
 
     def _evaluate_global(self) -> Any:
         """The network's :class:`~gps_sumo.envs.rollout.EvalSummary` on the evaluation starts;
@@ -358,46 +399,98 @@ class GPSLearner:
         return lambda t, x: policy.act(x)
 
     def state_dict(self) -> Any:
+        if self._inflight is not None:
+            raise RuntimeError("GPS's network is in its worker: use round_saver")
         return {"gps": self.gps.state_dict(), "visited": self.buffer.entries,
                 "chosen": self.chosen,
                 "global": None if self.global_policy is None else self.global_policy.state_dict()}
 
     def load_state_dict(self, state: Any) -> None:
-        from gps_sumo.nn.global_policy import GlobalPolicy
-
         self.gps = GPS.from_state(state["gps"], self.costs)
         self.buffer.entries = list(state["visited"])
         self.chosen = list(state.get("chosen", self.chosen))
-        self.global_policy = (None if state["global"] is None
-                              else GlobalPolicy.from_state(state["global"]))
+        if state["global"] is None:
+            self.global_policy = None
+        elif self._remote is not None:
+            self._remote.restore(state["global"])
+            self._inflight = None
+        else:
+            from gps_sumo.nn.global_policy import GlobalPolicy
+
+            self.global_policy = GlobalPolicy.from_state(state["global"])
 
     def policy_payload(self) -> dict[str, Any]:
-        payload = linear_gaussian_payload([self._on_observation(self.gps.policies[k])
-                                           for k in self.chosen])
+        if self._inflight is not None:
+            raise RuntimeError("GPS's network is in its worker: use round_saver")
+        payload = self._local_payload()
         if self.global_policy is not None:
             payload["global_policy"] = self.global_policy.state_dict()
         return payload
+
+    def _local_payload(self) -> dict[str, Any]:
+        return linear_gaussian_payload([self._on_observation(self.gps.policies[k])
+                                        for k in self.chosen])
+
+    def round_saver(self, env_steps: int) -> Callable[[], SavedRound]:
+        """This round for the loop to write (:class:`SavedRound`). With the network in its
+        worker: the local controllers and GPS's state copied now, the network's metrics, file
+        and state once the worker has fitted and evaluated it (``finish`` blocks until then)."""
+        if self._inflight is None:  # everything is here
+            saved = SavedRound({}, self.policy_payload(), self.export_files(env_steps),
+                               self.state_dict())
+            return lambda: saved
+        assert self._remote is not None
+        fit, evaluation = self._inflight
+        export = self._remote.export(*self._export_names(), self._export_meta(env_steps))
+        payload = copy.deepcopy(self._local_payload())
+        state = copy.deepcopy({"gps": self.gps.state_dict(), "visited": self.buffer.entries,
+                               "chosen": self.chosen})
+        done: list[SavedRound] = []
+
+        def finish() -> SavedRound:
+            if not done:
+                loss, fit_s = fit.result()
+                summary, per_scenario, _ = evaluation.result()
+                data, network = export.result()
+                done.append(SavedRound(
+                    {**per_scenario, "global_cost_mean": summary.cost_mean,
+                     "global_fit_loss": loss, "global_s": fit_s},
+                    {**payload, "global_policy": network}, {GLOBAL_POLICY_FILE: data},
+                    {**state, "global": network}))
+            return done[0]
+
+        return finish
 
     def export_files(self, env_steps: int) -> dict[str, bytes]:
         """``{"global_policy.pt": bytes}`` once the network exists (the loop writes it
         atomically beside ``policy.pkl``); ``{}`` before or with ``global_policy`` off."""
         if self.global_policy is None:
             return {}
-        from gps_sumo.envs.observation import ACTION_NAMES
-        from gps_sumo.nn import GLOBAL_POLICY_FILE
         from gps_sumo.nn.global_policy import global_policy_bytes
 
+        return {GLOBAL_POLICY_FILE: global_policy_bytes(
+            self.global_policy, *self._export_names(), self._export_meta(env_steps))}
+
+    def _export_names(self) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        """The network file's observation and action feature names."""
+        from gps_sumo.envs.observation import ACTION_NAMES
+
+        return tuple(self.env.layout.names), tuple(ACTION_NAMES)
+
+    def _export_meta(self, env_steps: int) -> dict[str, Any]:
+        """The network file's facts about the run."""
         specs = self.env.specs
-        meta = {"env_steps": int(env_steps), "seed": int(self.seed),
+        return {"env_steps": int(env_steps), "seed": int(self.seed),
                 "obstacle": bool(self.env.obstacle),
                 "scenarios": list(self.env.scenario_names),
                 "accel_limit": [float(spec.ego.accel_limit) for spec in specs],
                 "steer_limit": [float(spec.ego.steer_limit) for spec in specs]}
-        return {GLOBAL_POLICY_FILE: global_policy_bytes(
-            self.global_policy, self.env.layout.names, ACTION_NAMES, meta)}
 
     def close(self) -> None:
-        self.runner.close()
+        if getattr(self, "runner", None) is not None:  # None: __init__ failed before it
+            self.runner.close()
+        if self._remote is not None:
+            self._remote.close()
 
     @staticmethod
     def act_for_payload(payload: Mapping[str, Any], env: DrivingEnv) -> Callable[[int], ActFn]:

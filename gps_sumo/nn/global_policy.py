@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -155,20 +155,28 @@ class GlobalPolicy:
                 "meta": dict(meta or {})}
 
     def state_dict(self) -> dict[str, object]:
-        """Plain picklable state."""
-        return {"dx": self.dx, "du": self.du, "config": self.config,
-                "weights": {k: v.clone() for k, v in self.net.state_dict().items()},
+        """Plain picklable state, torch-free (numpy arrays, a config dict): a process that
+        never imports torch can hold it (:mod:`gps_sumo.nn.remote`)."""
+        return {"dx": self.dx, "du": self.du, "config": asdict(self.config),
+                "weights": {k: v.detach().numpy().copy()
+                            for k, v in self.net.state_dict().items()},
                 "x_mean": self.x_mean, "x_std": self.x_std,
-                "generator": self._generator.get_state()}
+                "generator": self._generator.get_state().numpy().copy()}
 
     @classmethod
     def from_state(cls, state: dict[str, object]) -> GlobalPolicy:
-        """Inverse of :meth:`state_dict`."""
-        obj = cls(int(state["dx"]), int(state["du"]), state["config"])  # type: ignore[arg-type]
-        obj.net.load_state_dict(state["weights"])  # type: ignore[arg-type]
+        """Inverse of :meth:`state_dict` (also of its older form, which held torch tensors and
+        a :class:`GlobalPolicyConfig`)."""
+        config = state["config"]
+        if isinstance(config, Mapping):
+            config = GlobalPolicyConfig(**{**config, "hidden": tuple(config["hidden"])})
+        obj = cls(int(state["dx"]), int(state["du"]), config)  # type: ignore[arg-type]
+        weights = state["weights"]
+        obj.net.load_state_dict({k: torch.as_tensor(v)
+                                 for k, v in weights.items()})  # type: ignore[union-attr]
         obj.x_mean = np.asarray(state["x_mean"])
         obj.x_std = np.asarray(state["x_std"])
-        obj._generator.set_state(state["generator"])  # type: ignore[arg-type]
+        obj._generator.set_state(torch.as_tensor(state["generator"]))  # type: ignore[arg-type]
         return obj
 
 

@@ -1,0 +1,180 @@
+"""GPS's global network in a worker process of its own, so that its work overlaps the trainer's.
+
+In GPS's ``distil`` mode the local controllers never use the network: after each iteration it
+is regressed onto them and evaluated, and only the metrics and the run's files read it. That
+work (and torch's import, a second of start-up) needs no result of the next iteration, so
+:class:`RemoteGlobalPolicy` does it in a 'spawn' worker with its own env (its own SUMO) while
+the trainer samples, fits the dynamics and optimises the next iteration on the other core; the
+training loop writes a round's files once its network is done
+(:meth:`gps_sumo.learners.gps.GPSLearner.round_saver`).
+
+Requests run in the order they are sent, on one :class:`~gps_sumo.nn.global_policy.GlobalPolicy`
+built exactly as the trainer would build it, from the same data, so every number is the one
+the in-process network gives, bit for bit (``tests/test_remote_network.py``). The trainer
+process itself never imports torch: the network's state comes back as numpy arrays
+(:meth:`GlobalPolicy.state_dict`) and its file as bytes.
+"""
+
+from __future__ import annotations
+
+import atexit
+import contextlib
+import multiprocessing
+import os
+import signal
+import time
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from gps_sumo.envs.rollout import EvalSummary
+    from gps_sumo.nn.global_policy import GlobalPolicy
+
+# the worker process's own objects (one network, one env)
+_worker: dict[str, Any] = {}
+# a worker started before its run is configured (prestart), for the next RemoteGlobalPolicy
+_standby: list[_Process] = []
+
+
+def _init(parent_pid: int) -> None:
+    """The worker's start: die with the trainer, its thread limit, torch and the env's code
+    imported (while the trainer starts up)."""
+    from gps_sumo.threads import limit_threads
+    from gps_sumo.worker_process import die_with_parent
+
+    die_with_parent(parent_pid)
+    limit_threads()  # inherits the trainer's setting through the environment
+    import gps_sumo.experiment.config
+    import gps_sumo.nn.global_policy  # noqa: F401  (torch)
+
+
+def _configure(make_env: Callable[[], Any], dx: int, du: int, config: Mapping[str, Any]
+               ) -> None:
+    """The run's network (built on first use) and env."""
+    _worker.update(env=make_env(), dx=dx, du=du, config=dict(config), policy=None)
+
+
+class _Process:
+    """A one-process 'spawn' pool, started now (a pool starts its process on the first
+    request), and that process's pid."""
+
+    def __init__(self) -> None:
+        self.pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"),
+                                        initializer=_init, initargs=(os.getpid(),))
+        self.pid: Future[int] = self.pool.submit(os.getpid)
+
+    def kill(self) -> None:
+        """Stop the process at once, dropping the requests not done."""
+        if self.pid.done() and self.pid.exception() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pid.result(), signal.SIGKILL)
+        self.pool.shutdown(cancel_futures=True)
+
+
+def prestart() -> None:
+    """Start a worker now, before the run's config is known (its imports take a second or two,
+    overlapping the caller's); the next :class:`RemoteGlobalPolicy` adopts it, and it is
+    stopped at exit if none does."""
+    if not _standby:
+        _standby.append(_Process())
+        atexit.register(_stop_standby)
+
+
+def _stop_standby() -> None:
+    while _standby:
+        _standby.pop().kill()
+
+
+def _policy() -> GlobalPolicy:
+    """The network, built on first use exactly as the trainer builds it (seeded then)."""
+    from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
+
+    if _worker.get("policy") is None:
+        config = _worker["config"]
+        _worker["policy"] = GlobalPolicy(_worker["dx"], _worker["du"], GlobalPolicyConfig(
+            **{**config, "hidden": tuple(config["hidden"])}))
+    return _worker["policy"]
+
+
+def _fit(X: np.ndarray, U: np.ndarray, P: np.ndarray) -> tuple[float, float]:
+    """:meth:`GlobalPolicy.fit`: ``(loss, seconds)``."""
+    t0 = time.perf_counter()
+    loss = _policy().fit(X, U, P)
+    return loss, time.perf_counter() - t0
+
+
+def _evaluate(starts: Sequence[tuple[int, int]], prefix: str
+              ) -> tuple[EvalSummary, dict[str, float], float]:
+    """The network on ``starts`` in the worker's env: its summary, per-scenario costs (mixed
+    envs, ``prefix`` + scenario) and seconds."""
+    from gps_sumo.envs.rollout import evaluate, scenario_costs
+
+    t0 = time.perf_counter()
+    env, policy = _worker["env"], _policy()
+    summary, _ = evaluate(env, lambda condition: lambda t, x: policy.act(x), starts)
+    return summary, scenario_costs(env, summary, prefix), time.perf_counter() - t0
+
+
+def _export(observation_names: Sequence[str], action_names: Sequence[str],
+            meta: Mapping[str, Any]) -> tuple[bytes, dict[str, object]]:
+    """The network's deployable file (``global_policy.pt`` bytes) and its state."""
+    from gps_sumo.nn.global_policy import global_policy_bytes
+
+    policy = _policy()
+    return (global_policy_bytes(policy, observation_names, action_names, meta),
+            policy.state_dict())
+
+
+def _restore(state: Mapping[str, Any]) -> None:
+    from gps_sumo.nn.global_policy import GlobalPolicy
+
+    _worker["policy"] = GlobalPolicy.from_state(dict(state))
+
+
+class RemoteGlobalPolicy:
+    """The handle of the network's worker process: every method sends one request and returns
+    its :class:`~concurrent.futures.Future` at once; requests run in the order sent.
+
+    ``make_env``: picklable, builds the run's env (the worker evaluates in its own);
+    ``config``: :class:`~gps_sumo.nn.global_policy.GlobalPolicyConfig`'s fields. The process
+    starts here, so its imports overlap the caller's."""
+
+    def __init__(self, make_env: Callable[[], Any], dx: int, du: int,
+                 config: Mapping[str, Any]) -> None:
+        self._process: _Process | None = _standby.pop() if _standby else _Process()
+        self._process.pool.submit(_configure, make_env, dx, du, dict(config))
+
+    def _submit(self, fn: Callable[..., Any], *args: Any) -> Future[Any]:
+        if self._process is None:
+            raise RuntimeError("the global network's worker is closed")
+        return self._process.pool.submit(fn, *args)
+
+    def fit(self, X: np.ndarray, U: np.ndarray, P: np.ndarray) -> Future[tuple[float, float]]:
+        """Regress on ``X (n, dx)``, ``U (n, du)``, ``P (n, du, du)``: ``(loss, seconds)``."""
+        return self._submit(_fit, X, U, P)
+
+    def evaluate(self, starts: Sequence[tuple[int, int]], prefix: str = "global_cost_"
+                 ) -> Future[tuple[EvalSummary, dict[str, float], float]]:
+        """The network from ``starts``: ``(summary, per-scenario costs, seconds)``."""
+        return self._submit(_evaluate, list(starts), prefix)
+
+    def export(self, observation_names: Sequence[str], action_names: Sequence[str],
+               meta: Mapping[str, Any]) -> Future[tuple[bytes, dict[str, object]]]:
+        """``(global_policy.pt bytes, GlobalPolicy.state_dict())`` of the network as it is once
+        the requests sent before this one are done."""
+        return self._submit(_export, list(observation_names), list(action_names), dict(meta))
+
+    def restore(self, state: Mapping[str, Any]) -> Future[None]:
+        """Continue from a :meth:`GlobalPolicy.state_dict` (a resumed run)."""
+        return self._submit(_restore, dict(state))
+
+    def close(self) -> None:
+        """Stop the worker at once, dropping any request not done (idempotent). It holds
+        nothing to save (its SUMO is in-process, it writes no files), and a clean exit of a
+        process with torch loaded takes over half a second."""
+        if self._process is not None:
+            process, self._process = self._process, None
+            process.kill()

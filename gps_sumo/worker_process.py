@@ -1,0 +1,28 @@
+"""What every gps-sumo worker process does first: never outlive the trainer that started it.
+
+Worker processes (the evaluation worker, GPS's network worker) are 'spawn' children that wait
+for requests; one whose trainer was killed (even by SIGKILL) would otherwise wait for ever,
+holding its SUMO and memory.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import sys
+
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+def die_with_parent(parent_pid: int) -> None:
+    """Have the kernel SIGKILL this process when the trainer dies, even by SIGKILL (Linux
+    ``PR_SET_PDEATHSIG``; it fires when the thread that started us ends, the trainer's main
+    thread). Elsewhere the worker notices the closed pipe after its current request."""
+    import ctypes
+
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL))
+    if os.getppid() != parent_pid:  # the trainer died before the call above
+        os._exit(1)
