@@ -7,6 +7,7 @@ Thin: parses flags, calls :mod:`gps_sumo.experiment`, and turns user errors
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import sys
@@ -122,6 +123,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _train(args: argparse.Namespace, argv: list[str]) -> int:
+    if args.resume is None:
+        from gps_sumo.head_start import head_start
+
+        head_start(args.algo)  # before the imports below, which it overlaps
     from gps_sumo.envs import pool
     from gps_sumo.experiment.config import load_config_file, parse_set, resolve_config
     from gps_sumo.experiment.loop import resume_run, start_run
@@ -284,7 +289,12 @@ def main(argv: list[str] | None = None) -> int:
 
 def console_main() -> None:
     """``gps-sumo`` console script."""
-    sys.exit(main())
+    code = main()
+    # what is left is the interpreter's exit: without its garbage-collection passes over every
+    # object of scipy, scikit-learn and SUMO's bindings it takes 0.05 s instead of 0.25 s
+    # (modules and atexit handlers are still torn down as usual)
+    gc.freeze()
+    sys.exit(code)
 
 
 if __name__ == "__main__":

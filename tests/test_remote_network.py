@@ -155,3 +155,30 @@ def test_the_trainer_process_never_imports_torch(tmp_path: Path) -> None:
     run_dir, torch_imported = out.strip().splitlines()[-2:]
     assert torch_imported == "False"
     assert (Path(run_dir) / "global_policy.pt").is_file()
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize("worker", [True, False])
+def test_a_head_start_is_adopted_or_stopped(worker: bool) -> None:
+    from gps_sumo.experiment.loop import make_learner
+    from gps_sumo.head_start import head_start
+    from gps_sumo.nn import remote
+
+    head_start("gps")
+    (standby,) = remote._standby
+    pid = standby.pid.result(timeout=120)
+    config = resolve_config(None, {**RUN, "gps.global_worker": worker})
+    env = config.make_env()
+    learner = make_learner(env, config)
+    try:
+        assert not remote._standby
+        if worker:  # the run's network worker is the process started ahead
+            assert learner._remote._process is standby  # type: ignore[attr-defined]
+            assert _alive(pid)
+    finally:
+        learner.close()
+        env.close()
+    deadline = time.monotonic() + 10
+    while _alive(pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _alive(pid)

@@ -183,11 +183,13 @@ class GPSLearner:
         self.pipelined = (self.settings.global_policy and self.settings.global_worker
                           and self.settings.global_mode == "distil"
                           and self.settings.global_rollouts == 0 and (os.cpu_count() or 1) > 1)
-        if self.pipelined:
-            from gps_sumo.nn.remote import RemoteGlobalPolicy
+        from gps_sumo.nn import remote
 
-            self._remote = RemoteGlobalPolicy(config.make_env, env.observation_space.shape[0],
-                                              2, self._network_config())
+        if self.pipelined:
+            self._remote = remote.RemoteGlobalPolicy(
+                config.make_env, env.observation_space.shape[0], 2, self._network_config())
+        else:
+            remote.stop_standby()  # a head start (gps_sumo/head_start.py) this run does not use
         try:
             self._build(env, config)
         except BaseException:

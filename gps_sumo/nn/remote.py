@@ -54,7 +54,12 @@ def _init(parent_pid: int) -> None:
 def _configure(make_env: Callable[[], Any], dx: int, du: int, config: Mapping[str, Any]
                ) -> None:
     """The run's network (built on first use) and env."""
-    _worker.update(env=make_env(), dx=dx, du=du, config=dict(config), policy=None)
+    env = make_env()
+    # the worker is usually waiting for its first fit now: its first reset's one-off costs
+    # (SUMO's first load) here, not in the first evaluation (each reset reloads SUMO with its
+    # own seed, so this changes no episode)
+    env.reset(seed=0)
+    _worker.update(env=env, dx=dx, du=du, config=dict(config), policy=None)
 
 
 class _Process:
@@ -76,14 +81,16 @@ class _Process:
 
 def prestart() -> None:
     """Start a worker now, before the run's config is known (its imports take a second or two,
-    overlapping the caller's); the next :class:`RemoteGlobalPolicy` adopts it, and it is
-    stopped at exit if none does."""
-    if not _standby:
+    overlapping the caller's; :mod:`gps_sumo.head_start`); the next
+    :class:`RemoteGlobalPolicy` adopts it, and :func:`stop_standby` (also at exit) stops it if
+    none does. Nothing on a single core, where the network stays in the trainer."""
+    if not _standby and (os.cpu_count() or 1) > 1:
         _standby.append(_Process())
-        atexit.register(_stop_standby)
+        atexit.register(stop_standby)
 
 
-def _stop_standby() -> None:
+def stop_standby() -> None:
+    """Stop a prestarted worker no :class:`RemoteGlobalPolicy` adopted (idempotent)."""
     while _standby:
         _standby.pop().kill()
 
