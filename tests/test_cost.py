@@ -14,7 +14,7 @@ from gps_sumo.scenario.cost_params import CostParams
 
 PARAMS = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5)
 TERM_NAMES = ["lateral", "yaw", "speed", "accel", "steer", "front_gap", "front_speed",
-              "keep_right", "side_left_front", "side_left_rear", "side_right_front",
+              "keep_right", "left_edge", "side_left_front", "side_left_rear", "side_right_front",
               "side_right_rear", "near"]
 
 
@@ -146,3 +146,30 @@ def test_observation_layouts() -> None:
     np.testing.assert_array_equal(free.scales, [0.5, 0.1, 2.0])
     with pytest.raises(ConfigError, match="duplicate"):
         ObservationLayout((Feature("a", 0, 1, 1, ""), Feature("a", 0, 1, 1, "")))
+
+
+def test_the_left_edge_term_is_a_quadratic_wall_beyond_left_edge() -> None:
+    from gps_sumo.envs.cost import _LAYOUT
+
+    params = CostParams(v_ref=8.0, accel_limit=4.0, steer_limit=0.5, alpha_left_edge=5.0,
+                        left_edge=3.2)
+    cost = DrivingCost(params)
+    i = _LAYOUT.index("y_route")
+    x = np.zeros(_LAYOUT.dim)
+    x[2] = 8.0
+    u = np.zeros(2)
+    for y_route, expected in ((3.7, 5.0 * 0.5 ** 2), (3.0, 0.0), (-1.0, 0.0)):
+        x[i] = y_route
+        assert float(cost.terms(x, u)["left_edge"]) == pytest.approx(expected, rel=1e-12)
+        assert cost.terms_floats(x.tolist(), u.tolist())["left_edge"] == float(
+            cost.terms(x, u)["left_edge"])
+        e = cost(x[None], u[None])
+        g, H = _fd_expansion(cost, x, u)
+        np.testing.assert_allclose(e.lx[0, i], g[i], atol=1e-6)
+        np.testing.assert_allclose(e.lxx[0, i, i], H[i, i], atol=1e-3)
+        assert e.lxx[0, i, i] == (10.0 if y_route > 3.2 else 0.0)
+    # off by default: no derivative at all, and not in the paper's states
+    default = DrivingCost(PARAMS)
+    x[i] = 4.0
+    assert float(default.terms(x, u)["left_edge"]) == 0.0
+    assert float(cost.terms(x[:6], u)["left_edge"]) == 0.0

@@ -12,7 +12,8 @@ Eq. 12 (only when ``gap < gap_threshold`` and ``|dlat_front| < lane_corridor``):
 ``beta_gap (gap_threshold - gap) + beta_dv (v - v_front)``; ``v - v_front = -dv_front``.
 Eq. 12 is piecewise linear: its derivatives are those of the active piece.
 Not in the paper: ``alpha_keep_right y_route^2`` (the overtaking state's offset from the route's
-lane), the side term (:class:`ProximityTerm` on the four neighbour slots) and the near term
+lane), ``alpha_left_edge max(0, y_route - left_edge)^2`` (a wall before the oncoming lanes), the
+side term (:class:`ProximityTerm` on the four neighbour slots) and the near term
 (:class:`SquaredProximityTerm` on the passing state's nearest car); all zero by default and in
 the paper's states.
 
@@ -140,6 +141,38 @@ class QuadraticTerm:
         c = 2 * self.weight * (self.scale * self.scale)
         d.add(f"l{self.on}", (i,), c * (z[:, i] - self.target))
         d.add(f"l{self.on}{self.on}", (i, i), c)
+
+
+@dataclass(frozen=True)
+class HingeSquaredTerm:
+    """``weight * max(0, x[index] - threshold)^2``: a quadratic wall beyond ``threshold``. Zero
+    when ``x`` has no entry ``index``. Gradient ``2 weight (x - threshold)`` and curvature
+    ``2 weight`` beyond it, nothing before (the active piece's, as eq. 12's)."""
+
+    name: str
+    weight: float
+    index: int
+    threshold: float
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        if self.index >= x.shape[-1]:
+            return np.zeros(x.shape[:-1])
+        e = np.maximum(0.0, x[..., self.index] - self.threshold)
+        return self.weight * (e * e)
+
+    def value_floats(self, x: Sequence[float], u: Sequence[float]) -> float:
+        if self.index >= len(x):
+            return 0.0
+        e = max(0.0, x[self.index] - self.threshold)
+        return self.weight * (e * e)
+
+    def add_derivatives(self, x: np.ndarray, u: np.ndarray, d: Derivatives) -> None:
+        i = self.index
+        if i >= x.shape[-1] or self.weight == 0:  # off: not even a zero (no -0.0 turned +0.0)
+            return
+        e = np.maximum(0.0, x[:, i] - self.threshold)
+        d.add("lx", (i,), 2 * self.weight * e)
+        d.add("lxx", (i, i), np.where(e > 0, 2 * self.weight, 0.0))
 
 
 @dataclass(frozen=True)
@@ -331,6 +364,9 @@ def driving_terms(params: CostParams, layout: ObservationLayout | None = None
         GatedLinearTerm("front_speed", params.beta_dv, idx("dv_front"), -1.0, 0.0, gate),
         # not the paper's: back to the route's lane after a lane change (overtaking state only)
         QuadraticTerm("keep_right", params.alpha_keep_right, "x", idx("y_route")),
+        # not the paper's: no drifting left beyond the passing lane towards oncoming traffic,
+        # which the state does not show (overtaking state only)
+        HingeSquaredTerm("left_edge", params.alpha_left_edge, idx("y_route"), params.left_edge),
         # not the paper's: eq. 12's idea for the neighbours ahead and behind in the lanes
         # beside the ego, so that cutting in next to a car costs before it hits (overtaking)
         *(ProximityTerm(f"side_{which}", params.beta_side, idx(f"{which}_gap"),

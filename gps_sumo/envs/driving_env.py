@@ -154,7 +154,8 @@ class DrivingEnv(gym.Env):
                               f"differ ({', '.join(kinds)}); one env needs one state")
         self.observation_kind = kinds[0]
         for spec, params in zip(self.specs, self.cost_params, strict=True):
-            for key, kinds_with in (("alpha_keep_right", LANE_KINDS), ("beta_side", LANE_KINDS),
+            for key, kinds_with in (("alpha_keep_right", LANE_KINDS),
+                                    ("alpha_left_edge", LANE_KINDS), ("beta_side", LANE_KINDS),
                                     ("beta_near", ("passing",))):
                 if getattr(params, key) > 0 and spec.observation not in kinds_with:
                     raise ConfigError(f"{spec.yaml_path}: cost.{key} needs observation: "

@@ -36,6 +36,8 @@ class CostParams:
     gap_threshold: float = 20.0
     lane_corridor: float = 2.6
     alpha_keep_right: float = 0.0
+    alpha_left_edge: float = 0.0
+    left_edge: float = 3.2
     beta_side: float = 0.0
     side_gap: float = 10.0
     beta_near: float = 0.0
@@ -54,6 +56,6 @@ class CostParams:
             if not np.isfinite(value):
                 raise ConfigError(f"cost.{name}: must be a finite number, got {value!r}")
         for name in ("accel_limit", "steer_limit", "gap_threshold", "lane_corridor", "side_gap",
-                     "near_range"):
+                     "near_range", "left_edge"):
             if getattr(self, name) <= 0:
                 raise ConfigError(f"cost.{name}: must be positive, got {getattr(self, name)!r}")

@@ -118,6 +118,13 @@ SCHEMA: dict[str, Any] = {
         "alpha_keep_right": Key("number >= 0", "weight of y_route^2, the ego's offset (m) from "
                                 "the route's lane: rewards returning to it after a lane "
                                 "change (default 0; needs observation: overtaking or passing)"),
+        "alpha_left_edge": Key("number >= 0", "weight of max(0, y_route - left_edge)^2: "
+                               "drifting left beyond left_edge, e.g. over the passing lane's "
+                               "centre towards oncoming traffic, the state does not show "
+                               "(default 0; needs observation: overtaking or passing)"),
+        "left_edge": Key("number > 0 (m)", "where the left-edge term starts, as y_route (the "
+                         "offset from the route's lane; 3.2: the centre of the lane beside it "
+                         "on this project's 3.2 m lanes)"),
         "beta_side": Key("number >= 0", "weight of the side term: for each neighbour ahead and "
                          "behind in the lanes beside the ego, beta_side (1 - gap/side_gap) "
                          "(1 - |dlat|/lane_corridor) while both are positive (near, and "
