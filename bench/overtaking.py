@@ -93,7 +93,10 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                          "targets), 15,000 steps"),
            ("dagger15k-aug3", "the network also on its own states (1 episode an iteration, "
                               "clipped targets) and on 3 perturbed copies of each state, "
-                              "15,000 steps"))},
+                              "15,000 steps"),
+           *((f"dagger15k-edge{w}", "the network also on its own states (1 episode an "
+                                    "iteration, clipped targets), 15,000 steps, left-edge "
+                                    f"term {w}") for w in (10, 100)))},
     "cem": ("CEM", "cem", None),
     "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
@@ -140,6 +143,9 @@ def variant_of(config: dict[str, Any]) -> str:
                 late += f"-dagger{int(config['steps']) // 1000}k"
                 if int(gps.get("global_augment", 0)) > 0:
                     late += f"-aug{int(gps['global_augment'])}"
+                edge = float(env.get("cost.alpha_left_edge", 0.0))
+                if edge > 0:
+                    late += f"-edge{edge:g}"
             elif gps.get("global_clip_targets"):
                 late += f"-clip{int(config['steps']) // 1000}k"
             return f"gps-prior{follow}-near{near:g}{full}{late}"
@@ -401,7 +407,16 @@ READING = [
     "bend, on its own states over 15,000 steps, the network passes in 5 seeds and collides "
     "in 21% of the episodes; its local controllers pass in 6 seeds, follow in 3 and collide "
     "on one start of seed 7 (1%; seed 1, which collided on every start at 6,000 steps, now "
-    "passes): the bend is still not collision-free.", "",
+    "passes): the bend is still not collision-free.",
+    "- **A wall before the oncoming lane does not make the bend collision-free.** In those "
+    "15,000-step runs some seeds swerve well past the passing lane's centre (3.2 m): the "
+    "highest `y_route` of a passing held-out episode is 3.25-4.16 m on the straight road and "
+    "2.97-4.44 m in the bend, 4.06-4.27 m for seed 7, whose one collision is with an oncoming "
+    "car (not in the state). With `cost.alpha_left_edge: 10` (`10 max(0, y_route - 3.2)²`) "
+    "5 seeds pass within 3.22-3.37 m and the overtakes rise to 77%, but seed 6 still swerves "
+    "to 4.09-4.36 m and collides on one start (1%), and seed 0 leaves the road on two (2%); "
+    "at 100, seed 4 collides on every start (10%). The seeds that fail move; the rate does "
+    "not drop.", "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 

@@ -66,6 +66,22 @@ grids:
     gps.global_rollouts: 1
     gps.global_clip_targets: true
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and the same with a wall beyond the passing lane's centre (cost.alpha_left_edge: every
+  # run above swerves about 1 m past it, towards the oncoming lane, where seed 7 meets a car)
+  - algo: gps
+    steps: 15000
+    scenario: overtake_curve_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    env.cost.alpha_left_edge: [10.0, 100.0]
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 1
+    gps.global_clip_targets: true
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   - algo: cem
     steps: 6000
     scenario: overtake_curve_blocked
