@@ -16,8 +16,10 @@ from gps_sumo.gps.policy import LinearGaussianPolicy, embed_policy, restrict_pol
 
 pytestmark = pytest.mark.sumo
 
+# the network in the learner (not its worker), so that learn_round's metrics and the learner
+# hold it (tests/test_remote_network.py: the worker gives the same numbers)
 BASE = {"algo": "gps", "scenario": "junction", "steps": 480, "gps.samples_per_condition": 3,
-        "gps.global_rollouts": 1}
+        "gps.global_rollouts": 1, "gps.global_worker": False}
 
 
 def _rounds(overrides: dict, rounds: int = 3) -> tuple[list[dict], Any, Any]:

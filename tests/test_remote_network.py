@@ -103,6 +103,26 @@ def _run(tmp_path: Path, name: str, **overrides: object) -> Path:
 
 
 @pytest.mark.sumo
+def test_network_rollouts_in_the_worker_equal_those_in_the_trainer(tmp_path: Path) -> None:
+    """With ``gps.global_rollouts`` the worker also drives the network's episodes: the same
+    steps, buffer and numbers."""
+    rollouts = {"gps.global_rollouts": 1, "gps.global_clip_targets": True}
+    here = _run(tmp_path, "here", **rollouts, **{"gps.global_worker": False})
+    worker = _run(tmp_path, "worker", **rollouts)
+    a, b = read_metrics(here / "metrics.csv"), read_metrics(worker / "metrics.csv")
+    assert a["env_steps"][2] - a["env_steps"][1] > a["env_steps"][1]  # a network episode more
+    for column in set(a) - TIMING:
+        np.testing.assert_array_equal(a[column], b[column], err_msg=column)
+    assert (here / "global_policy.pt").read_bytes() == (worker / "global_policy.pt").read_bytes()
+    x, y = (pickle.loads((run / "checkpoint.pkl").read_bytes())["trainer"]["visited"]
+            for run in (here, worker))
+    assert len(x) == len(y) and all(len(p[1]) == len(q[1]) for p, q in zip(x, y, strict=True))
+    for (_, xs), (_, ys) in zip(x, y, strict=True):
+        for X, Y in zip(xs, ys, strict=True):
+            np.testing.assert_array_equal(X, Y)
+
+
+@pytest.mark.sumo
 def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path,
                                                                  monkeypatch: pytest.MonkeyPatch
                                                                  ) -> None:

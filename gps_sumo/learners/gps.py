@@ -101,9 +101,9 @@ class GPSSettings(GPSConfig):
     # visited states only
     global_augment: int = 0
     global_augment_scale: float = 1.0
-    # distil mode without global_rollouts: fit and evaluate the network in a worker process of
-    # its own (gps_sumo/nn/remote.py), overlapping the next iteration on another core; the same
-    # numbers. Only on a machine with 2 or more cores.
+    # distil mode: fit and evaluate the network (and drive its global_rollouts episodes) in a
+    # worker process of its own (gps_sumo/nn/remote.py), the fit overlapping the next iteration
+    # on another core; the same numbers. Only on a machine with 2 or more cores.
     global_worker: bool = True
 
     def __post_init__(self) -> None:
@@ -181,8 +181,7 @@ class GPSLearner:
         self._remote: RemoteGlobalPolicy | None = None
         self._inflight: tuple[Future[Any], Future[Any]] | None = None  # its fit, evaluation
         self.pipelined = (self.settings.global_policy and self.settings.global_worker
-                          and self.settings.global_mode == "distil"
-                          and self.settings.global_rollouts == 0 and (os.cpu_count() or 1) > 1)
+                          and self.settings.global_mode == "distil" and (os.cpu_count() or 1) > 1)
         from gps_sumo.nn import remote
 
         if self.pipelined:
@@ -268,7 +267,12 @@ class GPSLearner:
         batches = [to_sample_batch(episodes[c * n:(c + 1) * n], policy.T, self.costs[c])
                    for c, policy in enumerate(self.gps.policies)]
         t1 = time.perf_counter()
-        if self.settings.global_mode == "mdgps" or self.settings.global_rollouts > 0:
+        if self._remote is not None:  # the network's metrics come with round_saver's
+            logs = self.gps.iteration(batches).conditions
+            self._choose(batches)
+            steps += self._distil_in_worker(observed, round_index, progress)
+            global_metrics = {}
+        elif self.settings.global_mode == "mdgps" or self.settings.global_rollouts > 0:
             logs, global_metrics = self._mdgps(batches, round_index, progress, observed)
             steps += int(global_metrics.pop("global_rollout_steps"))
         else:
@@ -304,10 +308,6 @@ class GPSLearner:
         starts (those steps are not learning steps)."""
         t0 = time.perf_counter()
         self.buffer.add(observed, self.chosen)
-        if self._remote is not None:  # its metrics come with round_saver's SavedRound
-            self._inflight = (self._remote.fit(*self._global_targets()),
-                              self._remote.evaluate(self.starts))
-            return {}
         if self.global_policy is None:
             self.global_policy = self._new_global_policy()
         loss = self.global_policy.fit(*self._global_targets())
@@ -316,6 +316,29 @@ class GPSLearner:
         return {"global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
                 "global_s": t1 - t0, "global_eval_s": time.perf_counter() - t1,
                 **self._global_scenario_costs}
+
+    def _distil_in_worker(self, observed: list[list[np.ndarray]], round_index: int,
+                          progress: Progress) -> int:
+        """:meth:`_distil` with the network in its worker (``distil`` mode, with or without
+        ``global_rollouts``): buffer this iteration's states, then, from the second iteration,
+        have the worker drive the ``global_rollouts`` episodes per condition with the network
+        fitted last round (waiting for them: the regression needs their states), and send the
+        fit and the evaluation, which overlap the next round. Returns the rollouts' env
+        steps."""
+        assert self._remote is not None
+        entries = self.buffer.add(observed, self.chosen)
+        steps = 0
+        if self.settings.global_rollouts > 0 and self.gps.iteration_count > 1:
+            jobs = [(c, episode_seed(self.seed, round_index, c, j, 2))
+                    for c in range(len(entries)) for j in range(self.settings.global_rollouts)]
+            for (c, _), ep in zip(jobs, self._remote.rollouts(jobs).result(), strict=True):
+                progress(ep.steps)
+                steps += ep.steps
+                k, trajectories = entries[c]  # into this iteration's entry, as _mdgps does
+                trajectories.append(ep.X[: min(ep.steps, self.gps.policies[k].T)])
+        self._inflight = (self._remote.fit(*self._global_targets()),
+                          self._remote.evaluate(self.starts))
+        return steps
 
     def _mdgps(self, batches: list[Any], round_index: int, progress: Progress,
                observed: list[list[np.ndarray]]) -> tuple[tuple[Any, ...], dict[str, float]]:

@@ -1,12 +1,13 @@
 """GPS's global network in a worker process of its own, so that its work overlaps the trainer's.
 
 In GPS's ``distil`` mode the local controllers never use the network: after each iteration it
-is regressed onto them and evaluated, and only the metrics and the run's files read it. That
-work (and torch's import, a second of start-up) needs no result of the next iteration, so
-:class:`RemoteGlobalPolicy` does it in a 'spawn' worker with its own env (its own SUMO) while
-the trainer samples, fits the dynamics and optimises the next iteration on the other core; the
-training loop writes a round's files once its network is done
-(:meth:`gps_sumo.learners.gps.GPSLearner.round_saver`).
+is regressed onto them and evaluated, and only the metrics, the run's files and (with
+``gps.global_rollouts``) the next iteration's network-driven episodes read it. That work (and
+torch's import, a second of start-up) needs no result of the next iteration's sampling and
+optimisation, so :class:`RemoteGlobalPolicy` does it in a 'spawn' worker with its own env (its
+own SUMO) while the trainer samples, fits the dynamics and optimises the next iteration on the
+other core; the worker also drives the network's episodes; the training loop writes a round's
+files once its network is done (:meth:`gps_sumo.learners.gps.GPSLearner.round_saver`).
 
 Requests run in the order they are sent, on one :class:`~gps_sumo.nn.global_policy.GlobalPolicy`
 built exactly as the trainer would build it, from the same data, so every number is the one
@@ -30,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from gps_sumo.envs.rollout import EvalSummary
+    from gps_sumo.envs.rollout import Episode, EvalSummary
     from gps_sumo.nn.global_policy import GlobalPolicy
 
 # the worker process's own objects (one network, one env)
@@ -125,6 +126,16 @@ def _evaluate(starts: Sequence[tuple[int, int]], prefix: str
     return summary, scenario_costs(env, summary, prefix), time.perf_counter() - t0
 
 
+def _rollouts(jobs: Sequence[tuple[int, int]]) -> list[Episode]:
+    """Episodes ``[(condition, reset seed), ...]`` driven by the network (deterministic), in the
+    worker's env: GPS's ``global_rollouts``."""
+    from gps_sumo.envs.rollout import run_episode
+
+    policy = _policy()
+    return [run_episode(_worker["env"], lambda t, x: policy.act(x), condition, seed)
+            for condition, seed in jobs]
+
+
 def _export(observation_names: Sequence[str], action_names: Sequence[str],
             meta: Mapping[str, Any]) -> tuple[bytes, dict[str, object]]:
     """The network's deployable file (``global_policy.pt`` bytes) and its state."""
@@ -167,6 +178,10 @@ class RemoteGlobalPolicy:
                  ) -> Future[tuple[EvalSummary, dict[str, float], float]]:
         """The network from ``starts``: ``(summary, per-scenario costs, seconds)``."""
         return self._submit(_evaluate, list(starts), prefix)
+
+    def rollouts(self, jobs: Sequence[tuple[int, int]]) -> Future[list[Episode]]:
+        """The network's episodes from ``[(condition, reset seed), ...]``, in order."""
+        return self._submit(_rollouts, list(jobs))
 
     def export(self, observation_names: Sequence[str], action_names: Sequence[str],
                meta: Mapping[str, Any]) -> Future[tuple[bytes, dict[str, object]]]:
