@@ -16,10 +16,8 @@ import pytest
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
-from gps_sumo.experiment.loop import resume_run, start_run
+from gps_sumo.experiment.loop import start_run
 from gps_sumo.experiment.metrics import read_metrics
-from gps_sumo.learners.base import RoundResult
-from gps_sumo.learners.gps import GPSLearner
 from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 from gps_sumo.nn.remote import RemoteGlobalPolicy
 
@@ -123,9 +121,10 @@ def test_network_rollouts_in_the_worker_equal_those_in_the_trainer(tmp_path: Pat
 
 
 @pytest.mark.sumo
-def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path,
-                                                                 monkeypatch: pytest.MonkeyPatch
-                                                                 ) -> None:
+def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path) -> None:
+    """Metrics, the network file and the network's state in policy.pkl and checkpoint.pkl.
+    (An interrupted pipelined run keeps its last whole round and resumes to the uninterrupted
+    one: tests/test_training.py, whose GPS runs have the worker.)"""
     here = _run(tmp_path, "here", **{"gps.global_worker": False})
     worker = _run(tmp_path, "worker")
     a, b = read_metrics(here / "metrics.csv"), read_metrics(worker / "metrics.csv")
@@ -133,33 +132,12 @@ def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path,
     for column in set(a) - TIMING:
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
     assert (here / "global_policy.pt").read_bytes() == (worker / "global_policy.pt").read_bytes()
-    for name in ("policy.pkl", "checkpoint.pkl"):
+    for name, key in (("policy.pkl", "global_policy"), ("checkpoint.pkl", "global")):
         x, y = (pickle.loads((run / name).read_bytes()) for run in (here, worker))
         if name == "checkpoint.pkl":
             x, y = x["trainer"], y["trainer"]
-        for k, w in x["global_policy" if name == "policy.pkl" else "global"]["weights"].items():
-            np.testing.assert_array_equal(w, (y["global_policy" if name == "policy.pkl"
-                                                else "global"])["weights"][k])
-
-    # interrupted in its third round, then resumed: the uninterrupted run again
-    original = GPSLearner.learn_round
-
-    def crash(self: GPSLearner, round_index: int, *args: object) -> RoundResult:
-        if round_index == 2:
-            raise KeyboardInterrupt
-        return original(self, round_index, *args)
-
-    monkeypatch.setattr(GPSLearner, "learn_round", crash)
-    with pytest.raises(KeyboardInterrupt):
-        _run(tmp_path, "cut")
-    monkeypatch.setattr(GPSLearner, "learn_round", original)
-    cut = next((tmp_path / "cut").glob("*/gps/*"))
-    assert len(read_metrics(cut / "metrics.csv")["env_steps"]) == 3  # the round before is kept
-    resume_run(cut)
-    c = read_metrics(cut / "metrics.csv")
-    for column in set(a) - TIMING:
-        np.testing.assert_array_equal(a[column], c[column], err_msg=column)
-    assert (here / "global_policy.pt").read_bytes() == (cut / "global_policy.pt").read_bytes()
+        for k, w in x[key]["weights"].items():
+            np.testing.assert_array_equal(w, y[key]["weights"][k])
 
 
 @pytest.mark.sumo

@@ -3,19 +3,25 @@ rows, progress bar, checkpoint / resume and policy export.
 
 Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
 
-1. the policy export ``policy.pkl`` (``{"config", "algo", "env_steps", **policy_payload}``),
-   and, each atomically, the files of the learner's optional ``export_files(env_steps)``
-   (``{file name: bytes}``; GPS: ``global_policy.pt``),
-2. its evaluation (deterministic actions) on the run's fixed, seeded starts: on the learner's
+1. its evaluation (deterministic actions) on the run's fixed, seeded starts: on the learner's
    env, or, for a learner whose env must not be reset between rounds (``evaluate_in_worker``),
    of the exported payload in a worker process
    (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`); those steps are not counted in
    ``env_steps`` and their time is ``eval_s``, not ``wall_s``,
+2. the policy export ``policy.pkl`` (``{"config", "algo", "env_steps", **policy_payload}``),
+   and, each atomically, the files of the learner's optional ``export_files(env_steps)``
+   (``{file name: bytes}``; GPS: ``global_policy.pt``),
 3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns`` (its
    instance's, which may name per-scenario columns), then, on a multi-scenario env (``mixed``),
    ``cost_<scenario>`` per scenario (:func:`scenario_columns`), also written as TensorBoard
    scalars (:mod:`gps_sumo.experiment.tensorboard`),
-4. an atomic ``checkpoint.pkl`` (learner state + loop counters),
+4. an atomic ``checkpoint.pkl`` (learner state + loop counters).
+
+A learner may capture a round and finish it in the background (``round_saver``; GPS's network
+in its worker process, :mod:`gps_sumo.nn.remote`): with ``pipelined`` set, 2-4 of a round are
+written after the next round has been learnt (at the latest once training ends, and also when
+the next round fails or is interrupted), so that the background work overlaps it; the time
+spent waiting for it counts as learning time.
 
 so ``gps-sumo train --resume RUN`` continues where the run stopped; rows after the checkpoint
 (an interrupted round) are dropped, and rows missing from ``metrics.csv`` (deleted, emptied) are
@@ -32,6 +38,7 @@ Nothing here knows an algorithm by name: the learner comes from
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 from collections.abc import Callable
@@ -289,7 +296,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
                 result = learner.learn_round(round_index, budget - env_steps, progress.steps)
             except BaseException:  # Ctrl-C, a failure: the round before is whole, keep it
                 if pending is not None:
-                    save(*pending)
+                    with contextlib.suppress(Exception):  # e.g. the learner's worker is gone
+                        save(*pending)
                 raise
             round_index += 1
             env_steps += result.env_steps
