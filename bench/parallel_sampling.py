@@ -42,8 +42,8 @@ def main(argv: list[str] | None = None) -> int:
     config = resolve_config(None, {"algo": "gps", "scenario": args.scenario, "seed": 0})
     env = config.make_env()
     policies = initial_policies(env, PDGains(), 0.1)
-    one = EpisodeRunner(env, config, workers=1)
-    two = EpisodeRunner(env, config, workers=2)
+    one = EpisodeRunner(env, config.make_env, workers=1)
+    two = EpisodeRunner(env, config.make_env, workers=2)
     ratios, t_one, t_two, same = [], [], [], True
     try:
         t0 = time.perf_counter()
