@@ -180,3 +180,38 @@ def test_a_head_start_is_adopted_or_stopped(worker: bool) -> None:
     while _alive(pid) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not _alive(pid)
+
+
+@pytest.mark.sumo
+def test_a_dead_worker_is_one_line_and_the_run_resumes(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch,
+                                                       capsys: pytest.CaptureFixture[str]
+                                                       ) -> None:
+    import signal
+
+    from gps_sumo.cli import main
+    from gps_sumo.experiment.loop import resume_run
+    from gps_sumo.learners.gps import GPSLearner
+
+    whole = _run(tmp_path, "whole")
+    original = GPSLearner.learn_round
+
+    def kill_the_worker(self: GPSLearner, round_index: int, *args: object) -> object:
+        if round_index == 2:  # as the kernel's OOM killer would
+            os.kill(self._remote._process.pid.result(), signal.SIGKILL)  # type: ignore[union-attr]
+        return original(self, round_index, *args)
+
+    monkeypatch.setattr(GPSLearner, "learn_round", kill_the_worker)
+    argv = ["train", "--out", str(tmp_path / "cut")]
+    for key, value in RUN.items():
+        argv += ["--set", f"{key}={value}"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith("gps-sumo: error: GPS's network worker process died")
+    monkeypatch.setattr(GPSLearner, "learn_round", original)
+    cut = next((tmp_path / "cut").glob("*/gps/*"))
+    assert 2 <= len(read_metrics(cut / "metrics.csv")["env_steps"]) <= 4
+    resume_run(cut)
+    a, b = read_metrics(whole / "metrics.csv"), read_metrics(cut / "metrics.csv")
+    for column in set(a) - TIMING:
+        np.testing.assert_array_equal(a[column], b[column], err_msg=column)

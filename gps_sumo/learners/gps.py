@@ -325,13 +325,15 @@ class GPSLearner:
         fitted last round (waiting for them: the regression needs their states), and send the
         fit and the evaluation, which overlap the next round. Returns the rollouts' env
         steps."""
+        from gps_sumo.nn import remote
+
         assert self._remote is not None
         entries = self.buffer.add(observed, self.chosen)
         steps = 0
         if self.settings.global_rollouts > 0 and self.gps.iteration_count > 1:
             jobs = [(c, episode_seed(self.seed, round_index, c, j, 2))
                     for c in range(len(entries)) for j in range(self.settings.global_rollouts)]
-            for (c, _), ep in zip(jobs, self._remote.rollouts(jobs).result(), strict=True):
+            for (c, _), ep in zip(jobs, remote.result(self._remote.rollouts(jobs)), strict=True):
                 progress(ep.steps)
                 steps += ep.steps
                 k, trajectories = entries[c]  # into this iteration's entry, as _mdgps does
@@ -464,6 +466,8 @@ class GPSLearner:
             saved = SavedRound({}, self.policy_payload(), self.export_files(env_steps),
                                self.state_dict())
             return lambda: saved
+        from gps_sumo.nn import remote
+
         assert self._remote is not None
         fit, evaluation = self._inflight
         export = self._remote.export(*self._export_names(), self._export_meta(env_steps))
@@ -474,9 +478,9 @@ class GPSLearner:
 
         def finish() -> SavedRound:
             if not done:
-                loss, fit_s = fit.result()
-                summary, per_scenario, _ = evaluation.result()
-                data, network = export.result()
+                loss, fit_s = remote.result(fit)
+                summary, per_scenario, _ = remote.result(evaluation)
+                data, network = remote.result(export)
                 done.append(SavedRound(
                     {**per_scenario, "global_cost_mean": summary.cost_mean,
                      "global_fit_loss": loss, "global_s": fit_s},

@@ -26,13 +26,18 @@ import signal
 import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
-from typing import TYPE_CHECKING, Any
+from concurrent.futures.process import BrokenProcessPool
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
+
+from gps_sumo.errors import GpsSumoError
 
 if TYPE_CHECKING:
     from gps_sumo.envs.rollout import Episode, EvalSummary
     from gps_sumo.nn.global_policy import GlobalPolicy
+
+T = TypeVar("T")
 
 # the worker process's own objects (one network, one env)
 _worker: dict[str, Any] = {}
@@ -152,6 +157,19 @@ def _restore(state: Mapping[str, Any]) -> None:
     _worker["policy"] = GlobalPolicy.from_state(dict(state))
 
 
+WORKER_DIED = ("GPS's network worker process died (killed, out of memory?); the run keeps its "
+               "last whole round: continue it with gps-sumo train --resume RUN "
+               "(gps.global_worker=false keeps the network in the trainer)")
+
+
+def result(future: Future[T]) -> T:
+    """``future.result()``; one clear line (GpsSumoError) if the worker process died."""
+    try:
+        return future.result()
+    except BrokenProcessPool:
+        raise GpsSumoError(WORKER_DIED) from None
+
+
 class RemoteGlobalPolicy:
     """The handle of the network's worker process: every method sends one request and returns
     its :class:`~concurrent.futures.Future` at once; requests run in the order sent.
@@ -168,7 +186,10 @@ class RemoteGlobalPolicy:
     def _submit(self, fn: Callable[..., Any], *args: Any) -> Future[Any]:
         if self._process is None:
             raise RuntimeError("the global network's worker is closed")
-        return self._process.pool.submit(fn, *args)
+        try:
+            return self._process.pool.submit(fn, *args)
+        except BrokenProcessPool:
+            raise GpsSumoError(WORKER_DIED) from None
 
     def fit(self, X: np.ndarray, U: np.ndarray, P: np.ndarray) -> Future[tuple[float, float]]:
         """Regress on ``X (n, dx)``, ``U (n, du)``, ``P (n, du, du)``: ``(loss, seconds)``."""
