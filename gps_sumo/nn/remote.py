@@ -46,14 +46,13 @@ _standby: list[_Process] = []
 
 
 def _init(parent_pid: int) -> None:
-    """The worker's start: die with the trainer, its thread limit, torch and the env's code
-    imported (while the trainer starts up)."""
+    """The worker's start: die with the trainer, its thread limit, torch imported (while the
+    trainer starts up; the env's code comes with the run's make_env, :func:`_configure`)."""
     from gps_sumo.threads import limit_threads
     from gps_sumo.worker_process import die_with_parent
 
     die_with_parent(parent_pid)
     limit_threads()  # inherits the trainer's setting through the environment
-    import gps_sumo.experiment.config
     import gps_sumo.nn.global_policy  # noqa: F401  (torch)
 
 
