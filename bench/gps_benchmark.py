@@ -92,7 +92,8 @@ def analyse_run(dest: Path, oracle_cost: float, n_final: int) -> dict[str, Any]:
     split = {k: float(np.nanmean(m[k][it])) if k in m and it.any() else float("nan")
              for k in SPLIT}
     mean_iter = float(np.mean(iter_s)) if iter_s.size else float("nan")
-    other = mean_iter - sum(v for v in split.values() if np.isfinite(v))
+    # the network's fit (global_s) runs in its worker, beside the iteration: not a part of it
+    other = mean_iter - sum(v for k, v in split.items() if k != "global_s" and np.isfinite(v))
     ratio = final / oracle_cost if oracle_cost > 0 else float("nan")
     last = float(cost[-1])
     glob = (final_cost(m["global_cost_mean"], n_final) if "global_cost_mean" in m
@@ -168,10 +169,13 @@ def report(scenarios: list[str], seeds: list[int], results_dir: Path, out_json: 
             "oracle_cost": "gps-sumo oracle: iLQR on the exact ego model, same evaluation starts",
             "time split": "per GPS iteration: sample_s (rollouts), fit_s (dynamics/GMM prior), "
                           "opt_s (KL-constrained trajectory optimisation), "
-                          "global_s (distilling the global MLP policy and evaluating it, when "
-                          "gps.global_policy is on), "
-                          "other_s = the rest of the iteration (from wall_s, which excludes "
-                          "the per-round evaluation of the local policies)",
+                          "global_s (fitting the global MLP policy, when gps.global_policy "
+                          "is on: in its worker process, gps_sumo/nn/remote.py, where it "
+                          "overlaps the next iteration, so it is not a part of iter s), "
+                          "other_s = iter s less sample, fit and opt: the rest of the "
+                          "iteration, the wait for the network's worker included (iter s is "
+                          "from wall_s, which excludes the per-round evaluation of the local "
+                          "policies); 2 runs at once",
             "global NN final/oracle": "final cost of the distilled global policy "
                                       "(global_cost_mean column) over the oracle's",
         },
