@@ -37,3 +37,13 @@ grids:
   - {seed: [2, 3, 4], env.observation: preview, gps.init_step_mult: 4.0}
   - {seed: [2, 3, 4], env.observation: preview, gps.samples_per_condition: [6, 7],
      gps.init_step_mult: [2.0, 3.0]}
+  # around the best of those (preview, 6 samples, first step 2x: both targets on 2 of 5 seeds,
+  # final / oracle 1.042-1.060): less or more exploration noise (0.1 by default),
+  # a lower cap on the step multiplier (it sits at 10 late in the default runs) and a smaller
+  # KL step, 5 seeds each
+  - {seed: [0, 1, 2, 3, 4], env.observation: preview, gps.samples_per_condition: 6,
+     gps.init_step_mult: 2.0, gps.init_variance: [0.05, 0.025, 0.2, 0.4]}
+  - {seed: [0, 1, 2, 3, 4], env.observation: preview, gps.samples_per_condition: 6,
+     gps.init_step_mult: 2.0, gps.max_step_mult: [4.0]}
+  - {seed: [0, 1, 2, 3, 4], env.observation: preview, gps.samples_per_condition: 6,
+     gps.init_step_mult: 2.0, gps.kl_step: [0.1]}
