@@ -114,6 +114,9 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
     "gps-prior-near1000-delays2-3-4-dagger15k-aug3": "also on its own states and 3 perturbed "
                                                      "copies of each state (clipped), "
                                                      "15,000 steps",
+    **{f"gps-prior-near1000-delays2-3-4-dagger15k-edge{w}": "also on its own states (clipped), "
+                                                           f"15,000 steps, left-edge term {w}"
+       for w in (10, 100)},
 }
 NETWORK_EVAL = "eval_global.json"
 NETWORK_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4-dagger15k"  # configs/overtake_blocked
@@ -416,7 +419,9 @@ READING = [
     "5 seeds pass within 3.22-3.37 m and the overtakes rise to 77%, but seed 6 still swerves "
     "to 4.09-4.36 m and collides on one start (1%), and seed 0 leaves the road on two (2%); "
     "at 100, seed 4 collides on every start (10%). The seeds that fail move; the rate does "
-    "not drop.", "",
+    "not drop. The distilled network of those runs does collide less: 10% and 13% of its "
+    "held-out episodes against 21%, passing on every start in 6 seeds against 5 (the table of "
+    "the network below).", "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 
