@@ -79,6 +79,20 @@ def test_the_worker_fits_exports_and_restores_as_the_trainer_would() -> None:
         remote.fit(X, U, P)
 
 
+def _no_env() -> None:
+    raise ValueError("no SUMO here")
+
+
+def test_a_worker_whose_env_fails_says_why() -> None:
+    remote = RemoteGlobalPolicy(_no_env, 3, 2, {"hidden": (8,), "epochs": 1, "seed": 0})
+    try:
+        assert remote.fit(*_data(20, 5)).result(timeout=120)[0] >= 0  # the network still fits
+        with pytest.raises(RuntimeError, match="no env: ValueError: no SUMO here"):
+            remote.evaluate([(0, 1)]).result()
+    finally:
+        remote.close()
+
+
 def test_the_network_state_is_torch_free() -> None:
     import torch
 

@@ -58,13 +58,27 @@ def _init(parent_pid: int) -> None:
 
 def _configure(make_env: Callable[[], Any], dx: int, du: int, config: Mapping[str, Any]
                ) -> None:
-    """The run's network (built on first use) and env."""
-    env = make_env()
-    # the worker is usually waiting for its first fit now: its first reset's one-off costs
-    # (SUMO's first load) here, not in the first evaluation (each reset reloads SUMO with its
-    # own seed, so this changes no episode)
-    env.reset(seed=0)
-    _worker.update(env=env, dx=dx, du=du, config=dict(config), policy=None)
+    """The run's network (built on first use) and env; a failure here is every later
+    request's (:func:`_env`)."""
+    _worker.update(env=None, dx=dx, du=du, config=dict(config), policy=None, error=None)
+    try:
+        env = make_env()
+        # the worker is usually waiting for its first fit now: its first reset's one-off
+        # costs (SUMO's first load) here, not in the first evaluation (each reset reloads SUMO
+        # with its own seed, so this changes no episode)
+        env.reset(seed=0)
+    except Exception as exc:
+        _worker["error"] = f"{type(exc).__name__}: {exc}"
+        raise
+    _worker["env"] = env
+
+
+def _env() -> Any:
+    """The worker's env (a RuntimeError naming why if :func:`_configure` failed)."""
+    if _worker.get("env") is None:
+        raise RuntimeError("the network's worker has no env: "
+                           + (_worker.get("error") or "it was never configured"))
+    return _worker["env"]
 
 
 class _Process:
@@ -125,7 +139,7 @@ def _evaluate(starts: Sequence[tuple[int, int]], prefix: str
     from gps_sumo.envs.rollout import evaluate, scenario_costs
 
     t0 = time.perf_counter()
-    env, policy = _worker["env"], _policy()
+    env, policy = _env(), _policy()
     summary, _ = evaluate(env, lambda condition: lambda t, x: policy.act(x), starts)
     return summary, scenario_costs(env, summary, prefix), time.perf_counter() - t0
 
@@ -136,7 +150,7 @@ def _rollouts(jobs: Sequence[tuple[int, int]]) -> list[Episode]:
     from gps_sumo.envs.rollout import run_episode
 
     policy = _policy()
-    return [run_episode(_worker["env"], lambda t, x: policy.act(x), condition, seed)
+    return [run_episode(_env(), lambda t, x: policy.act(x), condition, seed)
             for condition, seed in jobs]
 
 
