@@ -3,9 +3,9 @@ start-up (its imports, the config, the scenario checks: about half a second).
 
 ``gps-sumo train --algo NAME`` calls :func:`head_start` first thing. GPS starts its network's
 worker process (:func:`gps_sumo.nn.remote.prestart`: a second and a half of imports, torch's
-among them), which its learner adopts; a learner that turns out not to need it (``gps.
-global_worker: false``, another ``gps.global_mode``, one core) stops it. This module imports
-nothing heavy, so that the head start comes before the trainer's own imports.
+among them), which its learner adopts; a learner that turns out not to need it
+(``gps.global_worker: false``, ``gps.global_mode: mdgps``, one core) stops it. This module
+imports nothing heavy, so that the head start comes before the trainer's own imports.
 """
 
 from __future__ import annotations

@@ -265,7 +265,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             spent waiting for the learner's background work (learning time)."""
             t0 = time.perf_counter()
             saved = finish()
-            waited = time.perf_counter() - t0 if pipelined else 0.0
+            waited = time.perf_counter() - t0 if pipelined and done > 0 else 0.0
             atomic_pickle(run_dir / POLICY_FILE, policy_file(saved.payload, steps))
             for name, data in saved.files.items():
                 atomic_write_bytes(run_dir / name, data)
