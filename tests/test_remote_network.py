@@ -145,6 +145,7 @@ def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path)
     assert list(a) == list(b) and np.isfinite(b["global_cost_mean"][1:]).all()
     for column in set(a) - TIMING:
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
+    assert b["wall_s"][0] == 0.0 and (np.diff(b["wall_s"]) > 0).all()
     assert (here / "global_policy.pt").read_bytes() == (worker / "global_policy.pt").read_bytes()
     for name, key in (("policy.pkl", "global_policy"), ("checkpoint.pkl", "global")):
         x, y = (pickle.loads((run / name).read_bytes()) for run in (here, worker))
