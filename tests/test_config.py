@@ -18,7 +18,9 @@ from gps_sumo.experiment.config import (
 from gps_sumo.learners import TRAINERS
 from gps_sumo.sections import section_fields
 
-STORED = Path(__file__).parents[1] / "docs" / "results" / "gps_benchmark" / "junction" / "seed0"
+# a run folder's config.yaml as written before the typed config (the GPS benchmark's junction
+# seed 0 of c004b6b, kept here since its stored result was re-run)
+STORED_CONFIG = Path(__file__).parent / "fixtures" / "config_before_typed_config.yaml"
 
 
 def test_defaults_resolve_to_typed_sections() -> None:
@@ -44,8 +46,8 @@ def test_round_trip_through_yaml() -> None:
 
 
 def test_a_config_yaml_written_before_the_typed_config_still_loads() -> None:
-    stored = yaml.safe_load((STORED / "config.yaml").read_text())
-    config = config_from_dict(stored, str(STORED / "config.yaml"))
+    stored = yaml.safe_load(STORED_CONFIG.read_text())
+    config = config_from_dict(stored, str(STORED_CONFIG))
     assert config.pd.k_dy == stored["gps"]["k_dy"] and config.pd.k_v == stored["gps"]["k_v"]
     assert config.settings().kl_step == stored["gps"]["kl_step"]
     assert config.steps == stored["steps"] and config.scenario == stored["scenario"]
