@@ -421,7 +421,9 @@ READING = [
     "at 100, seed 4 collides on every start (10%). The seeds that fail move; the rate does "
     "not drop. The distilled network of those runs does collide less: 10% and 13% of its "
     "held-out episodes against 21%, passing on every start in 6 seeds against 5 (the table of "
-    "the network below).", "",
+    "the network below). On the straight road the wall at 10 raises the overtakes from 90% to "
+    "97% (seed 9 now passes) but seeds 3 and 7 collide on one start each (2%, against none), "
+    "and the network collides in 4% of its episodes against 8%.", "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 

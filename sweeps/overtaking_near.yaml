@@ -139,3 +139,18 @@ grids:
     env.observation: passing
     env.cost.beta_near: 1000.0
     seed: [0, 1, 2]
+  # ... and the network on its own states with a wall beyond the passing lane's centre
+  # (cost.alpha_left_edge 10, as the bend's row in sweeps/overtaking_curve_blocked.yaml)
+  - algo: gps
+    steps: 15000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    env.cost.alpha_left_edge: 10.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: *near13
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 1
+    gps.global_clip_targets: true
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
