@@ -41,7 +41,7 @@ from gps_sumo.learners.base import (
 )
 from gps_sumo.learners.local_state import LOCAL_STATES, local_state
 from gps_sumo.learners.regression_buffer import RegressionBuffer
-from gps_sumo.nn import GLOBAL_POLICY_FILE
+from gps_sumo.nn import GLOBAL_POLICY_FILE, remote
 from gps_sumo.sections import check_in, check_range
 
 if TYPE_CHECKING:
@@ -49,7 +49,6 @@ if TYPE_CHECKING:
 
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.nn.global_policy import GlobalPolicy
-    from gps_sumo.nn.remote import RemoteGlobalPolicy
     from gps_sumo.run_config import RunConfig
 
 
@@ -178,12 +177,10 @@ class GPSLearner:
                               "delay; add it to gps.initial_controllers")
         # the network in its own process (None: in this one, as self.global_policy), started
         # first so that its start-up overlaps the rest of this one's
-        self._remote: RemoteGlobalPolicy | None = None
+        self._remote: remote.RemoteGlobalPolicy | None = None
         self._inflight: tuple[Future[Any], Future[Any]] | None = None  # its fit, evaluation
         self.pipelined = (self.settings.global_policy and self.settings.global_worker
                           and self.settings.global_mode == "distil" and (os.cpu_count() or 1) > 1)
-        from gps_sumo.nn import remote
-
         if self.pipelined:
             self._remote = remote.RemoteGlobalPolicy(
                 config.make_env, env.observation_space.shape[0], 2, self._network_config())
@@ -325,21 +322,29 @@ class GPSLearner:
         fitted last round (waiting for them: the regression needs their states), and send the
         fit and the evaluation, which overlap the next round. Returns the rollouts' env
         steps."""
-        from gps_sumo.nn import remote
-
-        assert self._remote is not None
+        worker = self._remote
+        assert worker is not None
         entries = self.buffer.add(observed, self.chosen)
         steps = 0
         if self.settings.global_rollouts > 0 and self.gps.iteration_count > 1:
-            jobs = [(c, episode_seed(self.seed, round_index, c, j, 2))
-                    for c in range(len(entries)) for j in range(self.settings.global_rollouts)]
-            for (c, _), ep in zip(jobs, remote.result(self._remote.rollouts(jobs)), strict=True):
-                progress(ep.steps)
-                steps += ep.steps
-                k, trajectories = entries[c]  # into this iteration's entry, as _mdgps does
-                trajectories.append(ep.X[: min(ep.steps, self.gps.policies[k].T)])
-        self._inflight = (self._remote.fit(*self._global_targets()),
-                          self._remote.evaluate(self.starts))
+            steps = self._add_rollouts(entries, round_index, progress,
+                                       lambda jobs: remote.result(worker.rollouts(jobs)))
+        self._inflight = (worker.fit(*self._global_targets()), worker.evaluate(self.starts))
+        return steps
+
+    def _add_rollouts(self, entries: list[Any], round_index: int, progress: Progress,
+                      run: Callable[[list[tuple[int, int]]], list[Any]]) -> int:
+        """The network's ``global_rollouts`` episodes per condition, ``run([(condition, reset
+        seed), ...])`` (here or in its worker), their states appended to this iteration's
+        buffer ``entries`` (the lists the buffer holds); returns their env steps."""
+        jobs = [(c, episode_seed(self.seed, round_index, c, j, 2))
+                for c in range(len(entries)) for j in range(self.settings.global_rollouts)]
+        steps = 0
+        for (c, _), ep in zip(jobs, run(jobs), strict=True):
+            progress(ep.steps)
+            steps += ep.steps
+            k, trajectories = entries[c]
+            trajectories.append(ep.X[: min(ep.steps, self.gps.policies[k].T)])
         return steps
 
     def _mdgps(self, batches: list[Any], round_index: int, progress: Progress,
@@ -373,14 +378,9 @@ class GPSLearner:
         rollout_steps = 0
         if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
             act = self.global_act_for(0)
-            for c, (k, trajectories) in enumerate(entries):
-                for j in range(self.settings.global_rollouts):
-                    ep = run_episode(self.env, act, c,
-                                     episode_seed(self.seed, round_index, c, j, 2))
-                    progress(ep.steps)
-                    rollout_steps += ep.steps
-                    # into this iteration's buffer entry (the same list the buffer holds)
-                    trajectories.append(ep.X[: min(ep.steps, self.gps.policies[k].T)])
+            rollout_steps = self._add_rollouts(
+                entries, round_index, progress,
+                lambda jobs: [run_episode(self.env, act, c, seed) for c, seed in jobs])
         loss = self.global_policy.fit(*self._global_targets())
         t4 = time.perf_counter()
         summary = self._evaluate_global()
@@ -466,8 +466,6 @@ class GPSLearner:
             saved = SavedRound({}, self.policy_payload(), self.export_files(env_steps),
                                self.state_dict())
             return lambda: saved
-        from gps_sumo.nn import remote
-
         assert self._remote is not None
         fit, evaluation = self._inflight
         export = self._remote.export(*self._export_names(), self._export_meta(env_steps))

@@ -119,9 +119,8 @@ def _policy() -> GlobalPolicy:
     from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 
     if _worker.get("policy") is None:
-        config = _worker["config"]
-        _worker["policy"] = GlobalPolicy(_worker["dx"], _worker["du"], GlobalPolicyConfig(
-            **{**config, "hidden": tuple(config["hidden"])}))
+        _worker["policy"] = GlobalPolicy(_worker["dx"], _worker["du"],
+                                         GlobalPolicyConfig(**_worker["config"]))
     return _worker["policy"]
 
 
