@@ -39,6 +39,7 @@ Nothing here knows an algorithm by name: the learner comes from
 from __future__ import annotations
 
 import contextlib
+import functools
 import sys
 import time
 from collections.abc import Callable
@@ -287,7 +288,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
                  else list(read_metrics(run_dir / METRICS_FILE)["cost_mean"]))
         stop = converged(costs, config.stop.patience, config.stop.rel_tol)
         progress = Progress(budget, env_steps, f"{config.algo} {config.scenario_label}")
-        pending: tuple[Any, ...] | None = None  # a pipelined round not written yet
+        pending: Callable[[], float] | None = None  # a pipelined round's save, not done yet
 
         while env_steps < budget and stop is None:
             t0 = time.perf_counter()
@@ -297,24 +298,25 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             except BaseException:  # Ctrl-C, a failure: the round before is whole, keep it
                 if pending is not None:
                     with contextlib.suppress(Exception):  # e.g. the learner's worker is gone
-                        save(*pending)
+                        pending()
                 raise
             round_index += 1
             env_steps += result.env_steps
             wall += time.perf_counter() - t0 - result.eval_seconds  # learning time only
             finish = saver()
             if pending is not None:  # the previous round's background work overlapped this one
-                wall += save(*pending)
+                wall += pending()
             summary, eval_s = evaluate_round(finish)
-            pending = (finish, env_steps, round_index, wall, summary, eval_s, result.metrics)
+            pending = functools.partial(save, finish, env_steps, round_index, wall, summary,
+                                        eval_s, result.metrics)
             if not pipelined:
-                wall += save(*pending)
+                wall += pending()
                 pending = None
             costs.append(summary.cost_mean)
             stop = converged(costs, config.stop.patience, config.stop.rel_tol)
             progress.round_done(env_steps, round_index, summary.cost_mean)
         if pending is not None:
-            wall += save(*pending)
+            wall += pending()
         if stop is not None and env_steps < budget:
             final = (f"done: {env_steps} env steps in {round_index} rounds, stopped before the "
                      f"budget {budget}: {stop}")
