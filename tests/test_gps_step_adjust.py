@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from gps_sumo.errors import ConfigError
 from gps_sumo.gps.policy import pd_init
 from gps_sumo.gps.step_adjust import laplace_step_adjust, step_multiplier
 from gps_sumo.gps.synthetic import QuadraticCost, random_system, sample
@@ -112,3 +113,62 @@ def test_a_non_finite_prediction_shrinks_the_step() -> None:
     for pred in (float("nan"), float("inf")):
         factor, mult = step_multiplier(1.0, pred, 1.0)
         assert factor == 0.1 and mult == pytest.approx(0.1)
+
+
+def _with_start(dyn, mean, cov):
+    from dataclasses import replace
+    return replace(dyn, x0mu=np.asarray(mean, float), x0sigma=np.asarray(cov, float))
+
+
+def test_pooled_starts_remove_the_batches_start_difference_from_the_improvement() -> None:
+    """The true system twice, fitted from batches whose starts differ (one easy, one hard):
+    cbfinn's estimate charges the difference to the policy, the pooled one does not, so the
+    measured improvement equals the predicted one as on the exact model."""
+    from gps_sumo.gps.step_adjust import pooled_start
+
+    rng = np.random.default_rng(3)
+    dyn = random_system(3, 2, 10, rng, x0_scale=2.0)
+    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    prev = pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)
+    cq = quadratize_cost(sample(dyn, prev, 2, rng, cost), cost)
+    new = optimize_eta(dyn, cq, prev, 2.0, 1.0).policy
+    easy = _with_start(dyn, 0.2 * dyn.x0mu, 0.5 * dyn.x0sigma)
+    hard = _with_start(dyn, 3.0 * dyn.x0mu + 1.0, 2.0 * dyn.x0sigma)
+    batch = laplace_step_adjust(1.0, prev, new, easy, cq, hard, cq)
+    pooled = laplace_step_adjust(1.0, prev, new, easy, cq, hard, cq, pooled_starts=True)
+    assert batch.actual_impr < 0 < batch.predicted_impr  # the hard starts read as a worse policy
+    assert batch.step_mult < 1.0  # so the step shrinks
+    assert pooled.actual_impr == pytest.approx(pooled.predicted_impr)
+    assert pooled.factor == 5.0  # and grows, as on the exact model
+    # the pooled start is the two batches' moments taken together (equal weights)
+    mean, cov = pooled_start(easy, hard)
+    x_easy = rng.multivariate_normal(easy.x0mu, easy.x0sigma, 200_000)
+    x_hard = rng.multivariate_normal(hard.x0mu, hard.x0sigma, 200_000)
+    both = np.concatenate([x_easy, x_hard])
+    np.testing.assert_allclose(mean, both.mean(axis=0), atol=0.02)
+    np.testing.assert_allclose(cov, np.cov(both.T), atol=0.05 * np.abs(cov).max())
+
+
+def test_gps_pools_the_starts_only_when_asked(monkeypatch) -> None:
+    from gps_sumo.gps import algorithm
+    from gps_sumo.gps.algorithm import GPS, GPSConfig
+
+    seen: list[bool] = []
+    real = algorithm.laplace_step_adjust
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs["pooled_starts"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(algorithm, "laplace_step_adjust", spy)
+    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    for starts in ("batch", "pooled"):
+        rng = np.random.default_rng(2)
+        true = random_system(3, 2, 10, rng)
+        gps = GPS(GPSConfig(use_prior=False, step_starts=starts), 1,
+                  [pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)], cost)
+        for _ in range(2):
+            gps.iteration([sample(true, gps.policies[0], 4, rng, cost)])
+    assert seen == [False, True]
+    with pytest.raises(ConfigError, match=r"gps\.step_starts"):
+        GPSConfig(step_starts="own")

@@ -23,7 +23,12 @@ from gps_sumo.gps.dynamics import LinearGaussianDynamics, fit_dynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.gps.samples import SampleBatch
-from gps_sumo.gps.step_adjust import laplace_step_adjust, step_multiplier
+from gps_sumo.gps.step_adjust import (
+    laplace_step_adjust,
+    pooled_start,
+    step_multiplier,
+    with_start,
+)
 from gps_sumo.gps.traj_opt import (
     CostQuadratic,
     EtaSearchConfig,
@@ -43,6 +48,10 @@ class GPSConfig:
 
     ``step_actual``: "laplace" (cbfinn: the sampled policy's cost under the new fit) or "mc"
     (the mean charged cost of the batches, which includes penalties outside ``cost_fn``).
+    ``step_starts``: the start distribution of the step rule's Laplace estimates, "batch"
+    (cbfinn: each fit its own batch's) or "pooled" (the last two batches' starts together, so
+    that with random starts the measured improvement does not move with how easy a batch's
+    starts were; :func:`~gps_sumo.gps.step_adjust.laplace_step_adjust`).
     """
 
     kl_step: float = 0.2
@@ -61,6 +70,7 @@ class GPSConfig:
     dyn_reg: float = 1e-6
     x0_var_floor: float = 1e-6
     step_actual: Literal["laplace", "mc"] = "laplace"
+    step_starts: Literal["batch", "pooled"] = "batch"
     eta_search: EtaSearchConfig = field(default_factory=EtaSearchConfig)
     seed: int = 0
 
@@ -91,6 +101,8 @@ class GPSConfig:
                               f"{self.min_step_mult!r}, got {self.max_step_mult!r}")
         if self.step_actual not in ("laplace", "mc"):
             raise ConfigError(f"gps.step_actual: 'laplace' or 'mc', got {self.step_actual!r}")
+        if self.step_starts not in ("batch", "pooled"):
+            raise ConfigError(f"gps.step_starts: 'batch' or 'pooled', got {self.step_starts!r}")
 
     def prior_config(self) -> GMMPriorConfig:
         return GMMPriorConfig(
@@ -266,6 +278,7 @@ class GPS:
                 prev_actual_cost=state.mc_cost if cfg.step_actual == "mc" else None,
                 min_step_mult=cfg.min_step_mult,
                 max_step_mult=cfg.max_step_mult,
+                pooled_starts=cfg.step_starts == "pooled",
             )
             step_mult, pred_impr, act_impr = adj.step_mult, adj.predicted_impr, adj.actual_impr
         epsilon = cfg.kl_step * step_mult * pol.T
@@ -311,8 +324,12 @@ class GPS:
         anchor's, the sampled local policy's and the new anchor's Laplace costs (or, with
         ``step_actual="mc"``, the two batches' Monte Carlo costs as the baseline and result)."""
         cfg = self.config
-        prev = expected_cost(state.anchor, state.dynamics, state.cost)
-        predicted = expected_cost(pol, state.dynamics, state.cost)
+        prev_dyn = state.dynamics
+        if cfg.step_starts == "pooled":
+            start = pooled_start(prev_dyn, dyn)
+            prev_dyn, dyn = with_start(prev_dyn, start), with_start(dyn, start)
+        prev = expected_cost(state.anchor, prev_dyn, state.cost)
+        predicted = expected_cost(pol, prev_dyn, state.cost)
         if cfg.step_actual == "mc" and state.mc_cost is not None:
             pred_impr, act_impr = state.mc_cost - predicted, state.mc_cost - mc
         else:

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.dynamics import LinearGaussianDynamics
@@ -50,6 +53,23 @@ def step_multiplier(
     return factor, min(max(step_mult * factor, min_step_mult), max_step_mult)
 
 
+def pooled_start(a: LinearGaussianDynamics, b: LinearGaussianDynamics
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """The start distribution ``(mean (dx,), covariance (dx, dx))`` of two fits' batches pooled
+    (equal weights): the mean of their means, and their mean covariance plus the spread of the
+    two means about it (the moments of the two batches' starts taken together)."""
+    mean = 0.5 * (a.x0mu + b.x0mu)
+    da, db = a.x0mu - mean, b.x0mu - mean
+    cov = 0.5 * (a.x0sigma + b.x0sigma) + 0.5 * (np.outer(da, da) + np.outer(db, db))
+    return mean, cov
+
+
+def with_start(dyn: LinearGaussianDynamics, start: tuple[np.ndarray, np.ndarray]
+               ) -> LinearGaussianDynamics:
+    """``dyn`` with its start distribution replaced by ``start = (mean (dx,), cov (dx, dx))``."""
+    return dataclasses.replace(dyn, x0mu=start[0], x0sigma=start[1])
+
+
 def laplace_step_adjust(
     step_mult: float,
     prev_policy: LinearGaussianPolicy,
@@ -62,13 +82,22 @@ def laplace_step_adjust(
     prev_actual_cost: float | None = None,
     min_step_mult: float = 0.01,
     max_step_mult: float = 10.0,
+    pooled_starts: bool = False,
 ) -> StepAdjustment:
     """Step adaptation after sampling ``new_policy`` (optimised from ``prev_policy``'s samples).
 
     Laplace estimates: ``prev`` = prev_policy under the previous fit, ``predicted`` = new_policy
     under the previous fit, ``actual`` = new_policy under the new fit (or, if given, the Monte
     Carlo costs ``actual_cost`` / ``prev_actual_cost`` of the two sample batches).
+
+    Each fit carries the start distribution of its own batch, so with random starts ``actual``
+    also moves by how easy the new batch's starts were. ``pooled_starts`` evaluates the three
+    Laplace estimates from the two batches' starts pooled (:func:`pooled_start`), so that the
+    improvements compare the policies alone.
     """
+    if pooled_starts:
+        start = pooled_start(prev_dyn, new_dyn)
+        prev_dyn, new_dyn = with_start(prev_dyn, start), with_start(new_dyn, start)
     prev = expected_cost(prev_policy, prev_dyn, prev_cost)
     pred = expected_cost(new_policy, prev_dyn, prev_cost)
     if actual_cost is None:
