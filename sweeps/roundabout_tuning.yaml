@@ -47,3 +47,24 @@ grids:
      gps.init_step_mult: 2.0, gps.max_step_mult: [4.0]}
   - {seed: [0, 1, 2, 3, 4], env.observation: preview, gps.samples_per_condition: 6,
      gps.init_step_mult: 2.0, gps.kl_step: [0.1]}
+  # 10 evaluation starts instead of 2 (the oracle on the same 10): the final cost of one policy
+  # on 2 starts is a small sample of its cost; 10 seeds each. The previous best as it was, then
+  # with the step rule's estimates on the last two batches' starts pooled (gps.step_starts:
+  # with random starts the measured improvement otherwise moves with how easy a batch's starts
+  # were, and the step multiplier jumps to its cap on it); then a larger exploration noise with a
+  # first step large enough to spend the KL budget on the mean, without and with the pooling
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 6, gps.init_step_mult: 2.0, gps.step_starts: [batch, pooled]}
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 6, gps.init_variance: 0.3, gps.init_step_mult: 4.0,
+     gps.step_starts: [batch, pooled]}
+  # ... and that setting's neighbours, with the pooling
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 6, gps.step_starts: pooled,
+     gps.init_variance: [0.2, 0.4], gps.init_step_mult: [3.0, 4.0, 5.0]}
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 6, gps.step_starts: pooled,
+     gps.init_variance: 0.3, gps.init_step_mult: [3.0, 5.0]}
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 7, gps.step_starts: pooled,
+     gps.init_variance: [0.1, 0.3], gps.init_step_mult: [3.0, 4.0]}

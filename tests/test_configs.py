@@ -68,3 +68,20 @@ def test_shipped_overtaking_recipe_is_the_sweeps_variant() -> None:
                 and "cost.alpha_left_edge" not in job.config.env_overrides]
     shipped = resolve_config(load_config_file(CONFIGS / "overtake_blocked.yaml"))
     assert measured == [shipped]
+
+
+def test_shipped_roundabout_recipe_is_the_sweeps_variant() -> None:
+    """``roundabout.yaml`` is the run of ``sweeps/roundabout_tuning.yaml`` that the README and
+    ``docs/bench/roundabout_tuning.json`` report as the roundabout's recipe (seed 0)."""
+    from gps_sumo.experiment.sweep import plan
+
+    jobs, invalid = plan(CONFIGS.parent / "sweeps" / "roundabout_tuning.yaml", Path("unused"))
+    assert not invalid
+    measured = [job.config for job in jobs if job.config is not None and job.config.seed == 0
+                and job.config.eval.episodes == 10
+                and job.config.settings().samples_per_condition == 6
+                and job.config.settings().init_variance == 0.3
+                and job.config.settings().init_step_mult == 4.0
+                and job.config.settings().step_starts == "pooled"]
+    shipped = resolve_config(load_config_file(CONFIGS / "roundabout.yaml"))
+    assert measured == [shipped]

@@ -1,0 +1,30 @@
+# GPS on the built-in roundabout, converged in 3,000 env steps (issue #14):
+#
+#   gps-sumo train --config configs/roundabout.yaml
+#
+# The setting measured in docs/bench/roundabout_tuning.json (sweeps/roundabout_tuning.yaml;
+# tests/test_configs.py keeps the two the same, seed 0), and why each line:
+# - the path ahead in the state (env.observation: preview): the heading change 5 and 15 m
+#   ahead tells the dynamics fit where the ring's curvature starts and ends;
+# - 6 samples an iteration and a larger exploration noise (0.3, against 0.1) with a first KL
+#   step 4x as large, so that the first step spends its budget on the mean rather than on
+#   shrinking the noise;
+# - the step rule on the last two batches' starts pooled (gps.step_starts): with random starts
+#   the measured improvement otherwise moves with how easy a batch's starts were, and the step
+#   multiplier jumps to its cap on it;
+# - 10 evaluation starts (the oracle on the same 10): 2 are a small sample of a policy's cost.
+# The network is off (the local controllers are what converges here); drop that line to train
+# it too.
+algo: gps
+scenario: roundabout
+steps: 3000
+env:
+  observation: preview
+eval:
+  episodes: 10
+gps:
+  global_policy: false
+  samples_per_condition: 6
+  init_variance: 0.3
+  init_step_mult: 4.0
+  step_starts: pooled
