@@ -36,14 +36,20 @@ def test_clipping_bounds() -> None:
     assert step_multiplier(1.0, 1.0, 1.0, max_step_mult=3.0)[1] == 3.0
 
 
-def test_laplace_adjust_on_exact_model_grows_the_step() -> None:
-    """With the true model as both fits, actual = predicted improvement -> factor 5."""
-    rng = np.random.default_rng(0)
+def _one_step(seed: int):
+    """``(dyn, cost, prev, new)``: a random system, its quadratic cost, a PD policy and the
+    policy one KL-bounded LQG step from it on the exact model."""
+    rng = np.random.default_rng(seed)
     dyn = random_system(3, 2, 10, rng, x0_scale=2.0)
     cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
     prev = pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)
     cq = quadratize_cost(sample(dyn, prev, 2, rng, cost), cost)
-    new = optimize_eta(dyn, cq, prev, 2.0, 1.0).policy
+    return dyn, cq, prev, optimize_eta(dyn, cq, prev, 2.0, 1.0).policy
+
+
+def test_laplace_adjust_on_exact_model_grows_the_step() -> None:
+    """With the true model as both fits, actual = predicted improvement -> factor 5."""
+    dyn, cq, prev, new = _one_step(0)
     adj = laplace_step_adjust(1.0, prev, new, dyn, cq, dyn, cq)
     assert adj.predicted_impr > 0
     assert adj.actual_impr == pytest.approx(adj.predicted_impr)
@@ -115,25 +121,16 @@ def test_a_non_finite_prediction_shrinks_the_step() -> None:
         assert factor == 0.1 and mult == pytest.approx(0.1)
 
 
-def _with_start(dyn, mean, cov):
-    from dataclasses import replace
-    return replace(dyn, x0mu=np.asarray(mean, float), x0sigma=np.asarray(cov, float))
-
-
 def test_pooled_starts_remove_the_batches_start_difference_from_the_improvement() -> None:
     """The true system twice, fitted from batches whose starts differ (one easy, one hard):
     cbfinn's estimate charges the difference to the policy, the pooled one does not, so the
     measured improvement equals the predicted one as on the exact model."""
-    from gps_sumo.gps.step_adjust import pooled_start
+    from gps_sumo.gps.step_adjust import pooled_start, with_start
 
-    rng = np.random.default_rng(3)
-    dyn = random_system(3, 2, 10, rng, x0_scale=2.0)
-    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
-    prev = pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)
-    cq = quadratize_cost(sample(dyn, prev, 2, rng, cost), cost)
-    new = optimize_eta(dyn, cq, prev, 2.0, 1.0).policy
-    easy = _with_start(dyn, 0.2 * dyn.x0mu, 0.5 * dyn.x0sigma)
-    hard = _with_start(dyn, 3.0 * dyn.x0mu + 1.0, 2.0 * dyn.x0sigma)
+    dyn, cq, prev, new = _one_step(3)
+    easy = with_start(dyn, (0.2 * dyn.x0mu, 0.5 * dyn.x0sigma))
+    hard = with_start(dyn, (3.0 * dyn.x0mu + 1.0, 2.0 * dyn.x0sigma))
+    rng = np.random.default_rng(4)
     batch = laplace_step_adjust(1.0, prev, new, easy, cq, hard, cq)
     pooled = laplace_step_adjust(1.0, prev, new, easy, cq, hard, cq, pooled_starts=True)
     assert batch.actual_impr < 0 < batch.predicted_impr  # the hard starts read as a worse policy
