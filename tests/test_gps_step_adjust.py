@@ -169,3 +169,26 @@ def test_gps_pools_the_starts_only_when_asked(monkeypatch) -> None:
     assert seen == [False, True]
     with pytest.raises(ConfigError, match=r"gps\.step_starts"):
         GPSConfig(step_starts="own")
+
+
+def test_mdgps_anchor_step_pools_the_starts_too() -> None:
+    """MDGPS's step rule on the same exact system fitted from easy and from hard starts, with the
+    new anchor the sampled policy itself: pooled, the measured improvement is the predicted one."""
+    from gps_sumo.gps.algorithm import GPS, ConditionState, GPSConfig
+    from gps_sumo.gps.step_adjust import with_start
+
+    dyn, cq, prev, new = _one_step(5)
+    easy = with_start(dyn, (0.2 * dyn.x0mu, 0.5 * dyn.x0sigma))
+    hard = with_start(dyn, (3.0 * dyn.x0mu + 1.0, 2.0 * dyn.x0sigma))
+    improvements = {}
+    for starts in ("batch", "pooled"):
+        gps = GPS(GPSConfig(use_prior=False, step_starts=starts), 1, [prev],
+                  QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2)))
+        state = ConditionState(policy=new, eta=1.0, step_mult=1.0, sampled_policy=prev,
+                               dynamics=easy, cost=cq, mc_cost=0.0, anchor=prev)
+        _, pred, act = gps._anchor_step(state, new, new, hard, cq, 0.0)
+        improvements[starts] = (pred, act)
+    pred, act = improvements["pooled"]
+    assert pred > 0 and act == pytest.approx(pred)
+    pred, act = improvements["batch"]
+    assert act < 0 < pred
