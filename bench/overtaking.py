@@ -96,7 +96,13 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                               "15,000 steps"),
            *((f"dagger15k-edge{w}", "the network also on its own states (1 episode an "
                                     "iteration, clipped targets), 15,000 steps, left-edge "
-                                    f"term {w}") for w in (10, 100)))},
+                                    f"term {w}") for w in (10, 100)),
+           ("dagger15k-pooled", "the network also on its own states (1 episode an iteration, "
+                                "clipped targets), 15,000 steps, the step rule on pooled "
+                                "starts"))},
+    "gps-prior-local-pooled": ("GPS + lane-change prior, local controllers on 10 features, the "
+                               "step rule on pooled starts", "gps",
+                               ("lane_keep", "lane_change_left")),
     "cem": ("CEM", "cem", None),
     "cem-near1000": ("CEM, passing state, near term 1000", "cem", None),
     "sac": ("SAC", "sac", None),
@@ -117,6 +123,9 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
     **{f"gps-prior-near1000-delays2-3-4-dagger15k-edge{w}": "also on its own states (clipped), "
                                                            f"15,000 steps, left-edge term {w}"
        for w in (10, 100)},
+    "gps-prior-near1000-delays2-3-4-dagger15k-pooled": "also on its own states (clipped), "
+                                                       "15,000 steps, the step rule on pooled "
+                                                       "starts",
 }
 NETWORK_EVAL = "eval_global.json"
 NETWORK_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4-dagger15k"  # configs/overtake_blocked
@@ -124,7 +133,13 @@ EVAL_SEED = 7_000_000
 
 
 def variant_of(config: dict[str, Any]) -> str:
-    """The result folder name of a run's config.yaml."""
+    """The result folder name of a run's config.yaml (``-pooled`` appended for GPS's step rule
+    on pooled starts, ``gps.step_starts: pooled``)."""
+    pooled = config.get("gps", {}).get("step_starts", "batch") == "pooled"
+    return _variant_of(config) + ("-pooled" if pooled and config["algo"] == "gps" else "")
+
+
+def _variant_of(config: dict[str, Any]) -> str:
     env = config.get("env", {})
     near = float(env.get("cost.beta_near", 0.0))
     if config["algo"] != "gps":
@@ -423,7 +438,19 @@ READING = [
     "held-out episodes against 21%, passing on every start in 6 seeds against 5 (the table of "
     "the network below). On the straight road the wall at 10 raises the overtakes from 90% to "
     "97% (seed 9 now passes) but seeds 3 and 7 collide on one start each (2%, against none), "
-    "and the network collides in 4% of its episodes against 8%.", "",
+    "and the network collides in 4% of its episodes against 8%.",
+    "- **GPS's step rule on pooled starts** (`gps.step_starts: pooled`, issue #14's roundabout "
+    "recipe: the step rule's Laplace estimates from the last two batches' starts pooled, so "
+    "that the measured improvement does not move with how easy a batch's random starts were) "
+    "raises the local controllers' overtakes on both blocked roads, on the same 15,000-step "
+    "recipe and seeds: in the bend to 80% from 69% (8 passing seeds against 6; seeds 2 and 9 "
+    "follow) with no collision and none off the road, on the straight road to 99% from 90% "
+    "(seed 9 now passes). But seed 5 collides on one straight start (1%, against none), so "
+    "again the one collision in 200 held-out episodes moves from the bend to the straight "
+    "road rather than going away. The network gains nothing (bend 22% collisions against "
+    "21%; straight 8% against 8%, and 2% off the road against none). On the free task the "
+    "prior with the 10 features stays at 100% overtakes, at 1.09x the oracle against 1.06x.",
+    "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 

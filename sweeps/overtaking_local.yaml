@@ -13,3 +13,14 @@ grids:
     gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
                           obst_dlat]]
     seed: [0, 1, 2, 3, 4]
+  # ... and with GPS's step rule on pooled starts (gps.step_starts, issue #14's roundabout
+  # recipe)
+  - algo: gps
+    steps: 3000
+    scenario: [overtake, overtake_blocked, overtake_curve]
+    obstacle: true
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat]]
+    gps.step_starts: pooled
+    seed: [0, 1, 2, 3, 4]

@@ -65,7 +65,8 @@ def test_shipped_overtaking_recipe_is_the_sweeps_variant() -> None:
                 and job.config.scenario == "overtake_blocked"
                 and job.config.settings().global_rollouts == 1
                 and job.config.settings().global_augment == 0
-                and "cost.alpha_left_edge" not in job.config.env_overrides]
+                and "cost.alpha_left_edge" not in job.config.env_overrides
+                and job.config.settings().step_starts == "batch"]
     shipped = resolve_config(load_config_file(CONFIGS / "overtake_blocked.yaml"))
     assert measured == [shipped]
 
