@@ -99,7 +99,10 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                                     f"term {w}") for w in (10, 100)),
            ("dagger15k-pooled", "the network also on its own states (1 episode an iteration, "
                                 "clipped targets), 15,000 steps, the step rule on pooled "
-                                "starts"))},
+                                "starts"),
+           ("dagger15k-edge10-pooled", "the network also on its own states (1 episode an "
+                                       "iteration, clipped targets), 15,000 steps, left-edge "
+                                       "term 10, the step rule on pooled starts"))},
     "gps-prior-local-pooled": ("GPS + lane-change prior, local controllers on 10 features, the "
                                "step rule on pooled starts", "gps",
                                ("lane_keep", "lane_change_left")),
@@ -123,9 +126,9 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
     **{f"gps-prior-near1000-delays2-3-4-dagger15k-edge{w}": "also on its own states (clipped), "
                                                            f"15,000 steps, left-edge term {w}"
        for w in (10, 100)},
-    "gps-prior-near1000-delays2-3-4-dagger15k-pooled": "also on its own states (clipped), "
-                                                       "15,000 steps, the step rule on pooled "
-                                                       "starts",
+    **{f"gps-prior-near1000-delays2-3-4-dagger15k{edge}-pooled": (
+        f"also on its own states (clipped), 15,000 steps,{label} the step rule on pooled starts")
+       for edge, label in (("", ""), ("-edge10", " left-edge term 10,"))},
 }
 NETWORK_EVAL = "eval_global.json"
 NETWORK_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4-dagger15k"  # configs/overtake_blocked
@@ -449,7 +452,12 @@ READING = [
     "again the one collision in 200 held-out episodes moves from the bend to the straight "
     "road rather than going away. The network gains nothing (bend 22% collisions against "
     "21%; straight 8% against 8%, and 2% off the road against none). On the free task the "
-    "prior with the 10 features stays at 100% overtakes, at 1.09x the oracle against 1.06x.",
+    "prior with the 10 features stays at 100% overtakes, at 1.09x the oracle against 1.06x. "
+    "With the wall at 10 as well, the straight road's local controllers pass on every "
+    "held-out start in all 10 seeds without a collision (100% overtakes, the best row there), "
+    "but in the bend seed 1 drives into the obstacle on every start without leaving its lane "
+    "(10% collisions; 80% overtakes, seed 9 follows), and the network collides more on the "
+    "straight road (16%) and less in the bend (10%).",
     "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
