@@ -192,3 +192,58 @@ def test_mdgps_anchor_step_pools_the_starts_too() -> None:
     assert pred > 0 and act == pytest.approx(pred)
     pred, act = improvements["batch"]
     assert act < 0 < pred
+
+
+def test_an_improvement_margin_is_taken_off_the_actual_improvement() -> None:
+    """On the exact model (actual = predicted = p) a margin m gives factor p / (2 m), clipped."""
+    dyn, cq, prev, new = _one_step(0)
+    exact = laplace_step_adjust(1.0, prev, new, dyn, cq, dyn, cq)
+    p = exact.predicted_impr
+    for margin, factor in ((p / 4, 2.0), (p, 0.5), (100 * p, 0.1), (0.0, 5.0)):
+        adj = laplace_step_adjust(1.0, prev, new, dyn, cq, dyn, cq, improvement_margin=margin)
+        assert adj.actual_impr == pytest.approx(p)  # reported as measured
+        assert adj.factor == pytest.approx(factor) and adj.step_mult == pytest.approx(factor)
+
+
+def test_the_batch_mean_cost_standard_error() -> None:
+    from gps_sumo.gps.samples import SampleBatch
+
+    rng = np.random.default_rng(6)
+    costs = rng.normal(1.0, 0.5, size=(7, 5))
+    batch = SampleBatch(X=np.zeros((7, 6, 2)), U=np.zeros((7, 5, 1)), costs=costs)
+    totals = costs.sum(axis=1)
+    assert batch.mean_cost_se() == pytest.approx(np.std(totals, ddof=1) / np.sqrt(7))
+    one = SampleBatch(X=np.zeros((1, 6, 2)), U=np.zeros((1, 5, 1)), costs=costs[:1])
+    assert one.mean_cost_se() == 0.0
+    costs[2, 3] = np.inf
+    assert SampleBatch(X=np.zeros((7, 6, 2)), U=np.zeros((7, 5, 1)),
+                       costs=costs).mean_cost_se() == np.inf
+
+
+def test_gps_takes_z_standard_errors_of_the_two_batches_off_the_improvement(monkeypatch) -> None:
+    from gps_sumo.gps import algorithm
+    from gps_sumo.gps.algorithm import GPS, GPSConfig
+
+    margins: list[float] = []
+    real = algorithm.laplace_step_adjust
+
+    def spy(*args, **kwargs):
+        margins.append(kwargs["improvement_margin"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(algorithm, "laplace_step_adjust", spy)
+    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    for z in (0.0, 2.0):
+        rng = np.random.default_rng(2)
+        true = random_system(3, 2, 10, rng)
+        gps = GPS(GPSConfig(use_prior=False, step_noise_z=z), 1,
+                  [pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)], cost)
+        batches = []
+        for _ in range(2):
+            batches.append(sample(true, gps.policies[0], 4, rng, cost))
+            gps.iteration([batches[-1]])
+        se = [b.costs.sum(axis=1).std(ddof=1) / 2.0 for b in batches]  # sqrt(4) samples
+        assert margins[-1] == pytest.approx(z * np.hypot(*se))
+    assert margins[0] == 0.0 and margins[1] > 0
+    with pytest.raises(ConfigError, match=r"gps\.step_noise_z"):
+        GPSConfig(step_noise_z=-1.0)

@@ -10,6 +10,7 @@ previous fit, this anchor under the new one)."""
 
 from __future__ import annotations
 
+import math
 import pickle
 import time
 from collections.abc import Sequence
@@ -52,6 +53,9 @@ class GPSConfig:
     (cbfinn: each fit its own batch's) or "pooled" (the last two batches' starts together, so
     that with random starts the measured improvement does not move with how easy a batch's
     starts were; :func:`~gps_sumo.gps.step_adjust.laplace_step_adjust`).
+    ``step_noise_z``: the step rule takes ``step_noise_z`` standard errors of the two batches'
+    mean cost off the measured improvement (0, cbfinn's rule: none), so that late iterations,
+    whose improvements are within the noise, shrink the step instead of growing it to its cap.
     """
 
     kl_step: float = 0.2
@@ -71,6 +75,7 @@ class GPSConfig:
     x0_var_floor: float = 1e-6
     step_actual: Literal["laplace", "mc"] = "laplace"
     step_starts: Literal["batch", "pooled"] = "batch"
+    step_noise_z: float = 0.0
     eta_search: EtaSearchConfig = field(default_factory=EtaSearchConfig)
     seed: int = 0
 
@@ -91,6 +96,7 @@ class GPSConfig:
         "gmm_max_iter": (1, 100_000, False),
         "dyn_reg": (0.0, 1.0, True),
         "x0_var_floor": (0.0, 1000.0, True),
+        "step_noise_z": (0.0, 10.0, False),
     }
 
     def __post_init__(self) -> None:
@@ -119,7 +125,8 @@ class GPSConfig:
 @dataclass(frozen=True, eq=False)
 class ConditionState:
     """Per-condition state between iterations: ``policy`` is the one to sample next;
-    ``sampled_policy``, ``dynamics``, ``cost`` and ``mc_cost`` describe the last batch;
+    ``sampled_policy``, ``dynamics``, ``cost``, ``mc_cost`` and its standard error ``mc_se``
+    describe the last batch;
     ``anchor`` is the KL reference of the last iteration when it was not ``sampled_policy``
     (MDGPS)."""
 
@@ -131,6 +138,7 @@ class ConditionState:
     cost: CostQuadratic | None = None
     mc_cost: float | None = None
     anchor: LinearGaussianPolicy | None = None
+    mc_se: float | None = None  # standard error of mc_cost
 
 
 @dataclass(frozen=True)
@@ -249,7 +257,8 @@ class GPS:
         prior = self._priors[m] if cfg.use_prior else None
         dyn = fit_dynamics(batch, prior, reg=cfg.dyn_reg, x0_var_floor=cfg.x0_var_floor)
         cost = quadratize_cost(batch, self.cost_fns[m])
-        mc = batch.mean_cost()
+        mc, mc_se = batch.mean_cost(), batch.mean_cost_se()
+        margin = self._improvement_margin(state, mc_se)
         t1 = time.perf_counter()
         step_mult = state.step_mult
         pred_impr = act_impr = float("nan")
@@ -259,7 +268,8 @@ class GPS:
                               f"policy has T={pol.T}")
         if (anchor is not None and prev_anchor is not None and state.dynamics is not None
                 and state.cost is not None):
-            step_mult, pred_impr, act_impr = self._anchor_step(state, pol, anchor, dyn, cost, mc)
+            step_mult, pred_impr, act_impr = self._anchor_step(state, pol, anchor, dyn, cost, mc,
+                                                               margin)
         elif (
             anchor is None
             and state.dynamics is not None
@@ -279,6 +289,7 @@ class GPS:
                 min_step_mult=cfg.min_step_mult,
                 max_step_mult=cfg.max_step_mult,
                 pooled_starts=cfg.step_starts == "pooled",
+                improvement_margin=margin,
             )
             step_mult, pred_impr, act_impr = adj.step_mult, adj.predicted_impr, adj.actual_impr
         epsilon = cfg.kl_step * step_mult * pol.T
@@ -299,6 +310,7 @@ class GPS:
             cost=cost,
             mc_cost=mc,
             anchor=anchor,
+            mc_se=mc_se,
         )
         return ConditionLog(
             condition=m,
@@ -317,12 +329,22 @@ class GPS:
             opt_seconds=t2 - t1,
         )
 
+    def _improvement_margin(self, state: ConditionState, mc_se: float) -> float:
+        """``step_noise_z`` standard errors of the difference of the previous and this batch's
+        mean costs (0 on the first iteration or with ``step_noise_z`` 0)."""
+        z, prev_se = self.config.step_noise_z, state.mc_se
+        if z == 0 or prev_se is None:
+            return 0.0
+        return z * math.hypot(prev_se, mc_se)
+
     def _anchor_step(self, state: ConditionState, pol: LinearGaussianPolicy,
                      anchor: LinearGaussianPolicy, dyn: LinearGaussianDynamics,
-                     cost: CostQuadratic, mc: float) -> tuple[float, float, float]:
+                     cost: CostQuadratic, mc: float,
+                     margin: float = 0.0) -> tuple[float, float, float]:
         """MDGPS step adaptation: ``(step_mult, predicted_impr, actual_impr)`` from the previous
         anchor's, the sampled local policy's and the new anchor's Laplace costs (or, with
-        ``step_actual="mc"``, the two batches' Monte Carlo costs as the baseline and result)."""
+        ``step_actual="mc"``, the two batches' Monte Carlo costs as the baseline and result);
+        ``margin`` is taken off the actual improvement for the multiplier."""
         cfg = self.config
         prev_dyn = state.dynamics
         if cfg.step_starts == "pooled":
@@ -334,7 +356,7 @@ class GPS:
             pred_impr, act_impr = state.mc_cost - predicted, state.mc_cost - mc
         else:
             pred_impr, act_impr = prev - predicted, prev - expected_cost(anchor, dyn, cost)
-        _, step_mult = step_multiplier(state.step_mult, pred_impr, act_impr,
+        _, step_mult = step_multiplier(state.step_mult, pred_impr, act_impr - margin,
                                        cfg.min_step_mult, cfg.max_step_mult)
         return step_mult, pred_impr, act_impr
 

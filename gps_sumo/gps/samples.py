@@ -73,3 +73,13 @@ class SampleBatch:
         totals = self.costs.sum(axis=1)
         totals = np.where(np.isfinite(totals), totals, np.inf)
         return float(np.mean(totals))
+
+    def mean_cost_se(self) -> float:
+        """Standard error of :meth:`mean_cost`: ``std(totals, ddof=1) / sqrt(N)``; 0 for one
+        trajectory (no estimate), inf when a total is not finite."""
+        totals = self.costs.sum(axis=1)
+        if len(totals) < 2:
+            return 0.0
+        if not np.all(np.isfinite(totals)):
+            return float("inf")
+        return float(np.std(totals, ddof=1) / np.sqrt(len(totals)))

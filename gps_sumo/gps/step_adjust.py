@@ -83,6 +83,7 @@ def laplace_step_adjust(
     min_step_mult: float = 0.01,
     max_step_mult: float = 10.0,
     pooled_starts: bool = False,
+    improvement_margin: float = 0.0,
 ) -> StepAdjustment:
     """Step adaptation after sampling ``new_policy`` (optimised from ``prev_policy``'s samples).
 
@@ -94,6 +95,10 @@ def laplace_step_adjust(
     also moves by how easy the new batch's starts were. ``pooled_starts`` evaluates the three
     Laplace estimates from the two batches' starts pooled (:func:`pooled_start`), so that the
     improvements compare the policies alone.
+
+    ``improvement_margin`` (>= 0) is taken off the actual improvement before the multiplier is
+    computed (``actual_impr`` itself is reported as measured): a lower confidence bound, so that an
+    improvement within the batches' noise does not grow the step.
     """
     if pooled_starts:
         start = pooled_start(prev_dyn, new_dyn)
@@ -108,5 +113,6 @@ def laplace_step_adjust(
         base = prev if prev_actual_cost is None else float(prev_actual_cost)
         act_impr = base - act
     pred_impr = prev - pred
-    factor, new_mult = step_multiplier(step_mult, pred_impr, act_impr, min_step_mult, max_step_mult)
+    factor, new_mult = step_multiplier(step_mult, pred_impr, act_impr - improvement_margin,
+                                       min_step_mult, max_step_mult)
     return StepAdjustment(prev, pred, act, pred_impr, act_impr, factor, new_mult)
