@@ -12,6 +12,9 @@
 # - the step rule on the last two batches' starts pooled (gps.step_starts): with random starts
 #   the measured improvement otherwise moves with how easy a batch's starts were, and the step
 #   multiplier jumps to its cap on it;
+# - the step rule taking 2 standard errors of the two batches' mean cost off the measured
+#   improvement (gps.step_noise_z), so that late improvements within the noise shrink the step
+#   rather than grow it: the cost then stays where it converged (at 6,000 steps too);
 # - 10 evaluation starts (the oracle on the same 10): 2 are a small sample of a policy's cost.
 # The network is off (the local controllers are what converges here); drop that line to train
 # it too.
@@ -28,3 +31,4 @@ gps:
   init_variance: 0.3
   init_step_mult: 4.0
   step_starts: pooled
+  step_noise_z: 2.0

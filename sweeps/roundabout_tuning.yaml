@@ -68,3 +68,9 @@ grids:
   - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
      gps.samples_per_condition: 7, gps.step_starts: pooled,
      gps.init_variance: [0.1, 0.3], gps.init_step_mult: [3.0, 4.0]}
+  # ... and the recipe with the step rule taking z standard errors of the two batches' mean cost
+  # off the measured improvement (gps.step_noise_z), so that late improvements within the noise
+  # shrink the step instead of growing it
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 6, gps.init_variance: 0.3, gps.init_step_mult: 4.0,
+     gps.step_starts: pooled, gps.step_noise_z: [1.0, 2.0]}
