@@ -102,7 +102,10 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                                 "starts"),
            ("dagger15k-edge10-pooled", "the network also on its own states (1 episode an "
                                        "iteration, clipped targets), 15,000 steps, left-edge "
-                                       "term 10, the step rule on pooled starts"))},
+                                       "term 10, the step rule on pooled starts"),
+           ("dagger15k-pooled-z2", "the network also on its own states (1 episode an "
+                                   "iteration, clipped targets), 15,000 steps, the step rule on "
+                                   "pooled starts less 2 standard errors"))},
     "gps-prior-local-pooled": ("GPS + lane-change prior, local controllers on 10 features, the "
                                "step rule on pooled starts", "gps",
                                ("lane_keep", "lane_change_left")),
@@ -129,6 +132,10 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
     **{f"gps-prior-near1000-delays2-3-4-dagger15k{edge}-pooled": (
         f"also on its own states (clipped), 15,000 steps,{label} the step rule on pooled starts")
        for edge, label in (("", ""), ("-edge10", " left-edge term 10,"))},
+    "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2": "also on its own states (clipped), "
+                                                          "15,000 steps, the step rule on "
+                                                          "pooled starts less 2 standard "
+                                                          "errors",
 }
 NETWORK_EVAL = "eval_global.json"
 NETWORK_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4-dagger15k"  # configs/overtake_blocked
@@ -137,9 +144,13 @@ EVAL_SEED = 7_000_000
 
 def variant_of(config: dict[str, Any]) -> str:
     """The result folder name of a run's config.yaml (``-pooled`` appended for GPS's step rule
-    on pooled starts, ``gps.step_starts: pooled``)."""
-    pooled = config.get("gps", {}).get("step_starts", "batch") == "pooled"
-    return _variant_of(config) + ("-pooled" if pooled and config["algo"] == "gps" else "")
+    on pooled starts, ``gps.step_starts: pooled``, and ``-z<z>`` for ``gps.step_noise_z``)."""
+    gps = config.get("gps", {})
+    if config["algo"] != "gps":
+        return _variant_of(config)
+    pooled = "-pooled" if gps.get("step_starts", "batch") == "pooled" else ""
+    z = float(gps.get("step_noise_z", 0.0))
+    return _variant_of(config) + pooled + (f"-z{z:g}" if z > 0 else "")
 
 
 def _variant_of(config: dict[str, Any]) -> str:
@@ -457,7 +468,13 @@ READING = [
     "held-out start in all 10 seeds without a collision (100% overtakes, the best row there), "
     "but in the bend seed 1 drives into the obstacle on every start without leaving its lane "
     "(10% collisions; 80% overtakes, seed 9 follows), and the network collides more on the "
-    "straight road (16%) and less in the bend (10%).",
+    "straight road (16%) and less in the bend (10%). With the pooled rule taking 2 standard "
+    "errors of the batches' mean cost off the measured improvement instead "
+    "(`gps.step_noise_z: 2`, the roundabout recipe's; no wall), the straight road's local "
+    "controllers again pass on every start in all 10 seeds without a collision (held-out 468 "
+    "against 397 for the batch rule's 9 seeds), and in the bend 9 seeds pass on every start "
+    "(94% overtakes), but seed 6 collides on 3 of its starts and leaves the road on 3 (3% and "
+    "3%); the network collides on 9% and 13% of its episodes.",
     "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
