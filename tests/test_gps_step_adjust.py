@@ -146,26 +146,42 @@ def test_pooled_starts_remove_the_batches_start_difference_from_the_improvement(
     np.testing.assert_allclose(cov, np.cov(both.T), atol=0.05 * np.abs(cov).max())
 
 
-def test_gps_pools_the_starts_only_when_asked(monkeypatch) -> None:
+def _spy_step_adjust(monkeypatch, key: str) -> list:
+    """The ``key`` keyword of every call GPS makes to its Laplace step adjustment."""
     from gps_sumo.gps import algorithm
-    from gps_sumo.gps.algorithm import GPS, GPSConfig
 
-    seen: list[bool] = []
+    seen: list = []
     real = algorithm.laplace_step_adjust
 
     def spy(*args, **kwargs):
-        seen.append(kwargs["pooled_starts"])
+        seen.append(kwargs[key])
         return real(*args, **kwargs)
 
     monkeypatch.setattr(algorithm, "laplace_step_adjust", spy)
+    return seen
+
+
+def _two_iterations(config) -> list:
+    """Two GPS iterations of one condition on a fixed random system; their two batches."""
+    from gps_sumo.gps.algorithm import GPS
+
+    rng = np.random.default_rng(2)
+    true = random_system(3, 2, 10, rng)
     cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    gps = GPS(config, 1, [pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)], cost)
+    batches = []
+    for _ in range(2):
+        batches.append(sample(true, gps.policies[0], 4, rng, cost))
+        gps.iteration([batches[-1]])
+    return batches
+
+
+def test_gps_pools_the_starts_only_when_asked(monkeypatch) -> None:
+    from gps_sumo.gps.algorithm import GPSConfig
+
+    seen = _spy_step_adjust(monkeypatch, "pooled_starts")
     for starts in ("batch", "pooled"):
-        rng = np.random.default_rng(2)
-        true = random_system(3, 2, 10, rng)
-        gps = GPS(GPSConfig(use_prior=False, step_starts=starts), 1,
-                  [pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)], cost)
-        for _ in range(2):
-            gps.iteration([sample(true, gps.policies[0], 4, rng, cost)])
+        _two_iterations(GPSConfig(use_prior=False, step_starts=starts))
     assert seen == [False, True]
     with pytest.raises(ConfigError, match=r"gps\.step_starts"):
         GPSConfig(step_starts="own")
@@ -221,27 +237,11 @@ def test_the_batch_mean_cost_standard_error() -> None:
 
 
 def test_gps_takes_z_standard_errors_of_the_two_batches_off_the_improvement(monkeypatch) -> None:
-    from gps_sumo.gps import algorithm
-    from gps_sumo.gps.algorithm import GPS, GPSConfig
+    from gps_sumo.gps.algorithm import GPSConfig
 
-    margins: list[float] = []
-    real = algorithm.laplace_step_adjust
-
-    def spy(*args, **kwargs):
-        margins.append(kwargs["improvement_margin"])
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(algorithm, "laplace_step_adjust", spy)
-    cost = QuadraticCost(Q=np.eye(3), R=0.1 * np.eye(2))
+    margins = _spy_step_adjust(monkeypatch, "improvement_margin")
     for z in (0.0, 2.0):
-        rng = np.random.default_rng(2)
-        true = random_system(3, 2, 10, rng)
-        gps = GPS(GPSConfig(use_prior=False, step_noise_z=z), 1,
-                  [pd_init(10, 3, 2, np.zeros((2, 3)), 0.5)], cost)
-        batches = []
-        for _ in range(2):
-            batches.append(sample(true, gps.policies[0], 4, rng, cost))
-            gps.iteration([batches[-1]])
+        batches = _two_iterations(GPSConfig(use_prior=False, step_noise_z=z))
         se = [b.costs.sum(axis=1).std(ddof=1) / 2.0 for b in batches]  # sqrt(4) samples
         assert margins[-1] == pytest.approx(z * np.hypot(*se))
     assert margins[0] == 0.0 and margins[1] > 0
