@@ -24,12 +24,7 @@ from gps_sumo.gps.dynamics import LinearGaussianDynamics, fit_dynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.gps.samples import SampleBatch
-from gps_sumo.gps.step_adjust import (
-    laplace_step_adjust,
-    pooled_start,
-    step_multiplier,
-    with_start,
-)
+from gps_sumo.gps.step_adjust import laplace_step_adjust, on_pooled_start, step_multiplier
 from gps_sumo.gps.traj_opt import (
     CostQuadratic,
     EtaSearchConfig,
@@ -348,8 +343,7 @@ class GPS:
         cfg = self.config
         prev_dyn = state.dynamics
         if cfg.step_starts == "pooled":
-            start = pooled_start(prev_dyn, dyn)
-            prev_dyn, dyn = with_start(prev_dyn, start), with_start(dyn, start)
+            prev_dyn, dyn = on_pooled_start(prev_dyn, dyn)
         prev = expected_cost(state.anchor, prev_dyn, state.cost)
         predicted = expected_cost(pol, prev_dyn, state.cost)
         if cfg.step_actual == "mc" and state.mc_cost is not None:

@@ -70,6 +70,14 @@ def with_start(dyn: LinearGaussianDynamics, start: tuple[np.ndarray, np.ndarray]
     return dataclasses.replace(dyn, x0mu=start[0], x0sigma=start[1])
 
 
+def on_pooled_start(a: LinearGaussianDynamics, b: LinearGaussianDynamics
+                    ) -> tuple[LinearGaussianDynamics, LinearGaussianDynamics]:
+    """``(a, b)``, both with the start distribution of their batches pooled
+    (:func:`pooled_start`)."""
+    start = pooled_start(a, b)
+    return with_start(a, start), with_start(b, start)
+
+
 def laplace_step_adjust(
     step_mult: float,
     prev_policy: LinearGaussianPolicy,
@@ -101,8 +109,7 @@ def laplace_step_adjust(
     improvement within the batches' noise does not grow the step.
     """
     if pooled_starts:
-        start = pooled_start(prev_dyn, new_dyn)
-        prev_dyn, new_dyn = with_start(prev_dyn, start), with_start(new_dyn, start)
+        prev_dyn, new_dyn = on_pooled_start(prev_dyn, new_dyn)
     prev = expected_cost(prev_policy, prev_dyn, prev_cost)
     pred = expected_cost(new_policy, prev_dyn, prev_cost)
     if actual_cost is None:
