@@ -18,6 +18,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import text_table
@@ -63,7 +65,12 @@ def main(argv: list[str] | None = None) -> int:
                      "sweep": str(sweep.relative_to(REPO)), "final_cost": final,
                      "oracle_cost": oracle[starts_key],
                      "final_over_oracle": final / oracle[starts_key],
-                     "steps_to_stay_within_10pct": stay, "env_steps": int(m["env_steps"][-1])})
+                     "steps_to_stay_within_10pct": stay, "env_steps": int(m["env_steps"][-1]),
+                     "first_round_cost": float(m["cost_mean"][1]),
+                     # rounds whose fit the check (gps.dyn_fit_tolerance) refitted with a larger
+                     # ridge; None for runs from before the metrics.csv column existed
+                     "fits_raised": (int(np.sum(m["dyn_reg"] > config.settings().dyn_reg))
+                                     if "dyn_reg" in m else None)})
     print(text_table(["variant", "seed", "final", "oracle", "final / oracle", "stays within 10%"],
                      [[json.dumps(r["variant"]), r["seed"], f"{r['final_cost']:.3f}",
                        f"{r['oracle_cost']:.3f}", f"{r['final_over_oracle']:.3f}",

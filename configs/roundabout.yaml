@@ -15,6 +15,11 @@
 # - the step rule taking 2 standard errors of the two batches' mean cost off the measured
 #   improvement (gps.step_noise_z), so that late improvements within the noise shrink the step
 #   rather than grow it: the cost then stays where it converged (at 6,000 steps too);
+# - the dynamics fit checked against its own samples (gps.dyn_fit_tolerance): a fit whose Laplace
+#   cost of the sampled policy is off the batch's Monte Carlo cost by more than 2x is refitted
+#   with 10x the ridge (up to gps.dyn_reg_max, 1e-3). With 6 samples the fit leans on the GMM
+#   prior where the samples did not spread (the preview barely moves between samples), and on
+#   one seed's first batch that made a model that amplifies it (3,079 against 280);
 # - 10 evaluation starts (the oracle on the same 10): 2 are a small sample of a policy's cost.
 # The network is off (the local controllers are what converges here); drop that line to train
 # it too.
@@ -32,3 +37,4 @@ gps:
   init_step_mult: 4.0
   step_starts: pooled
   step_noise_z: 2.0
+  dyn_fit_tolerance: 2.0

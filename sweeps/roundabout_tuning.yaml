@@ -74,3 +74,13 @@ grids:
   - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
      gps.samples_per_condition: 6, gps.init_variance: 0.3, gps.init_step_mult: 4.0,
      gps.step_starts: pooled, gps.step_noise_z: [1.0, 2.0]}
+  # ... and the dynamics fit checked against its own samples (gps.dyn_fit_tolerance: a fit whose
+  # Laplace cost of the sampled policy is off the batch's Monte Carlo cost by more than 2x is
+  # refitted with 10x the ridge, up to gps.dyn_reg_max 1e-3): on the recipe (the shipped
+  # configs/roundabout.yaml) and on the larger noise and first step with cbfinn's step rule
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 6, gps.init_variance: 0.3, gps.init_step_mult: 4.0,
+     gps.step_starts: pooled, gps.step_noise_z: 2.0, gps.dyn_fit_tolerance: 2.0}
+  - {seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9], eval.episodes: 10, env.observation: preview,
+     gps.samples_per_condition: 6, gps.init_variance: 0.3, gps.init_step_mult: 4.0,
+     gps.dyn_fit_tolerance: 2.0}

@@ -84,6 +84,7 @@ def test_shipped_roundabout_recipe_is_the_sweeps_variant() -> None:
                 and job.config.settings().init_variance == 0.3
                 and job.config.settings().init_step_mult == 4.0
                 and job.config.settings().step_starts == "pooled"
-                and job.config.settings().step_noise_z == 2.0]
+                and job.config.settings().step_noise_z == 2.0
+                and job.config.settings().dyn_fit_tolerance == 2.0]
     shipped = resolve_config(load_config_file(CONFIGS / "roundabout.yaml"))
     assert measured == [shipped]

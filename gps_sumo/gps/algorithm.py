@@ -19,8 +19,9 @@ from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 from gps_sumo.errors import ConfigError, check_in
+from gps_sumo.gps.checked_fit import check_fit_settings, fit_dynamics_checked
 from gps_sumo.gps.cost import CostFunction
-from gps_sumo.gps.dynamics import LinearGaussianDynamics, fit_dynamics
+from gps_sumo.gps.dynamics import LinearGaussianDynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.gps.samples import SampleBatch
@@ -67,6 +68,8 @@ class GPSConfig:
     gmm_reg_covar: float = 1e-6
     gmm_max_iter: int = 100
     dyn_reg: float = 1e-6
+    dyn_fit_tolerance: float = 0.0  # 0: off (cbfinn); else see gps_sumo.gps.checked_fit
+    dyn_reg_max: float = 1e-3
     x0_var_floor: float = 1e-6
     step_actual: Literal["laplace", "mc"] = "laplace"
     step_starts: Literal["batch", "pooled"] = "batch"
@@ -90,6 +93,8 @@ class GPSConfig:
         "gmm_reg_covar": (0.0, 1.0, True),
         "gmm_max_iter": (1, 100_000, False),
         "dyn_reg": (0.0, 1.0, True),
+        "dyn_fit_tolerance": (0.0, 1000.0, False),
+        "dyn_reg_max": (0.0, 1.0, True),
         "x0_var_floor": (0.0, 1000.0, True),
         "step_noise_z": (0.0, 10.0, False),
     }
@@ -100,6 +105,7 @@ class GPSConfig:
         if self.max_step_mult < self.min_step_mult:
             raise ConfigError(f"gps.max_step_mult: must be >= gps.min_step_mult "
                               f"{self.min_step_mult!r}, got {self.max_step_mult!r}")
+        check_fit_settings(self.dyn_fit_tolerance, self.dyn_reg, self.dyn_reg_max)
         if self.step_actual not in ("laplace", "mc"):
             raise ConfigError(f"gps.step_actual: 'laplace' or 'mc', got {self.step_actual!r}")
         if self.step_starts not in ("batch", "pooled"):
@@ -141,7 +147,8 @@ class ConditionLog:
     """One condition of one iteration. Costs are expected totals over T steps: ``sampled_cost``
     (Laplace, the policy that produced the batch, under the new fit), ``predicted_cost`` (the new
     policy under the new fit), ``mc_cost`` (mean charged cost of the batch); ``predicted_impr`` /
-    ``actual_impr`` are those of the step adaptation (NaN on the first iteration)."""
+    ``actual_impr`` are those of the step adaptation (NaN on the first iteration); ``dyn_reg`` is
+    the ridge of the fit kept (``gps.dyn_reg`` unless the fit check raised it)."""
 
     condition: int
     kl: float
@@ -155,6 +162,7 @@ class ConditionLog:
     mc_cost: float
     predicted_impr: float
     actual_impr: float
+    dyn_reg: float
     fit_seconds: float
     opt_seconds: float
 
@@ -250,8 +258,11 @@ class GPS:
             )
         t0 = time.perf_counter()
         prior = self._priors[m] if cfg.use_prior else None
-        dyn = fit_dynamics(batch, prior, reg=cfg.dyn_reg, x0_var_floor=cfg.x0_var_floor)
         cost = quadratize_cost(batch, self.cost_fns[m])
+        fit = fit_dynamics_checked(batch, prior, pol, cost, reg=cfg.dyn_reg,
+                                   tolerance=cfg.dyn_fit_tolerance, max_reg=cfg.dyn_reg_max,
+                                   x0_var_floor=cfg.x0_var_floor)
+        dyn = fit.dynamics
         mc, mc_se = batch.mean_cost(), batch.mean_cost_se()
         margin = self._improvement_margin(state, mc_se)
         t1 = time.perf_counter()
@@ -315,11 +326,12 @@ class GPS:
             eta_iterations=res.iterations,
             eta_converged=res.converged,
             step_mult=step_mult,
-            sampled_cost=expected_cost(pol, dyn, cost),
+            sampled_cost=fit.laplace_cost,
             predicted_cost=expected_cost(res.policy, dyn, cost),
             mc_cost=mc,
             predicted_impr=pred_impr,
             actual_impr=act_impr,
+            dyn_reg=fit.reg,
             fit_seconds=t1 - t0,
             opt_seconds=t2 - t1,
         )

@@ -164,7 +164,7 @@ class GPSLearner:
     default_steps = 6000  # a cap: a run without --steps stops once converged
     default_patience = 3
     extra_columns = ("sample_cost", "kl", "epsilon", "eta", "step_mult", "predicted_cost",
-                     "sample_s", "fit_s", "opt_s", "global_cost_mean", "global_fit_loss",
+                     "dyn_reg", "sample_s", "fit_s", "opt_s", "global_cost_mean", "global_fit_loss",
                      "global_s")
 
     def __init__(self, env: DrivingEnv, config: RunConfig) -> None:
@@ -285,6 +285,7 @@ class GPSLearner:
             "eta": float(np.mean([lg.eta for lg in logs])),
             "step_mult": float(np.mean([lg.step_mult for lg in logs])),
             "predicted_cost": float(np.mean([lg.predicted_cost for lg in logs])),
+            "dyn_reg": float(max(lg.dyn_reg for lg in logs)),
             "sample_s": t1 - t0,
             "fit_s": float(sum(lg.fit_seconds for lg in logs)),
             "opt_s": float(sum(lg.opt_seconds for lg in logs)),
