@@ -105,7 +105,11 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                                        "term 10, the step rule on pooled starts"),
            ("dagger15k-pooled-z2", "the network also on its own states (1 episode an "
                                    "iteration, clipped targets), 15,000 steps, the step rule on "
-                                   "pooled starts less 2 standard errors"))},
+                                   "pooled starts less 2 standard errors"),
+           ("dagger15k-pooled-z2-fit2", "the network also on its own states (1 episode an "
+                                        "iteration, clipped targets), 15,000 steps, the step "
+                                        "rule on pooled starts less 2 standard errors, the "
+                                        "dynamics fit checked (factor 2)"))},
     "gps-prior-local-pooled": ("GPS + lane-change prior, local controllers on 10 features, the "
                                "step rule on pooled starts", "gps",
                                ("lane_keep", "lane_change_left")),
@@ -136,21 +140,31 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
                                                           "15,000 steps, the step rule on "
                                                           "pooled starts less 2 standard "
                                                           "errors",
+    "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2": "also on its own states "
+                                                               "(clipped), 15,000 steps, the "
+                                                               "step rule on pooled starts "
+                                                               "less 2 standard errors, the "
+                                                               "dynamics fit checked",
 }
 NETWORK_EVAL = "eval_global.json"
-NETWORK_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4-dagger15k"  # configs/overtake_blocked
+NETWORK_SEQUENCE_VARIANT = ("gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2"
+                            # configs/overtake_blocked.yaml
+                            )
 EVAL_SEED = 7_000_000
 
 
 def variant_of(config: dict[str, Any]) -> str:
     """The result folder name of a run's config.yaml (``-pooled`` appended for GPS's step rule
-    on pooled starts, ``gps.step_starts: pooled``, and ``-z<z>`` for ``gps.step_noise_z``)."""
+    on pooled starts, ``gps.step_starts: pooled``, ``-z<z>`` for ``gps.step_noise_z`` and
+    ``-fit<factor>`` for ``gps.dyn_fit_tolerance``)."""
     gps = config.get("gps", {})
     if config["algo"] != "gps":
         return _variant_of(config)
     pooled = "-pooled" if gps.get("step_starts", "batch") == "pooled" else ""
     z = float(gps.get("step_noise_z", 0.0))
-    return _variant_of(config) + pooled + (f"-z{z:g}" if z > 0 else "")
+    fit = float(gps.get("dyn_fit_tolerance", 0.0))
+    return (_variant_of(config) + pooled + (f"-z{z:g}" if z > 0 else "")
+            + (f"-fit{fit:g}" if fit > 0 else ""))
 
 
 def _variant_of(config: dict[str, Any]) -> str:
@@ -475,6 +489,21 @@ READING = [
     "against 397 for the batch rule's 9 seeds), and in the bend 9 seeds pass on every start "
     "(94% overtakes), but seed 6 collides on 3 of its starts and leaves the road on 3 (3% and "
     "3%); the network collides on 9% and 13% of its episodes.",
+    "- **Each dynamics fit checked against its own samples makes the local controllers "
+    "collision-free on both blocked roads** (`gps.dyn_fit_tolerance: 2`, issue #14's roundabout "
+    "recipe, with the pooled rule less 2 standard errors; the same 15,000-step runs and seeds "
+    "otherwise): a fit whose Laplace cost of the sampled policy is off the batch's measured cost "
+    "by more than a factor 2 is refitted with 10x the ridge, up to 1e-3. Here it fires often "
+    "(in 52 of 115 iterations on the straight road and 106 of 130 in the bend, for at least one "
+    "local controller; metrics.csv's dyn_reg): the quadratic model misses the penalties of the "
+    "samples that crash. In the bend the local controllers pass on all 100 held-out starts "
+    "without a collision (100% overtakes against 94% and 3% collisions without the check), on "
+    "the straight road on every start in 9 seeds, none of the 100 episodes colliding (seed 8 "
+    "follows the slow car: 90% overtakes, against 100% without the check). The network gains "
+    "most in the bend: 98% overtakes, 1% collisions and 1% off the road, against 82% and 13% "
+    "(8 passing seeds against 6); on the straight road 78% overtakes, 5% collisions and 2% off "
+    "the road against 88%, 9% and none. This is the first variant whose local controllers "
+    "collide on neither road; it is the shipped recipe, `configs/overtake_blocked.yaml`.",
     "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"

@@ -54,7 +54,8 @@ def test_shipped_recipe_is_the_benchmarks_variant(
 def test_shipped_overtaking_recipe_is_the_sweeps_variant() -> None:
     """``overtake_blocked.yaml`` is the run of ``sweeps/overtaking_near.yaml`` that
     docs/overtaking.md reports for ``pd.lane_change_delays: [2, 3, 4]`` with the network on its
-    own states (``gps.global_rollouts: 1``; seed 0)."""
+    own states (``gps.global_rollouts: 1``) and the roundabout's step rule and fit check
+    (seed 0)."""
     from gps_sumo.experiment.sweep import plan
 
     sweep = CONFIGS.parent / "sweeps" / "overtaking_near.yaml"
@@ -66,7 +67,9 @@ def test_shipped_overtaking_recipe_is_the_sweeps_variant() -> None:
                 and job.config.settings().global_rollouts == 1
                 and job.config.settings().global_augment == 0
                 and "cost.alpha_left_edge" not in job.config.env_overrides
-                and job.config.settings().step_starts == "batch"]
+                and job.config.settings().step_starts == "pooled"
+                and job.config.settings().step_noise_z == 2.0
+                and job.config.settings().dyn_fit_tolerance == 2.0]
     shipped = resolve_config(load_config_file(CONFIGS / "overtake_blocked.yaml"))
     assert measured == [shipped]
 
