@@ -131,7 +131,8 @@ def test_gps_fits_with_the_check_only_when_asked() -> None:
     ({"dyn_fit_tolerance": 1.0}, "dyn_fit_tolerance"),
     ({"dyn_fit_tolerance": 0.5}, "dyn_fit_tolerance"),
     ({"dyn_fit_tolerance": -2.0}, "dyn_fit_tolerance"),
-    ({"dyn_reg_max": 1e-7}, "dyn_reg_max"),
+    ({"dyn_fit_tolerance": 2.0, "dyn_reg_max": 1e-7}, "dyn_reg_max"),
+    ({"dyn_fit_tolerance": 2.0, "dyn_reg": 1e-2}, "dyn_reg_max"),
 ])
 def test_bad_settings_are_one_line_errors(settings: dict, key: str) -> None:
     from gps_sumo.gps.algorithm import GPSConfig
@@ -139,3 +140,9 @@ def test_bad_settings_are_one_line_errors(settings: dict, key: str) -> None:
     with pytest.raises(ConfigError, match=rf"gps\.{key}") as err:
         GPSConfig(**settings)
     assert "\n" not in str(err.value)
+
+
+def test_a_large_ridge_without_the_check_needs_no_cap() -> None:
+    from gps_sumo.gps.algorithm import GPSConfig
+
+    assert GPSConfig(dyn_reg=1e-2).dyn_reg == 1e-2  # the cap only bounds the check's ladder

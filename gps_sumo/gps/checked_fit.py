@@ -41,10 +41,11 @@ def cost_mismatch(laplace_cost: float, mc_cost: float) -> float:
 
 
 def check_fit_settings(tolerance: float, reg: float, max_reg: float) -> None:
-    """One-line errors for a tolerance that is neither 0 nor > 1, or ``max_reg < reg``."""
+    """One-line errors for a tolerance that is neither 0 nor > 1, or, with the check on,
+    ``max_reg < reg``."""
     if tolerance != 0 and not tolerance > 1:
         raise ConfigError(f"gps.dyn_fit_tolerance: 0 (off) or a factor > 1, got {tolerance!r}")
-    if max_reg < reg:
+    if tolerance and max_reg < reg:
         raise ConfigError(f"gps.dyn_reg_max: must be >= gps.dyn_reg {reg!r}, got {max_reg!r}")
 
 
