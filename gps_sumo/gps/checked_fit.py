@@ -8,6 +8,9 @@ of the very policy that produced the batch is then far from the batch's Monte Ca
 of 10 seeds). Trajectory optimisation under such a model spends its KL step on dynamics that
 are not there. The check raises the fit's ridge 10x at a time until the fit reproduces the
 batch's cost within a factor, which a fit that explains its own data does at the first try.
+Where the cost has penalties the quadratic model cannot carry (the overtaking tasks' crashes) it
+fires on most iterations (docs/overtaking.md): a larger ridge there is the rule, not the
+exception.
 """
 
 from __future__ import annotations
