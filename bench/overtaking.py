@@ -109,7 +109,17 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
            ("dagger15k-pooled-z2-fit2", "the network also on its own states (1 episode an "
                                         "iteration, clipped targets), 15,000 steps, the step "
                                         "rule on pooled starts less 2 standard errors, the "
-                                        "dynamics fit checked (factor 2)"))},
+                                        "dynamics fit checked (factor 2)"),
+           ("dagger15k-edge10-pooled-z2-fit2", "the network also on its own states (1 episode "
+                                               "an iteration, clipped targets), 15,000 steps, "
+                                               "left-edge term 10, the step rule on pooled "
+                                               "starts less 2 standard errors, the dynamics fit "
+                                               "checked (factor 2)"),
+           ("dagger15k-aug3-pooled-z2-fit2", "the network also on its own states (1 episode an "
+                                             "iteration, clipped targets) and on 3 perturbed "
+                                             "copies of each state, 15,000 steps, the step rule "
+                                             "on pooled starts less 2 standard errors, the "
+                                             "dynamics fit checked (factor 2)"))},
     "gps-prior-local-pooled": ("GPS + lane-change prior, local controllers on 10 features, the "
                                "step rule on pooled starts", "gps",
                                ("lane_keep", "lane_change_left")),
@@ -145,6 +155,11 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
                                                                "step rule on pooled starts "
                                                                "less 2 standard errors, the "
                                                                "dynamics fit checked",
+    **{f"gps-prior-near1000-delays2-3-4-dagger15k-{extra}-pooled-z2-fit2": (
+        f"also on its own states (clipped){label}, 15,000 steps, the step rule on pooled starts "
+        "less 2 standard errors, the dynamics fit checked")
+       for extra, label in (("edge10", ", left-edge term 10"),
+                            ("aug3", " and 3 perturbed copies of each state"))},
 }
 NETWORK_EVAL = "eval_global.json"
 NETWORK_SEQUENCE_VARIANT = ("gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2"
@@ -503,7 +518,14 @@ READING = [
     "most in the bend: 98% overtakes, 1% collisions and 1% off the road, against 82% and 13% "
     "(8 passing seeds against 6); on the straight road 78% overtakes, 5% collisions and 2% off "
     "the road against 88%, 9% and none. This is the first variant whose local controllers "
-    "collide on neither road; it is the shipped recipe, `configs/overtake_blocked.yaml`.",
+    "collide on neither road; it is the shipped recipe, `configs/overtake_blocked.yaml`. "
+    "Two additions for the network, on the same runs otherwise, do not make it safe either: "
+    "the wall at 10 gives the network 86% overtakes and 4% collisions on the straight road and "
+    "91% and 2% in the bend (none off the road), but the bend's local controllers then collide "
+    "on 2% of their starts (88% overtakes; straight 89%, no collision); 3 perturbed copies of "
+    "each state (`gps.global_augment: 3`; the local controllers as without it) leave the "
+    "network at 75% overtakes, 6% collisions and 8% off the road on the straight road and 93%, "
+    "3% and 4% in the bend.",
     "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"

@@ -165,3 +165,39 @@ grids:
     gps.step_noise_z: 2.0
     gps.dyn_fit_tolerance: 2.0
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and the same with the wall beyond the passing lane's centre (cost.alpha_left_edge 10),
+  # and with the network also on 3 perturbed copies of each state (gps.global_augment 3)
+  - algo: gps
+    steps: 15000
+    scenario: overtake_curve_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    env.cost.alpha_left_edge: 10.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 1
+    gps.global_clip_targets: true
+    gps.step_starts: pooled
+    gps.step_noise_z: 2.0
+    gps.dyn_fit_tolerance: 2.0
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  - algo: gps
+    steps: 15000
+    scenario: overtake_curve_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: [[dy, dphi, v, gap, dv_front, dlat_front, y_route, obst_gap, obst_dv,
+                          obst_dlat, near_ds, near_dv, near_dlat]]
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 1
+    gps.global_augment: 3
+    gps.global_clip_targets: true
+    gps.step_starts: pooled
+    gps.step_noise_z: 2.0
+    gps.dyn_fit_tolerance: 2.0
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]

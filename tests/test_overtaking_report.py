@@ -51,6 +51,8 @@ def test_the_network_rows_are_their_own_variant(overtaking: ModuleType) -> None:
                      "gps-prior-near1000-delays2-3-4-dagger15k-edge10-pooled",
                      "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2",
                      "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2",
+                     "gps-prior-near1000-delays2-3-4-dagger15k-edge10-pooled-z2-fit2",
+                     "gps-prior-near1000-delays2-3-4-dagger15k-aug3-pooled-z2-fit2",
                      "gps-prior-near1000-delays2-3-4-clip15k"}
 
 
