@@ -119,7 +119,11 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
                                              "iteration, clipped targets) and on 3 perturbed "
                                              "copies of each state, 15,000 steps, the step rule "
                                              "on pooled starts less 2 standard errors, the "
-                                             "dynamics fit checked (factor 2)"))},
+                                             "dynamics fit checked (factor 2)"),
+           ("dagger15k-r2-pooled-z2-fit2", "the network also on its own states (2 episodes an "
+                                           "iteration, clipped targets), 15,000 steps, the step "
+                                           "rule on pooled starts less 2 standard errors, the "
+                                           "dynamics fit checked (factor 2)"))},
     "gps-prior-local-pooled": ("GPS + lane-change prior, local controllers on 10 features, the "
                                "step rule on pooled starts", "gps",
                                ("lane_keep", "lane_change_left")),
@@ -160,6 +164,9 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
         "less 2 standard errors, the dynamics fit checked")
        for extra, label in (("edge10", ", left-edge term 10"),
                             ("aug3", " and 3 perturbed copies of each state"))},
+    "gps-prior-near1000-delays2-3-4-dagger15k-r2-pooled-z2-fit2": (
+        "also on its own states (clipped, 2 episodes an iteration), 15,000 steps, the step rule "
+        "on pooled starts less 2 standard errors, the dynamics fit checked"),
 }
 NETWORK_EVAL = "eval_global.json"
 NETWORK_SEQUENCE_VARIANT = ("gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2"
@@ -202,6 +209,8 @@ def _variant_of(config: dict[str, Any]) -> str:
                 late = "-delays" + "-".join(f"{float(d):g}" for d in delays)
             if int(gps.get("global_rollouts", 0)) > 0:  # DAgger-style network episodes
                 late += f"-dagger{int(config['steps']) // 1000}k"
+                if int(gps["global_rollouts"]) > 1:
+                    late += f"-r{int(gps['global_rollouts'])}"
                 if int(gps.get("global_augment", 0)) > 0:
                     late += f"-aug{int(gps['global_augment'])}"
                 edge = float(env.get("cost.alpha_left_edge", 0.0))
@@ -525,7 +534,10 @@ READING = [
     "on 2% of their starts (88% overtakes; straight 89%, no collision); 3 perturbed copies of "
     "each state (`gps.global_augment: 3`; the local controllers as without it) leave the "
     "network at 75% overtakes, 6% collisions and 8% off the road on the straight road and 93%, "
-    "3% and 4% in the bend.",
+    "3% and 4% in the bend; 2 network-driven episodes an iteration instead of 1 (the same "
+    "15,000 env steps, so fewer iterations) give the network 77% overtakes and 12% collisions "
+    "on the straight road (97% and 1% in the bend), and the straight road's local controllers "
+    "pass in 8 seeds (80%, no collision).",
     "",
 ]
 SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"

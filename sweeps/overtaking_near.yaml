@@ -253,3 +253,19 @@ grids:
     gps.step_noise_z: 2.0
     gps.dyn_fit_tolerance: 2.0
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  # ... and the network on more of its own states: 2 network episodes an iteration
+  - algo: gps
+    steps: 15000
+    scenario: overtake_blocked
+    obstacle: true
+    env.observation: passing
+    env.cost.beta_near: 1000.0
+    gps.initial_controllers: [[lane_keep, lane_change_left]]
+    gps.local_features: *near13
+    pd.lane_change_delays: [[2.0, 3.0, 4.0]]
+    gps.global_rollouts: 2
+    gps.global_clip_targets: true
+    gps.step_starts: pooled
+    gps.step_noise_z: 2.0
+    gps.dyn_fit_tolerance: 2.0
+    seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]

@@ -53,6 +53,7 @@ def test_the_network_rows_are_their_own_variant(overtaking: ModuleType) -> None:
                      "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2",
                      "gps-prior-near1000-delays2-3-4-dagger15k-edge10-pooled-z2-fit2",
                      "gps-prior-near1000-delays2-3-4-dagger15k-aug3-pooled-z2-fit2",
+                     "gps-prior-near1000-delays2-3-4-dagger15k-r2-pooled-z2-fit2",
                      "gps-prior-near1000-delays2-3-4-clip15k"}
 
 
