@@ -349,3 +349,23 @@ def test_discover_runs_errors(tmp_path: Path) -> None:
         discover_runs([tmp_path])
     with pytest.raises(GpsSumoError, match="no runs to plot"):
         plot_learning_curves([], tmp_path / "x.png")
+
+
+def test_metrics_writer_adds_columns_a_newer_version_writes(tmp_path: Path) -> None:
+    """A file from before a column existed gains it on resume: the same values, nan in the new
+    column of its earlier rows (and an incomplete last line dropped); a removed or renamed
+    column is still a mismatch."""
+    path = tmp_path / "metrics.csv"
+    old = [c for c in COLUMNS if c != "cost_std"]
+    assert len(old) == len(COLUMNS) - 1
+    path.write_text(",".join(old) + "\n" + ",".join("1" if c == "env_steps" else "2.5" for c in old)
+                    + "\n" + "7,8")  # a crash mid-row
+    with MetricsWriter(path, COLUMNS) as w:
+        w.write(_row(300, 3.0))
+    lines = path.read_text().splitlines()
+    assert lines[0] == ",".join(COLUMNS) and len(lines) == 3
+    data = read_metrics(path)
+    assert data["env_steps"].tolist() == [1, 300]
+    assert np.isnan(data["cost_std"][0]) and data["cost_mean"][0] == 2.5
+    with pytest.raises(GpsSumoError, match="does not match"):  # kl_step gone, alpha new
+        MetricsWriter(path, [*REQUIRED_COLUMNS, "alpha"])

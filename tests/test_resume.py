@@ -207,3 +207,31 @@ def test_a_run_keeps_a_copy_of_its_scenario_and_warns_when_the_source_changed(
     after = capsys.readouterr()
     assert f"{yaml_file} changed or is gone since this run started" in after.err
     assert json.loads(after.out)["cost_mean"] == json.loads(before.out)["cost_mean"]
+
+
+def test_a_run_from_before_a_new_metrics_column_resumes(
+        finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A run recorded before GPS wrote ``dyn_reg`` (its metrics.csv and checkpoint rows without
+    it) extends as one recorded with it: the same rows, nan in the column where it was not yet
+    written, and the same new round."""
+    reference = _copy(finished_run, tmp_path / "ref")
+    _extend(reference, capsys)
+    run = _copy(finished_run, tmp_path)
+    metrics = run / "metrics.csv"
+    lines = [ln.split(",") for ln in metrics.read_text().splitlines()]
+    at = lines[0].index("dyn_reg")
+    metrics.write_text("".join(",".join(ln[:at] + ln[at + 1:]) + "\n" for ln in lines))
+    state = pickle.loads((run / CHECKPOINT_FILE).read_bytes())
+    for row in state["rows"]:
+        del row["dyn_reg"]
+    (run / CHECKPOINT_FILE).write_bytes(pickle.dumps(state))
+    _extend(run, capsys)
+    ref_rows = [ln.split(",") for ln in reference.joinpath("metrics.csv").read_text().splitlines()]
+    rows = [ln.split(",") for ln in metrics.read_text().splitlines()]
+    assert rows[0] == ref_rows[0] and len(rows) == len(ref_rows) == 5
+    for old, ref in zip(rows[1:4], ref_rows[1:4], strict=True):
+        assert old[at] == "nan" and old[:at] + old[at + 1:] == ref[:at] + ref[at + 1:]
+    timing = {rows[0].index(c) for c in ("wall_s", "sample_s", "fit_s", "opt_s", "global_s",
+                                         "eval_s") if c in rows[0]}
+    assert [v for i, v in enumerate(rows[4]) if i not in timing] == [
+        v for i, v in enumerate(ref_rows[4]) if i not in timing]

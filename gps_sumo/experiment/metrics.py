@@ -48,8 +48,9 @@ def _split_complete(text: str) -> tuple[str, str]:
 class MetricsWriter:
     """Append rows to ``path`` (a ``metrics.csv``) with the header ``columns``.
 
-    If ``path`` exists and is non-empty, its header must equal ``columns`` (resume); rows are
-    then appended after the existing ones. Use as a context manager or call :meth:`close`.
+    If ``path`` exists and is non-empty, its header must equal ``columns`` (resume), or be
+    ``columns`` less some added since (the file then gains them, ``nan`` in its earlier rows);
+    rows are then appended after the existing ones. Use as a context manager or call :meth:`close`.
     """
 
     def __init__(self, path: Path, columns: list[str]) -> None:
@@ -75,6 +76,9 @@ class MetricsWriter:
         complete, partial = _split_complete(text)
         header = complete.split("\n", 1)[0] if complete else partial
         found = header.strip().split(",")
+        if found != self.columns and _added_columns_only(found, self.columns):
+            self._add_columns(found, complete)
+            return
         if found != self.columns:
             raise GpsSumoError(
                 f"{self.path}: header {','.join(found)!r} does not match the expected "
@@ -84,6 +88,16 @@ class MetricsWriter:
             atomic_write_bytes(self.path, (header.strip() + "\n").encode("utf-8"))
         elif partial:  # a crash mid-row: drop the incomplete line before appending
             atomic_write_bytes(self.path, complete.encode("utf-8"))
+
+    def _add_columns(self, found: list[str], complete: str) -> None:
+        """Rewrite a file written before some of the columns existed (a newer version of a
+        learner adds a metric; a run from before it is resumed): the same values, ``nan`` in the
+        new columns of the earlier rows; an incomplete last line is dropped."""
+        lines = [ln for ln in complete.splitlines()[1:] if ln.strip()]
+        old_rows = [dict(zip(found, ln.split(","), strict=True)) for ln in lines]
+        new_lines = [",".join(r.get(c, "nan") for c in self.columns) for r in old_rows]
+        atomic_write_bytes(self.path, ("\n".join([",".join(self.columns), *new_lines]) + "\n")
+                           .encode("utf-8"))
 
     def _open(self) -> None:
         self._file = self.path.open("a", encoding="utf-8", newline="")
@@ -189,8 +203,16 @@ def read_metrics(path: Path) -> dict[str, np.ndarray]:
     return {c: arr[:, j].copy() for j, c in enumerate(columns)}
 
 
+def _added_columns_only(found: list[str], columns: list[str]) -> bool:
+    """Whether ``columns`` are ``found`` with new ones inserted (same order, none removed)."""
+    it = iter(columns)
+    return len(found) < len(columns) and all(c in it for c in found)
+
+
 def write_metrics(path: Path, columns: list[str], rows: list[Mapping[str, float | int]]) -> None:
     """(Re)write ``path`` atomically with ``columns`` and ``rows`` (formatted as
     :class:`MetricsWriter` does: the same rows give the same bytes)."""
-    lines = [",".join(columns), *(",".join(_format(r[c]) for c in columns) for r in rows)]
+    # a column a row lacks (rows checkpointed before the column existed) is written as nan
+    lines = [",".join(columns),
+             *(",".join(_format(r.get(c, math.nan)) for c in columns) for r in rows)]
     atomic_write_bytes(Path(path), ("\n".join(lines) + "\n").encode("utf-8"))
