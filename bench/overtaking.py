@@ -51,6 +51,32 @@ RESULTS = REPO / "docs" / "results" / "overtaking"
 REPORT = REPO / "docs" / "overtaking.md"
 FIGURES = REPO / "docs" / "figures"
 TASKS = ("overtake", "overtake_blocked", "overtake_curve", "overtake_curve_blocked")
+# GPS's step-rule settings (issue #14's roundabout recipe): variant_of's suffix -> label
+STEP_RULES = {
+    "-pooled": "the step rule on pooled starts",
+    "-pooled-z2": "the step rule on pooled starts less 2 standard errors",
+    "-pooled-z2-fit2": "the step rule on pooled starts less 2 standard errors, the dynamics fit "
+                       "checked (factor 2)",
+}
+# the network's settings run with them: suffix -> (label in VARIANTS, in the network's table)
+NETWORKS = {
+    "dagger15k": ("the network also on its own states (1 episode an iteration, clipped "
+                  "targets), 15,000 steps", "also on its own states (clipped), 15,000 steps"),
+    "dagger15k-edge10": ("the network also on its own states (1 episode an iteration, clipped "
+                         "targets), 15,000 steps, left-edge term 10",
+                         "also on its own states (clipped), 15,000 steps, left-edge term 10"),
+    "dagger15k-aug3": ("the network also on its own states (1 episode an iteration, clipped "
+                       "targets) and on 3 perturbed copies of each state, 15,000 steps",
+                       "also on its own states and 3 perturbed copies of each state (clipped), "
+                       "15,000 steps"),
+    "dagger15k-r2": ("the network also on its own states (2 episodes an iteration, clipped "
+                     "targets), 15,000 steps",
+                     "also on its own states (clipped, 2 episodes an iteration), 15,000 steps"),
+}
+WITH_STEP_RULES = (("dagger15k", "-pooled"), ("dagger15k-edge10", "-pooled"),
+                   ("dagger15k", "-pooled-z2"), ("dagger15k", "-pooled-z2-fit2"),
+                   ("dagger15k-edge10", "-pooled-z2-fit2"), ("dagger15k-aug3", "-pooled-z2-fit2"),
+                   ("dagger15k-r2", "-pooled-z2-fit2"))
 VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
     "gps": ("GPS (PD start)", "gps", ("lane_keep",)),
     "gps-prior": ("GPS + lane-change prior", "gps", ("lane_keep", "lane_change_left")),
@@ -89,41 +115,12 @@ VARIANTS = {  # result folder name -> (label, algo, initial controllers or None)
         f"local controllers on 13 features, {network}", "gps", ("lane_keep", "lane_change_left"))
        for suffix, network in (
            ("clip15k", "clipped network targets, 15,000 steps"),
-           ("dagger15k", "the network also on its own states (1 episode an iteration, clipped "
-                         "targets), 15,000 steps"),
-           ("dagger15k-aug3", "the network also on its own states (1 episode an iteration, "
-                              "clipped targets) and on 3 perturbed copies of each state, "
-                              "15,000 steps"),
+           *((net, NETWORKS[net][0]) for net in ("dagger15k", "dagger15k-aug3")),
            *((f"dagger15k-edge{w}", "the network also on its own states (1 episode an "
                                     "iteration, clipped targets), 15,000 steps, left-edge "
                                     f"term {w}") for w in (10, 100)),
-           ("dagger15k-pooled", "the network also on its own states (1 episode an iteration, "
-                                "clipped targets), 15,000 steps, the step rule on pooled "
-                                "starts"),
-           ("dagger15k-edge10-pooled", "the network also on its own states (1 episode an "
-                                       "iteration, clipped targets), 15,000 steps, left-edge "
-                                       "term 10, the step rule on pooled starts"),
-           ("dagger15k-pooled-z2", "the network also on its own states (1 episode an "
-                                   "iteration, clipped targets), 15,000 steps, the step rule on "
-                                   "pooled starts less 2 standard errors"),
-           ("dagger15k-pooled-z2-fit2", "the network also on its own states (1 episode an "
-                                        "iteration, clipped targets), 15,000 steps, the step "
-                                        "rule on pooled starts less 2 standard errors, the "
-                                        "dynamics fit checked (factor 2)"),
-           ("dagger15k-edge10-pooled-z2-fit2", "the network also on its own states (1 episode "
-                                               "an iteration, clipped targets), 15,000 steps, "
-                                               "left-edge term 10, the step rule on pooled "
-                                               "starts less 2 standard errors, the dynamics fit "
-                                               "checked (factor 2)"),
-           ("dagger15k-aug3-pooled-z2-fit2", "the network also on its own states (1 episode an "
-                                             "iteration, clipped targets) and on 3 perturbed "
-                                             "copies of each state, 15,000 steps, the step rule "
-                                             "on pooled starts less 2 standard errors, the "
-                                             "dynamics fit checked (factor 2)"),
-           ("dagger15k-r2-pooled-z2-fit2", "the network also on its own states (2 episodes an "
-                                           "iteration, clipped targets), 15,000 steps, the step "
-                                           "rule on pooled starts less 2 standard errors, the "
-                                           "dynamics fit checked (factor 2)"))},
+           *((f"{net}{rule}", f"{NETWORKS[net][0]}, {STEP_RULES[rule]}")
+             for net, rule in WITH_STEP_RULES))},
     "gps-prior-local-pooled": ("GPS + lane-change prior, local controllers on 10 features, the "
                                "step rule on pooled starts", "gps",
                                ("lane_keep", "lane_change_left")),
@@ -140,38 +137,17 @@ NETWORK_VARIANTS = {  # result folder name -> its short label in the network's t
     "gps-prior-near1000-delays2-3-4": "regressed on the local controllers' samples, 6,000 steps",
     "gps-prior-near1000-delays2-3-4-clip15k": "regressed on the local controllers' samples, "
                                               "clipped targets, 15,000 steps",
-    "gps-prior-near1000-delays2-3-4-dagger15k": "also on its own states (clipped), 15,000 steps",
-    "gps-prior-near1000-delays2-3-4-dagger15k-aug3": "also on its own states and 3 perturbed "
-                                                     "copies of each state (clipped), "
-                                                     "15,000 steps",
+    **{f"gps-prior-near1000-delays2-3-4-{net}": NETWORKS[net][1]
+       for net in ("dagger15k", "dagger15k-aug3")},
     **{f"gps-prior-near1000-delays2-3-4-dagger15k-edge{w}": "also on its own states (clipped), "
                                                            f"15,000 steps, left-edge term {w}"
        for w in (10, 100)},
-    **{f"gps-prior-near1000-delays2-3-4-dagger15k{edge}-pooled": (
-        f"also on its own states (clipped), 15,000 steps,{label} the step rule on pooled starts")
-       for edge, label in (("", ""), ("-edge10", " left-edge term 10,"))},
-    "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2": "also on its own states (clipped), "
-                                                          "15,000 steps, the step rule on "
-                                                          "pooled starts less 2 standard "
-                                                          "errors",
-    "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2": "also on its own states "
-                                                               "(clipped), 15,000 steps, the "
-                                                               "step rule on pooled starts "
-                                                               "less 2 standard errors, the "
-                                                               "dynamics fit checked",
-    **{f"gps-prior-near1000-delays2-3-4-dagger15k-{extra}-pooled-z2-fit2": (
-        f"also on its own states (clipped){label}, 15,000 steps, the step rule on pooled starts "
-        "less 2 standard errors, the dynamics fit checked")
-       for extra, label in (("edge10", ", left-edge term 10"),
-                            ("aug3", " and 3 perturbed copies of each state"))},
-    "gps-prior-near1000-delays2-3-4-dagger15k-r2-pooled-z2-fit2": (
-        "also on its own states (clipped, 2 episodes an iteration), 15,000 steps, the step rule "
-        "on pooled starts less 2 standard errors, the dynamics fit checked"),
+    **{f"gps-prior-near1000-delays2-3-4-{net}{rule}": f"{NETWORKS[net][1]}, {STEP_RULES[rule]}"
+       for net, rule in WITH_STEP_RULES},
 }
 NETWORK_EVAL = "eval_global.json"
-NETWORK_SEQUENCE_VARIANT = ("gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2"
-                            # configs/overtake_blocked.yaml
-                            )
+# configs/overtake_blocked.yaml
+NETWORK_SEQUENCE_VARIANT = "gps-prior-near1000-delays2-3-4-dagger15k-pooled-z2-fit2"
 EVAL_SEED = 7_000_000
 
 

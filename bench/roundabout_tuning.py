@@ -18,8 +18,6 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import text_table
@@ -69,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
                      "first_round_cost": float(m["cost_mean"][1]),
                      # rounds whose fit the check (gps.dyn_fit_tolerance) refitted with a larger
                      # ridge; None for runs from before the metrics.csv column existed
-                     "fits_raised": (int(np.sum(m["dyn_reg"] > config.settings().dyn_reg))
+                     "fits_raised": (int((m["dyn_reg"] > config.settings().dyn_reg).sum())
                                      if "dyn_reg" in m else None)})
     print(text_table(["variant", "seed", "final", "oracle", "final / oracle", "stays within 10%"],
                      [[json.dumps(r["variant"]), r["seed"], f"{r['final_cost']:.3f}",

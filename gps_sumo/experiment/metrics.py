@@ -76,7 +76,7 @@ class MetricsWriter:
         complete, partial = _split_complete(text)
         header = complete.split("\n", 1)[0] if complete else partial
         found = header.strip().split(",")
-        if found != self.columns and _added_columns_only(found, self.columns):
+        if _added_columns_only(found, self.columns):
             self._add_columns(found, complete)
             return
         if found != self.columns:
