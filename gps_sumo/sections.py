@@ -74,9 +74,11 @@ def convert(value: Any, tp: Any, key: str) -> Any:
 
 def parse_section(cls: type, values: Mapping[str, Any] | None, section: str) -> Any:
     """An instance of the frozen dataclass ``cls`` from ``values`` (missing keys: defaults)."""
-    values = dict(values or {})
-    if not isinstance(values, dict):
-        raise ConfigError(f"{section}: must be a mapping")
+    if values is None:
+        values = {}
+    if not isinstance(values, Mapping):
+        raise ConfigError(f"{section}: must be a mapping of keys to values, got {values!r}")
+    values = dict(values)
     allowed = section_fields(cls)
     unknown = sorted(set(values) - set(allowed))
     if unknown:

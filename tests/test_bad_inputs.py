@@ -255,5 +255,12 @@ def test_non_finite_action_is_an_action_error(env: gym.Env, action: object) -> N
                                     [np.float32(0), np.int64(0)], np.zeros(2, dtype=np.int32),
                                     [np.array(0.0), 0.0]])
 def test_well_formed_actions_are_accepted(env: gym.Env, action: object) -> None:
-    env.reset(seed=0, options={"condition": 0})
-    env.step(action)
+    """Every encoding of (0, 0) steps exactly as ``np.zeros(2)`` does from the same reset."""
+    steps = []
+    for a in (np.zeros(2), action):
+        env.reset(seed=0, options={"condition": 0})
+        obs, reward, terminated, truncated, _ = env.step(a)
+        steps.append((obs, reward, terminated, truncated))
+    (obs0, *rest0), (obs1, *rest1) = steps
+    np.testing.assert_array_equal(obs1, obs0)
+    assert rest1 == rest0

@@ -14,7 +14,6 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.gps.algorithm import GPS, GPSConfig
 from gps_sumo.gps.mdgps import (
     global_covariance,
-    linearisations,
     linearise_policy,
     mdgps_iteration,
     regression_data,
@@ -104,8 +103,12 @@ def test_one_mdgps_iteration_keeps_the_kl_bound_and_reduces_the_regression_loss(
     rng = np.random.default_rng(100 + seed)
     batches = [sample(dyn, p, 8, rng, c) for dyn, p, c in zip(systems, init, costs, strict=True)]
     model = LinearModel(DX, DU)
-    log = mdgps_iteration(gps, batches, model)
+    catch_up = regression_data(batches, gps.policies)
+    log = mdgps_iteration(gps, batches, model, catch_up=catch_up)
     assert log.loss_after < log.loss_before
+    # the model the anchors linearise: the exact least-squares fit of the catch-up data
+    first = LinearModel(DX, DU)
+    first.fit(*catch_up)
     for m, cond in enumerate(log.gps.conditions):
         state = gps.states[m]
         anchor = log.anchors[m]
@@ -119,9 +122,13 @@ def test_one_mdgps_iteration_keeps_the_kl_bound_and_reduces_the_regression_loss(
         logr = sum(state.policy.log_prob(t, mc.X[:, t], mc.U[:, t])
                    - anchor.log_prob(t, mc.X[:, t], mc.U[:, t]) for t in range(T))
         assert abs(logr.mean() - cond.kl) < 4 * logr.std() / np.sqrt(len(logr)) + 1e-3
-        # the anchor is the model's linearisation: exact for a linear model
-        np.testing.assert_allclose(anchor.K, np.broadcast_to(
-            linearisations(model, [batches[m]], init)[0].K, anchor.K.shape), atol=1)
+        # the anchor is that model's linearisation: at the states it was fitted on it gives the
+        # model's own actions (exact for a linear model up to the fit's ridge: 1.2e-6, 5.4e-6 and
+        # 2.6e-5 off on seeds 0-2, where the model after the S-step is over 1e-2 away)
+        X = batches[m].X[:, :T]
+        lin = np.einsum("tij,ntj->nti", anchor.K, X) + anchor.k
+        np.testing.assert_allclose(lin, first.predict(X), rtol=0, atol=1e-4)
+        assert np.abs(lin - model.predict(X)).max() > 1e-2  # not the model after the S-step
     # after the S-step the linear model is the exact minimiser: no linear model does better
     data = regression_data(batches, gps.policies)
     other = LinearModel(DX, DU)
@@ -152,7 +159,8 @@ def test_anchor_step_adapts_and_mdgps_improves_the_global_policy() -> None:
     for _ in range(6):
         batches = [sample(dyn, p, 8, rng, c)
                    for dyn, p, c in zip(systems, gps.policies, costs, strict=True)]
-        log = mdgps_iteration(gps, batches, model)
+        catch_up = regression_data(batches, gps.policies) if gps.iteration_count == 0 else None
+        log = mdgps_iteration(gps, batches, model, catch_up=catch_up)
         costs_seen.append(global_cost())
     assert all(np.isfinite(c.predicted_impr) for c in log.gps.conditions)  # anchored step ran
     assert costs_seen[-1] < 0.5 * costs_seen[0]

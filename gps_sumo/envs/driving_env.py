@@ -195,11 +195,6 @@ class DrivingEnv(gym.Env):
         cond = self.conditions[self.condition if condition is None else condition]
         return self.specs[cond.scenario_index].sim.horizon
 
-    @property
-    def spec_of_active(self) -> ScenarioSpec:
-        """The scenario of the current episode."""
-        return self.specs[self.conditions[self.condition].scenario_index]
-
     def cosimulation(self, scenario_index: int) -> Cosimulation:
         """The (lazily built) co-simulation of one scenario; all share one SUMO."""
         if self._sim is None:

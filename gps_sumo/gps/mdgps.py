@@ -23,7 +23,8 @@ does the same).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -57,12 +58,15 @@ class GlobalModel(Protocol):
 @dataclass(frozen=True)
 class MDGPSLog:
     """One MDGPS iteration: the GPS log (``kl`` = KL to the linearisation), the global policy's
-    regression loss on the new targets before and after the S-step, and the linearisations."""
+    regression loss on the new targets before (NaN when not anchored: the model may be new)
+    and after the S-step, the linearisations (none when not anchored) and the seconds spent
+    outside the C-step (the catch-up fit, the linearisations, the S-step's data and fit)."""
 
     gps: IterationLog
     loss_before: float
     loss_after: float
     anchors: tuple[LinearGaussianPolicy, ...]
+    network_seconds: float = 0.0
 
 
 def global_covariance(policies: Sequence[LinearGaussianPolicy]) -> np.ndarray:
@@ -138,15 +142,31 @@ def linearisations(model: GlobalModel, batches: Sequence[SampleBatch],
     return out
 
 
-def mdgps_iteration(gps: GPS, batches: Sequence[SampleBatch], model: GlobalModel,
-                    strength: float = 1.0) -> MDGPSLog:
-    """One MDGPS iteration (catch-up fit on the first, linearisation, C-step, S-step) on the
-    batches sampled with ``gps.policies``; the S-step uses this iteration's samples only."""
-    if gps.iteration_count == 0:
-        model.fit(*regression_data(batches, gps.policies))
-    anchors = linearisations(model, batches, gps.policies, strength)
+RegressionData = tuple[np.ndarray, np.ndarray, np.ndarray]  # X (n, dx), U (n, du), P (n, du, du)
+
+
+def mdgps_iteration(gps: GPS, batches: Sequence[SampleBatch], model: GlobalModel, *,
+                    strength: float = 1.0, anchored: bool = True,
+                    catch_up: RegressionData | None = None,
+                    s_step_data: Callable[[], RegressionData] | None = None) -> MDGPSLog:
+    """One MDGPS iteration on the batches sampled with ``gps.policies`` (the one training runs:
+    :class:`gps_sumo.learners.gps.GPSLearner` calls it every round).
+
+    ``catch_up``: data to fit ``model`` to first (the first iteration: the controllers that
+    sampled, so that the first linearisation is not arbitrary); ``anchored``: bound each
+    controller's KL to the model's linearisation (False: to its previous self, cbfinn's
+    distillation, then only the S-step runs here); ``s_step_data``: called after the C-step,
+    the S-step's regression data (default :func:`regression_data` of this iteration's batches
+    under the new controllers; the learner's buffer of visited states)."""
+    start = time.perf_counter()
+    if catch_up is not None:
+        model.fit(*catch_up)
+    anchors = linearisations(model, batches, gps.policies, strength) if anchored else None
+    c_step = time.perf_counter()
     log = gps.iteration(list(batches), anchors=anchors)
-    data = regression_data(batches, gps.policies)
-    before = model.loss(*data)
+    s_step = time.perf_counter()
+    data = s_step_data() if s_step_data is not None else regression_data(batches, gps.policies)
+    before = model.loss(*data) if anchored else float("nan")
     after = model.fit(*data)
-    return MDGPSLog(log, before, after, tuple(anchors))
+    return MDGPSLog(log, before, after, tuple(anchors or ()),
+                    network_seconds=(c_step - start) + (time.perf_counter() - s_step))

@@ -358,38 +358,42 @@ class GPSLearner:
         its own included (precision weighted). On the first MDGPS iteration the network is
         first fitted to the initial controllers. Returns the GPS condition logs and the global
         metrics (with ``global_rollout_steps``)."""
-        from gps_sumo.gps.mdgps import linearisations, regression_data
+        from gps_sumo.gps.mdgps import mdgps_iteration, regression_data
 
-        t0 = time.perf_counter()
         anchored = self.settings.global_mode == "mdgps"
+        catch_up = None
         if self.global_policy is None:
             self.global_policy = self._new_global_policy()
             if anchored:  # catch up with the controllers that drive the conditions
                 X, U, P = regression_data([batches[k] for k in self.chosen],
                                           [self.gps.policies[k] for k in self.chosen])
-                self.global_policy.fit(X, self.buffer.as_target(U), P)
-        # every local controller is bounded to the network's linearisation at its samples
-        anchors = (linearisations(self.global_policy, batches, self.gps.policies,
-                                  self.settings.global_lin_strength) if anchored else None)
-        t1 = time.perf_counter()
-        logs = self.gps.iteration(batches, anchors=anchors).conditions
-        self._choose(batches)
-        t2 = time.perf_counter()
-        entries = self.buffer.add(observed, self.chosen)
+                catch_up = (X, self.buffer.as_target(U), P)
         rollout_steps = 0
-        if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
-            act = self.global_act_for(0)
-            rollout_steps = self._add_rollouts(
-                entries, round_index, progress,
-                lambda jobs: [run_episode(self.env, act, c, seed) for c, seed in jobs])
-        loss = self.global_policy.fit(*self._global_targets())
-        t4 = time.perf_counter()
+
+        def s_step_data() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            """The new controllers' targets at the buffered states, with this iteration's and,
+            when asked for, the network's own rollouts."""
+            nonlocal rollout_steps
+            self._choose(batches)
+            entries = self.buffer.add(observed, self.chosen)
+            if self.settings.global_rollouts > 0 and (anchored or self.gps.iteration_count > 1):
+                act = self.global_act_for(0)
+                rollout_steps = self._add_rollouts(
+                    entries, round_index, progress,
+                    lambda jobs: [run_episode(self.env, act, c, seed) for c, seed in jobs])
+            return self._global_targets()
+
+        log = mdgps_iteration(self.gps, batches, self.global_policy,
+                              strength=self.settings.global_lin_strength, anchored=anchored,
+                              catch_up=catch_up, s_step_data=s_step_data)
+        evaluated = time.perf_counter()
         summary = self._evaluate_global()
-        return logs, {**self._global_scenario_costs,
-                      "global_cost_mean": summary.cost_mean, "global_fit_loss": loss,
-                      "global_s": (t1 - t0) + (t4 - t2),
-                      "global_eval_s": time.perf_counter() - t4,
-                      "global_rollout_steps": float(rollout_steps)}
+        return log.gps.conditions, {**self._global_scenario_costs,
+                                    "global_cost_mean": summary.cost_mean,
+                                    "global_fit_loss": log.loss_after,
+                                    "global_s": log.network_seconds,
+                                    "global_eval_s": time.perf_counter() - evaluated,
+                                    "global_rollout_steps": float(rollout_steps)}
 
     def _network_config(self) -> dict[str, Any]:
         """The fields of the network's GlobalPolicyConfig: the run's ``global_hidden`` /

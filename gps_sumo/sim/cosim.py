@@ -35,6 +35,7 @@ from gps_sumo.sim.sumo import SumoSimulation
 from gps_sumo.sim.vehicle import (
     VehicleParams,
     centre_point,
+    psi_to_navigation_deg,
     rear_axle_from_front_bumper,
     step_bicycle_floats,
     wrap_angle,
@@ -350,7 +351,7 @@ class Cosimulation:
         x, y, psi, v = self._xs
         off = self._front_offset
         self.sim.move_to_xy(EGO_ID, x + off * math.cos(psi), y + off * math.sin(psi),
-                            (90.0 - math.degrees(psi)) % 360.0, v)
+                            psi_to_navigation_deg(psi), v)
 
     def _clear_around(self, points: list[np.ndarray], radius: float) -> None:
         others = self.sim.all_vehicles()

@@ -90,7 +90,7 @@ def rear_axle_from_front_bumper(front: np.ndarray, psi: float, params: VehiclePa
 
 def psi_to_navigation_deg(psi: float) -> float:
     """Heading (rad, CCW from east) to SUMO's angle (deg, clockwise from north) in [0, 360)."""
-    return float((90.0 - np.degrees(psi)) % 360.0)
+    return (90.0 - math.degrees(psi)) % 360.0
 
 
 def box_from_front_bumper(

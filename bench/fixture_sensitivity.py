@@ -1,0 +1,171 @@
+"""How far the last bits travel: the regression fixtures' runs (tests/fixtures/regression/) re-run
+with one input moved by an ulp, with other BLAS / torch kernels, and with another seed.
+
+For every fixture and variant this runs the fixture's command (``command.txt``) as a subprocess
+and records, per metrics column that is not a wall-clock time, the *column-scaled difference*
+to the stored ``metrics.csv``::
+
+    d(column) = max_rows |now - stored| / max_rows |stored|        (0 where both are 0)
+
+(NaNs must sit in the same rows; a mismatch counts as ``inf``). Variants:
+
+* ``rerun``: the command as it is (on another CPU than the one that recorded the fixtures this
+  is the cross-machine difference itself);
+* ``rerun_twice``: the same again; its ``vs_rerun`` is its difference to ``rerun`` (0 on one
+  machine: runs are bit for bit);
+* ``ulp``: one hyper-parameter moved to the next float up (``np.nextafter``): the GPS dynamics
+  fit's ridge ``gps.dyn_reg``, CEM's ``cem.init_std``, SAC's ``sac.learning_rate``;
+* ``blas_<core>``: ``OPENBLAS_CORETYPE=<core>`` (older kernels on this CPU: another machine's
+  arithmetic); ``torch_default``: ``ATEN_CPU_CAPABILITY=default`` (torch without its AVX2
+  kernels). These set variables only in this benchmark's subprocesses, never in tests or CI;
+* ``other_seed``: the command with ``--seed`` + 1 (a genuinely different run, which the tolerance
+  must reject).
+
+The learner's tolerance in tests/test_regression.py is derived from these figures (the largest
+difference of every variant but ``other_seed``, times a margin) and checked against them there.
+Resumable: finished (fixture, variant) pairs are kept in ``docs/bench/fixture_sensitivity.json``
+and skipped on a re-run (``--force`` re-runs them).
+
+    .venv/bin/python bench/fixture_sensitivity.py [--fixtures gps-junction ...] [--variants ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shlex
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from gps_sumo.experiment.metrics import read_metrics  # noqa: E402
+
+FIXTURES = ROOT / "tests" / "fixtures" / "regression"
+OUT = ROOT / "docs" / "bench" / "fixture_sensitivity.json"
+TIMING = {"wall_s", "sample_s", "fit_s", "opt_s", "global_s", "fps", "eval_s"}
+# the hyper-parameter moved by an ulp, per learner, with its default
+ULP_KEYS = {"gps": ("gps.dyn_reg", 1e-6), "cem": ("cem.init_std", 0.1),
+            "sac": ("sac.learning_rate", 3e-4)}
+VARIANTS = ("rerun", "rerun_twice", "ulp", "blas_Sandybridge", "blas_Prescott",
+            "torch_default", "other_seed")
+
+
+def column_differences(now: dict[str, np.ndarray],
+                       stored: dict[str, np.ndarray]) -> dict[str, float]:
+    """``{column: d}`` for the stored non-timing columns (see the module docstring); a column
+    missing now, or rows of another length, is ``inf``."""
+    out: dict[str, float] = {}
+    for column, ref in stored.items():
+        if column in TIMING:
+            continue
+        got = now.get(column)
+        if got is None or got.shape != ref.shape or not np.array_equal(np.isnan(got),
+                                                                       np.isnan(ref)):
+            out[column] = float("inf")
+            continue
+        ok = ~np.isnan(ref)
+        diff = float(np.max(np.abs(got[ok] - ref[ok]), initial=0.0))
+        scale = float(np.max(np.abs(ref[ok]), initial=0.0))
+        out[column] = 0.0 if diff == 0.0 else (diff / scale if scale > 0 else float("inf"))
+    return out
+
+
+def variant_command(argv: list[str], variant: str) -> tuple[list[str], dict[str, str]]:
+    """The argv and extra environment of one variant of a fixture's command."""
+    env: dict[str, str] = {}
+    algo = argv[argv.index("--algo") + 1]
+    if variant == "ulp":
+        key, default = ULP_KEYS[algo]
+        argv = [*argv, "--set", f"{key}={float(np.nextafter(default, np.inf))!r}"]
+    elif variant.startswith("blas_"):
+        env["OPENBLAS_CORETYPE"] = variant.removeprefix("blas_")
+    elif variant == "torch_default":
+        env["ATEN_CPU_CAPABILITY"] = "default"
+    elif variant == "other_seed":
+        i = argv.index("--seed") + 1
+        argv = [*argv[:i], str(int(argv[i]) + 1), *argv[i + 1:]]
+    return argv, env
+
+
+def run_variant(name: str, variant: str) -> dict[str, Any]:
+    """Run one fixture's command in one variant; its column differences and wall time."""
+    argv = shlex.split((FIXTURES / name / "command.txt").read_text())[1:]
+    argv, extra_env = variant_command(argv, variant)
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "gps_sumo.cli", *argv, "--out", out],
+                              cwd=ROOT, env={**os.environ, **extra_env}, capture_output=True,
+                              text=True, check=False)
+        wall = time.perf_counter() - start
+        if proc.returncode != 0:
+            raise SystemExit(f"{name}/{variant}: exit {proc.returncode}: {proc.stderr[-2000:]}")
+        run = Path(proc.stdout.strip().splitlines()[-1])
+        now = read_metrics(run / "metrics.csv")
+    diffs = column_differences(now, read_metrics(FIXTURES / name / "metrics.csv"))
+    return {"command": shlex.join(["gps-sumo", *argv]), "env": extra_env,
+            "wall_s": round(wall, 2), "max_difference": max(diffs.values()),
+            "columns": diffs,
+            "metrics": {c: [None if np.isnan(v) else float(v) for v in now[c]]
+                        for c in diffs if c in now}}
+
+
+def as_arrays(metrics: dict[str, list[float | None]]) -> dict[str, np.ndarray]:
+    """A stored entry's ``metrics`` back as ``{column: (n_rows,) float64}`` (None: NaN)."""
+    return {c: np.array([np.nan if v is None else v for v in values], dtype=float)
+            for c, values in metrics.items()}
+
+
+def machine() -> dict[str, Any]:
+    """The CPU and the BLAS kernels numpy selected here."""
+    import scipy.linalg  # noqa: F401  (scipy's own BLAS, loaded to be listed)
+    import torch
+    from threadpoolctl import threadpool_info
+
+    model = next((line.split(":", 1)[1].strip() for line in
+                  Path("/proc/cpuinfo").read_text().splitlines()
+                  if line.startswith("model name")), platform.processor())
+    return {"cpu": model, "blas": [{k: lib.get(k) for k in
+                                    ("internal_api", "version", "architecture")}
+                                   for lib in threadpool_info()],
+            "torch_cpu_capability": torch.backends.cpu.get_cpu_capability()}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--fixtures", nargs="*",
+                        default=sorted(p.name for p in FIXTURES.iterdir() if p.is_dir()))
+    parser.add_argument("--variants", nargs="*", default=list(VARIANTS))
+    parser.add_argument("--force", action="store_true", help="re-run finished pairs")
+    args = parser.parse_args()
+    result: dict[str, Any] = json.loads(OUT.read_text()) if OUT.is_file() else {}
+    result["machine"] = machine()
+    runs = result.setdefault("runs", {})
+    for name in args.fixtures:
+        for variant in args.variants:
+            if variant == "torch_default" and not name.startswith("sac"):
+                continue
+            if not args.force and variant in runs.get(name, {}):
+                continue
+            entry = run_variant(name, variant)
+            if variant == "rerun_twice" and "rerun" in runs.get(name, {}):
+                first = as_arrays(runs[name]["rerun"]["metrics"])
+                entry["vs_rerun"] = max(column_differences(as_arrays(entry["metrics"]),
+                                                           first).values())
+            runs.setdefault(name, {})[variant] = entry
+            print(f"{name:24s} {variant:18s} max d = {entry['max_difference']:.3g} "
+                  f"({entry['wall_s']} s)", flush=True)
+            OUT.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
+
+
+if __name__ == "__main__":
+    main()
