@@ -3,18 +3,23 @@ with one input moved by an ulp, with other BLAS / torch kernels, and with anothe
 
 For every fixture and variant this runs the fixture's command (``command.txt``) as a subprocess
 and records, per metrics column that is not a wall-clock time, the *column-scaled difference*
-to the stored ``metrics.csv``::
+to the stored ``metrics.csv`` (``gps_sumo.experiment.metrics.scaled_differences``)::
 
-    d(column) = max_rows |now - stored| / max_rows |stored|        (0 where both are 0)
+    d(column) = max_rows |now - stored| / max_rows |stored|
 
-(NaNs must sit in the same rows; a mismatch counts as ``inf``). Variants:
+(NaNs must sit in the same rows; a mismatch counts as ``inf``), and ``vs_rerun``, the same
+difference to this machine's own ``rerun`` (which isolates a variant's effect from the
+difference between this CPU and the one that recorded the fixtures). Variants:
 
 * ``rerun``: the command as it is (on another CPU than the one that recorded the fixtures this
   is the cross-machine difference itself);
-* ``rerun_twice``: the same again; its ``vs_rerun`` is its difference to ``rerun`` (0 on one
-  machine: runs are bit for bit);
-* ``ulp``: one hyper-parameter moved to the next float up (``np.nextafter``): the GPS dynamics
-  fit's ridge ``gps.dyn_reg``, CEM's ``cem.init_std``, SAC's ``sac.learning_rate``;
+* ``rerun_twice``: the same again (its ``vs_rerun`` is 0 on one machine: runs are bit for bit);
+* ``ulp``: one hyper-parameter moved to the next float up (``np.nextafter``): the lateral gain
+  of GPS's initial controllers ``pd.k_dy`` (an ulp of the dynamics fit's ridge, 1e-6 beside
+  entries of order 1, or of the initial variance, halved by its square root, is rounded away
+  and changes nothing),
+  CEM's ``cem.init_std``, and SAC's ``sac.learning_rate`` moved by a *float32* ulp (torch's
+  optimiser rounds a float64 ulp away);
 * ``blas_<core>``: ``OPENBLAS_CORETYPE=<core>`` (older kernels on this CPU: another machine's
   arithmetic); ``torch_default``: ``ATEN_CPU_CAPABILITY=default`` (torch without its AVX2
   kernels). These set variables only in this benchmark's subprocesses, never in tests or CI;
@@ -48,36 +53,16 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from gps_sumo.experiment.metrics import read_metrics  # noqa: E402
+from gps_sumo.experiment.metrics import read_metrics, scaled_differences  # noqa: E402
 
 FIXTURES = ROOT / "tests" / "fixtures" / "regression"
 OUT = ROOT / "docs" / "bench" / "fixture_sensitivity.json"
-TIMING = {"wall_s", "sample_s", "fit_s", "opt_s", "global_s", "fps", "eval_s"}
 # the hyper-parameter moved by an ulp, per learner, with its default
-ULP_KEYS = {"gps": ("gps.dyn_reg", 1e-6), "cem": ("cem.init_std", 0.1),
-            "sac": ("sac.learning_rate", 3e-4)}
+ULP_KEYS: dict[str, tuple[str, float, type[np.floating[Any]]]] = {
+    "gps": ("pd.k_dy", 0.3, np.float64), "cem": ("cem.init_std", 0.1, np.float64),
+    "sac": ("sac.learning_rate", 3e-4, np.float32)}
 VARIANTS = ("rerun", "rerun_twice", "ulp", "blas_Sandybridge", "blas_Prescott",
             "torch_default", "other_seed")
-
-
-def column_differences(now: dict[str, np.ndarray],
-                       stored: dict[str, np.ndarray]) -> dict[str, float]:
-    """``{column: d}`` for the stored non-timing columns (see the module docstring); a column
-    missing now, or rows of another length, is ``inf``."""
-    out: dict[str, float] = {}
-    for column, ref in stored.items():
-        if column in TIMING:
-            continue
-        got = now.get(column)
-        if got is None or got.shape != ref.shape or not np.array_equal(np.isnan(got),
-                                                                       np.isnan(ref)):
-            out[column] = float("inf")
-            continue
-        ok = ~np.isnan(ref)
-        diff = float(np.max(np.abs(got[ok] - ref[ok]), initial=0.0))
-        scale = float(np.max(np.abs(ref[ok]), initial=0.0))
-        out[column] = 0.0 if diff == 0.0 else (diff / scale if scale > 0 else float("inf"))
-    return out
 
 
 def variant_command(argv: list[str], variant: str) -> tuple[list[str], dict[str, str]]:
@@ -85,8 +70,9 @@ def variant_command(argv: list[str], variant: str) -> tuple[list[str], dict[str,
     env: dict[str, str] = {}
     algo = argv[argv.index("--algo") + 1]
     if variant == "ulp":
-        key, default = ULP_KEYS[algo]
-        argv = [*argv, "--set", f"{key}={float(np.nextafter(default, np.inf))!r}"]
+        key, default, dtype = ULP_KEYS[algo]
+        moved = float(np.nextafter(dtype(default), dtype(np.inf)))
+        argv = [*argv, "--set", f"{key}={moved!r}"]
     elif variant.startswith("blas_"):
         env["OPENBLAS_CORETYPE"] = variant.removeprefix("blas_")
     elif variant == "torch_default":
@@ -111,12 +97,13 @@ def run_variant(name: str, variant: str) -> dict[str, Any]:
             raise SystemExit(f"{name}/{variant}: exit {proc.returncode}: {proc.stderr[-2000:]}")
         run = Path(proc.stdout.strip().splitlines()[-1])
         now = read_metrics(run / "metrics.csv")
-    diffs = column_differences(now, read_metrics(FIXTURES / name / "metrics.csv"))
+    diffs = scaled_differences(now, read_metrics(FIXTURES / name / "metrics.csv"))
     return {"command": shlex.join(["gps-sumo", *argv]), "env": extra_env,
             "wall_s": round(wall, 2), "max_difference": max(diffs.values()),
             "columns": diffs,
             "metrics": {c: [None if np.isnan(v) else float(v) for v in now[c]]
                         for c in diffs if c in now}}
+
 
 
 def as_arrays(metrics: dict[str, list[float | None]]) -> dict[str, np.ndarray]:
@@ -156,15 +143,24 @@ def main() -> None:
                 continue
             if not args.force and variant in runs.get(name, {}):
                 continue
-            entry = run_variant(name, variant)
-            if variant == "rerun_twice" and "rerun" in runs.get(name, {}):
-                first = as_arrays(runs[name]["rerun"]["metrics"])
-                entry["vs_rerun"] = max(column_differences(as_arrays(entry["metrics"]),
-                                                           first).values())
-            runs.setdefault(name, {})[variant] = entry
+            runs.setdefault(name, {})[variant] = run_variant(name, variant)
+            entry = runs[name][variant]
             print(f"{name:24s} {variant:18s} max d = {entry['max_difference']:.3g} "
                   f"({entry['wall_s']} s)", flush=True)
+            add_vs_rerun(runs)
             OUT.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
+
+
+def add_vs_rerun(runs: dict[str, dict[str, dict[str, Any]]]) -> None:
+    """Give every variant but ``rerun`` its ``vs_rerun`` (see the module docstring)."""
+    for variants in runs.values():
+        if "rerun" not in variants:
+            continue
+        first = as_arrays(variants["rerun"]["metrics"])
+        for variant, entry in variants.items():
+            if variant != "rerun":
+                entry["vs_rerun"] = max(scaled_differences(as_arrays(entry["metrics"]),
+                                                           first).values())
 
 
 if __name__ == "__main__":

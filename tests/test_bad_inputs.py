@@ -94,6 +94,7 @@ TRAIN_CASES: list[tuple[list[str], str]] = [
 ]
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize(("args", "needle"), TRAIN_CASES)
 def test_bad_train_input_is_one_line_exit_2_and_writes_nothing(
         args: list[str], needle: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -163,6 +164,7 @@ def test_build_nets_on_an_empty_folder_and_an_invalid_scenario(
     assert "unknown key 'extra_key'" in err and str(folder) in err and "\n" not in err
 
 
+@pytest.mark.sumo
 def test_build_nets_builds_and_reports_a_single_scenario_folder(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     folder = tmp_path / "mine"
@@ -207,6 +209,7 @@ def env() -> DrivingEnv:
     e.close()
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize(("kwargs", "needle"), [
     ({"options": {"conditon": 0}}, "unknown key(s) ['conditon']"),
     ({"options": {"condition": 0.7}}, "condition must be an integer in [0, 1), got 0.7"),
@@ -230,6 +233,7 @@ def test_bad_reset_is_one_line_and_leaves_the_env_usable(env: gym.Env, kwargs: d
     assert not terminated and not truncated
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("action", [
     np.array([0.1 + 1j, 0.0]), [0.1 + 1j, 0.0], np.zeros((1, 2)), np.zeros((2, 1)), [[0, 0]],
     [True, False], np.array([True, False]), "ab", None, [0.1], [0.1, 0.2, 0.3], np.zeros(3),
@@ -244,6 +248,7 @@ def test_malformed_action_is_an_action_error(env: gym.Env, action: object) -> No
     env.step(np.zeros(2))  # the episode goes on
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("action", [[np.nan, 0.0], np.array([0.0, np.inf])])
 def test_non_finite_action_is_an_action_error(env: gym.Env, action: object) -> None:
     env.reset(seed=0, options={"condition": 0})
@@ -251,6 +256,7 @@ def test_non_finite_action_is_an_action_error(env: gym.Env, action: object) -> N
         env.step(action)
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("action", [np.zeros(2, dtype=np.float32), [0, 0], (0.0, 0.0),
                                     [np.float32(0), np.int64(0)], np.zeros(2, dtype=np.int32),
                                     [np.array(0.0), 0.0]])

@@ -65,6 +65,7 @@ def test_lane_layout_neighbours_and_a_lane_that_ends() -> None:
         LaneLayout((0.0,), ((1.0, 2.0),))
 
 
+@pytest.mark.sumo
 def test_dy_is_measured_to_the_lane_the_ego_is_in(quiet_overtake: Path) -> None:
     """Steering left from lane 0: y_route grows continuously, dy = y_route - lane, and the
     lane switches once the ego's centre is 0.2 m past the lane boundary (1.6 m)."""
@@ -88,6 +89,7 @@ def test_dy_is_measured_to_the_lane_the_ego_is_in(quiet_overtake: Path) -> None:
         env.close()
 
 
+@pytest.mark.sumo
 def test_neighbour_features_of_vehicles_placed_at_known_positions(quiet_overtake: Path) -> None:
     """Cars placed in the left lane 12 m ahead and 9 m behind the ego (bumper to bumper) and
     one in the ego's lane: the features report them; the right lane (none) reads the fixed
@@ -127,6 +129,7 @@ def test_neighbour_features_of_vehicles_placed_at_known_positions(quiet_overtake
         env.close()
 
 
+@pytest.mark.sumo
 def test_near_features_of_a_car_alongside_keep_changing_while_they_overlap(
         quiet_overtake: Path) -> None:
     """The passing layout: a car placed in the left lane with its front 1 m ahead of the ego's
@@ -168,6 +171,7 @@ def test_near_features_of_a_car_alongside_keep_changing_while_they_overlap(
         env.close()
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("task", ["overtake_blocked", "overtake_curve_blocked"])
 def test_the_blocker_starts_beside_the_ego_and_a_lane_change_at_once_hits_it(task: str) -> None:
     """Both blocked tasks in real SUMO, on the passing state: the near car is the blocker in the
@@ -196,6 +200,7 @@ def test_the_blocker_starts_beside_the_ego_and_a_lane_change_at_once_hits_it(tas
 
 # ---- the exact model and the oracle ------------------------------------------------------------
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("kind", ["overtaking", "passing"])
 def test_exact_model_sees_the_obstacle_as_the_cosimulation_does(quiet_overtake: Path,
                                                                 kind: str) -> None:
@@ -220,6 +225,7 @@ def test_exact_model_sees_the_obstacle_as_the_cosimulation_does(quiet_overtake: 
         env.close()
 
 
+@pytest.mark.sumo
 def test_obstacle_oracle_beats_following_and_its_actions_cost_the_same_in_sumo(
         quiet_overtake: Path) -> None:
     env = DrivingEnv(str(quiet_overtake), obstacle=True)
@@ -236,6 +242,7 @@ def test_obstacle_oracle_beats_following_and_its_actions_cost_the_same_in_sumo(
         env.close()
 
 
+@pytest.mark.sumo
 def test_obstacle_free_oracle_is_the_old_oracle() -> None:
     """Without the obstacle the overtaking task's oracle (22 features, lane-relative dy) is the
     paper-state oracle of the same road and horizon."""
@@ -335,6 +342,7 @@ def test_keep_right_and_side_terms_read_the_overtaking_state() -> None:
     assert float(cost.terms(x[:6], np.zeros(2))["keep_right"]) == 0.0  # paper state: none
 
 
+@pytest.mark.sumo
 def test_bad_overtaking_settings_are_one_line_errors(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match=r"ego\.reference: unknown value 'middle'"):
         load_scenario("overtake", {"ego.reference": "middle"})
@@ -357,6 +365,7 @@ def test_bad_overtaking_settings_are_one_line_errors(tmp_path: Path) -> None:
 
 # ---- training ----------------------------------------------------------------------------------
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("inits", [None, "[lane_keep, lane_change_left]"])
 def test_short_gps_run_on_the_overtaking_task_writes_the_new_columns(
         tmp_path: Path, capsys: pytest.CaptureFixture[str], inits: str | None) -> None:
@@ -387,6 +396,7 @@ def test_the_stored_observation_table_is_current() -> None:
     assert stored == observation_markdown(), "run: python -m gps_sumo.envs.observation"
 
 
+@pytest.mark.sumo
 def test_gps_starts_one_lane_change_local_per_delay() -> None:
     """``pd.lane_change_delays``: the lane-change start is one local solution per delay, each
     the prior of that ``pd.lane_change_delay``, after the lane-keeping one, per condition."""

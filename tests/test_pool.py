@@ -5,11 +5,11 @@ memory layout, and a stored GPS run reproduced with two workers."""
 from __future__ import annotations
 
 import pickle
-import shlex
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fixture_runs import assert_within_tolerance, train_fixture
 
 from gps_sumo.cli import main
 from gps_sumo.envs.controllers import initial_policies
@@ -17,11 +17,10 @@ from gps_sumo.envs.pool import ENV_VAR, EpisodeRunner, NoisyLinearGaussian, work
 from gps_sumo.envs.rollout import episode_seed
 from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
-from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.metrics import TIMING_COLUMNS
 from gps_sumo.gps.policy import LinearGaussianPolicy
 
-FIXTURE = Path(__file__).parent / "fixtures" / "regression" / "gps-junction"
-TIMING = {"wall_s", "sample_s", "fit_s", "opt_s", "global_s", "eval_s"}
+FIXTURE = "gps-junction"  # tests/fixtures/regression/<FIXTURE>
 
 
 def test_worker_count_sources(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -99,16 +98,16 @@ def test_bad_workers_flag_is_one_line_error(tmp_path: Path,
 def test_stored_gps_run_reproduces_with_two_workers(tmp_path: Path,
                                                     monkeypatch: pytest.MonkeyPatch,
                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    """Two workers give the one-worker run bit for bit (one machine), and the stored fixture
+    within the cross-machine tolerance."""
     monkeypatch.delenv(ENV_VAR, raising=False)
-    argv = shlex.split((FIXTURE / "command.txt").read_text())[1:]
-    assert main([*argv, "--workers", "2", "--out", str(tmp_path)]) == 0
-    run = Path(capsys.readouterr().out.strip().splitlines()[-1])
-    stored = read_metrics(FIXTURE / "metrics.csv")
-    now = read_metrics(run / "metrics.csv")
-    columns = [c for c in stored if c not in TIMING]
+    two = train_fixture(FIXTURE, tmp_path / "two", capsys, ("--workers", "2"))
+    one = train_fixture(FIXTURE, tmp_path / "one", capsys, ("--workers", "1"))
+    columns = [c for c in one if c not in TIMING_COLUMNS]
     assert len(columns) >= 8
     for column in columns:
-        np.testing.assert_array_equal(now[column], stored[column], err_msg=column)
+        np.testing.assert_array_equal(two[column], one[column], err_msg=column)
+    assert_within_tolerance(FIXTURE, two)
 
 
 def test_evaluate_runs_its_episodes_through_the_runner() -> None:

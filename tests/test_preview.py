@@ -70,6 +70,7 @@ def test_cost_on_the_preview_layout_is_the_paper_cost_of_its_paper_features(obst
         assert not DrivingCost(PARAMS, preview).terms(X, U)["front_gap"].any()
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("obstacle", [False, True])
 def test_exact_model_sees_the_preview_as_the_cosimulation_does(obstacle) -> None:
     """On every mixed scenario: the model's observation of the env's ego states equals the

@@ -17,12 +17,11 @@ import pytest
 from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
 from gps_sumo.experiment.loop import start_run
-from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.metrics import TIMING_COLUMNS, read_metrics
 from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 from gps_sumo.nn.remote import RemoteGlobalPolicy
 
 REPO = Path(__file__).resolve().parents[1]
-TIMING = {"wall_s", "sample_s", "fit_s", "opt_s", "global_s", "eval_s"}
 RUN = {"algo": "gps", "scenario": "straight", "steps": 600, "seed": 4, "eval.episodes": 2,
        "gps.global_epochs": 10}
 
@@ -123,7 +122,7 @@ def test_network_rollouts_in_the_worker_equal_those_in_the_trainer(tmp_path: Pat
     worker = _run(tmp_path, "worker", **rollouts)
     a, b = read_metrics(here / "metrics.csv"), read_metrics(worker / "metrics.csv")
     assert a["env_steps"][2] - a["env_steps"][1] > a["env_steps"][1]  # a network episode more
-    for column in set(a) - TIMING:
+    for column in set(a) - TIMING_COLUMNS:
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
     assert (here / "global_policy.pt").read_bytes() == (worker / "global_policy.pt").read_bytes()
     x, y = (pickle.loads((run / "checkpoint.pkl").read_bytes())["trainer"]["visited"]
@@ -143,7 +142,7 @@ def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path)
     worker = _run(tmp_path, "worker")
     a, b = read_metrics(here / "metrics.csv"), read_metrics(worker / "metrics.csv")
     assert list(a) == list(b) and np.isfinite(b["global_cost_mean"][1:]).all()
-    for column in set(a) - TIMING:
+    for column in set(a) - TIMING_COLUMNS:
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
     assert b["wall_s"][0] == 0.0 and (np.diff(b["wall_s"]) > 0).all()
     assert (here / "global_policy.pt").read_bytes() == (worker / "global_policy.pt").read_bytes()
@@ -228,5 +227,5 @@ def test_a_dead_worker_is_one_line_and_the_run_resumes(tmp_path: Path,
     assert 2 <= len(read_metrics(cut / "metrics.csv")["env_steps"]) <= 4
     resume_run(cut)
     a, b = read_metrics(whole / "metrics.csv"), read_metrics(cut / "metrics.csv")
-    for column in set(a) - TIMING:
+    for column in set(a) - TIMING_COLUMNS:
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)

@@ -43,6 +43,7 @@ def _extend(run: Path, capsys: pytest.CaptureFixture[str]) -> str:
     return capsys.readouterr().err
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("damage", ["empty", "deleted", "header only", "garbage"])
 def test_resume_rebuilds_lost_rows_from_the_checkpoint(
         finished_run: Path, tmp_path: Path, damage: str,
@@ -64,6 +65,7 @@ def test_resume_rebuilds_lost_rows_from_the_checkpoint(
     assert rows[:4] == ref_rows[:4] and rows[4].split(",")[0] == ref_rows[4].split(",")[0]
 
 
+@pytest.mark.sumo
 def test_resume_with_an_old_checkpoint_and_no_rows_refuses(
         finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = _copy(finished_run, tmp_path)
@@ -77,6 +79,7 @@ def test_resume_with_an_old_checkpoint_and_no_rows_refuses(
     assert (run / "metrics.csv").read_text() == ""
 
 
+@pytest.mark.sumo
 def test_a_second_process_on_the_same_run_folder_is_refused(
         finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = _copy(finished_run, tmp_path)
@@ -93,6 +96,7 @@ def test_a_second_process_on_the_same_run_folder_is_refused(
     assert main(["train", "--resume", str(run), "--steps", "240"]) == 0  # free again
 
 
+@pytest.mark.sumo
 def test_a_run_stopped_before_its_first_round_restarts_from_step_0(
         finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = _copy(finished_run, tmp_path)
@@ -108,6 +112,7 @@ def test_a_run_stopped_before_its_first_round_restarts_from_step_0(
     assert again == [r.split(",")[:3] for r in lines]
 
 
+@pytest.mark.sumo
 def test_progress_lines_without_a_terminal_and_the_final_count(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["train", *FAST, "--steps", "100", "--out", str(tmp_path)]) == 0
@@ -183,6 +188,7 @@ def test_the_evaluation_worker_dies_with_a_sigkilled_trainer(tmp_path: Path) -> 
             proc.kill()
 
 
+@pytest.mark.sumo
 def test_a_run_keeps_a_copy_of_its_scenario_and_warns_when_the_source_changed(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     import json
@@ -209,6 +215,7 @@ def test_a_run_keeps_a_copy_of_its_scenario_and_warns_when_the_source_changed(
     assert json.loads(after.out)["cost_mean"] == json.loads(before.out)["cost_mean"]
 
 
+@pytest.mark.sumo
 def test_a_run_from_before_a_new_metrics_column_resumes(
         finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A run recorded before GPS wrote ``dyn_reg`` (its metrics.csv and checkpoint rows without

@@ -63,6 +63,7 @@ def test_builtin_list() -> None:
     assert set(BUILTINS) <= set(builtin_scenarios())
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("name", BUILTINS)
 def test_builtin_loads_builds_validates(name: str) -> None:
     spec = load_scenario(name)
@@ -74,6 +75,7 @@ def test_builtin_loads_builds_validates(name: str) -> None:
     spec.cost_params()  # cost keys are valid CostParams fields
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("name", BUILTINS)
 def test_reference_is_continuous_and_fits_horizon(name: str) -> None:
     spec = load_scenario(name)
@@ -90,6 +92,7 @@ def test_reference_is_continuous_and_fits_horizon(name: str) -> None:
     assert far < ref.length - 20.0
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("name", BUILTINS)
 def test_lane_starts_match_lane_geometry(name: str) -> None:
     """Each lane starts where the previous ones end along the path the co-simulation uses."""
@@ -105,6 +108,7 @@ def test_lane_starts_match_lane_geometry(name: str) -> None:
         assert proj.s == pytest.approx(s0, abs=0.05) and abs(proj.d) < 0.05, lane_id
 
 
+@pytest.mark.sumo
 def test_straight_has_two_lanes_per_direction() -> None:
     spec = load_scenario("straight")
     net = load_net(build_net(spec))
@@ -115,6 +119,7 @@ def test_straight_has_two_lanes_per_direction() -> None:
     assert spec.ego.route == ("fwd",) and spec.ego.lane == 0
 
 
+@pytest.mark.sumo
 def test_junction_turn_is_a_smooth_quarter_circle() -> None:
     spec = load_scenario("junction")
     ref = scenario_reference(spec)
@@ -133,6 +138,7 @@ def test_junction_turn_is_a_smooth_quarter_circle() -> None:
     assert start < approach and start + travel > turn_end
 
 
+@pytest.mark.sumo
 def test_roundabout_path_circulates_and_exits_later() -> None:
     spec = load_scenario("roundabout")
     ref = scenario_reference(spec)
@@ -156,6 +162,7 @@ def test_roundabout_path_circulates_and_exits_later() -> None:
 # --------------------------------------------------------------------------- cache
 
 
+@pytest.mark.sumo
 def test_cache_reused_and_rebuilt_on_edit(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     folder = _copy("straight", tmp_path)
     first = build_net(load_scenario(folder))
@@ -175,6 +182,7 @@ def test_cache_reused_and_rebuilt_on_edit(tmp_path: Path, monkeypatch: pytest.Mo
     assert load_net(second).getEdge("fwd").getLength() == pytest.approx(380.0, abs=1.0)
 
 
+@pytest.mark.sumo
 def test_extra_netconvert_args_change_the_hash(tmp_path: Path) -> None:
     folder = _copy("straight", tmp_path)
     a = build_net(load_scenario(folder))
@@ -182,6 +190,7 @@ def test_extra_netconvert_args_change_the_hash(tmp_path: Path) -> None:
     assert a.parent != b.parent
 
 
+@pytest.mark.sumo
 def test_netconvert_failure_leaves_no_build(tmp_path: Path) -> None:
     folder = _copy("straight", tmp_path)
     _edit(folder / "straight.edg.xml", 'to="B"', 'to="nowhere"')
@@ -192,6 +201,7 @@ def test_netconvert_failure_leaves_no_build(tmp_path: Path) -> None:
     assert leftovers == []
 
 
+@pytest.mark.sumo
 def test_build_all(tmp_path: Path) -> None:
     _copy("straight", tmp_path)
     _copy("junction", tmp_path)
@@ -283,6 +293,7 @@ def test_cost_key_outside_costparams() -> None:
             load_scenario("straight", {key: 1.0})
 
 
+@pytest.mark.sumo
 def test_route_edge_missing() -> None:
     spec = load_scenario("straight", {"ego.route": ["fwd", "nope"]})
     pattern = r"scenario\.yaml: ego\.route: edge 'nope' does not exist"
@@ -290,24 +301,28 @@ def test_route_edge_missing() -> None:
         validate_scenario(spec)
 
 
+@pytest.mark.sumo
 def test_route_not_connected() -> None:
     spec = load_scenario("junction", {"ego.route": ["W_in", "N_in"]})
     with pytest.raises(ScenarioError, match=r"ego\.route: edge 'N_in' is not connected"):
         validate_scenario(spec)
 
 
+@pytest.mark.sumo
 def test_ego_lane_missing() -> None:
     spec = load_scenario("straight", {"ego.lane": 2})
     with pytest.raises(ScenarioError, match=r"ego\.lane: edge 'fwd' has 2 lane\(s\)"):
         validate_scenario(spec)
 
 
+@pytest.mark.sumo
 def test_horizon_beyond_route() -> None:
     spec = load_scenario("straight", {"sim.horizon": 5000})
     with pytest.raises(ScenarioError, match=r"sim\.horizon"):
         validate_scenario(spec)
 
 
+@pytest.mark.sumo
 def test_background_flow_with_unknown_edge(tmp_path: Path) -> None:
     folder = _copy("straight", tmp_path)
     _edit(folder / "straight.rou.xml", 'edges="bwd"', 'edges="bwd_typo"')
@@ -327,6 +342,7 @@ def test_obstacle_speed_profile_is_piecewise_linear() -> None:
     assert obs.speed_at(times[1:].reshape(7, 10)).shape == (7, 10)
 
 
+@pytest.mark.sumo
 def test_netconvert_resolves() -> None:
     out = subprocess.run([build_mod.netconvert_binary(), "--version"], capture_output=True,
                          text=True, check=False)

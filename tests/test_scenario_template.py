@@ -64,6 +64,7 @@ def test_the_documented_defaults_are_what_the_validator_applies(tmp_path: Path) 
     assert spec.blocker is None  # an optional section: absent, no blocker
 
 
+@pytest.mark.sumo
 @pytest.mark.parametrize("base", ["straight", "junction", "roundabout", "overtake"])
 def test_new_scenario_writes_a_folder_that_loads_as_its_builtin(
         base: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -80,6 +81,7 @@ def test_new_scenario_writes_a_folder_that_loads_as_its_builtin(
     assert main(["new-scenario", str(folder)]) == 2  # never overwrites
 
 
+@pytest.mark.sumo
 def test_build_nets_warns_when_the_ego_must_yield_to_traffic_it_cannot_see(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A left turn W_in -> N_out across the oncoming main road (priority) warns; the built-in

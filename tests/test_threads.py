@@ -12,10 +12,8 @@ from threadpoolctl import threadpool_info
 
 from gps_sumo.cli import main
 from gps_sumo.errors import ConfigError
-from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.metrics import TIMING_COLUMNS, read_metrics
 from gps_sumo.threads import DEFAULT_THREADS, ENV_VAR, limit_threads, thread_count
-
-TIMING = {"wall_s", "sample_s", "fit_s", "opt_s", "global_s", "eval_s"}
 
 
 def test_thread_count_sources(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -71,7 +69,7 @@ def test_metrics_do_not_depend_on_threads(tmp_path: Path,
                                    / "metrics.csv")
     finally:
         limit_threads(1)
-    columns = [c for c in runs[1] if c not in TIMING]
+    columns = [c for c in runs[1] if c not in TIMING_COLUMNS]
     assert "global_cost_mean" in columns and len(runs[1]["cost_mean"]) == 3
     for column in columns:
         np.testing.assert_array_equal(runs[2][column], runs[1][column], err_msg=column)

@@ -30,6 +30,7 @@ def _metrics(run: Path) -> dict[str, np.ndarray]:
     return read_metrics(run / "metrics.csv")
 
 
+@pytest.mark.sumo
 def test_gps_on_junction_beats_pd_init_and_approaches_the_oracle(tmp_path: Path) -> None:
     config = _config(algo="gps", scenario="junction", steps=700, seed=0)
     run = start_run(config, tmp_path, ["test"])
@@ -54,6 +55,7 @@ def test_gps_on_junction_beats_pd_init_and_approaches_the_oracle(tmp_path: Path)
         assert (run / name).is_file()
 
 
+@pytest.mark.sumo
 def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
                                                                  monkeypatch: pytest.MonkeyPatch
                                                                  ) -> None:
@@ -93,6 +95,7 @@ def test_same_seed_same_metrics_and_resume_matches_uninterrupted(tmp_path: Path,
     assert "--resume" in (full / "command.txt").read_text()
 
 
+@pytest.mark.sumo
 def test_cem_runs_and_writes_the_metrics_contract(tmp_path: Path) -> None:
     run = start_run(_config(algo="cem", scenario="straight", steps=400), tmp_path, ["test"])
     m = _metrics(run)
@@ -135,6 +138,7 @@ def test_console_script_reports_bad_config_file_without_traceback(tmp_path: Path
     assert str(bad) in proc.stderr and "Traceback" not in proc.stderr
 
 
+@pytest.mark.sumo
 def test_oracle_actions_replayed_in_the_env_cost_what_the_oracle_says() -> None:
     """The exact model is the env's ego: iLQR's open-loop actions, replayed from the same
     reset(seed) start in real SUMO, are charged the oracle's cost."""

@@ -22,7 +22,8 @@ import numpy as np
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.run_folder import atomic_write_bytes
 
-__all__ = ["METRICS_FILE", "REQUIRED_COLUMNS", "MetricsWriter", "read_metrics", "write_metrics"]
+__all__ = ["METRICS_FILE", "REQUIRED_COLUMNS", "TIMING_COLUMNS", "MetricsWriter", "read_metrics",
+           "scaled_differences", "write_metrics"]
 
 METRICS_FILE = "metrics.csv"
 REQUIRED_COLUMNS: tuple[str, ...] = ("env_steps", "cost_mean", "cost_std", "wall_s")
@@ -216,3 +217,35 @@ def write_metrics(path: Path, columns: list[str], rows: list[Mapping[str, float 
     lines = [",".join(columns),
              *(",".join(_format(r.get(c, math.nan)) for c in columns) for r in rows)]
     atomic_write_bytes(Path(path), ("\n".join(lines) + "\n").encode("utf-8"))
+
+
+# Columns that are wall-clock times: they differ on every run and are never compared.
+TIMING_COLUMNS: frozenset[str] = frozenset(
+    {"wall_s", "sample_s", "fit_s", "opt_s", "global_s", "fps", "eval_s"})
+
+
+def scaled_differences(now: Mapping[str, np.ndarray],
+                       reference: Mapping[str, np.ndarray]) -> dict[str, float]:
+    """How far ``now`` is from ``reference`` (two :func:`read_metrics` tables), per column of
+    ``reference`` that is not in :data:`TIMING_COLUMNS`::
+
+        d = max_rows |now - reference| / max_rows |reference|      (0.0 where equal)
+
+    Scaling by the column's largest value keeps a near-zero entry from inflating ``d``. NaNs
+    must sit in the same rows; a missing column, another row count or a NaN mismatch is
+    ``inf``, as is any difference in a column that is all zeros. Returns ``{column: d}``.
+    """
+    out: dict[str, float] = {}
+    for column, ref in reference.items():
+        if column in TIMING_COLUMNS:
+            continue
+        got = now.get(column)
+        if got is None or got.shape != ref.shape or not np.array_equal(np.isnan(got),
+                                                                       np.isnan(ref)):
+            out[column] = math.inf
+            continue
+        ok = ~np.isnan(ref)
+        diff = float(np.max(np.abs(got[ok] - ref[ok]), initial=0.0))
+        scale = float(np.max(np.abs(ref[ok]), initial=0.0))
+        out[column] = 0.0 if diff == 0.0 else (diff / scale if scale > 0 else math.inf)
+    return out
