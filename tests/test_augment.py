@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_systems import lti_dynamics, random_system, sample
 
 from gps_sumo.gps.augment import perturbations, state_spread
 from gps_sumo.gps.policy import LinearGaussianPolicy
-from gps_sumo.gps.synthetic import lti_dynamics, random_system, sample
 from gps_sumo.gps.traj_opt import forward
 
 DX, DU, T = 3, 2, 10

@@ -16,7 +16,8 @@ from gps_sumo.experiment.config import (
     resolve_config,
 )
 from gps_sumo.learners import TRAINERS
-from gps_sumo.sections import section_fields
+from gps_sumo.run_config import StopSettings
+from gps_sumo.sections import parse_section, section_fields
 
 # a run folder's config.yaml as written before the typed config (the GPS benchmark's junction
 # seed 0 of c004b6b, kept here since its stored result was re-run)
@@ -78,3 +79,10 @@ def test_every_legacy_key_is_gone_from_its_old_section() -> None:
         assert key not in section_fields(TRAINERS[section].Settings)
         if target is not None:
             assert target[1] in resolve_config().to_dict()[target[0]]
+
+
+@pytest.mark.parametrize("values", [[1, 2], 5, "abc", ("a", 1)])
+def test_a_section_that_is_not_a_mapping_is_a_config_error(values: object) -> None:
+    with pytest.raises(ConfigError, match=r"^stop: must be a mapping of keys to values, got "):
+        parse_section(StopSettings, values, "stop")  # type: ignore[arg-type]
+    assert parse_section(StopSettings, None, "stop") == StopSettings()

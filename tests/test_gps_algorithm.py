@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_systems import QuadraticCost, lqr_finite_horizon, random_system, sample
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.algorithm import GPS, GPSConfig
 from gps_sumo.gps.dynamics import LinearGaussianDynamics
-from gps_sumo.gps.ilqr import lqr_finite_horizon
 from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
-from gps_sumo.gps.synthetic import QuadraticCost, random_system, sample
 from gps_sumo.gps.traj_opt import CostQuadratic, expected_cost, quadratize_cost
 
 DX, DU, T = 4, 2, 20

@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
+from synthetic_systems import QuadraticCost, lti_dynamics, random_system, sample
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.checked_fit import cost_mismatch, fit_dynamics_checked
 from gps_sumo.gps.dynamics import fit_dynamics
 from gps_sumo.gps.gmm_prior import NIWPrior
 from gps_sumo.gps.policy import pd_init
-from gps_sumo.gps.synthetic import QuadraticCost, lti_dynamics, random_system, sample
 from gps_sumo.gps.traj_opt import expected_cost, quadratize_cost
 
 T = 20

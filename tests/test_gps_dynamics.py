@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_systems import random_system, sample
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.dynamics import fit_dynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
 from gps_sumo.gps.policy import pd_init
 from gps_sumo.gps.samples import SampleBatch
-from gps_sumo.gps.synthetic import random_system, sample
 
 
 def test_fit_recovers_linear_gaussian_system() -> None:
@@ -129,7 +129,8 @@ def test_padding_after_early_termination_is_kept_out_of_the_fit() -> None:
 
 
 def test_penalties_outside_the_cost_model_reach_the_expected_cost() -> None:
-    from gps_sumo.gps.synthetic import QuadraticCost
+    from synthetic_systems import QuadraticCost
+
     from gps_sumo.gps.traj_opt import expected_cost, quadratize_cost
 
     rng = np.random.default_rng(8)

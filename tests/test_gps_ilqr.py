@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy.optimize import minimize
+from synthetic_systems import QuadraticCost, lqr_finite_horizon
 
-from gps_sumo.gps.ilqr import finite_difference_jacobian, ilqr, lqr_finite_horizon
-from gps_sumo.gps.synthetic import QuadraticCost
+from gps_sumo.gps.ilqr import finite_difference_jacobian, ilqr
 
 
 def test_ilqr_matches_lqr_on_linear_system() -> None:

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_systems import QuadraticCost, random_system, sample
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.policy import pd_init
 from gps_sumo.gps.step_adjust import laplace_step_adjust, step_multiplier
-from gps_sumo.gps.synthetic import QuadraticCost, random_system, sample
 from gps_sumo.gps.traj_opt import optimize_eta, quadratize_cost
 
 

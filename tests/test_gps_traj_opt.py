@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_are
+from synthetic_systems import QuadraticCost, lqr_finite_horizon, lti_dynamics, random_system, sample
 
 from gps_sumo.gps.dynamics import LinearGaussianDynamics
-from gps_sumo.gps.ilqr import lqr_finite_horizon
 from gps_sumo.gps.policy import pd_init
-from gps_sumo.gps.synthetic import QuadraticCost, lti_dynamics, random_system, sample
 from gps_sumo.gps.traj_opt import (
     CostQuadratic,
     NonPDError,

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from synthetic_systems import QuadraticCost, lti_dynamics, random_system, sample
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.algorithm import GPS, GPSConfig
@@ -19,7 +20,6 @@ from gps_sumo.gps.mdgps import (
     regression_data,
 )
 from gps_sumo.gps.policy import LinearGaussianPolicy
-from gps_sumo.gps.synthetic import QuadraticCost, lti_dynamics, random_system, sample
 from gps_sumo.gps.traj_opt import forward, kl_divergence
 
 DX, DU, T = 3, 2, 12

@@ -1,4 +1,4 @@
-"""iLQR for a known deterministic model (the oracle lower bound) and finite-horizon LQR."""
+"""iLQR for a known deterministic model (the oracle lower bound)."""
 
 from __future__ import annotations
 
@@ -15,27 +15,6 @@ DynamicsFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 JacobianFn = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 TrajCostFn = Callable[[np.ndarray, np.ndarray], CostExpansion]
 TerminalCostFn = Callable[[np.ndarray], tuple[float, np.ndarray, np.ndarray]]
-
-
-def lqr_finite_horizon(
-    A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, T: int, Qf: np.ndarray | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Riccati recursion for ``sum_{t<T} 0.5 (x'Qx + u'Ru) + 0.5 x_T' Qf x_T``, ``x' = A x + B u``.
-
-    Returns gains ``K (T, du, dx)`` with ``u_t = K_t x_t`` and value matrices ``P (T+1, dx, dx)``
-    (``V_t(x) = 0.5 x' P_t x``, ``P_T = Qf``, zeros if None).
-    """
-    dx, du = B.shape
-    P = np.zeros((T + 1, dx, dx))
-    K = np.zeros((T, du, dx))
-    P[T] = np.zeros((dx, dx)) if Qf is None else Qf
-    for t in range(T - 1, -1, -1):
-        S = R + B.T @ P[t + 1] @ B
-        K[t] = -np.linalg.solve(S, B.T @ P[t + 1] @ A)
-        Acl = A + B @ K[t]
-        P[t] = Q + K[t].T @ R @ K[t] + Acl.T @ P[t + 1] @ Acl
-        P[t] = 0.5 * (P[t] + P[t].T)
-    return K, P
 
 
 def finite_difference_jacobian(

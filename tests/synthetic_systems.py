@@ -1,4 +1,6 @@
-"""Known linear-Gaussian systems with quadratic costs, for tests and benchmarks."""
+"""Known linear-Gaussian systems with quadratic costs and their closed-form LQR solution: the
+ground truth the GPS core's tests check against (kept with the tests, apart from the code under
+test)."""
 
 from __future__ import annotations
 
@@ -108,3 +110,24 @@ def sample(
         for i in range(n):
             costs[i] = cost_fn(X[i, :T], U[i]).l
     return SampleBatch(X=X, U=U, costs=costs)
+
+
+def lqr_finite_horizon(
+    A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, T: int, Qf: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Riccati recursion for ``sum_{t<T} 0.5 (x'Qx + u'Ru) + 0.5 x_T' Qf x_T``, ``x' = A x + B u``.
+
+    Returns gains ``K (T, du, dx)`` with ``u_t = K_t x_t`` and value matrices ``P (T+1, dx, dx)``
+    (``V_t(x) = 0.5 x' P_t x``, ``P_T = Qf``, zeros if None).
+    """
+    dx, du = B.shape
+    P = np.zeros((T + 1, dx, dx))
+    K = np.zeros((T, du, dx))
+    P[T] = np.zeros((dx, dx)) if Qf is None else Qf
+    for t in range(T - 1, -1, -1):
+        S = R + B.T @ P[t + 1] @ B
+        K[t] = -np.linalg.solve(S, B.T @ P[t + 1] @ A)
+        Acl = A + B @ K[t]
+        P[t] = Q + K[t].T @ R @ K[t] + Acl.T @ P[t + 1] @ Acl
+        P[t] = 0.5 * (P[t] + P[t].T)
+    return K, P
