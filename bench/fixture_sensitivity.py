@@ -29,7 +29,8 @@ difference between this CPU and the one that recorded the fixtures). Variants:
 The learner's tolerance in tests/test_regression.py is derived from these figures (the largest
 difference of every variant but ``other_seed``, times a margin) and checked against them there.
 Resumable: finished (fixture, variant) pairs are kept in ``docs/bench/fixture_sensitivity.json``
-and skipped on a re-run (``--force`` re-runs them).
+and skipped on a re-run (``--force`` re-runs them); the table in docs/reproducibility.md is
+rewritten from that file every time (``--variants`` with no names only rewrites it).
 
     .venv/bin/python bench/fixture_sensitivity.py [--fixtures gps-junction ...] [--variants ...]
 """
@@ -57,6 +58,8 @@ from gps_sumo.experiment.metrics import read_metrics, scaled_differences  # noqa
 
 FIXTURES = ROOT / "tests" / "fixtures" / "regression"
 OUT = ROOT / "docs" / "bench" / "fixture_sensitivity.json"
+REPORT = ROOT / "docs" / "reproducibility.md"  # its table between the two markers below
+BEGIN, END = "<!-- fixture_sensitivity: begin -->", "<!-- fixture_sensitivity: end -->"
 # the hyper-parameter moved by an ulp, per learner, with its default
 ULP_KEYS: dict[str, tuple[str, float, type[np.floating[Any]]]] = {
     "gps": ("pd.k_dy", 0.3, np.float64), "cem": ("cem.init_std", 0.1, np.float64),
@@ -149,6 +152,46 @@ def main() -> None:
                   f"({entry['wall_s']} s)", flush=True)
             add_vs_rerun(runs)
             OUT.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
+    write_report(result)
+
+
+def report_table(result: dict[str, Any]) -> str:
+    """The markdown table of docs/reproducibility.md: per fixture, the largest column-scaled
+    difference of each variant (to the stored fixture; the ulp and kernel variants also to this
+    machine's re-run), and what another seed does to ``cost_mean``."""
+    def cell(entry: dict[str, Any] | None, own: bool = True) -> str:
+        if entry is None:
+            return "–"
+        text = f"{entry['max_difference']:.1e}"
+        return f"{text} ({entry['vs_rerun']:.1e})" if own and "vs_rerun" in entry else text
+
+    rows = ["| fixture | re-run here | again (vs re-run) | ulp | OpenBLAS Sandybridge | "
+            "OpenBLAS Prescott | torch `default` | another seed: `cost_mean` |",
+            "|---|---|---|---|---|---|---|---|"]
+    for name, variants in sorted(result["runs"].items()):
+        seed = variants.get("other_seed")
+        rows.append(" | ".join([
+            f"| `{name}`", cell(variants.get("rerun"), own=False),
+            cell(variants.get("rerun_twice")), cell(variants.get("ulp")),
+            cell(variants.get("blas_Sandybridge")), cell(variants.get("blas_Prescott")),
+            cell(variants.get("torch_default")),
+            f"{seed['columns']['cost_mean']:.2g}" if seed else "–"]) + " |")
+    machine = result["machine"]
+    kernels = ", ".join(sorted({str(b["architecture"]) for b in machine["blas"]
+                                if b["architecture"]}))
+    return ("\n".join(rows) + f"\n\nMeasured on {machine['cpu']} (OpenBLAS kernels: {kernels}; "
+            f"torch CPU capability {machine['torch_cpu_capability']}); "
+            "`docs/bench/fixture_sensitivity.json`, `bench/fixture_sensitivity.py`.")
+
+
+def write_report(result: dict[str, Any]) -> None:
+    """Rewrite the table between BEGIN and END in docs/reproducibility.md."""
+    text = REPORT.read_text()
+    head, _, rest = text.partition(BEGIN)
+    _, _, tail = rest.partition(END)
+    if not rest:
+        raise SystemExit(f"{REPORT}: no '{BEGIN}' marker")
+    REPORT.write_text(f"{head}{BEGIN}\n{report_table(result)}\n{END}{tail}")
 
 
 def add_vs_rerun(runs: dict[str, dict[str, dict[str, Any]]]) -> None:

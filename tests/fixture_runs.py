@@ -19,7 +19,7 @@ FIXTURES = Path(__file__).parent / "fixtures" / "regression"
 # The largest column-scaled difference to a stored fixture that still counts as the same
 # result, per learner (the fixture name's prefix). GPS and CEM are float64 numpy/scipy: the
 # last bits of a BLAS kernel move their metrics by up to 6e-12 over the fixtures' rounds.
-# SAC is float32 torch: up to 1e-6 (torch without its AVX2 kernels). Measured in
+# SAC is float32 torch: up to 1.1e-6 (torch without its AVX2 kernels). Measured in
 # docs/bench/fixture_sensitivity.json; another seed moves cost_mean by 0.008 to 1.2.
 TOLERANCE: dict[str, float] = {"gps": 1e-8, "cem": 1e-8, "sac": 1e-3}
 MARGIN = 100.0  # the tolerance's distance from the measured noise and from another seed
