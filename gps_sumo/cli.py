@@ -46,7 +46,9 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
 def _add_others(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("eval", help="evaluate a run's saved policy on held-out starts (JSON)")
     p.add_argument("run", type=Path)
-    p.add_argument("--episodes", type=int, default=5, help="episodes per condition (5)")
+    p.add_argument("--episodes", type=int, default=None,
+                   help="episodes per condition (default: at least 100 per scenario, so that a "
+                        "rate of a few percent shows; rates come with 95%% Wilson intervals)")
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the held-out starts (default 7000000: never a training start)")
     p.add_argument("--policy", choices=("local", "global"), default="local",

@@ -16,6 +16,7 @@ import gps_sumo.experiment.evaluate
 from gps_sumo.cli import main
 from gps_sumo.envs.rollout import evaluation_starts
 from gps_sumo.experiment.evaluate import evaluate_run, load_run_policy, policy_act_for
+from gps_sumo.experiment.intervals import wilson_interval
 from gps_sumo.experiment.replay import vtypes_path
 
 pytestmark = pytest.mark.sumo
@@ -44,6 +45,20 @@ def test_eval_is_deterministic_and_depends_on_the_seed(gps_run: Path) -> None:
     for key in ("success_rate", "collision_rate", "offroad_rate"):
         assert 0.0 <= a[key] <= 1.0
     assert evaluate_run(gps_run, 1, 100_000)["held_out"] is False  # the training eval seed
+    intervals = a["intervals"]
+    assert set(intervals) == {"cost_mean", "success_rate", "collision_rate", "offroad_rate",
+                              "lane_change_rate"}  # no overtake rate without the obstacle
+    for key, (low, high) in intervals.items():
+        assert low <= a[key] <= high, key
+    assert intervals["collision_rate"] == list(wilson_interval(round(2 * a["collision_rate"]), 2))
+
+
+def test_eval_defaults_to_100_episodes_per_scenario(gps_run: Path) -> None:
+    result = evaluate_run(gps_run, None, 7_000_000)
+    assert result["episodes"] == result["episodes_per_condition"] == 100  # one condition
+    assert result["per_condition_cost"] == [result["cost_mean"]]
+    low, high = result["intervals"]["collision_rate"]
+    assert high < 0.05 if result["collision_rate"] == 0.0 else low < result["collision_rate"]
 
 
 def test_eval_cli_prints_json(gps_run: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -129,6 +129,7 @@ class EvalSummary:
     per_condition_cost: tuple[float, ...]
     lane_change_rate: float = 0.0
     overtake_rate: float = float("nan")  # NaN without obstacle
+    episode_costs: tuple[float, ...] = ()  # (episodes,) in the order of the starts
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary."""
@@ -166,6 +167,7 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
         collision_rate=float(np.mean([ep.collision for ep in episodes])),
         offroad_rate=float(np.mean([ep.offroad for ep in episodes])),
         episodes=len(episodes), per_condition_cost=per_cond,
+        episode_costs=tuple(float(c) for c in costs),
         lane_change_rate=float(np.mean([ep.lane_changed for ep in episodes])),
         overtake_rate=(float("nan") if any(ep.overtook is None for ep in episodes)
                        else float(np.mean([ep.overtook for ep in episodes]))))

@@ -32,6 +32,7 @@ from typing import Any
 from gps_sumo.envs.rollout import ActFn, evaluate, evaluation_starts
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.config import RunConfig, load_run_config
+from gps_sumo.experiment.intervals import default_episodes_per_condition, evaluation_intervals
 from gps_sumo.experiment.run_folder import GLOBAL_POLICY_FILE, POLICY_FILE, load_pickle
 
 POLICY_CHOICES = ("local", "global")
@@ -104,17 +105,21 @@ def run_act_for(run_dir: Path, config: RunConfig, payload: Mapping[str, Any], en
     return policy_act_for(config, payload, env)
 
 
-def evaluate_run(run_dir: Path, episodes: int, seed: int,
+def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
                  video: Path | None = None, policy: str = "local") -> dict[str, Any]:
-    """Evaluate a run's saved policy on ``episodes`` held-out starts per condition.
+    """Evaluate a run's saved policy on ``episodes`` held-out starts per condition (None: enough
+    for at least 100 per scenario, :func:`default_episodes_per_condition`).
 
     Returns ``{run, algo, scenario, obstacle, env_steps, eval_seed, held_out,
     episodes_per_condition[, policy (when "global")], episodes, cost_mean, cost_std,
-    success_rate, collision_rate, offroad_rate, per_condition_cost}`` (``episodes`` in total;
-    ``env_steps`` of the saved policy when the file records it, else null), plus ``videos``
-    (the MP4 paths) with ``video``.
+    success_rate, collision_rate, offroad_rate, per_condition_cost, lane_change_rate,
+    overtake_rate, intervals}`` (``episodes`` in total; ``env_steps`` of the saved policy when
+    the file records it, else null; ``intervals``: 95% Wilson intervals of the rates and a
+    bootstrap interval of ``cost_mean``, :func:`evaluation_intervals`), plus ``videos`` (the
+    MP4 paths) with ``video``.
     """
-    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+    if episodes is not None and (isinstance(episodes, bool) or not isinstance(episodes, int)
+                                 or episodes < 1):
         raise GpsSumoError(f"--episodes: must be a positive integer, got {episodes!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
@@ -124,6 +129,9 @@ def evaluate_run(run_dir: Path, episodes: int, seed: int,
     recorder = None
     try:
         act_for = run_act_for(run_dir, config, payload, env, policy)
+        if episodes is None:
+            episodes = default_episodes_per_condition(
+                [cond.scenario_index for cond in env.conditions])
         starts = evaluation_starts(env.num_conditions, episodes, seed)
         if video is not None:
             recorder = _recorder(env, Path(video), f"{config.algo}-{config.scenario_label}")
@@ -144,6 +152,7 @@ def evaluate_run(run_dir: Path, episodes: int, seed: int,
         "episodes_per_condition": episodes,
         **({} if policy == "local" else {"policy": policy}),
         **summary.as_dict(),
+        "intervals": evaluation_intervals(summary.as_dict(), summary.episode_costs),
         **({} if recorder is None else {"videos": [
             str(Path(video) / f"{recorder.name_prefix}-episode-{k}.mp4")
             for k in range(summary.episodes)]}),
