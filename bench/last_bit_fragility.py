@@ -6,7 +6,8 @@ bench/fixture_sensitivity.py), each evaluated on the stored held-out starts, and
 A seed whose outcome changes under an ulp is *fragile*: on another CPU it may pass or fail, so
 a count such as "9 of 10 seeds" carries that seed's uncertainty, whatever the stored run says.
 Resumable: each (result, seed, variant) is kept in ``docs/bench/last_bit_fragility.json`` as
-soon as it finishes and skipped on a re-run.
+soon as it finishes and skipped on a re-run; the table in docs/reproducibility.md is rewritten
+from that file every time (``--results`` with no names only rewrites it).
 
     .venv/bin/python bench/last_bit_fragility.py [--results docs/results/...] [--seeds 0 1]
 """
@@ -32,6 +33,8 @@ sys.path.insert(0, str(ROOT))
 from gps_sumo.envs.controllers import PDGains  # noqa: E402
 
 OUT = ROOT / "docs" / "bench" / "last_bit_fragility.json"
+REPORT = ROOT / "docs" / "reproducibility.md"  # its table between the two markers below
+BEGIN, END = "<!-- last_bit_fragility: begin -->", "<!-- last_bit_fragility: end -->"
 RESULTS = (  # the stored results probed by default: a 3-of-5-seeds claim and the shipped recipe
     "docs/results/overtaking/overtake/gps",
     "docs/results/overtaking/overtake_blocked/"
@@ -113,6 +116,47 @@ def main() -> None:
                     print(f"{name} {seed_dir.name} {variant}: {seed[variant]}", flush=True)
                     entry["fragile"] = fragile_seeds(entry["seeds"])
                     OUT.write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
+    write_report(result)
+
+
+def outcome(evaluation: dict[str, float] | None) -> str:
+    """``overtake / collision`` (or ``success / collision``) rates of one evaluation."""
+    if evaluation is None:
+        return "–"
+    first = evaluation.get("overtake_rate")
+    label = "overtakes" if first is not None else "succeeds"
+    first = evaluation["success_rate"] if first is None else first
+    return f"{label} {first:.0%}, collides {evaluation['collision_rate']:.0%}"
+
+
+def report_table(result: dict[str, Any]) -> str:
+    """The markdown table of docs/reproducibility.md: per probed result, seed and policy, the
+    stored outcome, this machine's re-run and the ulp run, fragile rows in bold."""
+    rows = ["| stored result | seed | policy | stored | re-run here | one ulp of `pd.k_dy` |",
+            "|---|---|---|---|---|---|"]
+    for name, entry in sorted(result.get("results", {}).items()):
+        for seed, variants in sorted(entry["seeds"].items(), key=lambda kv: int(kv[0][4:])):
+            for policy in ("local", "global"):
+                if policy not in variants.get("stored", {}):
+                    continue
+                cells = [outcome(variants.get(v, {}).get(policy))
+                         for v in ("stored", "rerun", "ulp")]
+                bold = f"{seed}/{policy}" in entry.get("fragile", [])
+                cells = [f"**{c}**" for c in cells] if bold else cells
+                rows.append(f"| `{name.removeprefix('docs/results/')}` | {seed[4:]} | "
+                            f"{policy} | " + " | ".join(cells) + " |")
+    return "\n".join(rows) + ("\n\n`docs/bench/last_bit_fragility.json`, "
+                              "`bench/last_bit_fragility.py` (held-out starts as stored).")
+
+
+def write_report(result: dict[str, Any]) -> None:
+    """Rewrite the table between BEGIN and END in docs/reproducibility.md."""
+    text = REPORT.read_text()
+    head, _, rest = text.partition(BEGIN)
+    _, _, tail = rest.partition(END)
+    if not rest:
+        raise SystemExit(f"{REPORT}: no '{BEGIN}' marker")
+    REPORT.write_text(f"{head}{BEGIN}\n{report_table(result)}\n{END}{tail}")
 
 
 if __name__ == "__main__":

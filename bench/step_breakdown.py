@@ -106,9 +106,10 @@ def instrument(env: DrivingEnv, timer: PhaseTimer) -> None:
                                  sim.nearby_rows)
     cosim.path.project_local_values = timer.wrap(  # type: ignore[method-assign]
         "ego projection onto the path", cosim.path.project_local_values)
-    cosim._front_vehicle_rows = timer.wrap(  # type: ignore[method-assign]
-        "front vehicle search", cosim._front_vehicle_rows)
-    cosim._obstacle = timer.wrap("obstacle search", cosim._obstacle)  # type: ignore
+    cosim.perception.front_vehicle = timer.wrap(  # type: ignore[method-assign]
+        "front vehicle search", cosim.perception.front_vehicle)
+    cosim.perception.obstacle = timer.wrap(  # type: ignore[method-assign]
+        "obstacle search", cosim.perception.obstacle)
     cosim._tracker.update = timer.wrap("reference lane tracker", cosim._tracker.update)  # type: ignore
 
 

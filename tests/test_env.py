@@ -25,9 +25,11 @@ from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.errors import ActionError, ConfigError, SimulationError
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.spec import load_scenario
-from gps_sumo.sim import cosim as cosim_module
-from gps_sumo.sim.collision import overlaps_any
-from gps_sumo.sim.cosim import EGO_ID, OBSTACLE_ID, Cosimulation, ScenarioGeometry
+from gps_sumo.sim.collision import overlaps_any, separated_on_own_axes
+from gps_sumo.sim.cosim import EGO_ID, Cosimulation
+from gps_sumo.sim.detection import FRONT_CORRIDOR
+from gps_sumo.sim.perception import OBSTACLE_ID
+from gps_sumo.sim.scenario_geometry import ScenarioGeometry
 from gps_sumo.sim.vehicle import wrap_angle
 
 pytestmark = pytest.mark.sumo
@@ -308,7 +310,7 @@ def test_plain_python_fast_paths_match_their_numpy_references() -> None:
     boxes = np.column_stack([rng.uniform(-6, 6, 400), rng.uniform(-6, 6, 400),
                              rng.uniform(-np.pi, np.pi, 400), np.full(400, 4.5), np.full(400, 1.8)])
     hits = overlaps_any(ego, boxes)
-    separated = [cosim_module._separated_on_axes(0.0, 0.0, math.cos(0.3), math.sin(0.3), 4.5, 1.8,
+    separated = [separated_on_own_axes(0.0, 0.0, math.cos(0.3), math.sin(0.3), 4.5, 1.8,
                                                  ("v", *b, 0.0)) for b in boxes.tolist()]
     assert not any(h and s for h, s in zip(hits, separated, strict=True))
     assert sum(separated) > 100
@@ -359,7 +361,7 @@ def test_roundabout_obstacle_is_the_front_vehicle_on_the_ring_and_the_gap_closes
                 assert x[5] == pytest.approx(d_obstacle - x[0], abs=1e-6)
                 # nothing closer in the ego's lane (cars waiting on an entry arm are not)
                 assert all(gap >= gap_obstacle for gap, d in truth.values()
-                           if abs(d - x[0]) < cosim_module.FRONT_CORRIDOR)
+                           if abs(d - x[0]) < FRONT_CORRIDOR)
             if term or trunc:
                 break
         assert on_ring >= 20

@@ -17,7 +17,7 @@ import pytest
 import gps_sumo  # noqa: F401  (registers the gymnasium ids)
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.errors import ConfigError
-from gps_sumo.sim.cosim import OBSTACLE_ID
+from gps_sumo.sim.perception import OBSTACLE_ID
 from gps_sumo.sim.render import EGO_RGB, FRAME_SIZE, FRAME_VIEW, OBSTACLE_RGB
 from gps_sumo.sim.vehicle import centre_point
 

@@ -22,7 +22,7 @@ from gps_sumo.scenario import (
     scenario_reference,
     validate_scenario,
 )
-from gps_sumo.sim.cosim import ScenarioGeometry
+from gps_sumo.sim.scenario_geometry import ScenarioGeometry
 
 BUILTINS = ("straight", "junction", "roundabout")
 

@@ -72,7 +72,8 @@ def write_vtypes(specs: list[ScenarioSpec], obstacle: bool, path: Path) -> Path:
     """An additional file with every vehicle type a trace of these scenarios can contain."""
     from xml.etree import ElementTree as ET
 
-    from gps_sumo.sim.cosim import EGO_COLOR, EGO_ID, OBSTACLE_COLOR, OBSTACLE_ID
+    from gps_sumo.sim.cosim import EGO_COLOR, EGO_ID, OBSTACLE_COLOR
+    from gps_sumo.sim.perception import OBSTACLE_ID
 
     root = ET.Element("additional")
     seen: set[str] = set()

@@ -1,4 +1,4 @@
-"""Oriented-box collision tests (pure numpy), separating-axis theorem.
+"""Oriented-box collision tests (numpy, and a plain-Python prefilter), separating-axis theorem.
 
 A box is ``(cx, cy, heading, length, width)``: centre (m), heading (rad, CCW from east), and its
 extent along / across the heading. SUMO misses many collisions of a moved ego (side overlaps
@@ -6,6 +6,8 @@ across lanes in particular), so the co-simulation checks the ego against every n
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -49,3 +51,27 @@ def overlaps_any(box: tuple[float, float, float, float, float], others: np.ndarr
         radius_b = np.einsum("ij,ij->i", np.abs(np.einsum("nij,nj->ni", axes_b, axis)), half_b)
         separated |= dist >= radius_a + radius_b
     return ~separated
+
+
+def separated_on_own_axes(cx: float, cy: float, cos_a: float, sin_a: float, length: float,
+                       width: float, row: tuple[str, float, float, float, float, float, float]
+                       ) -> bool:
+    """Whether the box ``row`` is separated from box A (centre, heading cosine/sine, size)
+    along one of A's own two axes: the first half of the separating-axis test of
+    :func:`~gps_sumo.sim.collision.overlaps_any`, in plain Python, to skip it for vehicles side
+    by side in the next lane."""
+    _, bx, by, bh, bl, bw, _ = row
+    cb = math.cos(bh)
+    sb = math.sin(bh)
+    ex = bx - cx
+    ey = by - cy
+    # A's forward axis (cos_a, sin_a), then A's left axis (-sin_a, cos_a)
+    fwd_b = cos_a * cb + sin_a * sb  # axis . B's forward
+    left_b = -cos_a * sb + sin_a * cb  # axis . B's left
+    if abs(ex * cos_a + ey * sin_a) >= (0.5 * length + abs(fwd_b) * 0.5 * bl
+                                         + abs(left_b) * 0.5 * bw):
+        return True
+    fwd_b = -sin_a * cb + cos_a * sb
+    left_b = sin_a * sb + cos_a * cb
+    return abs(-ex * sin_a + ey * cos_a) >= (0.5 * width + abs(fwd_b) * 0.5 * bl
+                                              + abs(left_b) * 0.5 * bw)

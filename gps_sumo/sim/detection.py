@@ -1,4 +1,4 @@
-"""Front-vehicle detection limits of the co-simulation (see :mod:`gps_sumo.sim.cosim`).
+"""Front-vehicle detection limits of the co-simulation (see :mod:`gps_sumo.sim.perception`).
 
 A module of its own so that the observation's bounds (:mod:`gps_sumo.envs.observation`) can use
 them without importing the co-simulation (and SUMO's tools) with it.

@@ -1,0 +1,96 @@
+"""A scenario's geometry as the co-simulation needs it: the built net, the ego's reference
+path with its road margins, and where each lane of the route starts (sumolib, no SUMO run)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from gps_sumo.scenario.build import scenario_reference
+from gps_sumo.scenario.reference import load_net
+from gps_sumo.scenario.spec import ScenarioSpec
+from gps_sumo.sim.geometry import ReferencePath
+from gps_sumo.sim.lanes import LaneLayout
+
+INTERNAL_LANE_EXTRA_MARGIN = 1.5  # m, junction areas are wider than their internal lanes
+
+
+def _lane_offsets(lane: object) -> tuple[float, ...]:
+    """Offsets (m, left +) of the centres of a sumolib lane's edge's lanes from its own centre
+    (only its own on a junction's internal lane)."""
+    edge = lane.getEdge()
+    if edge.getFunction() == "internal":
+        return (0.0,)
+    centres = []
+    right = 0.0
+    for other in edge.getLanes():
+        centres.append(right + 0.5 * other.getWidth())
+        right += other.getWidth()
+    own = centres[lane.getIndex()]
+    return tuple(c - own for c in centres)
+
+
+def _lane_margins(lane: object) -> tuple[float, float]:
+    """(right, left) road margins of a sumolib lane, from the widths of its edge's lanes."""
+    edge = lane.getEdge()
+    lanes = edge.getLanes()
+    index = lane.getIndex()
+    width = lane.getWidth()
+    right = sum(lanes[j].getWidth() for j in range(index)) + 0.5 * width
+    left = sum(lanes[j].getWidth() for j in range(index + 1, len(lanes))) + 0.5 * width
+    if edge.getFunction() == "internal":
+        right += INTERNAL_LANE_EXTRA_MARGIN
+        left += INTERNAL_LANE_EXTRA_MARGIN
+    return right, left
+
+
+_SINGLE_LANE = LaneLayout.single()
+
+
+@dataclass(frozen=True)
+class ScenarioGeometry:
+    """A scenario's built net, the ego's reference lanes and path, and where each lane starts."""
+
+    net_file: Path
+    lane_ids: tuple[str, ...]
+    lane_start_s: tuple[float, ...]
+    lane_edges: tuple[str, ...]
+    lane_internal: tuple[bool, ...]
+    path: ReferencePath
+    lanes: LaneLayout = _SINGLE_LANE
+
+    @classmethod
+    def from_spec(cls, spec: ScenarioSpec) -> ScenarioGeometry:
+        """Build (or reuse) the net and turn the ego's :class:`EgoReference` into a
+        :class:`ReferencePath` with road margins."""
+        ref = scenario_reference(spec)
+        net = load_net(ref.net_path)
+        lanes = [net.getLane(lane_id) for lane_id in ref.lane_ids]
+        path = ReferencePath.from_segments(
+            [(np.asarray(lane.getShape(), dtype=float), *_lane_margins(lane)) for lane in lanes])
+        return cls(
+            net_file=ref.net_path,
+            lane_ids=ref.lane_ids,
+            lane_start_s=ref.lane_start_s,
+            lane_edges=tuple(lane.getEdge().getID() for lane in lanes),
+            lane_internal=tuple(lane.getEdge().getFunction() == "internal" for lane in lanes),
+            path=path,
+            lanes=LaneLayout(tuple(float(s) for s in ref.lane_start_s),
+                             tuple(_lane_offsets(lane) for lane in lanes)),
+        )
+
+    def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:
+        """For arc length ``s``: ``(remaining route edges, lane index, position on that edge)``;
+        inside a junction the next normal edge's start is used."""
+        k = int(np.searchsorted(self.lane_start_s, s, side="right")) - 1
+        k = max(k, 0)
+        while k < len(self.lane_ids) and self.lane_internal[k]:
+            k += 1
+        if k >= len(self.lane_ids):
+            k = max(i for i, internal in enumerate(self.lane_internal) if not internal)
+        pos = max(s - self.lane_start_s[k], 0.0)
+        edge = self.lane_edges[k]
+        lane_index = int(self.lane_ids[k].rsplit("_", 1)[1])
+        return list(route[route.index(edge):]), lane_index, pos
