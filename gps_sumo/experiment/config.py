@@ -35,7 +35,7 @@ from gps_sumo.experiment.run_folder import read_run_config_file
 from gps_sumo.learners import TRAINERS
 from gps_sumo.run_config import EvalSettings, RunConfig, StopSettings
 from gps_sumo.sections import check_in, convert, parse_section
-from gps_sumo.yaml_io import load_yaml
+from gps_sumo.yaml_io import load_yaml, load_yaml_file
 
 MAX_SEED = 2**31 - 1  # SUMO's --seed is a C int
 MAX_STEPS = 10**9
@@ -76,10 +76,7 @@ def load_config_file(path: Path) -> dict[str, Any]:
     """Read a YAML run configuration (a mapping)."""
     if not path.is_file():
         raise ConfigError(f"{path}: config file not found")
-    try:
-        data = load_yaml(path.read_text()) or {}
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: invalid YAML ({exc})".replace("\n", " ")) from exc
+    data = load_yaml_file(path, ConfigError) or {}
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: must be a mapping of keys to values")
     return data

@@ -23,7 +23,12 @@ starts (a bad one is reported, the others go on). Each run gets a FIXED folder
   from its checkpoint to the new budget;
 * one process per run (libsumo: one simulation per process); the training runs in the pool's
   or Ray's worker process itself, so it dies with that worker (its evaluation worker with it);
-* a failure is reported at the end with its one-line error and does not stop the others.
+* a failure is reported at the end with its one-line error and does not stop the others;
+* a sweep deletes only a folder it made, under the run's lock: before it creates a run folder
+  it writes a marker beside it (``.<name>.sweep``, :func:`marker_of`); a folder without a
+  checkpoint is started afresh only with its marker and its ``.lock`` taken, so a folder of
+  someone else's (a user's notes, a plain ``train``) is a failure listed at the end, never
+  deleted, and a run another sweep is training is "in use", never deleted either.
 
 The benchmark scripts drive the same runner from Python (:func:`plan_entries`,
 :func:`execute`): a job can also evaluate its run on held-out starts in its worker
@@ -49,11 +54,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.experiment.config import load_run_config, resolve_config
 from gps_sumo.run_config import RunConfig
+from gps_sumo.yaml_io import load_yaml_file
 
 SWEEP_KEYS = ("out", "set", "grid", "grids", "runs")
 NAMED_KEYS = ("algo", "scenario", "obstacle", "seed", "steps")
@@ -128,10 +132,7 @@ def load_sweep(path: Path) -> tuple[Path, dict[str, Any], list[dict[str, Any]]]:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: sweep file not found")
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: invalid YAML ({str(exc).splitlines()[0]})") from None
+    data = load_yaml_file(path, ConfigError) or {}
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: must be a mapping (keys: {', '.join(SWEEP_KEYS)})")
     unknown = sorted(set(data) - set(SWEEP_KEYS))
@@ -152,7 +153,10 @@ def load_sweep(path: Path) -> tuple[Path, dict[str, Any], list[dict[str, Any]]]:
     entries += [_mapping(run, f"{path}: runs[{i}]") for i, run in enumerate(runs)]
     if not entries:
         raise ConfigError(f"{path}: no runs (give a grid, grids or runs)")
-    out = Path(data.get("out") or Path("runs") / "sweeps" / path.stem)
+    out = data.get("out") or Path("runs") / "sweeps" / path.stem
+    if not isinstance(out, str | Path):
+        raise ConfigError(f"{path}: out: must be a folder path (a string), got {out!r}")
+    out = Path(out)
     return out, common, entries
 
 
@@ -219,6 +223,44 @@ def finished(job: SweepJob) -> bool:
     return job.config is not None and _finished(job.run_dir, job.config)
 
 
+MARKER_SUFFIX = ".sweep"
+
+
+def marker_of(run_dir: Path) -> Path:
+    """The marker a sweep writes beside a run folder before it creates it:
+    ``<parent>/.<name>.sweep`` (beside it, since ``start_run`` must create the folder)."""
+    return run_dir.parent / f".{run_dir.name}{MARKER_SUFFIX}"
+
+
+def _write_marker(run_dir: Path) -> None:
+    run_dir.parent.mkdir(parents=True, exist_ok=True)
+    marker_of(run_dir).write_text(json.dumps({"pid": os.getpid(), "created": time.time(),
+                                              "run": run_dir.name}) + "\n")
+
+
+def _clear_own_leftover(run_dir: Path) -> None:
+    """Delete a run folder this sweep made that stopped before its first checkpoint, holding
+    its lock; GpsSumoError (nothing deleted) if it is not the sweep's or is in use."""
+    from gps_sumo.experiment.loop import CHECKPOINT_FILE
+    from gps_sumo.experiment.run_folder import RunLock
+
+    if not marker_of(run_dir).is_file():
+        raise GpsSumoError(f"{run_dir}: exists but was not made by a sweep (no "
+                           f"{marker_of(run_dir).name} beside it) and has no checkpoint; left "
+                           "as it is: move it away or give the sweep another out")
+    try:
+        lock = RunLock(run_dir)  # in use: a live run (another sweep's): GpsSumoError
+    except IsADirectoryError:
+        raise GpsSumoError(f"{run_dir / '.lock'}: is a folder, not a lock file; left as it "
+                           "is") from None
+    try:
+        if (run_dir / CHECKPOINT_FILE).is_file():  # checkpointed since: resume it instead
+            return
+        shutil.rmtree(run_dir)
+    finally:
+        lock.release()
+
+
 def _one_line(exc: BaseException) -> str:
     if isinstance(exc, GpsSumoError):
         return str(exc)
@@ -238,17 +280,20 @@ def run_job(job: SweepJob) -> JobOutcome:
         if config is None:
             raise GpsSumoError(f"sweep run #{job.index}: not validated (use plan())")
         run_dir = job.run_dir
+        if not _finished(run_dir, config) and run_dir.exists() \
+                and not (run_dir / CHECKPOINT_FILE).is_file():
+            _clear_own_leftover(run_dir)  # stopped before its first checkpoint (if ours)
         if _finished(run_dir, config):
             status = "skipped"
         elif (run_dir / CHECKPOINT_FILE).is_file():
             # a larger budget than the stored run's (the folder does not hash ``steps``)
-            # extends it; otherwise the run was interrupted and continues to its budget
+            # extends it; otherwise the run was interrupted and continues to its budget;
+            # resume_run takes the run's lock first
             stored = load_run_config(run_dir).steps
             resume_run(run_dir, steps=config.steps if config.steps > stored else None)
             status = "resumed"
         else:
-            if run_dir.exists():  # started but stopped before its first checkpoint
-                shutil.rmtree(run_dir)
+            _write_marker(run_dir)
             argv = ["gps-sumo", "train", *[f"--set={k}={v}" for k, v in job.overrides]]
             start_run(config, run_dir.parent, argv, run_dir=run_dir)
             status = "done"

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from gps_sumo.errors import ScenarioError
+from gps_sumo.scenario.netconvert_options import netconvert_args_problem
 from gps_sumo.scenario.reference import EgoReference, build_reference, load_net
 from gps_sumo.scenario.spec import SCENARIO_FILE, ScenarioSpec, load_scenario, nets_root
 
@@ -79,7 +80,11 @@ def check_xml(path: Path) -> ET.ElementTree:
 
 
 def _netconvert_args(spec: ScenarioSpec) -> list[str]:
-    """Everything but the input and output files."""
+    """Everything but the input and output files; ScenarioError if ``net.netconvert_args`` has
+    an option outside the allow-list (a spec built in code skips load_scenario's check)."""
+    problem = netconvert_args_problem(spec.net.netconvert_args)
+    if problem is not None:
+        raise ScenarioError(f"{spec.folder / SCENARIO_FILE}: net.netconvert_args: {problem}")
     return [*BASE_NETCONVERT_ARGS, *spec.net.netconvert_args]
 
 

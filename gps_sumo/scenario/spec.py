@@ -23,8 +23,9 @@ import yaml
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.interp import interp_scalar
 from gps_sumo.scenario.cost_params import NEAR_GRADIENTS, CostParams
+from gps_sumo.scenario.netconvert_options import netconvert_args_problem
 from gps_sumo.scenario.schema import SCHEMA
-from gps_sumo.yaml_io import load_yaml
+from gps_sumo.yaml_io import load_yaml, read_utf8, yaml_problem
 
 SCENARIO_FILE = "scenario.yaml"
 NETS_ENV_VAR = "GPS_SUMO_NETS"
@@ -207,17 +208,13 @@ def _resolve(name_or_path: str | Path) -> Path:
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read ({exc.strerror})") from None
+    text = read_utf8(path, ScenarioError)
     try:
         data = load_yaml(text)
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ScenarioError(f"{path}: YAML syntax error{where}: {problem}") from None
+        problem = yaml_problem(exc)
+        sep = " at " if problem.startswith("line ") else ": "
+        raise ScenarioError(f"{path}: YAML syntax error{sep}{problem}") from None
     if data is None:
         data = {}
     if not isinstance(data, dict):
@@ -448,6 +445,9 @@ def load_scenario(
         connections=net_sec.file("connections", folder),
         netconvert_args=net_sec.strings("netconvert_args", []),
     )
+    problem = netconvert_args_problem(net.netconvert_args)
+    if problem is not None:
+        raise net_sec.fail("netconvert_args", problem)
 
     ego_sec = top.section("ego")
     rnd_sec = ego_sec.section("randomize")
