@@ -26,3 +26,25 @@ def die_with_parent(parent_pid: int) -> None:
             ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL))
     if os.getppid() != parent_pid:  # the trainer died before the call above
         os._exit(1)
+
+
+def reap_children(timeout: float = 5.0) -> None:
+    """Wait up to ``timeout`` s for this process's multiprocessing children (workers already
+    told to stop), then kill what is left, and stop multiprocessing's resource tracker, so a
+    command leaves no process behind when it exits."""
+    import multiprocessing
+    import time
+
+    deadline = time.monotonic() + timeout
+    for child in multiprocessing.active_children():
+        child.join(max(0.0, deadline - time.monotonic()))
+        if child.is_alive():
+            child.kill()
+            child.join(1.0)
+    from multiprocessing import resource_tracker
+
+    tracker = getattr(resource_tracker, "_resource_tracker", None)
+    stop = getattr(tracker, "_stop", None)  # private, so guarded: Python 3.8-3.13 have it
+    if stop is not None:
+        with contextlib.suppress(Exception):
+            stop()

@@ -67,10 +67,12 @@ class NoisyLinearGaussian:
 _worker_env: Any = None  # the env of this worker process
 
 
-def _init_worker(make_env: Callable[[], Any]) -> None:
+def _init_worker(make_env: Callable[[], Any], parent_pid: int) -> None:
     global _worker_env
     from gps_sumo.threads import limit_threads
+    from gps_sumo.worker_process import die_with_parent
 
+    die_with_parent(parent_pid)  # a killed trainer takes its sampling workers with it
     limit_threads()  # inherits the parent's setting through the environment
     _worker_env = make_env()
 
@@ -106,7 +108,8 @@ class EpisodeRunner:
             # spawn: the parent holds a live libsumo and BLAS/torch threads, unsafe to fork
             self._pool = ProcessPoolExecutor(self.workers,
                                              mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=_init_worker, initargs=(self.make_env,))
+                                             initializer=_init_worker,
+                                             initargs=(self.make_env, os.getpid()))
         episodes = []
         for ep in self._pool.map(_run_job, jobs):
             episodes.append(ep)

@@ -57,6 +57,7 @@ from typing import Any
 from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.experiment.config import load_run_config, resolve_config
 from gps_sumo.run_config import RunConfig
+from gps_sumo.worker_process import die_with_parent
 from gps_sumo.yaml_io import load_yaml_file
 
 SWEEP_KEYS = ("out", "set", "grid", "grids", "runs")
@@ -327,8 +328,10 @@ def run_local(jobs: Sequence[SweepJob], workers: int,
     os.environ.update(_single_thread_env())  # inherited by the spawned workers
     outcomes = []
     ctx = mp.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                             max_tasks_per_child=1) as pool:
+    # each worker dies with the sweep (PR_SET_PDEATHSIG), even when the sweep is SIGKILLed,
+    # and takes its run's own workers with it (they die with it the same way)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, max_tasks_per_child=1,
+                             initializer=die_with_parent, initargs=(os.getpid(),)) as pool:
         futures = {pool.submit(run_job, job): job for job in jobs}
         for future in as_completed(futures):
             try:
