@@ -185,21 +185,28 @@ def _eval(args: argparse.Namespace) -> int:
 def _plot(args: argparse.Namespace) -> int:
     from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
 
-    csv = plot_learning_curves(discover_runs(args.paths), args.output, stat=args.stat,
+    skipped: list[str] = []  # a bad run is left out and reported, the others are plotted
+    csv = plot_learning_curves(discover_runs(args.paths, skipped), args.output, stat=args.stat,
                                yscale=args.yscale)
     print(args.output)
     print(csv)
-    return 0
+    for problem in skipped:
+        print(f"gps-sumo: skipped a run: {problem}", file=sys.stderr)
+    if skipped:
+        print(f"gps-sumo: plot: {len(skipped)} run(s) skipped (listed above)", file=sys.stderr)
+    return 1 if skipped else 0
 
 
 def _oracle(args: argparse.Namespace) -> int:
     from gps_sumo.envs.controllers import PDGains
     from gps_sumo.envs.driving_env import DrivingEnv
-    from gps_sumo.experiment.config import parse_set
+    from gps_sumo.errors import check_in
+    from gps_sumo.experiment.config import MAX_SEED, parse_set
     from gps_sumo.experiment.oracle import oracle_costs
 
     if args.episodes < 1:
         raise GpsSumoError(f"--episodes: must be >= 1, got {args.episodes}")
+    check_in("--seed", args.seed, 0, MAX_SEED)  # the starts' seeds and SUMO's (a C int)
     env = DrivingEnv(scenario=args.scenario, obstacle=args.obstacle,
                      config=parse_set(args.sets))
     try:
@@ -285,11 +292,37 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("gps-sumo: interrupted (resume a training run with --resume RUN)", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # stdout closed while printing (``| head -1``): stop quietly
+        return _stdout_gone()
+
+
+BROKEN_PIPE_EXIT_CODE = 128 + 13  # as a shell reports a command ended by SIGPIPE
+
+
+def _stdout_gone() -> int:
+    """stdout's reader went away (``gps-sumo ... | head -1``): nothing more can be printed;
+    point stdout at /dev/null so the interpreter's final flush does not raise again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # stdout is not a file (a test's capture)
+        pass
+    return BROKEN_PIPE_EXIT_CODE
 
 
 def console_main() -> None:
-    """``gps-sumo`` console script."""
-    code = main()
+    """``gps-sumo`` console script: :func:`main`, then stdout flushed (a closed pipe is exit
+    code 141 without a traceback, as for any command a shell pipes into ``head``), and the
+    command's worker processes reaped, so none is left behind when it exits."""
+    from gps_sumo.worker_process import reap_children
+
+    try:
+        code = main()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        code = _stdout_gone()
+    reap_children()
     # what is left is the interpreter's exit: without its garbage-collection passes over every
     # object of scipy, scikit-learn and SUMO's bindings it takes 0.05 s instead of 0.25 s
     # (modules and atexit handlers are still torn down as usual)

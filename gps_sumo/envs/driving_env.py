@@ -25,6 +25,7 @@
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
@@ -118,8 +119,15 @@ class DrivingEnv(gym.Env):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ConfigError(f"render_mode: unknown value '{render_mode}' "
                               "(use None, 'human' or 'rgb_array')")
+        if isinstance(scenario, os.PathLike):
+            scenario = os.fspath(scenario)
+        if not isinstance(scenario, str) and not (
+                isinstance(scenario, Sequence)
+                and all(isinstance(s, str | os.PathLike) for s in scenario) and scenario):
+            raise ConfigError(f"scenario: must be a built-in name or a scenario folder path "
+                              f"(or a list of them), got {scenario!r}")
         names = list(MIXED) if scenario in ("mixed", MIXED_ALL) else (
-            [scenario] if isinstance(scenario, str) else list(scenario))
+            [scenario] if isinstance(scenario, str) else [os.fspath(s) for s in scenario])
         # per scenario: whether it has the obstacle (mixed_all: each of the three twice)
         with_obstacle = [bool(obstacle)] * len(names)
         if scenario == MIXED_ALL:
@@ -182,6 +190,7 @@ class DrivingEnv(gym.Env):
         self._scenario_name = ""
         self._steps = 0
         self._done = True
+        self._closed = False  # close() called and no reset() since: render() refuses
         self.condition = 0
 
     # ---- properties -------------------------------------------------------------------------
@@ -257,7 +266,7 @@ class DrivingEnv(gym.Env):
         self._horizon = self.horizon()
         self._scenario_name = self.scenario_names[cond.scenario_index]
         self._steps = 0
-        self._done = False
+        self._done, self._closed = False, False
         obs = observe(snap, self.obstacle, self.observation_kind,
                       self._front_observed[cond.scenario_index])
         self._last_obs = obs
@@ -299,6 +308,8 @@ class DrivingEnv(gym.Env):
         ``GUI_FOLLOW_RADIUS``), nothing to return."""
         if self.render_mode != "rgb_array":
             return None
+        if self._closed:
+            raise EnvStateError("render() called after close()")
         if self._active is None:
             raise RuntimeError("render() called before reset()")
         ego, others = self._cosims[self._active].scene()
@@ -320,6 +331,7 @@ class DrivingEnv(gym.Env):
         if self._sim is not None:
             self._sim.close()
         self._done = True
+        self._closed = True
 
     # ---- helpers ----------------------------------------------------------------------------
     def _validate_action(self, action: Any) -> tuple[float, float]:

@@ -25,6 +25,8 @@ trajectory, so the numbers are those of a run without it.
 
 from __future__ import annotations
 
+import contextlib
+import os
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -128,9 +130,17 @@ def evaluate_run(run_dir: Path, episodes: int, seed: int,
         if video is not None:
             recorder = _recorder(env, Path(video), f"{config.algo}-{config.scenario_label}")
         summary, _ = evaluate(env if recorder is None else recorder, act_for, starts)
-    finally:
         if recorder is not None:
             recorder.close()  # writes the last video
+    except OSError as exc:  # the video folder: full disk, file too large, read-only, ...
+        if video is None:
+            raise
+        raise GpsSumoError(f"--video {video}: cannot write the videos ({exc.strerror or exc})"
+                           ) from None
+    finally:
+        if recorder is not None:
+            with contextlib.suppress(Exception):  # closed above unless it failed
+                recorder.close()
         env.close()
     env_steps = payload.get("env_steps")
     return {
@@ -157,6 +167,10 @@ def _recorder(env: Any, folder: Path, prefix: str) -> Any:
 
     if folder.exists() and not folder.is_dir():
         raise GpsSumoError(f"--video {folder}: exists and is not a folder")
+    existing = next(p for p in (folder, *folder.absolute().parents) if p.exists())
+    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise GpsSumoError(f"--video {folder}: cannot write there ({existing} is "
+                           f"{'not a folder' if not existing.is_dir() else 'not writable'})")
     try:
         import moviepy  # noqa: F401  (RecordVideo's writer)
     except ImportError as exc:

@@ -65,7 +65,7 @@ from gps_sumo.experiment.run_folder import (
 )
 from gps_sumo.experiment.snapshot import snapshot_scenarios
 from gps_sumo.experiment.stopping import converged
-from gps_sumo.experiment.tensorboard import ScalarLog, tensorboard_dir
+from gps_sumo.experiment.tensorboard import ScalarLog, check_tensorboard_root, tensorboard_dir
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Learner, SavedRound
 
@@ -86,6 +86,7 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str],
     TensorBoard events go into the run folder, or under ``tensorboard`` when given."""
     from gps_sumo.scenario.build import validate_scenario
 
+    check_tensorboard_root(tensorboard)  # a bad --tensorboard leaves no run folder behind
     env = config.make_env()  # scenario/override errors surface before anything is written
     try:
         for spec in env.specs:
@@ -172,6 +173,7 @@ def resume_run(run_dir: Path, steps: int | None = None, tensorboard: Path | None
     if steps is not None and steps < config.steps:
         raise GpsSumoError(f"--steps {steps}: below the run's budget {config.steps}; "
                            "a resumed run can only be extended")
+    check_tensorboard_root(tensorboard)
     lock = RunLock(run_dir)  # before anything is rewritten: a second resume changes nothing
     try:
         state = _resume_state(run_dir, config)

@@ -161,7 +161,12 @@ def read_metrics(path: Path) -> dict[str, np.ndarray]:
     path = Path(path)
     if not path.is_file():
         raise GpsSumoError(f"{path}: metrics file not found")
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise GpsSumoError(f"{path}: not UTF-8 text (offset {exc.start})") from None
+    except OSError as exc:
+        raise GpsSumoError(f"{path}: cannot read ({exc.strerror or exc})") from None
     complete, partial = _split_complete(text)
     lines = complete.splitlines()
     partial_is_header = not lines

@@ -16,6 +16,7 @@ inside each run's range (see :func:`gps_sumo.experiment.stats.interpolate_curves
 from __future__ import annotations
 
 import csv
+import io
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -28,7 +29,7 @@ from matplotlib.figure import Figure
 
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.metrics import METRICS_FILE, read_metrics
-from gps_sumo.experiment.run_folder import CONFIG_FILE, read_run_config_file
+from gps_sumo.experiment.run_folder import CONFIG_FILE, atomic_write_bytes, read_run_config_file
 from gps_sumo.experiment.stats import bootstrap_ci, interpolate_curves, resolve_stat
 
 __all__ = ["CSV_COLUMNS", "RunInfo", "discover_runs", "plot_learning_curves"]
@@ -72,14 +73,17 @@ def _run_info(run_dir: Path) -> RunInfo:
     return RunInfo(scenario, obstacle, str(cfg["algo"]), seed, run_dir)
 
 
-def discover_runs(paths: Iterable[Path]) -> list[RunInfo]:
+def discover_runs(paths: Iterable[Path], skipped: list[str] | None = None) -> list[RunInfo]:
     """All run folders (dirs holding metrics.csv AND config.yaml) at or below ``paths``.
 
     Sorted by (panel, algo, seed, path). GpsSumoError if a path does not exist or nothing
-    is found.
+    is found, or if a run's config.yaml or metrics.csv is unreadable (not UTF-8, invalid YAML,
+    a bad row); with ``skipped`` given, such a run is left out and its one-line error appended
+    there instead, so one bad run does not stop the plot of a whole folder.
     """
     paths = [Path(p) for p in paths]
     found: dict[Path, RunInfo] = {}
+    bad: dict[Path, str] = {}  # run folder -> why it is left out
     for root in paths:
         if not root.exists():
             raise GpsSumoError(f"{root}: no such file or folder")
@@ -90,11 +94,23 @@ def discover_runs(paths: Iterable[Path]) -> list[RunInfo]:
             run_dir = metrics.parent
             if metrics.is_file() and (run_dir / CONFIG_FILE).is_file():
                 key = run_dir.resolve()
-                if key not in found:
+                if key in found or key in bad:
+                    continue
+                try:
                     found[key] = _run_info(run_dir)
+                    read_metrics(metrics)
+                except GpsSumoError as exc:
+                    if skipped is None:
+                        raise
+                    found.pop(key, None)
+                    bad[key] = str(exc)
+    if skipped is not None:
+        skipped.extend(bad.values())
     if not found:
         shown = ", ".join(str(p) for p in paths) or "(no paths)"
-        raise GpsSumoError(f"no run folders (with {METRICS_FILE} and {CONFIG_FILE}) in {shown}")
+        why = f" (skipped {len(bad)}: {next(iter(bad.values()))})" if bad else ""
+        raise GpsSumoError(f"no run folders (with {METRICS_FILE} and {CONFIG_FILE}) in "
+                           f"{shown}{why}")
     return sorted(found.values(), key=lambda r: (r.label, r.algo, r.seed, str(r.path)))
 
 
@@ -152,6 +168,7 @@ def plot_learning_curves(
     """
     if not runs:
         raise GpsSumoError("no runs to plot")
+    out_png, out_csv = _outputs(Path(out_png))
     stat_fn = resolve_stat(stat)
     stat_name = stat if isinstance(stat, str) else getattr(stat, "__name__", "stat")
     runs = _dedupe_seeds(list(runs))
@@ -223,13 +240,73 @@ def plot_learning_curves(
         raise GpsSumoError("no metrics rows to plot: every run's metrics.csv is empty")
     fig.suptitle(f"Learning curves: {stat_name.upper()} over seeds, {ci:.0%} bootstrap CI")
 
-    out_png = Path(out_png)
-    out_png.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out_png, dpi=120)
-    out_csv = out_png.with_suffix(".csv")
-    with out_csv.open("w", encoding="utf-8", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(CSV_COLUMNS)
-        for panel, algo, g, c, lo, hi, k in rows:
-            writer.writerow([panel, algo, _fmt(g), _fmt(c), _fmt(lo), _fmt(hi), k])
+    image = io.BytesIO()
+    fig.savefig(image, format=out_png.suffix[1:].lower(), dpi=120)
+    table = io.StringIO(newline="")
+    writer = csv.writer(table)
+    writer.writerow(CSV_COLUMNS)
+    for panel, algo, g, c, lo, hi, k in rows:
+        writer.writerow([panel, algo, _fmt(g), _fmt(c), _fmt(lo), _fmt(hi), k])
+    for path, data in ((out_png, image.getvalue()), (out_csv, table.getvalue().encode())):
+        _check_target(path)  # again: the run may have written the file meanwhile
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write_bytes(path, data)  # replaces a link, never writes through it
+        except OSError as exc:  # read-only, full disk, a file where a folder should be, ...
+            raise GpsSumoError(f"{path}: cannot write the plot ({exc.strerror or exc})") from None
     return out_csv
+
+
+#: image formats of ``-o`` and how each begins (a file that does not is never written over
+#: inside a run folder)
+IMAGE_MAGIC: dict[str, tuple[bytes, ...]] = {
+    ".png": (b"\x89PNG\r\n\x1a\n",), ".pdf": (b"%PDF-",), ".svg": (b"<?xml", b"<svg")}
+
+
+def _outputs(out_png: Path) -> tuple[Path, Path]:
+    """``(image, csv)`` paths of ``-o``; GpsSumoError for a suffix that is not an image format
+    (the CSV takes the image's name with ``.csv``) or a target that is a run's own file."""
+    suffix = out_png.suffix.lower()
+    if suffix not in IMAGE_MAGIC:
+        raise GpsSumoError(f"-o {out_png}: must end in {', '.join(IMAGE_MAGIC)} (the table is "
+                           "written beside it as .csv)")
+    out_csv = out_png.with_suffix(".csv")
+    for path in (out_png, out_csv):
+        _check_target(path)
+    return out_png, out_csv
+
+
+def _run_folder_above(path: Path) -> Path | None:
+    """The run folder (a folder with config.yaml) ``path`` would be written in, if any."""
+    try:
+        folder = path.parent.resolve()
+    except OSError:
+        return None
+    for candidate in (folder, *folder.parents):
+        if (candidate / CONFIG_FILE).is_file():
+            return candidate
+    return None
+
+
+def _is_plot_output(path: Path) -> bool:
+    """Whether ``path`` (a regular file) is what a plot writes: an image of its suffix or a CSV
+    with :data:`CSV_COLUMNS` as its header."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(256)
+    except OSError:
+        return False
+    if path.suffix.lower() == ".csv":
+        return head.split(b"\n", 1)[0].strip() == ",".join(CSV_COLUMNS).encode()
+    return head.lstrip().startswith(IMAGE_MAGIC.get(path.suffix.lower(), (b"\0",)))
+
+
+def _check_target(path: Path) -> None:
+    """GpsSumoError if writing ``path`` would replace a run's own file: inside a run folder the
+    plot writes only a new file or over an earlier plot (``train --plot`` writes there)."""
+    run = _run_folder_above(path)
+    if run is None or not (path.exists() or path.is_symlink()):
+        return
+    if path.is_symlink() or not path.is_file() or not _is_plot_output(path):
+        raise GpsSumoError(f"-o: {path} is a file of the run {run}, not an earlier plot: "
+                           "the plot never writes over a run's files (choose another -o)")

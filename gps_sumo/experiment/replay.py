@@ -202,16 +202,23 @@ def record_run(run_dir: Path, policy: str = "local") -> list[Recording]:
     recordings = []
     for k, ((condition, seed), step_length) in enumerate(zip(starts, steps, strict=True)):
         folder = run_dir / RECORDINGS_DIR / f"episode{k}"
-        if folder.exists():
-            shutil.rmtree(folder)
-        folder.mkdir(parents=True)
-        trace = folder / "trace.xml"
-        episode = _run_policy_episode(config, payload, condition, seed, trace, (run_dir, policy))
-        recordings.append(package_recording(folder, trace, vtypes_path(trace), step_length, {
-            **({} if policy == "local" else {"policy": policy}),
-            "episode": k, "condition": condition, "seed": seed, "scenario": config.scenario,
-            "obstacle": config.obstacle, "steps": episode.steps, "cost": episode.total_cost,
-            "outcome": _outcome(episode)}))
+        try:
+            if folder.is_symlink() or folder.is_file():
+                folder.unlink()  # a link is removed, never followed
+            elif folder.exists():
+                shutil.rmtree(folder)
+            folder.mkdir(parents=True)
+            trace = folder / "trace.xml"
+            episode = _run_policy_episode(config, payload, condition, seed, trace,
+                                          (run_dir, policy))
+            recordings.append(package_recording(folder, trace, vtypes_path(trace), step_length, {
+                **({} if policy == "local" else {"policy": policy}),
+                "episode": k, "condition": condition, "seed": seed, "scenario": config.scenario,
+                "obstacle": config.obstacle, "steps": episode.steps, "cost": episode.total_cost,
+                "outcome": _outcome(episode)}))
+        except OSError as exc:  # full disk, file too large, read-only run folder, ...
+            raise GpsSumoError(f"{folder}: cannot record the episode ({exc.strerror or exc})"
+                               ) from None
     return recordings
 
 

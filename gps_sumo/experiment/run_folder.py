@@ -29,7 +29,7 @@ import yaml
 
 from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.nn import GLOBAL_POLICY_FILE  # a run folder file, named where the network is
-from gps_sumo.yaml_io import load_yaml
+from gps_sumo.yaml_io import load_yaml_file
 
 __all__ = [
     "COMMAND_FILE",
@@ -126,10 +126,7 @@ def read_run_config_file(run_dir: Path) -> dict[str, Any]:
     path = run_dir / CONFIG_FILE
     if not path.is_file():
         raise GpsSumoError(f"{run_dir}: not a run folder (no {CONFIG_FILE})")
-    try:
-        data = load_yaml(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as exc:
-        raise GpsSumoError(f"{path}: invalid YAML ({str(exc).splitlines()[0]})") from None
+    data = load_yaml_file(path, GpsSumoError)  # UTF-8, bounded; one line naming the file
     if not isinstance(data, dict):
         raise GpsSumoError(f"{path}: must be a mapping of config keys, got {type(data).__name__}")
     return data
@@ -183,7 +180,13 @@ class RunLock:
         import fcntl
 
         path = Path(run_dir) / LOCK_FILE
-        self._fd: int | None = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:  # O_NOFOLLOW: a .lock linked elsewhere is not truncated and written through
+            self._fd: int | None = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+        except OSError as exc:  # a folder, a link, a read-only run folder, ...
+            what = "is a folder, not a lock file" if path.is_dir() else (
+                "is a symbolic link, not a lock file" if path.is_symlink()
+                else f"cannot open ({exc.strerror or exc})")
+            raise GpsSumoError(f"{path}: {what}; the run folder is left as it is") from None
         try:
             fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

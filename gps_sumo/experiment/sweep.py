@@ -249,11 +249,7 @@ def _clear_own_leftover(run_dir: Path) -> None:
         raise GpsSumoError(f"{run_dir}: exists but was not made by a sweep (no "
                            f"{marker_of(run_dir).name} beside it) and has no checkpoint; left "
                            "as it is: move it away or give the sweep another out")
-    try:
-        lock = RunLock(run_dir)  # in use: a live run (another sweep's): GpsSumoError
-    except IsADirectoryError:
-        raise GpsSumoError(f"{run_dir / '.lock'}: is a folder, not a lock file; left as it "
-                           "is") from None
+    lock = RunLock(run_dir)  # in use (another sweep's live run), or .lock a folder: refused
     try:
         if (run_dir / CHECKPOINT_FILE).is_file():  # checkpointed since: resume it instead
             return
@@ -357,11 +353,15 @@ def run_ray(jobs: Sequence[SweepJob], workers: int, address: str | None,
     started = not ray.is_initialized()
     if started:
         env = {"env_vars": _single_thread_env()}
-        if address:
-            ray.init(address=address, runtime_env=env, logging_level="ERROR")
-        else:
-            ray.init(num_cpus=workers, runtime_env=env, logging_level="ERROR",
-                     include_dashboard=False)
+        try:
+            if address:
+                ray.init(address=address, runtime_env=env, logging_level="ERROR")
+            else:
+                ray.init(num_cpus=workers, runtime_env=env, logging_level="ERROR",
+                         include_dashboard=False)
+        except Exception as exc:  # unreachable, refuses authentication, version mismatch, ...
+            where = f"--address {address}" if address else "a local Ray"
+            raise GpsSumoError(f"{where}: cannot connect ({_one_line(exc)})") from None
     try:
         task = ray.remote(num_cpus=1, max_calls=1, max_retries=retries)(run_job)
         refs = {task.remote(job): job for job in jobs}

@@ -27,6 +27,23 @@ def tensorboard_dir(run_dir: Path, root: Path | None) -> Path:
     return Path(root).joinpath(*run_dir.resolve().parts[-3:])
 
 
+def check_tensorboard_root(root: Path | None) -> None:
+    """Create ``--tensorboard DIR`` now, before any run folder exists; GpsSumoError (one line
+    naming it) if it cannot be a folder (a file, under a file, read-only, ...)."""
+    if root is None:
+        return
+    from gps_sumo.errors import GpsSumoError
+
+    root = Path(root)
+    if root.exists() and not root.is_dir():
+        raise GpsSumoError(f"--tensorboard {root}: is a file, not a folder")
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise GpsSumoError(f"--tensorboard {root}: cannot create the folder "
+                           f"({exc.strerror or exc})") from None
+
+
 class ScalarLog:
     """TensorBoard's own event-file writer taking metrics rows (the events
     ``torch.utils.tensorboard.SummaryWriter.add_scalar`` writes, without importing torch: the

@@ -28,6 +28,7 @@ from gps_sumo.scenario.schema import SCHEMA
 from gps_sumo.yaml_io import load_yaml, read_utf8, yaml_problem
 
 SCENARIO_FILE = "scenario.yaml"
+MAX_NAME_CHARS = 100  # a scenario's name is a file and folder name component (limit 255)
 NETS_ENV_VAR = "GPS_SUMO_NETS"
 # CostParams fields that come from the ego section, not from ``cost``.
 _COST_FROM_EGO = ("v_ref", "accel_limit", "steer_limit")
@@ -513,9 +514,12 @@ def load_scenario(
     cost: dict[str, float | str] = {
         key: (cost_sec.choice(key, "along", NEAR_GRADIENTS) if key == "near_gradient"
               else cost_sec.num(key, lo=0.0)) for key in cost_sec.data}
+    name = top.text("name", folder.name)
+    if not 0 < len(name) <= MAX_NAME_CHARS:  # it names run folders and the built net file
+        raise top.fail("name", f"must be 1 to {MAX_NAME_CHARS} characters, got {len(name)}")
     spec = ScenarioSpec(
         folder=folder,
-        name=top.text("name", folder.name),
+        name=name,
         description=top.text("description", ""),
         net=net,
         routes_file=routes_file,

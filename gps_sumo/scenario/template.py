@@ -117,16 +117,23 @@ def new_scenario(folder: Path, base: str = "straight") -> Path:
     with its values (name: the folder's). Returns the scenario.yaml path."""
     folder = Path(folder)
     source = load_scenario(base)
-    if folder.exists() and any(folder.iterdir()):
-        raise GpsSumoError(f"{folder}: exists and is not empty (new-scenario never overwrites)")
-    folder.mkdir(parents=True, exist_ok=True)
-    for path in (*source.net.sources(), source.routes_file):
-        shutil.copy2(path, folder / path.name)
-    values = load_yaml(source.yaml_path.read_text())
-    values["name"] = folder.resolve().name
-    values["description"] = f"started from the built-in '{base}' ({nets_root() / base})"
-    target = folder / SCENARIO_FILE
-    target.write_text(scenario_template(values))
+    try:
+        if folder.exists() and not folder.is_dir():
+            raise GpsSumoError(f"{folder}: exists and is a file, not a folder")
+        if folder.exists() and any(folder.iterdir()):
+            raise GpsSumoError(f"{folder}: exists and is not empty (new-scenario never "
+                               "overwrites)")
+        folder.mkdir(parents=True, exist_ok=True)
+        for path in (*source.net.sources(), source.routes_file):
+            shutil.copy2(path, folder / path.name)
+        values = load_yaml(source.yaml_path.read_text(encoding="utf-8"))
+        values["name"] = folder.resolve().name
+        values["description"] = f"started from the built-in '{base}' ({nets_root() / base})"
+        target = folder / SCENARIO_FILE
+        target.write_text(scenario_template(values), encoding="utf-8")
+    except OSError as exc:  # under /proc, read-only, a name too long, a full disk, ...
+        raise GpsSumoError(f"{folder}: cannot write a scenario folder there "
+                           f"({exc.strerror or exc})") from None
     return target
 
 
