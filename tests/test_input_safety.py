@@ -543,3 +543,84 @@ def test_a_closed_stdout_is_exit_141_without_a_traceback(tmp_path: Path) -> None
         assert code == BROKEN_PIPE_EXIT_CODE, err
         assert "Traceback" not in err and "BrokenPipeError" not in err, err
     assert len(list((tmp_path / "runs").glob("*/*/*/metrics.csv"))) == 1  # trained all the same
+
+
+# ------------------------------------------------------------ a real run, copied per test
+@pytest.fixture(scope="module")
+def trained_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A finished one-round CEM run on straight (a few seconds)."""
+    root = tmp_path_factory.mktemp("trained")
+    assert main(["train", "--algo", "cem", "--steps", "1", "--out", str(root)]) == 0
+    (run,) = [p.parent for p in root.glob("*/*/*/config.yaml")]
+    return run
+
+
+def _copy_run(run: Path, tmp_path: Path) -> Path:
+    dest = tmp_path / "runs" / run.name
+    shutil.copytree(run, dest, ignore=shutil.ignore_patterns(".lock"))
+    return dest
+
+
+def test_resume_rebuilds_a_metrics_file_that_is_not_utf8(
+        trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy_run(trained_run, tmp_path)
+    rows = (run / "metrics.csv").read_text().splitlines()
+    assert len(rows) == 3  # header, row 0, round 1
+    (run / "metrics.csv").write_bytes(b"env_steps,cost_mean\n\xff\xfe garbage\n")
+    assert main(["train", "--resume", str(run), "--steps", "400"]) == 0
+    err = capsys.readouterr().err
+    assert "unreadable; rebuilt its 2 rows" in err and "Traceback" not in err
+    lines = (run / "metrics.csv").read_text().splitlines()
+    assert lines[:3] == rows and len(lines) == 4  # the same rows back, then the new round
+
+
+def test_resume_of_a_run_whose_lock_is_a_folder_is_one_line(
+        trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy_run(trained_run, tmp_path)
+    (run / ".lock").mkdir()
+    metrics = (run / "metrics.csv").read_bytes()
+    _one_line_error(capsys, main(["train", "--resume", str(run), "--steps", "400"]),
+                    ".lock: is a folder, not a lock file")
+    assert (run / "metrics.csv").read_bytes() == metrics and (run / ".lock").is_dir()
+
+
+def test_replay_record_filesystem_errors_are_one_line(
+        trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
+    from gps_sumo.experiment import replay
+
+    run = _copy_run(trained_run, tmp_path)
+    (run / "replay").write_text("a file where the recordings go\n")
+    _one_line_error(capsys, main(["replay", str(run), "--record"]), "cannot record the episode")
+    (run / "replay").unlink()
+    for code in (errno.ENOSPC, errno.EFBIG, errno.EROFS):
+        def full(*args: object, code: int = code) -> None:
+            raise OSError(code, os.strerror(code))
+
+        monkeypatch.setattr(replay, "package_recording", full)
+        _one_line_error(capsys, main(["replay", str(run), "--record"]),
+                        "episode0: cannot record the episode", os.strerror(code))
+
+
+def test_eval_video_filesystem_errors_are_one_line(
+        trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
+    pytest.importorskip("moviepy")
+    from moviepy.video.io.ImageSequenceClip import ImageSequenceClip
+
+    (tmp_path / "afile").write_text("")
+    _one_line_error(capsys, main(["eval", str(trained_run), "--episodes", "1", "--video",
+                                  str(tmp_path / "afile" / "videos")]),
+                    "--video", "is not a folder")
+
+    def full(self: object, *args: object, **kwargs: object) -> None:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(ImageSequenceClip, "write_videofile", full)
+    _one_line_error(capsys, main(["eval", str(trained_run), "--episodes", "1", "--video",
+                                  str(tmp_path / "videos")]),
+                    "cannot write the videos", os.strerror(errno.ENOSPC))
