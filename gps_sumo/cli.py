@@ -322,7 +322,8 @@ def console_main() -> None:
         sys.stdout.flush()
     except BrokenPipeError:
         code = _stdout_gone()
-    reap_children()
+    finally:
+        reap_children()
     # what is left is the interpreter's exit: without its garbage-collection passes over every
     # object of scipy, scikit-learn and SUMO's bindings it takes 0.05 s instead of 0.25 s
     # (modules and atexit handlers are still torn down as usual)
