@@ -295,15 +295,6 @@ def _fake_run(root: Path, seed: int, cost: list[float]) -> Path:
     return run
 
 
-def test_a_run_config_that_is_not_utf8_is_one_line(tmp_path: Path,
-                                                   capsys: pytest.CaptureFixture[str]) -> None:
-    run = _fake_run(tmp_path / "runs", 0, [3.0, 2.0])
-    (run / "config.yaml").write_bytes(b"algo: gps\nscenario: caf\xe9\n")
-    for argv in (["eval", str(run)], ["replay", str(run), "--fcd", str(tmp_path / "f.xml")],
-                 ["train", "--resume", str(run)]):
-        _one_line_error(capsys, main(argv), str(run / "config.yaml"), "not UTF-8")
-
-
 def test_plot_of_a_folder_with_a_bad_run_plots_the_others_and_lists_it(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     good = [_fake_run(tmp_path / "runs", s, [10.0 + s, 5.0 + s]) for s in (0, 1)]
@@ -624,3 +615,35 @@ def test_eval_video_filesystem_errors_are_one_line(
     _one_line_error(capsys, main(["eval", str(trained_run), "--episodes", "1", "--video",
                                   str(tmp_path / "videos")]),
                     "cannot write the videos", os.strerror(errno.ENOSPC))
+
+
+def test_a_run_config_that_is_not_utf8_is_one_line(
+        trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy_run(trained_run, tmp_path)
+    config = run / "config.yaml"
+    config.write_bytes(config.read_bytes().replace(b"algo: cem", b"algo: c\xe9m"))
+    for argv in (["eval", str(run)], ["replay", str(run), "--fcd", str(tmp_path / "f.xml")],
+                 ["train", "--resume", str(run)], ["plot", str(run), "-o",
+                                                    str(tmp_path / "p.png")]):
+        _one_line_error(capsys, main(argv), str(config), "not UTF-8")
+    assert not (tmp_path / "f.xml").exists() and not (tmp_path / "p.png").exists()
+
+
+@pytest.mark.parametrize("doctype", [
+    '<!DOCTYPE edges SYSTEM "{victim}">',
+    '<!DOCTYPE edges [<!ENTITY leak SYSTEM "file://{victim}">]>',
+    '<!DOCTYPE edges [<!ENTITY speed "13.9">]>',
+])
+def test_scenario_xml_with_a_document_type_is_refused(
+        doctype: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """netconvert and SUMO would resolve what the DTD names (a local file, a URL)."""
+    victim = tmp_path / "secret.txt"
+    victim.write_text("secret\n")
+    folder = _scenario_copy(tmp_path)
+    edges = folder / "straight.edg.xml"
+    text = edges.read_text()
+    head, sep, body = text.partition("?>")
+    edges.write_text(head + sep + "\n" + doctype.format(victim=victim) + body)
+    _one_line_error(capsys, main(["build-nets", str(folder)]), str(edges),
+                    "declares a document type")
+    assert not (folder / ".build").exists()

@@ -65,10 +65,27 @@ def sumo_version() -> str:
     return lines[0] if lines else "unknown"
 
 
+class _NoDoctype(ET.TreeBuilder):
+    """A TreeBuilder that records a document type declaration (``<!DOCTYPE ...>``)."""
+
+    doctype_seen = False
+
+    def doctype(self, name: str, pubid: str | None, system: str | None) -> None:
+        """Called by the parser for ``<!DOCTYPE ...>``."""
+        self.doctype_seen = True
+
+
 def check_xml(path: Path) -> ET.ElementTree:
-    """Parse ``path``; ScenarioError naming the file, line and column if malformed."""
+    """Parse ``path``; ScenarioError naming the file, line and column if malformed, or if it
+    declares a document type: entities and external DTDs are refused before netconvert and
+    SUMO (whose XML parser would resolve them) read the file."""
     try:
-        return ET.parse(path)
+        builder = _NoDoctype()
+        tree = ET.parse(path, parser=ET.XMLParser(target=builder))
+        if builder.doctype_seen:
+            raise ScenarioError(f"{path}: declares a document type (<!DOCTYPE ...>): SUMO "
+                                "files need none, and its entities are refused")
+        return tree
     except ET.ParseError as exc:
         line, col = exc.position
         reason = re.sub(r": line \d+, column \d+$", "", str(exc))
