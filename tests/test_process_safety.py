@@ -165,3 +165,37 @@ def test_train_leaves_no_process_of_its_group_when_it_exits(tmp_path: Path) -> N
     assert proc.returncode == 0, err.decode()[-2000:]
     assert len(seen) >= 2, seen
     assert _group(proc.pid) == set()  # at once: reaped before the command exited
+
+
+def test_a_second_identical_sweep_neither_deletes_nor_trains_in_the_first_s_run(
+        tmp_path: Path) -> None:
+    """Two identical sweeps started a moment apart: the second finds the run in use (it takes
+    the run's lock before touching the folder), lists it as failed and changes nothing; the
+    first goes on training in its folder."""
+    sweep = tmp_path / "s.yaml"
+    out = tmp_path / "out"
+    sweep.write_text(f"out: {out}\nruns: [{{algo: cem, steps: 100000}}]\n")
+    first = subprocess.Popen([sys.executable, "-m", "gps_sumo.cli", "sweep", str(sweep),
+                              "--workers", "1"], cwd=REPO, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, start_new_session=True)
+    run = out / "straight" / "cem" / "seed0"
+    try:
+        deadline = time.monotonic() + 180
+        while not (run / ".lock").is_file() or not (run / "config.yaml").is_file():
+            assert first.poll() is None and time.monotonic() < deadline, "sweep did not start"
+            time.sleep(0.1)
+        owner = (run / ".lock").read_text().strip()
+        second = subprocess.run([sys.executable, "-m", "gps_sumo.cli", "sweep", str(sweep),
+                                 "--workers", "1"], cwd=REPO, capture_output=True, text=True,
+                                timeout=300)
+        assert second.returncode == 1, second.stderr
+        assert f"run in use by PID {owner}" in second.stderr, second.stderr
+        assert "sweep: 0 of 1 runs ok" in second.stderr and "Traceback" not in second.stderr
+        assert first.poll() is None  # still training, in the same folder, under its lock
+        assert (run / ".lock").read_text().strip() == owner
+        assert (run / "config.yaml").is_file()
+    finally:
+        first.kill()
+        first.wait()
+        for pid in _group(first.pid):
+            os.kill(pid, signal.SIGKILL)
