@@ -422,6 +422,12 @@ def test_a_sweep_clears_only_its_own_leftover_and_never_one_in_use(tmp_path: Pat
         _clear_own_leftover(run)
     assert (run / "metrics.csv").is_file()
     (run / ".lock").rmdir()
+    for name in ("checkpoint.pkl", "checkpoint.npz"):  # any checkpoint format keeps a run
+        (run / name).write_bytes(b"a run to resume\n")
+        with pytest.raises(GpsSumoError, match=f"holds {name}; left as it is"):
+            _clear_own_leftover(run)
+        assert (run / name).read_bytes() == b"a run to resume\n"
+        (run / name).unlink()
     _clear_own_leftover(run)  # its own, not in use: cleared to start again
     assert not run.exists()
 

@@ -251,8 +251,11 @@ def _clear_own_leftover(run_dir: Path) -> None:
                            "as it is: move it away or give the sweep another out")
     lock = RunLock(run_dir)  # in use (another sweep's live run), or .lock a folder: refused
     try:
-        if (run_dir / CHECKPOINT_FILE).is_file():  # checkpointed since: resume it instead
-            return
+        # any checkpoint (written meanwhile, or of another format) keeps the folder
+        kept = sorted(p.name for p in run_dir.glob(f"{Path(CHECKPOINT_FILE).stem}*"))
+        if kept:
+            raise GpsSumoError(f"{run_dir}: holds {', '.join(kept)}; left as it is (re-run the "
+                               "sweep to resume it)")
         shutil.rmtree(run_dir)
     finally:
         lock.release()
@@ -277,9 +280,6 @@ def run_job(job: SweepJob) -> JobOutcome:
         if config is None:
             raise GpsSumoError(f"sweep run #{job.index}: not validated (use plan())")
         run_dir = job.run_dir
-        if not _finished(run_dir, config) and run_dir.exists() \
-                and not (run_dir / CHECKPOINT_FILE).is_file():
-            _clear_own_leftover(run_dir)  # stopped before its first checkpoint (if ours)
         if _finished(run_dir, config):
             status = "skipped"
         elif (run_dir / CHECKPOINT_FILE).is_file():
@@ -290,6 +290,8 @@ def run_job(job: SweepJob) -> JobOutcome:
             resume_run(run_dir, steps=config.steps if config.steps > stored else None)
             status = "resumed"
         else:
+            if run_dir.exists():  # stopped before its first checkpoint: cleared if ours
+                _clear_own_leftover(run_dir)
             _write_marker(run_dir)
             argv = ["gps-sumo", "train", *[f"--set={k}={v}" for k, v in job.overrides]]
             start_run(config, run_dir.parent, argv, run_dir=run_dir)
