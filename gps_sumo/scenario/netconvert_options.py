@@ -8,7 +8,7 @@ Bicycle, Railway, Projection (without ``--proj``) and Formats, less every option
 and every option whose name has an ``output``, ``file``, ``prefix``, ``log``, ``dir``,
 ``input``, ``save``, ``configuration``, ``schema`` or ``template`` part; from Report and Random
 Number only ``--no-warnings``, ``--aggregate-warnings``, ``--ignore-errors*`` and ``--seed``.
-tests/test_security_inputs.py checks them against the installed ``netconvert --help``.
+tests/test_input_safety.py checks them against the installed ``netconvert --help``.
 """
 
 from __future__ import annotations

@@ -20,7 +20,7 @@ class Key:
 
 RANGE = "[lo, hi]"
 SCHEMA: dict[str, Any] = {
-    "name": Key("string", "the scenario's name (runs/<name>/...)"),
+    "name": Key("string", "the scenario's name (runs/<name>/...), 1 to 100 characters"),
     "description": Key("string", "free text for people; not used by the code"),
     "observation": Key("paper, overtaking, passing or preview", "the state: paper (default) "
                        "the paper's 3 features, 6 with the obstacle; overtaking the first 22 of "
@@ -37,7 +37,8 @@ SCHEMA: dict[str, Any] = {
                            "netconvert guesses them"),
         "netconvert_args": Key("list of strings", "extra netconvert arguments, after the "
                                "project's own (offsets kept, no turnarounds, no roundabout "
-                               "guess)"),
+                               "guess); only long options that shape the network, none that "
+                               "names a file (docs/security.md)"),
     },
     "routes": Key("file", "background traffic: vTypes and flows/vehicles (*.rou.xml), "
                   "without the ego", True),
