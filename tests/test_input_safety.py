@@ -443,6 +443,20 @@ def test_sweep_out_must_be_a_path(text: str, needle: str, tmp_path: Path,
     _one_line_error(capsys, main(["sweep", str(path)]), str(path), needle)
 
 
+def test_a_sweep_out_that_is_a_file_is_one_line(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    from gps_sumo.experiment.sweep import _write_marker
+
+    (tmp_path / "afile").write_text("mine\n")
+    path = _sweep_file(tmp_path, tmp_path / "afile")
+    _one_line_error(capsys, main(["sweep", str(path)]), "the sweep's out is a file")
+    _one_line_error(capsys, main(["sweep", str(_sweep_file(tmp_path, tmp_path / "x")), "--out",
+                                  str(tmp_path / "afile")]), "the sweep's out is a file")
+    with pytest.raises(GpsSumoError, match="cannot create the run's folder"):
+        _write_marker(tmp_path / "afile" / "straight" / "cem" / "seed0")
+    assert (tmp_path / "afile").read_text() == "mine\n"
+
+
 def test_a_ray_address_that_refuses_authentication_is_one_line(
         tmp_path: Path, capsys: pytest.CaptureFixture[str],
         monkeypatch: pytest.MonkeyPatch) -> None:

@@ -177,7 +177,10 @@ def plan(path: Path, out: Path | None = None
          ) -> tuple[list[SweepJob], list[JobOutcome]]:
     """The valid jobs of a sweep file and the invalid ones as failed outcomes."""
     root, common, entries = load_sweep(path)
-    return plan_entries(Path(out) if out is not None else root, common, entries, str(path))
+    root = Path(out) if out is not None else root
+    if root.exists() and not root.is_dir():
+        raise ConfigError(f"{root}: the sweep's out is a file, not a folder")
+    return plan_entries(root, common, entries, str(path))
 
 
 def plan_entries(root: Path, common: Mapping[str, Any], entries: Sequence[Mapping[str, Any]],
@@ -234,9 +237,13 @@ def marker_of(run_dir: Path) -> Path:
 
 
 def _write_marker(run_dir: Path) -> None:
-    run_dir.parent.mkdir(parents=True, exist_ok=True)
-    marker_of(run_dir).write_text(json.dumps({"pid": os.getpid(), "created": time.time(),
-                                              "run": run_dir.name}) + "\n")
+    try:
+        run_dir.parent.mkdir(parents=True, exist_ok=True)
+        marker_of(run_dir).write_text(json.dumps({"pid": os.getpid(), "created": time.time(),
+                                                  "run": run_dir.name}) + "\n")
+    except OSError as exc:  # out is a file, read-only, full, ...
+        raise GpsSumoError(f"{run_dir.parent}: cannot create the run's folder "
+                           f"({exc.strerror or exc})") from None
 
 
 def _clear_own_leftover(run_dir: Path) -> None:
