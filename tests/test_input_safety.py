@@ -174,6 +174,19 @@ def test_allowed_netconvert_args_still_build(tmp_path: Path,
     assert len(list((folder / ".build").glob("*/*.net.xml"))) == 1
 
 
+@pytest.mark.parametrize("where", ["{outside}", "../outside.rou.xml", "link.rou.xml"])
+def test_scenario_files_outside_the_folder_are_refused(
+        where: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A shared scenario must not read (and a run must not copy) a file from elsewhere."""
+    folder = _scenario_copy(tmp_path)
+    outside = tmp_path / "outside.rou.xml"
+    shutil.copy(folder / "straight.rou.xml", outside)
+    (folder / "link.rou.xml").symlink_to(outside)
+    _edit_scenario(folder, {"routes": where.format(outside=outside)})
+    _one_line_error(capsys, main(["build-nets", str(folder)]), "routes:",
+                    "is outside the scenario folder")
+
+
 # ------------------------------------------------------------------------ the bounded loader
 def _alias_bomb(levels: int = 9, width: int = 10) -> str:
     """A 'billion laughs' list: ``width ** levels`` strings from a few hundred bytes."""

@@ -371,6 +371,9 @@ class _Section:
         if not isinstance(value, str) or not value:
             raise self.fail(key, f"must be a file name, got {value!r}")
         path = (folder / value).resolve()
+        if not path.is_relative_to(folder.resolve()):  # a shared folder reads only itself
+            raise self.fail(key, f"{value!r} is outside the scenario folder (files must lie "
+                            "in it: a run copies the folder, nothing from elsewhere)")
         if not path.is_file():
             raise ScenarioError(f"{self.src}: {self.prefix}{key}: file {path} does not exist")
         return path
