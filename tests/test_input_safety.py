@@ -82,6 +82,7 @@ def _netconvert_help() -> dict[str, str]:
     return options
 
 
+@pytest.mark.sumo
 def test_the_allow_list_is_netconvert_s_own_options_none_of_them_a_file() -> None:
     options = _netconvert_help()
     for name in VALUE_OPTIONS:
@@ -165,6 +166,7 @@ def test_a_spec_built_in_code_is_checked_when_it_is_built(tmp_path: Path) -> Non
     assert victim.read_text() == "precious\n"
 
 
+@pytest.mark.sumo
 def test_allowed_netconvert_args_still_build(tmp_path: Path,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     folder = _scenario_copy(tmp_path)
@@ -537,6 +539,7 @@ def test_scenario_v0_with_a_non_path_is_a_config_error(scenario: object) -> None
         gym.make("gps_sumo/Scenario-v0", scenario=scenario)
 
 
+@pytest.mark.sumo
 def test_render_after_close_is_an_env_state_error() -> None:
     env = gym.make("gps_sumo/Straight-v0", render_mode="rgb_array")
     env.reset(seed=0)
@@ -553,6 +556,7 @@ def _cli(*argv: str, cwd: Path | None = None) -> list[str]:
     return [sys.executable, "-m", "gps_sumo.cli", *argv]
 
 
+@pytest.mark.sumo
 def test_a_closed_stdout_is_exit_141_without_a_traceback(tmp_path: Path) -> None:
     """``build-nets | head -1`` and ``train ... | head -0``: the reader is gone before the
     command prints; the command still does its work, then stops quietly."""
@@ -585,6 +589,7 @@ def _copy_run(run: Path, tmp_path: Path) -> Path:
     return dest
 
 
+@pytest.mark.sumo
 def test_resume_rebuilds_a_metrics_file_that_is_not_utf8(
         trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = _copy_run(trained_run, tmp_path)
@@ -598,6 +603,7 @@ def test_resume_rebuilds_a_metrics_file_that_is_not_utf8(
     assert lines[:3] == rows and len(lines) == 4  # the same rows back, then the new round
 
 
+@pytest.mark.sumo
 def test_resume_of_a_run_whose_lock_is_a_folder_is_one_line(
         trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = _copy_run(trained_run, tmp_path)
@@ -608,6 +614,7 @@ def test_resume_of_a_run_whose_lock_is_a_folder_is_one_line(
     assert (run / "metrics.csv").read_bytes() == metrics and (run / ".lock").is_dir()
 
 
+@pytest.mark.sumo
 def test_replay_record_filesystem_errors_are_one_line(
         trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str],
         monkeypatch: pytest.MonkeyPatch) -> None:
@@ -628,6 +635,7 @@ def test_replay_record_filesystem_errors_are_one_line(
                         "episode0: cannot record the episode", os.strerror(code))
 
 
+@pytest.mark.sumo
 def test_eval_video_filesystem_errors_are_one_line(
         trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str],
         monkeypatch: pytest.MonkeyPatch) -> None:
@@ -650,6 +658,7 @@ def test_eval_video_filesystem_errors_are_one_line(
                     "cannot write the videos", os.strerror(errno.ENOSPC))
 
 
+@pytest.mark.sumo
 def test_a_run_config_that_is_not_utf8_is_one_line(
         trained_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = _copy_run(trained_run, tmp_path)

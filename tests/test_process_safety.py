@@ -120,6 +120,7 @@ def test_a_pool_worker_dies_with_its_sigkilled_parent_only_when_guarded(
                 os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.sumo
 def test_a_killed_sweep_takes_its_workers_with_it_and_frees_the_run(tmp_path: Path) -> None:
     """SIGKILL of ``gps-sumo sweep`` mid-training: its pool worker (training in itself) and
     the run's own workers (GPS's network worker, episode pool) are gone within a few seconds,
@@ -151,6 +152,7 @@ def test_a_killed_sweep_takes_its_workers_with_it_and_frees_the_run(tmp_path: Pa
             os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.sumo
 def test_train_leaves_no_process_of_its_group_when_it_exits(tmp_path: Path) -> None:
     """GPS starts the most processes (network worker, episode pool, resource tracker)."""
     proc = subprocess.Popen([sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps",
@@ -167,6 +169,7 @@ def test_train_leaves_no_process_of_its_group_when_it_exits(tmp_path: Path) -> N
     assert _group(proc.pid) == set()  # at once: reaped before the command exited
 
 
+@pytest.mark.sumo
 def test_a_second_identical_sweep_neither_deletes_nor_trains_in_the_first_s_run(
         tmp_path: Path) -> None:
     """Two identical sweeps started a moment apart: the second finds the run in use (it takes
