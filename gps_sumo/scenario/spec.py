@@ -23,10 +23,12 @@ import yaml
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.interp import interp_scalar
 from gps_sumo.scenario.cost_params import NEAR_GRADIENTS, CostParams
+from gps_sumo.scenario.netconvert_options import netconvert_args_problem
 from gps_sumo.scenario.schema import SCHEMA
-from gps_sumo.yaml_io import load_yaml
+from gps_sumo.yaml_io import load_yaml, read_utf8, yaml_problem
 
 SCENARIO_FILE = "scenario.yaml"
+MAX_NAME_CHARS = 100  # a scenario's name is a file and folder name component (limit 255)
 NETS_ENV_VAR = "GPS_SUMO_NETS"
 # CostParams fields that come from the ego section, not from ``cost``.
 _COST_FROM_EGO = ("v_ref", "accel_limit", "steer_limit")
@@ -207,17 +209,13 @@ def _resolve(name_or_path: str | Path) -> Path:
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read ({exc.strerror})") from None
+    text = read_utf8(path, ScenarioError)
     try:
         data = load_yaml(text)
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ScenarioError(f"{path}: YAML syntax error{where}: {problem}") from None
+        problem = yaml_problem(exc)
+        sep = " at " if problem.startswith("line ") else ": "
+        raise ScenarioError(f"{path}: YAML syntax error{sep}{problem}") from None
     if data is None:
         data = {}
     if not isinstance(data, dict):
@@ -373,6 +371,9 @@ class _Section:
         if not isinstance(value, str) or not value:
             raise self.fail(key, f"must be a file name, got {value!r}")
         path = (folder / value).resolve()
+        if not path.is_relative_to(folder.resolve()):  # a shared folder reads only itself
+            raise self.fail(key, f"{value!r} is outside the scenario folder (files must lie "
+                            "in it: a run copies the folder, nothing from elsewhere)")
         if not path.is_file():
             raise ScenarioError(f"{self.src}: {self.prefix}{key}: file {path} does not exist")
         return path
@@ -448,6 +449,9 @@ def load_scenario(
         connections=net_sec.file("connections", folder),
         netconvert_args=net_sec.strings("netconvert_args", []),
     )
+    problem = netconvert_args_problem(net.netconvert_args)
+    if problem is not None:
+        raise net_sec.fail("netconvert_args", problem)
 
     ego_sec = top.section("ego")
     rnd_sec = ego_sec.section("randomize")
@@ -513,9 +517,12 @@ def load_scenario(
     cost: dict[str, float | str] = {
         key: (cost_sec.choice(key, "along", NEAR_GRADIENTS) if key == "near_gradient"
               else cost_sec.num(key, lo=0.0)) for key in cost_sec.data}
+    name = top.text("name", folder.name)
+    if not 0 < len(name) <= MAX_NAME_CHARS:  # it names run folders and the built net file
+        raise top.fail("name", f"must be 1 to {MAX_NAME_CHARS} characters, got {len(name)}")
     spec = ScenarioSpec(
         folder=folder,
-        name=top.text("name", folder.name),
+        name=name,
         description=top.text("description", ""),
         net=net,
         routes_file=routes_file,
