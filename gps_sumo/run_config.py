@@ -19,8 +19,8 @@ class EvalSettings:
     """Evaluation starts: ``episodes`` per condition, reset seeds derived from
     ``(seed, condition, k)`` (:func:`gps_sumo.envs.rollout.evaluation_starts`)."""
 
-    episodes: int = 2
-    seed: int = 100_000
+    episodes: int = 2  # evaluation starts per condition
+    seed: int = 100_000  # seed the evaluation starts derive from
 
     def __post_init__(self) -> None:
         check_in("eval.episodes", self.episodes, 1, 1000)
@@ -34,8 +34,8 @@ class StopSettings:
     None (unset): the learner's ``default_patience`` when the run sets no ``steps``, else 0
     (resolved when the config is built)."""
 
-    patience: int | None = None
-    rel_tol: float = 0.01
+    patience: int | None = None  # rounds without improvement before stopping (0: off)
+    rel_tol: float = 0.01  # an improvement is a relative cost drop above this
 
     def __post_init__(self) -> None:
         if self.patience is not None:

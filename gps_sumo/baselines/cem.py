@@ -36,15 +36,15 @@ __all__ = ["CEM", "CEMConfig", "CEMHistory", "rank_costs", "run_cem"]
 class CEMConfig:
     """CEM hyper-parameters; ``smoothing`` is alpha in the update rule of the module docstring."""
 
-    population: int = 4
-    elite_frac: float = 0.5
+    population: int = 4  # samples (one rollout each) per generation
+    elite_frac: float = 0.5  # share of the population refitted to (at least one)
     # In the normalised search space of gps_sumo.learners.cem.CEMParameterisation a unit moves
     # the action by ~1 (of [-1, 1]): start at 0.1, floor 0.02, and re-evaluate the best (4
     # samples are few).
     init_std: float = 0.1
-    min_std: float = 0.02
-    smoothing: float = 0.8
-    keep_elite: bool = True
+    min_std: float = 0.02  # floor of the search distribution's std
+    smoothing: float = 0.8  # alpha: weight of the elites in the mean and std update
+    keep_elite: bool = True  # re-evaluate the last generation's best in the next one
     seed: int = 0
 
     def __post_init__(self) -> None:

@@ -53,12 +53,13 @@ class PDGains:
     samples choose among them.
     """
 
-    k_dy: float = 0.3
-    k_dphi: float = 1.5
-    k_v: float = 0.25
-    k_gap: float = 0.03
-    k_dv_front: float = 0.15
-    lane_change_delay: float = 0.0
+    k_dy: float = 0.3  # steer per m of lateral error dy
+    k_dphi: float = 1.5  # steer per rad of heading error dphi
+    k_v: float = 0.25  # acceleration per m/s of speed error v - v_ref
+    k_gap: float = 0.03  # braking per m the front vehicle is nearer (lane_keep_follow)
+    k_dv_front: float = 0.15  # braking per m/s the front vehicle is slower (lane_keep_follow)
+    lane_change_delay: float = 0.0  # s lane_change_left keeps its lane before it steers left
+    # one lane_change_left start per delay (s) instead, GPS's samples choosing among them
     lane_change_delays: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:

@@ -54,26 +54,26 @@ class GPSConfig:
     whose improvements are within the noise, shrink the step instead of growing it to its cap.
     """
 
-    kl_step: float = 0.2
-    init_eta: float = 1.0
-    init_step_mult: float = 1.0
-    min_step_mult: float = 0.01
-    max_step_mult: float = 10.0
-    samples_per_condition: int = 4
-    use_prior: bool = True
-    gmm_max_clusters: int = 20
-    gmm_min_samples_per_cluster: int = 40
-    max_prior_samples: int = 20
-    prior_strength: float = 1.0
-    gmm_reg_covar: float = 1e-6
-    gmm_max_iter: int = 100
-    dyn_reg: float = 1e-6
+    kl_step: float = 0.2  # KL bound per time step of each local controller's update
+    init_eta: float = 1.0  # first value of the KL constraint's dual multiplier eta
+    init_step_mult: float = 1.0  # first step multiplier (the first KL step is this x kl_step)
+    min_step_mult: float = 0.01  # lower clip of the adapted step multiplier
+    max_step_mult: float = 10.0  # upper clip of the adapted step multiplier
+    samples_per_condition: int = 4  # episodes sampled per condition and iteration
+    use_prior: bool = True  # fit the dynamics under the GMM / normal-inverse-Wishart prior
+    gmm_max_clusters: int = 20  # most Gaussians in the dynamics prior's mixture
+    gmm_min_samples_per_cluster: int = 40  # transitions per cluster (fewer: fewer clusters)
+    max_prior_samples: int = 20  # the prior fits the last this many trajectories
+    prior_strength: float = 1.0  # the prior's weight, in pseudo-samples (NIW m = n0)
+    gmm_reg_covar: float = 1e-6  # ridge on each mixture covariance (scikit-learn reg_covar)
+    gmm_max_iter: int = 100  # EM iterations of the mixture fit
+    dyn_reg: float = 1e-6  # ridge of the per-step linear dynamics fit
     dyn_fit_tolerance: float = 0.0  # 0: off (cbfinn); else see gps_sumo.gps.checked_fit
-    dyn_reg_max: float = 1e-3
-    x0_var_floor: float = 1e-6
-    step_actual: Literal["laplace", "mc"] = "laplace"
-    step_starts: Literal["batch", "pooled"] = "batch"
-    step_noise_z: float = 0.0
+    dyn_reg_max: float = 1e-3  # largest ridge dyn_fit_tolerance may raise dyn_reg to (x10 a try)
+    x0_var_floor: float = 1e-6  # added to the fitted start-state variance (x I)
+    step_actual: Literal["laplace", "mc"] = "laplace"  # the step rule's actual cost: see above
+    step_starts: Literal["batch", "pooled"] = "batch"  # the Laplace estimates' starts: see above
+    step_noise_z: float = 0.0  # standard errors off the measured improvement: see above
     eta_search: EtaSearchConfig = field(default_factory=EtaSearchConfig)
     seed: int = 0
 

@@ -66,8 +66,8 @@ class GPSSettings(GPSConfig):
 
     init_variance: float = 0.1  # variance of the PD initialisation (normalised action units)
     global_policy: bool = True  # distil a global MLP from the local controllers every iteration
-    global_epochs: int = 100
-    global_hidden: tuple[int, ...] = (64, 64)
+    global_epochs: int = 100  # training epochs of the network per iteration
+    global_hidden: tuple[int, ...] = (64, 64)  # the network's hidden layer sizes
     global_buffer_iterations: int = 10  # iterations of visited states kept for re-labelling
     # one local controller per condition and entry, each started from that PD controller
     initial_controllers: tuple[str, ...] = ("lane_keep",)
@@ -99,7 +99,7 @@ class GPSSettings(GPSConfig):
     # table's), then clipped to the observation's bounds (gps_sumo/gps/augment.py); 0: the
     # visited states only
     global_augment: int = 0
-    global_augment_scale: float = 1.0
+    global_augment_scale: float = 1.0  # scale of global_augment's state spread (above)
     # distil mode: fit and evaluate the network (and drive its global_rollouts episodes) in a
     # worker process of its own (gps_sumo/nn/remote.py), the fit overlapping the next iteration
     # on another core; the same numbers. Only on a machine with 2 or more cores.

@@ -48,13 +48,13 @@ if TYPE_CHECKING:
 class SACSettings:
     """The ``sac`` section: stable-baselines3 SAC as the paper configured it."""
 
-    learning_rate: float = 3e-4
-    batch_size: int = 256
-    hidden: tuple[int, ...] = (256, 256)
-    buffer_size: int = 1_000_000
-    learning_starts: int = 1000
-    gamma: float = 0.99
-    train_freq: int = 1
+    learning_rate: float = 3e-4  # Adam step of the actor, critics and entropy coefficient
+    batch_size: int = 256  # transitions per gradient step
+    hidden: tuple[int, ...] = (256, 256)  # hidden layer sizes of actor and critics
+    buffer_size: int = 1_000_000  # replay buffer capacity (transitions)
+    learning_starts: int = 1000  # env steps of random actions before learning starts
+    gamma: float = 0.99  # discount factor
+    train_freq: int = 1  # env steps between gradient steps
     eval_every: int = 2000  # env steps per round (an evaluation and a checkpoint after each)
     torch_threads: int = 1  # intra-op threads of the training process (0: torch's default)
     # a round that has run this long ends early (at a multiple of ROUND_CHUNK steps), so a slow
