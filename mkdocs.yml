@@ -76,8 +76,10 @@ nav:
       - One network (summary): report/one_network.md
       - One network (full report): global_policy.md
       - Roundabout recipe and stopping: report/roundabout.md
+      - Generalisation: report/generalisation.md
       - Performance: report/performance.md
   - Design:
       - Architecture: design/architecture.md
       - The GPS core: design/gps_core.md
       - Reproducibility: reproducibility.md
+      - Security: security.md
