@@ -73,6 +73,7 @@ nav:
       - GPS benchmark: bench/gps_benchmark.md
       - Overtaking (summary): report/overtaking.md
       - Overtaking (full report): overtaking.md
+      - Overtaking (every seed): overtaking_seeds.md
       - One network (summary): report/one_network.md
       - One network (full report): global_policy.md
       - Roundabout recipe and stopping: report/roundabout.md
