@@ -10,7 +10,7 @@ made here in-process is closed before the next one starts.
 SubprocVecEnv's workers (forkserver) re-import the main *script*, whose ``import gps_sumo``
 registers the ids; under pytest (or in a notebook) the main module is not ours, so the
 in-process tests name the ids ``"gps_sumo:gps_sumo/..."`` (gymnasium imports the module first)
-and the README's snippet runs verbatim as a script in a subprocess.
+and the make_vec_env snippet of docs/howto/gymnasium_sb3.md runs as a script in a subprocess.
 """
 
 from __future__ import annotations

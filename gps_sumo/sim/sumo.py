@@ -88,7 +88,8 @@ def _load_backend(backend: str) -> Any:
             import libsumo
         except ImportError as exc:  # pragma: no cover - depends on the machine
             raise SimulationError(f"cannot import libsumo ({exc}); install the libsumo wheel and "
-                                  "the system libraries listed in the README") from exc
+                                  "the system libraries it needs (bash scripts/setup.sh does "
+                                  "both)") from exc
         return libsumo
     if backend == "traci":
         import traci
