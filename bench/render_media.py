@@ -1,4 +1,5 @@
-"""The README's ``rgb_array`` frame and the recorded video of one GPS evaluation episode.
+"""The ``rgb_array`` frame of docs/howto/gymnasium_sb3.md and the recorded video of one GPS
+evaluation episode.
 
     .venv/bin/python bench/render_media.py [--run RUN]
 

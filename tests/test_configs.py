@@ -75,8 +75,9 @@ def test_shipped_overtaking_recipe_is_the_sweeps_variant() -> None:
 
 
 def test_shipped_roundabout_recipe_is_the_sweeps_variant() -> None:
-    """``roundabout.yaml`` is the run of ``sweeps/roundabout_tuning.yaml`` that the README and
-    ``docs/bench/roundabout_tuning.json`` report as the roundabout's recipe (seed 0)."""
+    """``roundabout.yaml`` is the run of ``sweeps/roundabout_tuning.yaml`` that
+    ``docs/report/roundabout.md`` and ``docs/bench/roundabout_tuning.json`` report as the
+    roundabout's recipe (seed 0)."""
     from gps_sumo.experiment.sweep import plan
 
     jobs, invalid = plan(CONFIGS.parent / "sweeps" / "roundabout_tuning.yaml", Path("unused"))
