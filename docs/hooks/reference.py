@@ -18,8 +18,13 @@ import ast
 import dataclasses
 import inspect
 import re
+import sys
 import textwrap
+from pathlib import Path
 from typing import Any
+
+# the checkout whose code the pages document, whichever gps_sumo the environment has installed
+_REPO = str(Path(__file__).resolve().parents[2])
 
 CLI_PAGE = "reference/cli.md"
 CONFIG_PAGE = "reference/config.md"
@@ -218,6 +223,9 @@ def config_markdown() -> str:
 def on_files(files: Any, config: Any) -> Any:
     """mkdocs event: add the generated reference pages."""
     from mkdocs.structure.files import File
+
+    if _REPO not in sys.path:  # (mkdocs takes back what a hook adds to sys.path on loading)
+        sys.path.insert(0, _REPO)
 
     for path, render in ((CLI_PAGE, cli_markdown), (CONFIG_PAGE, config_markdown)):
         files.append(File.generated(config, path, content=render()))
