@@ -163,8 +163,9 @@ def _top_level_rows() -> list[tuple[str, str, str, str]]:
         if not sep or key not in defaults or isinstance(defaults[key], dict):
             continue
         value, _, doc = rest.partition("#")
-        kind = value.strip() if "|" in value else ""
         default = defaults[key]
+        kind = (value.strip() if "|" in value else
+                {bool: "true or false", int: "an integer"}.get(type(default), "an integer or null"))
         shown = "null" if default is None else str(default).lower()
         rows.append((key, kind, f"`{shown}`", doc.strip()))
     return rows
@@ -185,8 +186,8 @@ def config_markdown() -> str:
     lines = ["# Config keys", "",
              "Generated from the config dataclasses at every docs build "
              "(`docs/hooks/reference.py`): every key of a run configuration, its type, default "
-             "and meaning (the field's comment in the source; empty where the source has none: "
-             "see the section's description). Set them in a YAML file (`--config FILE`, as "
+             "and meaning (the field's comment in the source: `tests/test_docs_reference.py` "
+             "fails on a key without one). Set them in a YAML file (`--config FILE`, as "
              "`configs/*.yaml`) or one at a time (`--set gps.kl_step=0.5`); a run folder's "
              "`config.yaml` holds every key, resolved. An unknown key, a wrongly typed value or "
              "a value out of range is a one-line error naming the key, before any folder is "
