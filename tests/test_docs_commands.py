@@ -11,6 +11,11 @@ appended, and a later ``--set`` of a key wins). The block runs as one bash scrip
 ``gps-sumo`` a shell function that applies ``short`` and runs this tree's ``gps_sumo.cli`` (this
 file, run as a script). ``expect`` lists globs, relative to that folder, that must match after
 the block: the files the tutorial says the commands write.
+
+A ```python block may be marked too: ``setup`` is bash run first (with the same ``gps-sumo`` and
+``short``, e.g. to train the run the snippet loads), and a quoted path with ``…`` in it (as
+``"runs/mixed/gps/seed0-…/global_policy.pt"``) is the one file that matches it with ``…`` read
+as ``*``. The snippet then runs as a script in that folder.
 """
 
 from __future__ import annotations
@@ -27,8 +32,9 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 DOC_DIRS = ("docs/tutorials", "docs/howto")
-MARKER = re.compile(
-    r'<!-- runnable:(?P<attrs>[^>]*)-->\s*\n```bash\n(?P<body>.*?)\n```', re.DOTALL)
+MARKER = re.compile(r'<!-- runnable:(?P<attrs>[^>]*)-->\s*\n```(?P<lang>bash|python)\n'
+                    r'(?P<body>.*?)\n```', re.DOTALL)
+ELIDED_PATH = re.compile(r'"([^"\n]*…[^"\n]*)"')
 ATTR = re.compile(r'(\w+)="([^"]*)"')
 
 
@@ -43,6 +49,8 @@ class RunnableBlock:
     script: str
     short: dict[str, tuple[str, ...]]
     expect: tuple[str, ...]
+    lang: str = "bash"
+    setup: str = ""
 
     @property
     def id(self) -> str:
@@ -67,7 +75,8 @@ def runnable_blocks(text: str, page: str) -> list[RunnableBlock]:
         attrs = dict(ATTR.findall(m["attrs"]))
         blocks.append(RunnableBlock(page=page, index=i, script=m["body"],
                                     short=parse_short(attrs.get("short", "")),
-                                    expect=tuple(attrs.get("expect", "").split())))
+                                    expect=tuple(attrs.get("expect", "").split()),
+                                    lang=m["lang"], setup=attrs.get("setup", "")))
     return blocks
 
 
@@ -87,6 +96,17 @@ def shorten(argv: list[str], short: dict[str, tuple[str, ...]]) -> list[str]:
         else:
             out += [opt, value]
     return out
+
+
+def resolve_elided(script: str, folder: Path) -> str:
+    """``script`` with each quoted path containing ``…`` replaced by the one file under
+    ``folder`` that it matches (``…`` read as ``*``)."""
+    def one(m: re.Match[str]) -> str:
+        found = sorted(folder.glob(m[1].replace("…", "*")))
+        if len(found) != 1:
+            raise AssertionError(f"{m[1]!r} matches {len(found)} files under {folder}")
+        return repr(str(found[0]))
+    return ELIDED_PATH.sub(one, script)
 
 
 def all_blocks() -> list[RunnableBlock]:
@@ -114,6 +134,9 @@ def test_parse_and_shorten() -> None:
         "train", "--steps", "200", "--plot", "--set", "a.b=1"]
     assert shorten(["eval", "RUN"], block.short) == ["eval", "RUN", "--episodes", "1"]
     assert shorten(["oracle", "--episodes", "9"], block.short) == ["oracle", "--episodes", "9"]
+    (py,) = runnable_blocks('<!-- runnable: setup="gps-sumo x" -->\n```python\nprint(1)\n```',
+                            "p.md")
+    assert (py.lang, py.setup, py.script) == ("python", "gps-sumo x", "print(1)")
     with pytest.raises(ValueError, match="SUBCOMMAND"):
         parse_short("--steps 200")
 
@@ -131,16 +154,26 @@ def test_every_tutorial_has_a_runnable_block() -> None:
 def test_tutorial_block_runs(block: RunnableBlock, tmp_path: Path) -> None:
     for name in ("configs", "sweeps"):
         (tmp_path / name).symlink_to(REPO / name)
-    script = (f'set -euo pipefail\n'
-              f'gps-sumo() {{ {shlex.quote(sys.executable)} {shlex.quote(__file__)} "$@"; }}\n'
-              f'{block.script}\n')
+    prelude = (f'set -euo pipefail\n'
+               f'gps-sumo() {{ {shlex.quote(sys.executable)} {shlex.quote(__file__)} "$@"; }}\n')
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
                [str(REPO), *filter(None, [os.environ.get("PYTHONPATH")])]),
            "GPS_SUMO_DOCS_SHORT": repr(block.short)}
-    proc = subprocess.run(["bash", "-c", script], cwd=tmp_path, env=env, capture_output=True,
-                          text=True, timeout=300)
-    assert proc.returncode == 0, f"{block.id} failed:\n{proc.stderr[-3000:]}"
-    assert "Traceback" not in proc.stderr
+
+    def run(cmd: list[str]) -> None:
+        proc = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True,
+                              timeout=300)
+        assert proc.returncode == 0, f"{block.id} failed:\n{proc.stderr[-3000:]}"
+        assert "Traceback" not in proc.stderr
+
+    if block.lang == "bash":
+        run(["bash", "-c", prelude + block.script + "\n"])
+    else:
+        if block.setup:
+            run(["bash", "-c", prelude + block.setup + "\n"])
+        snippet = tmp_path / "snippet.py"
+        snippet.write_text(resolve_elided(block.script, tmp_path), encoding="utf-8")
+        run([sys.executable, str(snippet)])
     for pattern in block.expect:
         assert list(tmp_path.glob(pattern)), f"{block.id}: nothing matches {pattern}"
 
