@@ -69,7 +69,9 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--obstacle", action="store_true", help="the obstacle variant")
     p.add_argument("--episodes", type=int, default=2,
                    help="starts per condition (as eval.episodes)")
-    p.add_argument("--seed", type=int, default=100_000, help="as eval.seed of training runs")
+    p.add_argument("--seed", type=int, default=None,
+                   help="seed of the starts (default 7000000, gps-sumo eval's held-out starts; "
+                        "100000 is training's own evaluation, eval.seed)")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                    help="scenario override, e.g. sim.horizon=40")
 
@@ -204,18 +206,24 @@ def _oracle(args: argparse.Namespace) -> int:
     from gps_sumo.envs.driving_env import DrivingEnv
     from gps_sumo.errors import check_in
     from gps_sumo.experiment.config import MAX_SEED, parse_set
+    from gps_sumo.experiment.evaluate import HELD_OUT_SEED
     from gps_sumo.experiment.oracle import oracle_costs
 
+    seed = HELD_OUT_SEED if args.seed is None else args.seed
     if args.episodes < 1:
         raise GpsSumoError(f"--episodes: must be >= 1, got {args.episodes}")
-    check_in("--seed", args.seed, 0, MAX_SEED)  # the starts' seeds and SUMO's (a C int)
+    check_in("--seed", seed, 0, MAX_SEED)  # the starts' seeds and SUMO's (a C int)
     env = DrivingEnv(scenario=args.scenario, obstacle=args.obstacle,
                      config=parse_set(args.sets))
     try:
-        result = oracle_costs(env, args.episodes, args.seed, PDGains())
+        result = oracle_costs(env, args.episodes, seed, PDGains())
     finally:
         env.close()
-    print(json.dumps({"scenario": args.scenario, "obstacle": args.obstacle,
+    print(json.dumps({"scenario": args.scenario, "obstacle": args.obstacle, "eval_seed": seed,
+                      "episodes_per_condition": args.episodes,
+                      "model": "the exact ego model without the background traffic (and with "
+                               "the scripted obstacle when there is one): a lower bound only "
+                               "where the traffic does not constrain the ego",
                       **result.as_dict()}, indent=2))
     return 0
 

@@ -38,6 +38,20 @@ def test_the_rule_on_known_cost_sequences(costs: list[float], patience: int, hol
         assert reason.startswith("converged: ") and f"last {patience} rounds" in reason
 
 
+@pytest.mark.parametrize(("costs", "reason"), [
+    ([18.32, 18.5, 19.0, 18.4, 18.9], "not improving: "),  # the best round is the initial one
+    ([10.0, 9.95, 9.96, 9.97, 9.98], "not improving: "),   # 0.5%: within the tolerance
+    ([10.0, 9.8, 9.8, 9.8, 9.8], "converged: "),           # 2% better than the start
+    ([math.nan, 5.0, 4.0, 4.0, 4.0, 4.0], "converged: "),  # no finite start to compare with
+])
+def test_a_flat_curve_that_never_beat_its_start_is_not_improving(costs: list[float],
+                                                                 reason: str) -> None:
+    said = converged(costs, 3, 0.01)
+    assert said is not None and said.startswith(reason)
+    if reason == "not improving: ":
+        assert f"initial policy's {costs[0]:.4g} by more than 1%" in said
+
+
 def test_the_default_rule_applies_only_without_a_budget() -> None:
     default = resolve_config(None, {"algo": "gps"})
     assert default.stop.patience == TRAINERS["gps"].default_patience > 0
