@@ -120,13 +120,14 @@ def main() -> None:
 
 
 def outcome(evaluation: dict[str, float] | None) -> str:
-    """``overtake / collision`` (or ``success / collision``) rates of one evaluation."""
+    """``overtake`` (or ``success``), collision and off-road rates of one evaluation."""
     if evaluation is None:
         return "–"
     first = evaluation.get("overtake_rate")
     label = "overtakes" if first is not None else "succeeds"
     first = evaluation["success_rate"] if first is None else first
-    return f"{label} {first:.0%}, collides {evaluation['collision_rate']:.0%}"
+    return (f"{label} {first:.0%}, collides {evaluation['collision_rate']:.0%}, "
+            f"off road {evaluation['offroad_rate']:.0%}")
 
 
 def report_table(result: dict[str, Any]) -> str:

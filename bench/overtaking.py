@@ -331,7 +331,10 @@ READING = [
     "others settle on following (≈ 500) or end off the road. Our reading (not measured "
     "separately): once the samples' lateral spread takes the obstacle out of eq. 12's ±2.6 m "
     "corridor, the fitted local model shows the lateral move as the cheaper way out. "
-    "Discovery from its own samples alone is real but not reliable at 3,000 steps.",
+    "Discovery from its own samples alone is real but not reliable at 3,000 steps, and the "
+    "count is fragile: seed 3's pass hangs on the last bits (with `pd.k_dy` one ulp up it "
+    "leaves the road on every held-out start instead, [reproducibility](reproducibility.md)), "
+    "so on another CPU it may read 2 of 5.",
     "- **With the lane-change prior** as a second local controller (a PD steering to the left "
     "lane: no timing, no return, it drives at `v_ref`), the first iteration's samples already "
     "show that passing is cheap and that local controller drives the condition from then on; "
