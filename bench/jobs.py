@@ -46,6 +46,16 @@ def write_result(path: Path, result: Any) -> Path:
     return path
 
 
+def replace_marked_block(path: Path, begin: str, end: str, text: str) -> None:
+    """Rewrite what lies between the lines ``begin`` and ``end`` of the markdown file ``path``
+    with ``text`` (a generated table in a hand-written page); exits if ``begin`` is missing."""
+    head, _, rest = path.read_text().partition(begin)
+    _, _, tail = rest.partition(end)
+    if not rest:
+        raise SystemExit(f"{path}: no '{begin}' marker")
+    path.write_text(f"{head}{begin}\n{text}\n{end}{tail}")
+
+
 def cli_command() -> list[str]:
     """The ``gps-sumo`` command of THIS interpreter (its venv), as an argv prefix."""
     return [sys.executable, "-m", "gps_sumo.cli"]

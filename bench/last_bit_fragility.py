@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from jobs import replace_marked_block
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -152,12 +153,8 @@ def report_table(result: dict[str, Any]) -> str:
 
 def write_report(result: dict[str, Any]) -> None:
     """Rewrite the table between BEGIN and END in docs/reproducibility.md."""
-    text = REPORT.read_text()
-    head, _, rest = text.partition(BEGIN)
-    _, _, tail = rest.partition(END)
-    if not rest:
-        raise SystemExit(f"{REPORT}: no '{BEGIN}' marker")
-    REPORT.write_text(f"{head}{BEGIN}\n{report_table(result)}\n{END}{tail}")
+    replace_marked_block(REPORT, BEGIN, END, report_table(result))
+
 
 
 if __name__ == "__main__":
