@@ -11,7 +11,6 @@ previous fit, this anchor under the new one)."""
 from __future__ import annotations
 
 import math
-import pickle
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -394,13 +393,25 @@ class GPS:
         return obj
 
     def save(self, path: str | Path) -> None:
-        """Pickle (protocol 5) :meth:`state_dict` to ``path``."""
-        with open(path, "wb") as fh:
-            pickle.dump(self.state_dict(), fh, protocol=5)
+        """Write :meth:`state_dict` to ``path`` as a state file (:mod:`gps_sumo.state_tree`:
+        an ``.npz`` archive, no pickle), atomically."""
+        from gps_sumo.gps import state_types  # noqa: F401  (registers GPS's types)
+        from gps_sumo.state_tree import save_state
+
+        save_state(Path(path), self.state_dict(), "gps")
 
     @classmethod
     def load(cls, path: str | Path,
              cost_fn: CostFunction | Sequence[CostFunction]) -> GPS:
-        """Load a checkpoint written by :meth:`save` (trusted files only: it is a pickle)."""
-        with open(path, "rb") as fh:
-            return cls.from_state(pickle.load(fh), cost_fn)
+        """Load a checkpoint written by :meth:`save` (never unpickles: a malformed or old
+        pickle file is a one-line :class:`~gps_sumo.state_tree.StateFileError`)."""
+        from gps_sumo.gps import state_types  # noqa: F401
+        from gps_sumo.state_tree import StateFileError, check_keys, load_state
+
+        state = load_state(Path(path), "gps")
+        try:
+            check_keys(state, {"version", "config", "conditions", "iteration_count", "states",
+                               "priors"}, what="GPS state")
+            return cls.from_state(state, cost_fn)
+        except (ValueError, TypeError) as exc:
+            raise StateFileError(f"{path}: {exc}") from None

@@ -57,6 +57,7 @@ if TYPE_CHECKING:
 AUGMENT_MAX_SCALES = 3.0
 
 
+@register_dataclass_as("gps.GPSSettings")
 @dataclass(frozen=True)
 class GPSSettings(GPSConfig):
     """The ``gps`` section: :class:`GPSConfig` (the algorithm's hyper-parameters) plus what the
