@@ -1,4 +1,4 @@
-"""``gps-sumo``: train, evaluate, plot, oracle, build-nets, new-scenario, replay.
+"""``gps-sumo``: train, evaluate, plot, oracle, build-nets, new-scenario, replay, migrate.
 
 Thin: parses flags, calls :mod:`gps_sumo.experiment`, and turns user errors
 (:class:`gps_sumo.errors.GpsSumoError`) into one line on stderr with exit code 2.
@@ -50,7 +50,7 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the held-out starts (default 7000000: never a training start)")
     p.add_argument("--policy", choices=("local", "global"), default="local",
-                   help="local: the per-condition controllers of policy.pkl (default); global: "
+                   help="local: the per-condition controllers of policy.npz (default); global: "
                    "GPS's network global_policy.pt")
     p.add_argument("--video", type=Path, metavar="DIR",
                    help="record every episode as an MP4 into DIR (the 'video' extra)")
@@ -97,7 +97,7 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", type=Path, help="record an FCD trace to this file instead of a GUI")
     p.add_argument("--policy", choices=("local", "global"), default="local",
-                   help="local: policy.pkl's controllers (default); global: global_policy.pt")
+                   help="local: policy.npz's controllers (default); global: global_policy.pt")
     p.add_argument("--record", action="store_true",
                    help="record every evaluation episode into RUN/replay/episode<K>/ "
                    "(self-contained: sumo-gui -c RUN/replay/episode<K>/replay.sumocfg)")
@@ -107,6 +107,13 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
                    help="render one frame of recording K (default 0) headless and exit")
     p.add_argument("--at", type=float, metavar="SECONDS",
                    help="with --screenshot: seconds after the ego's insertion (default: mid)")
+
+    p = sub.add_parser("migrate", help="convert a run folder of the old format (policy.pkl, "
+                       "checkpoint.pkl) once; it unpickles them, so only for folders you trust")
+    p.add_argument("run", type=Path)
+    p.add_argument("--trust-pickles", action="store_true",
+                   help="required: you trust this run folder's pickle files (unpickling a file "
+                   "runs any code it holds)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -265,6 +272,14 @@ def _replay(args: argparse.Namespace) -> int:
     return 0
 
 
+def _migrate(args: argparse.Namespace) -> int:
+    from gps_sumo.experiment.migrate import migrate_run
+
+    for path in migrate_run(args.run, args.trust_pickles):
+        print(path)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -277,7 +292,7 @@ def main(argv: list[str] | None = None) -> int:
             return _train(args, argv)
         handlers = {"eval": _eval, "plot": _plot, "oracle": _oracle,
                     "build-nets": _build_nets, "new-scenario": _new_scenario,
-                    "sweep": _sweep, "replay": _replay}
+                    "sweep": _sweep, "replay": _replay, "migrate": _migrate}
         return handlers[args.command](args)
     except GpsSumoError as exc:
         print(f"gps-sumo: error: {exc}", file=sys.stderr)

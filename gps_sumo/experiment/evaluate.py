@@ -1,7 +1,7 @@
 """``gps-sumo eval RUN``: the saved policy of a run on held-out starts, as a JSON-able summary.
 
 The run's ``config.yaml`` rebuilds the env (scenario, obstacle, ``env`` overrides) and its
-``policy.pkl`` the policy, which acts with its mean (GPS/CEM: ``u_t = K_t x + k_t``) or
+``policy.npz`` the policy, which acts with its mean (GPS/CEM: ``u_t = K_t x + k_t``) or
 deterministic (SAC: ``tanh`` of the actor's mean) action from
 ``evaluation_starts(num_conditions, episodes, seed)``. Use a ``seed`` other than the run's
 ``eval.seed`` (the training-time evaluation starts): the CLI default, 7_000_000, is; the summary
@@ -13,7 +13,7 @@ means "reached the horizon (or the route end) without incident", not "arrived".
 
 ``policy="global"`` (``gps-sumo eval RUN --policy global``) evaluates GPS's global network,
 ``RUN/global_policy.pt`` (:func:`gps_sumo.nn.global_policy.load_global_policy`), instead of the
-default ``"local"`` policy of ``policy.pkl``: one network for every condition, acting on the
+default ``"local"`` policy of ``policy.npz``: one network for every condition, acting on the
 observation alone. A run without that file (CEM, SAC, ``gps.global_policy: false``) is a
 one-line error.
 
@@ -25,6 +25,7 @@ trajectory, so the numbers are those of a run without it.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -32,34 +33,62 @@ from typing import Any
 from gps_sumo.envs.rollout import ActFn, evaluate, evaluation_starts
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.config import RunConfig, load_run_config
-from gps_sumo.experiment.run_folder import GLOBAL_POLICY_FILE, POLICY_FILE, load_pickle
+from gps_sumo.experiment.run_folder import (
+    CONFIG_FILE,
+    GLOBAL_POLICY_FILE,
+    LEGACY_FILES,
+    POLICY_FILE,
+    load_run_file,
+)
 
 POLICY_CHOICES = ("local", "global")
 HELD_OUT_SEED = 7_000_000  # the default starts of gps-sumo eval: never a training-time start
 
 
-def load_run_policy(run_dir: Path) -> tuple[RunConfig, dict[str, Any]]:
+def load_run_policy(run_dir: Path, policy: str = "local") -> tuple[RunConfig, dict[str, Any]]:
     """``(config, policy payload)`` of a run folder; GpsSumoError (one line) if it is not a run
-    folder, has no policy yet, or the policy file is unreadable."""
+    folder, has no policy yet, or the policy file is unreadable. ``policy="global"`` reads no
+    ``policy.npz`` (the payload is ``{}``: the network is ``global_policy.pt``). The payload's
+    ``algo`` (the learner that wrote it) is checked: a ``config.yaml`` that names another one
+    gives a warning, and the policy file's own learner reads and labels it
+    (:func:`payload_algo`)."""
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
+    if policy == "global":
+        return config, {}
     path = run_dir / POLICY_FILE
-    if not path.is_file():
+    if not path.is_file() and not (run_dir / LEGACY_FILES[POLICY_FILE]).is_file():
         raise GpsSumoError(f"{run_dir}: no {POLICY_FILE} yet (the run has not finished its "
                            "first learning round)")
-    payload = load_pickle(path)
+    payload = load_run_file(run_dir, POLICY_FILE)
     if not isinstance(payload, dict) or "kind" not in payload:
         raise GpsSumoError(f"{path}: not a policy file (no 'kind')")
+    algo = payload_algo(config, payload, path)
+    if algo != config.algo:
+        print(f"gps-sumo: warning: {run_dir / CONFIG_FILE} says algo {config.algo!r}, but "
+              f"{path} was written by {algo!r}: evaluated and labelled as {algo!r}",
+              file=sys.stderr)
     return config, payload
+
+
+def payload_algo(config: RunConfig, payload: Mapping[str, Any], path: Path) -> str:
+    """The learner that wrote a policy payload (its ``algo``; ``config.algo`` when absent)."""
+    from gps_sumo.learners import TRAINERS
+
+    algo = payload.get("algo", config.algo)
+    if algo not in TRAINERS:
+        raise GpsSumoError(f"{path}: written by an unknown learner {algo!r}")
+    return str(algo)
 
 
 def policy_act_for(config: RunConfig, payload: Mapping[str, Any], env: Any
                    ) -> Callable[[int], ActFn]:
     """``act_for(condition) -> act(t, x_raw) -> u`` of a run's policy payload on ``env`` (the
-    learner that wrote it reads it: ``TRAINERS[algo].act_for_payload``)."""
+    learner that wrote it reads it: ``TRAINERS[payload's algo].act_for_payload``)."""
     from gps_sumo.learners import TRAINERS
 
-    return TRAINERS[config.algo].act_for_payload(payload, env)
+    return TRAINERS[payload_algo(config, payload, Path(POLICY_FILE))].act_for_payload(payload,
+                                                                                    env)
 
 
 def global_policy_file(run_dir: Path) -> Path:
@@ -96,7 +125,7 @@ def global_act_for(run_dir: Path, env: Any) -> Callable[[int], ActFn]:
 
 def run_act_for(run_dir: Path, config: RunConfig, payload: Mapping[str, Any], env: Any,
                 policy: str = "local") -> Callable[[int], ActFn]:
-    """``act_for`` of the run's ``policy``: "local" (``policy.pkl``, per condition) or
+    """``act_for`` of the run's ``policy``: "local" (``policy.npz``, per condition) or
     "global" (``global_policy.pt``)."""
     check_policy_choice(run_dir, policy)
     if policy == "global":
@@ -118,24 +147,31 @@ def evaluate_run(run_dir: Path, episodes: int, seed: int,
         raise GpsSumoError(f"--episodes: must be a positive integer, got {episodes!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
-    config, payload = load_run_policy(run_dir)
     check_policy_choice(run_dir, policy)
+    config, payload = load_run_policy(run_dir, policy)
+    global_meta: dict[str, Any] = {}
+    if policy == "global":
+        from gps_sumo.nn.global_policy import load_global_policy
+
+        global_meta = load_global_policy(global_policy_file(run_dir)).meta
+    algo = (payload_algo(config, payload, Path(POLICY_FILE)) if policy == "local"
+            else str(global_meta.get("algo", "gps")))  # only GPS writes the network
     env = config.make_env(render_mode=None if video is None else "rgb_array")
     recorder = None
     try:
         act_for = run_act_for(run_dir, config, payload, env, policy)
         starts = evaluation_starts(env.num_conditions, episodes, seed)
         if video is not None:
-            recorder = _recorder(env, Path(video), f"{config.algo}-{config.scenario_label}")
+            recorder = _recorder(env, Path(video), f"{algo}-{config.scenario_label}")
         summary, _ = evaluate(env if recorder is None else recorder, act_for, starts)
     finally:
         if recorder is not None:
             recorder.close()  # writes the last video
         env.close()
-    env_steps = payload.get("env_steps")
+    env_steps = payload.get("env_steps") if policy == "local" else global_meta.get("env_steps")
     return {
         "run": str(run_dir),
-        "algo": config.algo,
+        "algo": algo,
         "scenario": config.scenario,
         "obstacle": config.obstacle,
         "env_steps": None if env_steps is None else int(env_steps),

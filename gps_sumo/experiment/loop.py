@@ -8,14 +8,20 @@ Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
    of the exported payload in a worker process
    (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`); those steps are not counted in
    ``env_steps`` and their time is ``eval_s``, not ``wall_s``,
-2. the policy export ``policy.pkl`` (``{"config", "algo", "env_steps", **policy_payload}``),
+2. the policy export ``policy.npz`` (``{"config", "algo", "env_steps", **policy_payload}``),
    and, each atomically, the files of the learner's optional ``export_files(env_steps)``
    (``{file name: bytes}``; GPS: ``global_policy.pt``),
-3. a ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns`` (its
+3. an atomic ``checkpoint.npz`` (learner state + loop counters + the rows so far, this
+   round's included; from round 1), written before the row, so that every round in
+   ``metrics.csv`` has its checkpoint,
+4. the round's ``metrics.csv`` row: :data:`BASE_COLUMNS` then the learner's ``extra_columns`` (its
    instance's, which may name per-scenario columns), then, on a multi-scenario env (``mixed``),
    ``cost_<scenario>`` per scenario (:func:`scenario_columns`), also written as TensorBoard
-   scalars (:mod:`gps_sumo.experiment.tensorboard`),
-4. an atomic ``checkpoint.pkl`` (learner state + loop counters).
+   scalars (:mod:`gps_sumo.experiment.tensorboard`).
+
+The policy and checkpoint files are state files (:mod:`gps_sumo.state_tree`), never pickles. A
+full disk, a file too large or a read-only file system is a one-line error naming the file
+(:mod:`gps_sumo.safe_write`); no run file is written through a symbolic link.
 
 A learner may capture a round and finish it in the background (``round_saver``; GPS's network
 in its worker process, :mod:`gps_sumo.nn.remote`): with ``pipelined`` set, 2-4 of a round are
@@ -26,7 +32,9 @@ spent waiting for it counts as learning time.
 so ``gps-sumo train --resume RUN`` continues where the run stopped; rows after the checkpoint
 (an interrupted round) are dropped, and rows missing from ``metrics.csv`` (deleted, emptied) are
 rebuilt from the checkpoint, which holds them too. A run killed before its first checkpoint
-restarts from step 0 in its folder (saying so). A process training in a folder holds its
+restarts from step 0 in its folder (saying so). The checkpoint records the run's algorithm, its
+config (budget aside) and its env's shape: a resume whose ``config.yaml`` or scenario no longer
+matches is a one-line error before anything is rewritten. A process training in a folder holds its
 :class:`~gps_sumo.experiment.run_folder.RunLock`: a second ``--resume`` of it is refused.
 Row 0 evaluates the initial policy. Rounds are whole (GPS and CEM sample fixed-length episodes
 in batches), so a run ends at or after its budget, or earlier once converged
@@ -54,14 +62,21 @@ from gps_sumo.experiment.evaluator import PolicyEvaluator
 from gps_sumo.experiment.metrics import METRICS_FILE, MetricsWriter, read_metrics, write_metrics
 from gps_sumo.experiment.progress import Progress
 from gps_sumo.experiment.run_folder import (
+    CHECKPOINT_FILE,
     COMMAND_FILE,
     POLICY_FILE,
     RunLock,
-    atomic_pickle,
+    _plain,
     atomic_write_bytes,
     create_run_folder,
-    load_pickle,
+    save_run_file,
     write_run_files,
+)
+from gps_sumo.experiment.run_mismatch import (
+    LEGACY_CHECKPOINT,
+    check_resumable,
+    checkpoint_facts,
+    env_shape,
 )
 from gps_sumo.experiment.snapshot import snapshot_scenarios
 from gps_sumo.experiment.stopping import converged
@@ -69,7 +84,6 @@ from gps_sumo.experiment.tensorboard import ScalarLog, tensorboard_dir
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Learner, SavedRound
 
-CHECKPOINT_FILE = "checkpoint.pkl"
 BASE_COLUMNS = ("env_steps", "cost_mean", "cost_std", "wall_s", "round", "success_rate",
                 "collision_rate", "offroad_rate", "eval_s", "lane_change_rate", "overtake_rate")
 
@@ -136,21 +150,26 @@ def _rows_up_to(path: Path, env_steps: int) -> int | None:
 
 
 def _resume_state(run_dir: Path, config: RunConfig) -> dict[str, Any] | None:
-    """The checkpoint to continue from, with ``metrics.csv`` made consistent with it (rows
-    rebuilt from the checkpoint if lost); None: restart from step 0 (killed before round 1)."""
-    metrics = run_dir / METRICS_FILE
-    if not (run_dir / CHECKPOINT_FILE).is_file():
-        rows = _rows_up_to(metrics, 10**18) or 0
+    """The checkpoint to continue from, checked against ``config`` (one-line error on a
+    mismatch); None: restart from step 0 (killed before round 1). Reads only."""
+    if not (run_dir / CHECKPOINT_FILE).exists() and not (run_dir / LEGACY_CHECKPOINT).exists():
+        rows = _rows_up_to(run_dir / METRICS_FILE, 10**18) or 0
         if rows > 1:
             raise GpsSumoError(f"{run_dir}: no {CHECKPOINT_FILE}, but {METRICS_FILE} records "
                                f"{rows - 1} round(s): cannot resume; start a new run")
+        return None
+    return check_resumable(run_dir, config)
+
+
+def _repair_metrics(run_dir: Path, config: RunConfig, state: dict[str, Any] | None) -> None:
+    """Make ``metrics.csv`` consistent with the checkpoint: rows rebuilt from it if lost (none:
+    the run restarts from step 0 and its rows go)."""
+    metrics = run_dir / METRICS_FILE
+    if state is None:
         print(f"gps-sumo: {run_dir}: no {CHECKPOINT_FILE} yet (stopped before its first round "
               "ended): restarting the run from step 0 in this folder", file=sys.stderr)
         metrics.unlink(missing_ok=True)
-        return None
-    state = load_pickle(run_dir / CHECKPOINT_FILE)
-    if not isinstance(state, dict) or not {"trainer", "env_steps", "round", "wall_s"} <= set(state):
-        raise GpsSumoError(f"{run_dir / CHECKPOINT_FILE}: not a checkpoint of this version")
+        return
     expected = state["round"] + 1  # row 0 + one per round
     have = _rows_up_to(metrics, state["env_steps"])
     if have is None or have < expected:
@@ -161,34 +180,39 @@ def _resume_state(run_dir: Path, config: RunConfig) -> dict[str, Any] | None:
         write_metrics(metrics, _columns(config, state["rows"]), state["rows"])
         print(f"gps-sumo: {metrics}: {what}; rebuilt its {expected} rows from "
               f"{CHECKPOINT_FILE}", file=sys.stderr)
-    return state
 
 
 def resume_run(run_dir: Path, steps: int | None = None, tensorboard: Path | None = None) -> Path:
     """Continue an interrupted run from its last checkpoint; ``steps`` raises the budget
-    (``config.yaml`` is updated, and ``command.txt`` gains the resume command)."""
+    (``config.yaml`` is updated, and ``command.txt`` gains the resume command). Nothing in the
+    folder is rewritten before the checkpoint, the config and the env are checked."""
     run_dir = Path(run_dir)
     config = load_run_config(run_dir)
     if steps is not None and steps < config.steps:
         raise GpsSumoError(f"--steps {steps}: below the run's budget {config.steps}; "
                            "a resumed run can only be extended")
     lock = RunLock(run_dir)  # before anything is rewritten: a second resume changes nothing
+    env = None
     try:
         state = _resume_state(run_dir, config)
+        env = config.make_env()
+        if state is not None and "env" in state and state["env"] != env_shape(env):
+            raise GpsSumoError(
+                f"{run_dir / CHECKPOINT_FILE}: recorded on an env of {state['env']}, the run's "
+                f"scenario now gives {env_shape(env)} (its scenario was edited): cannot resume; "
+                "restore the scenario or start a new run")
+        _repair_metrics(run_dir, config, state)
         if steps is not None:
             config = config.with_steps(int(steps))
-            command = (run_dir / COMMAND_FILE).read_text().strip()
+            command = (run_dir / COMMAND_FILE).read_text(encoding="utf-8",
+                                                          errors="replace").strip()
             write_run_files(run_dir, config.to_dict(), [])
-            (run_dir / COMMAND_FILE).write_text(f"{command}\ngps-sumo train --resume {run_dir} "
-                                                f"--steps {steps}\n")
-        env = config.make_env()
-    except BaseException:
-        lock.release()
-        raise
-    try:
+            atomic_write_bytes(run_dir / COMMAND_FILE, (
+                f"{command}\ngps-sumo train --resume {run_dir} --steps {steps}\n").encode())
         learner = make_learner(env, config)
     except BaseException:
-        env.close()
+        if env is not None:
+            env.close()
         lock.release()
         raise
     return _loop(env, learner, config, run_dir, state, lock, tensorboard)
@@ -219,7 +243,12 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
     scalars: ScalarLog | None = None
     try:
         if state is not None:
-            learner.load_state_dict(state["trainer"])
+            try:
+                learner.load_state_dict(state["trainer"])
+            except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+                raise GpsSumoError(f"{run_dir / CHECKPOINT_FILE}: its learner state does not "
+                                   f"fit a {config.algo} learner of this run ({type(exc).__name__}"
+                                   f": {str(exc).splitlines()[0] if str(exc) else ''})") from None
             env_steps, round_index, wall = state["env_steps"], state["round"], state["wall_s"]
             rows = None if state.get("rows") is None else list(state["rows"])
         if learner.evaluate_in_worker:
@@ -227,6 +256,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
         runner = getattr(learner, "runner", None)  # its episode pool, if it has one
         pipelined = bool(getattr(learner, "pipelined", False))
+        facts = checkpoint_facts(config, env)
         writer = MetricsWriter(run_dir / METRICS_FILE, list(BASE_COLUMNS + extra))
         scalars = ScalarLog(tensorboard_dir(run_dir, tensorboard),
                             purge_after=None if state is None else env_steps)
@@ -251,8 +281,8 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             return summary, time.perf_counter() - t0
 
         def policy_file(payload: dict[str, Any], steps: int) -> dict[str, Any]:
-            return {"config": config.to_dict(), "algo": config.algo, "env_steps": steps,
-                    **payload}
+            return {"config": _plain(config.to_dict(), ""), "algo": config.algo,
+                    "env_steps": steps, **payload}
 
         def record(row: dict[str, float]) -> None:
             writer.write(row)
@@ -267,15 +297,16 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             t0 = time.perf_counter()
             saved = finish()
             waited = time.perf_counter() - t0 if pipelined and done > 0 else 0.0
-            atomic_pickle(run_dir / POLICY_FILE, policy_file(saved.payload, steps))
+            save_run_file(run_dir, POLICY_FILE, policy_file(saved.payload, steps))
             for name, data in saved.files.items():
                 atomic_write_bytes(run_dir / name, data)
-            record(_row(steps, summary, round_wall + waited, done, eval_s,
-                        {**metrics, **saved.metrics, **scenario_costs(env, summary)}, extra))
-            if done > 0:
-                atomic_pickle(run_dir / CHECKPOINT_FILE, {
-                    "trainer": saved.state, "env_steps": steps, "round": done,
-                    "wall_s": round_wall + waited, "rows": rows})
+            row = _row(steps, summary, round_wall + waited, done, eval_s,
+                       {**metrics, **saved.metrics, **scenario_costs(env, summary)}, extra)
+            if done > 0:  # the checkpoint first: every row in metrics.csv has its checkpoint
+                save_run_file(run_dir, CHECKPOINT_FILE, {
+                    **facts, "trainer": saved.state, "env_steps": steps, "round": done,
+                    "wall_s": round_wall + waited, "rows": None if rows is None else [*rows, row]})
+            record(row)
             return waited
 
         if state is None:

@@ -3,7 +3,10 @@
 The header must contain :data:`REQUIRED_COLUMNS` (``env_steps, cost_mean, cost_std, wall_s``);
 algorithms add their own columns after them. Every row is flushed when written, so a crash
 loses at most the row being written; an incomplete last line (no newline) is dropped when the
-file is reopened for appending, and ignored by :func:`read_metrics` if it does not parse.
+file is reopened for appending, and ignored by :func:`read_metrics` if it does not parse (with a
+warning line on stderr: a torn row is never dropped without a word). The file is appended to
+with ``O_NOFOLLOW`` and rewritten by atomic replace, never written through a symbolic link; a
+full disk or read-only file system is a one-line error naming it.
 Values are written with ``repr`` (exact float round-trip); ``nan``/``inf`` are allowed.
 """
 
@@ -13,6 +16,7 @@ import contextlib
 import csv
 import io
 import math
+import sys
 from collections.abc import Mapping
 from pathlib import Path
 from types import TracebackType
@@ -20,7 +24,7 @@ from types import TracebackType
 import numpy as np
 
 from gps_sumo.errors import GpsSumoError
-from gps_sumo.experiment.run_folder import atomic_write_bytes
+from gps_sumo.safe_write import DISK_ERRNOS, atomic_write_bytes, disk_error, open_append_nofollow
 
 __all__ = ["METRICS_FILE", "REQUIRED_COLUMNS", "MetricsWriter", "read_metrics", "write_metrics"]
 
@@ -100,7 +104,7 @@ class MetricsWriter:
                            .encode("utf-8"))
 
     def _open(self) -> None:
-        self._file = self.path.open("a", encoding="utf-8", newline="")
+        self._file = open_append_nofollow(self.path)
 
     def write(self, row: Mapping[str, float | int]) -> None:
         """Append one row; ``row`` must have exactly the writer's columns as keys."""
@@ -111,8 +115,13 @@ class MetricsWriter:
             missing = [c for c in self.columns if c not in keys]
             extra = sorted(keys - set(self.columns))
             raise ValueError(f"metrics row: missing columns {missing}, unknown columns {extra}")
-        self._file.write(",".join(_format(row[c]) for c in self.columns) + "\n")
-        self._file.flush()
+        try:
+            self._file.write(",".join(_format(row[c]) for c in self.columns) + "\n")
+            self._file.flush()
+        except OSError as exc:
+            if exc.errno in DISK_ERRNOS:
+                raise disk_error(self.path, exc) from None
+            raise
 
     def truncate_after(self, env_steps: float) -> int:
         """Drop rows with ``env_steps`` greater than the given value (resume from a checkpoint).
@@ -137,8 +146,9 @@ class MetricsWriter:
     def close(self) -> None:
         """Close the file (idempotent)."""
         if self._file is not None:
-            self._file.close()
-            self._file = None
+            file, self._file = self._file, None
+            with contextlib.suppress(OSError):  # a failed flush was reported by write()
+                file.close()
 
     def __enter__(self) -> MetricsWriter:
         return self
@@ -161,7 +171,10 @@ def read_metrics(path: Path) -> dict[str, np.ndarray]:
     path = Path(path)
     if not path.is_file():
         raise GpsSumoError(f"{path}: metrics file not found")
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise GpsSumoError(f"{path}: not a UTF-8 text file (byte {exc.start})") from None
     complete, partial = _split_complete(text)
     lines = complete.splitlines()
     partial_is_header = not lines
@@ -197,8 +210,11 @@ def read_metrics(path: Path) -> dict[str, np.ndarray]:
         if line.strip():
             rows.append(parse(i, line))
     if partial.strip():  # a row being written right now: keep it only if it is complete
-        with contextlib.suppress(GpsSumoError):
+        try:
             rows.append(parse(len(lines) + 1, partial))
+        except GpsSumoError:
+            print(f"gps-sumo: warning: {path} line {len(lines) + 1}: an incomplete last row "
+                  "(a torn write, or a run writing it now); ignored", file=sys.stderr)
     arr = np.array(rows, dtype=float).reshape(len(rows), len(columns))
     return {c: arr[:, j].copy() for j, c in enumerate(columns)}
 

@@ -107,7 +107,7 @@ def fcd_args(path: Path) -> list[str]:
 
 def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
                fcd: Path | None = None, policy: str = "local") -> Path | str:
-    """Replay one episode of the run's ``policy`` ("local": ``policy.pkl``; "global": the
+    """Replay one episode of the run's ``policy`` ("local": ``policy.npz``; "global": the
     network ``global_policy.pt``) from ``reset(seed, condition)``.
 
     With ``fcd`` returns the written trace's path (and writes :func:`vtypes_path` beside it);
@@ -115,8 +115,8 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
     """
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
-    config, payload = load_run_policy(run_dir)
     check_policy_choice(run_dir, policy)
+    config, payload = load_run_policy(run_dir, policy)
     source = (Path(run_dir), policy)
     if fcd is not None:
         fcd = Path(fcd).resolve()
@@ -191,8 +191,8 @@ def record_run(run_dir: Path, policy: str = "local") -> list[Recording]:
     from gps_sumo.envs.rollout import evaluation_starts
 
     run_dir = Path(run_dir)
-    config, payload = load_run_policy(run_dir)
     check_policy_choice(run_dir, policy)
+    config, payload = load_run_policy(run_dir, policy)
     env = config.make_env()
     try:
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)

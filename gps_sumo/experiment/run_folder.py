@@ -6,7 +6,14 @@ Layout, a contract other tools rely on::
         config.yaml     fully resolved config (yaml.safe_dump, sorted keys)
         command.txt     the exact command (shlex-joined argv)
         metrics.csv     see :mod:`gps_sumo.experiment.metrics`
-        ...             checkpoints written with :func:`atomic_pickle`
+        policy.npz      the saved policy (:func:`save_run_file`, kind "policy")
+        checkpoint.npz  learner state + loop counters (kind "checkpoint")
+
+Nothing read back from a run folder is unpickled: ``policy.npz`` and ``checkpoint.npz`` are
+state files (:mod:`gps_sumo.state_tree`: arrays in an ``.npz`` read with
+``allow_pickle=False``, structure in JSON). A run folder from before this format (``policy.pkl``,
+``checkpoint.pkl``) is converted once by ``gps-sumo migrate RUN --trust-pickles``
+(:mod:`gps_sumo.experiment.migrate`).
 
 A folder is a run folder iff it contains ``config.yaml``. Folders are never reused or
 overwritten: a name clash (two runs started in the same second) appends ``-1``, ``-2``, ...
@@ -14,12 +21,9 @@ overwritten: a name clash (two runs started in the same second) appends ``-1``, 
 
 from __future__ import annotations
 
-import contextlib
 import datetime as _dt
 import os
-import pickle
 import shlex
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -29,25 +33,34 @@ import yaml
 
 from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.nn import GLOBAL_POLICY_FILE  # a run folder file, named where the network is
+from gps_sumo.safe_write import atomic_write_bytes
+from gps_sumo.state_tree import LegacyPickleError, load_state, save_state
 from gps_sumo.yaml_io import load_yaml
 
 __all__ = [
+    "CHECKPOINT_FILE",
     "COMMAND_FILE",
     "CONFIG_FILE",
     "GLOBAL_POLICY_FILE",
+    "LEGACY_FILES",
+    "POLICY_FILE",
     "RunLock",
-    "atomic_pickle",
     "atomic_write_bytes",
     "create_run_folder",
-    "load_pickle",
+    "load_run_file",
     "read_run_config_file",
     "run_folder_name",
+    "save_run_file",
     "write_run_files",
 ]
 
 CONFIG_FILE = "config.yaml"
 COMMAND_FILE = "command.txt"
-POLICY_FILE = "policy.pkl"  # the saved policy that eval and replay load
+POLICY_FILE = "policy.npz"  # the saved policy that eval and replay load
+CHECKPOINT_FILE = "checkpoint.npz"  # what train --resume continues from
+# the pickle files of the format before, by the file that replaces each
+LEGACY_FILES = {POLICY_FILE: "policy.pkl", CHECKPOINT_FILE: "checkpoint.pkl"}
+_KINDS = {POLICY_FILE: "policy", CHECKPOINT_FILE: "checkpoint"}
 _MAX_SUFFIX = 10_000
 
 
@@ -135,41 +148,24 @@ def read_run_config_file(run_dir: Path) -> dict[str, Any]:
     return data
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temp file in the same folder + ``os.replace``.
-
-    Readers see either the old file or the complete new one, never a partial write.
-    """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+def save_run_file(run_dir: Path, name: str, tree: Any) -> None:
+    """Write ``tree`` (a state tree: plain data and arrays) to ``run_dir/name`` (POLICY_FILE or
+    CHECKPOINT_FILE) atomically; never through a link."""
+    save_state(Path(run_dir) / name, tree, _KINDS[name])
 
 
-def atomic_pickle(path: Path, obj: Any) -> None:
-    """Pickle ``obj`` (highest protocol) to ``path`` atomically; for checkpoints."""
-    atomic_write_bytes(path, pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL))
-
-
-def load_pickle(path: Path) -> Any:
-    """Load a checkpoint written by :func:`atomic_pickle`. Only load files you trust."""
-    path = Path(path)
-    if not path.is_file():
-        raise GpsSumoError(f"{path}: checkpoint not found")
-    try:
-        with path.open("rb") as f:
-            return pickle.load(f)
-    except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError) as exc:
-        why = f"{type(exc).__name__}: {exc}"
-        raise GpsSumoError(f"{path}: not a readable checkpoint ({why})") from None
+def load_run_file(run_dir: Path, name: str) -> Any:
+    """The tree of ``run_dir/name`` (never unpickled). One-line errors: a
+    :class:`~gps_sumo.state_tree.LegacyPickleError` for a run folder of the old pickle format
+    (pointing at ``gps-sumo migrate``), a StateFileError for a missing or malformed file."""
+    run_dir = Path(run_dir)
+    legacy = run_dir / LEGACY_FILES[name]
+    if not (run_dir / name).exists() and legacy.is_file():
+        raise LegacyPickleError(
+            f"{legacy}: a run folder of the old format, whose pickle files gps-sumo no longer "
+            f"opens (unpickling a file runs code from it); convert it once with 'gps-sumo "
+            f"migrate {run_dir} --trust-pickles' if you trust where it came from")
+    return load_state(run_dir / name, _KINDS[name])
 
 
 LOCK_FILE = ".lock"

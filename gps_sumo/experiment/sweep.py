@@ -230,6 +230,7 @@ def run_job(job: SweepJob) -> JobOutcome:
     """Run (or skip, or resume) one job in THIS process, then evaluate it if the job asks;
     never raises for the job's own errors."""
     from gps_sumo.experiment.loop import CHECKPOINT_FILE, resume_run, start_run
+    from gps_sumo.experiment.run_mismatch import LEGACY_CHECKPOINT
     from gps_sumo.experiment.metrics import read_metrics
 
     t0 = time.perf_counter()
@@ -240,7 +241,7 @@ def run_job(job: SweepJob) -> JobOutcome:
         run_dir = job.run_dir
         if _finished(run_dir, config):
             status = "skipped"
-        elif (run_dir / CHECKPOINT_FILE).is_file():
+        elif (run_dir / CHECKPOINT_FILE).is_file() or (run_dir / LEGACY_CHECKPOINT).is_file():
             # a larger budget than the stored run's (the folder does not hash ``steps``)
             # extends it; otherwise the run was interrupted and continues to its budget
             stored = load_run_config(run_dir).steps

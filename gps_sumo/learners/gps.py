@@ -30,6 +30,7 @@ from gps_sumo.envs.rollout import (
     to_sample_batch,
 )
 from gps_sumo.errors import ConfigError
+from gps_sumo.gps import state_types  # noqa: F401  (GPS's objects in checkpoints)
 from gps_sumo.gps.algorithm import GPS, GPSConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.learners.base import (
@@ -43,6 +44,7 @@ from gps_sumo.learners.local_state import LOCAL_STATES, local_state
 from gps_sumo.learners.regression_buffer import RegressionBuffer
 from gps_sumo.nn import GLOBAL_POLICY_FILE, remote
 from gps_sumo.sections import check_in, check_range
+from gps_sumo.state_tree import register_dataclass
 
 if TYPE_CHECKING:
     from concurrent.futures import Future
@@ -57,7 +59,6 @@ if TYPE_CHECKING:
 AUGMENT_MAX_SCALES = 3.0
 
 
-@register_dataclass_as("gps.GPSSettings")
 @dataclass(frozen=True)
 class GPSSettings(GPSConfig):
     """The ``gps`` section: :class:`GPSConfig` (the algorithm's hyper-parameters) plus what the
@@ -148,6 +149,9 @@ class GPSSettings(GPSConfig):
                     "gps.local_state", "'paper' needs gps.global_mode: distil (MDGPS bounds "
                     "the local controllers to the network's linearisation in their own state)",
                     self.local_state)
+
+
+register_dataclass(GPSSettings, "gps.GPSSettings")  # the config GPS's checkpoint state holds
 
 
 class GPSLearner:
@@ -492,7 +496,7 @@ class GPSLearner:
 
     def export_files(self, env_steps: int) -> dict[str, bytes]:
         """``{"global_policy.pt": bytes}`` once the network exists (the loop writes it
-        atomically beside ``policy.pkl``); ``{}`` before or with ``global_policy`` off."""
+        atomically beside ``policy.npz``); ``{}`` before or with ``global_policy`` off."""
         if self.global_policy is None:
             return {}
         from gps_sumo.nn.global_policy import global_policy_bytes

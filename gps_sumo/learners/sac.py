@@ -13,7 +13,9 @@
   checkpoints. A round that runs longer than ``sac.round_seconds`` (60 s) ends early, so even a
   slow machine checkpoints at least that often.
 * The state (for the loop's checkpoint) is the model as ``model.save`` writes it plus the SB3
-  replay buffer. SB3 does not save the env's state, so a resumed run starts a fresh episode (the
+  replay buffer's filled rows, read back with nothing unpickled
+  (:mod:`gps_sumo.learners.sac_state`). SB3 does not save the env's state, so a resumed run
+  starts a fresh episode (the
   interrupted one counts as truncated, which SAC's bootstrapped targets handle) and reseeds
   numpy/torch/the env from ``(seed, env_steps)``: a resumed run is reproducible, not
   bit-identical to an uninterrupted one. Results are deterministic for a fixed seed AND
@@ -206,20 +208,24 @@ class SACLearner:
                 "actor_state_dict": actor_state(self.model.policy)}
 
     def state_dict(self) -> Any:
+        """The model as ``model.save`` writes it and the replay buffer's filled rows
+        (:mod:`gps_sumo.learners.sac_state`: read back without unpickling)."""
+        from gps_sumo.learners.sac_state import buffer_arrays
+
         buf = io.BytesIO()
         self.model.save(buf)
-        return {"model_zip": buf.getvalue(), "replay_buffer": self.model.replay_buffer}
+        return {"model_zip": buf.getvalue(),
+                "replay_buffer": buffer_arrays(self.model.replay_buffer)}
 
     def load_state_dict(self, state: Any) -> None:
-        from stable_baselines3 import SAC
         from stable_baselines3.common.utils import set_random_seed
 
-        try:
-            model = SAC.load(io.BytesIO(state["model_zip"]), env=self.vec_env, device="cpu")
-        except Exception as exc:
-            raise GpsSumoError(f"cannot load the SAC checkpoint ({type(exc).__name__}: "
-                               f"{str(exc).splitlines()[0]})") from None
-        model.replay_buffer = state["replay_buffer"]
+        from gps_sumo.learners.sac_state import load_model, restore_buffer
+
+        if not isinstance(state, dict) or not isinstance(state.get("model_zip"), bytes):
+            raise GpsSumoError("SAC checkpoint: no model file in it")
+        model = load_model(state["model_zip"], self.model, self.vec_env)
+        restore_buffer(model.replay_buffer, state.get("replay_buffer"))
         model.set_logger(self._logger)
         seed = episode_seed(self.seed, model.num_timesteps, 3)
         set_random_seed(seed)

@@ -21,6 +21,7 @@ action bit for bit.
 from __future__ import annotations
 
 import io
+import pickle
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -248,7 +249,10 @@ def load_global_policy(path: str | Path) -> DeployedGlobalPolicy:
         raise GpsSumoError(f"{path}: no such global policy file")
     try:
         content = torch.load(path, map_location="cpu", weights_only=True)
-    except Exception as exc:  # torch raises many kinds (pickle, zip, runtime)
+    except pickle.UnpicklingError:  # torch's own text would say how to load it unsafely
+        raise GpsSumoError(f"{path}: not a plain weights file (it holds objects beyond tensors "
+                           "and plain data, which gps-sumo never loads)") from None
+    except Exception as exc:  # torch raises many kinds (zip, runtime)
         why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise GpsSumoError(f"{path}: not a readable global policy file ({why})") from None
     if not isinstance(content, Mapping):
