@@ -76,7 +76,7 @@ def migrate_run(run_dir: Path, trust_pickles: bool = False) -> list[Path]:
               "do this only for run folders you trust", file=sys.stderr)
         try:
             with path.open("rb") as f:
-                tree = _plain(pickle.load(f))  # noqa: S301  (the user vouched for this file)
+                tree = _plain(pickle.load(f))
         except (pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError,
                 TypeError) as exc:
             raise GpsSumoError(f"{path}: not a readable pickle ({type(exc).__name__})") from None

@@ -230,8 +230,8 @@ def run_job(job: SweepJob) -> JobOutcome:
     """Run (or skip, or resume) one job in THIS process, then evaluate it if the job asks;
     never raises for the job's own errors."""
     from gps_sumo.experiment.loop import CHECKPOINT_FILE, resume_run, start_run
-    from gps_sumo.experiment.run_mismatch import LEGACY_CHECKPOINT
     from gps_sumo.experiment.metrics import read_metrics
+    from gps_sumo.experiment.run_mismatch import LEGACY_CHECKPOINT
 
     t0 = time.perf_counter()
     try:
