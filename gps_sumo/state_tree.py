@@ -118,7 +118,7 @@ class _Encoder:
             raise TypeError(f"state tree: arrays of dtype {a.dtype} cannot be stored")
         order = [int(i) for i in np.argsort([-abs(s) for s in a.strides], kind="stable")]
         name = f"a{len(self.arrays)}"
-        data = np.ascontiguousarray(a.transpose(order))
+        data = a.transpose(order).copy(order="C")  # (ascontiguousarray makes 0-d arrays 1-d)
         self.arrays[name] = data
         self.table[name] = {"dtype": data.dtype.name, "shape": list(data.shape)}
         node: dict[str, Any] = {"$": tag, "id": name}
