@@ -28,7 +28,7 @@ import json
 import zipfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
@@ -36,8 +36,8 @@ from gps_sumo.errors import GpsSumoError
 from gps_sumo.safe_write import atomic_write
 
 __all__ = ["FORMAT", "VERSION", "LegacyPickleError", "StateFileError", "check_keys",
-           "decode", "encode", "load_state", "register", "register_dataclass", "save_state",
-           "to_bytes"]
+           "decode", "encode", "from_bytes", "load_state", "register", "register_dataclass",
+           "save_state", "to_bytes"]
 
 FORMAT = "gps-sumo-state"
 VERSION = 1
@@ -329,35 +329,49 @@ def load_state(path: Path, kind: str) -> Any:
     path = Path(path)
     try:
         with path.open("rb") as f:
-            head = f.read(4)
-            if head[:1] == b"\x80" or (head and head[:1] in b"(}]" and head != _ZIP_MAGIC):
-                raise LegacyPickleError(
-                    f"{path}: an old-format pickle file, which gps-sumo no longer opens "
-                    "(unpickling a file runs code from it); convert the run once with "
-                    f"'gps-sumo migrate {path.parent} --trust-pickles' if you trust where it "
-                    "came from")
-            if head != _ZIP_MAGIC:
-                raise StateFileError(f"{path}: not a gps-sumo state file (not an .npz archive)")
-            f.seek(0)
-            with np.load(f, allow_pickle=False) as npz:
-                names = list(npz.files)
-                if MANIFEST not in names:
-                    raise StateFileError(f"{path}: not a gps-sumo state file (no manifest)")
-                arrays = {n: npz[n] for n in names if n != MANIFEST}
-                raw = npz[MANIFEST]
+            return _read(f, str(path), f"gps-sumo migrate {path.parent} --trust-pickles", kind)
     except FileNotFoundError:
         raise StateFileError(f"{path}: not found") from None
     except IsADirectoryError:
         raise StateFileError(f"{path}: is a folder, not a state file") from None
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+    except PermissionError as exc:
         raise StateFileError(f"{path}: unreadable state file ({_why(exc)})") from None
+
+
+def from_bytes(data: bytes, kind: str, name: str = "state bytes") -> Any:
+    """:func:`load_state` of the bytes :func:`to_bytes` gives."""
+    return _read(io.BytesIO(data), name, "gps-sumo migrate", kind)
+
+
+def _read(f: IO[bytes], name: str, migrate: str, kind: str) -> Any:
+    """The tree of the state file open as ``f`` (called ``name`` in errors)."""
+    try:
+        head = f.read(4)
+        if head[:1] == b"\x80" or (head and head[:1] in b"(}]" and head != _ZIP_MAGIC):
+            raise LegacyPickleError(
+                f"{name}: an old-format pickle file, which gps-sumo no longer opens "
+                f"(unpickling a file runs code from it); convert the run once with '{migrate}' "
+                "if you trust where it came from")
+        if head != _ZIP_MAGIC:
+            raise StateFileError(f"{name}: not a gps-sumo state file (not an .npz archive)")
+        f.seek(0)
+        with np.load(f, allow_pickle=False) as npz:
+            names = list(npz.files)
+            if MANIFEST not in names:
+                raise StateFileError(f"{name}: not a gps-sumo state file (no manifest)")
+            arrays = {n: npz[n] for n in names if n != MANIFEST}
+            raw = npz[MANIFEST]
+    except (FileNotFoundError, IsADirectoryError, PermissionError):
+        raise
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+        raise StateFileError(f"{name}: unreadable state file ({_why(exc)})") from None
     try:
         if raw.dtype != np.uint8 or raw.ndim != 1:
             raise ValueError("the manifest is not a UTF-8 byte array")
         manifest = json.loads(raw.tobytes().decode("utf-8"))
         return decode(manifest, arrays, kind)
     except (ValueError, TypeError, RecursionError, UnicodeDecodeError) as exc:
-        raise StateFileError(f"{path}: malformed state file ({_why(exc)})") from None
+        raise StateFileError(f"{name}: malformed state file ({_why(exc)})") from None
 
 
 def to_bytes(tree: Any, kind: str) -> bytes:

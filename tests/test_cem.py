@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import pickle
-
 import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_are
 
 from gps_sumo.baselines.cem import CEM, CEMConfig, rank_costs, run_cem
 from gps_sumo.errors import ConfigError
+from gps_sumo.state_tree import from_bytes, to_bytes
 
 # Discretised double integrator (dt = 0.1), one input: the gain K is a (1, 2) row.
 DT = 0.1
@@ -166,7 +165,7 @@ def test_state_round_trip_continues_identically() -> None:
     for _ in range(5):
         p = cem.ask()
         cem.tell(p, [f(x) for x in p])
-    state = pickle.loads(pickle.dumps(cem.state_dict()))
+    state = from_bytes(to_bytes(cem.state_dict(), "cem"), "cem")  # as a checkpoint holds it
     clone = CEM.from_state(cfg, state)
     for _ in range(5):
         pa, pb = cem.ask(), clone.ask()

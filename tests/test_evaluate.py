@@ -23,7 +23,7 @@ pytestmark = pytest.mark.sumo
 
 @pytest.fixture(scope="module")
 def gps_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A GPS run trained in a subprocess (one round: a policy.pkl exists)."""
+    """A GPS run trained in a subprocess (one round: a policy.npz exists)."""
     out_root = tmp_path_factory.mktemp("runs")
     out = subprocess.run([sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps",
                           "--steps", "100", "--set", "eval.episodes=1", "--out", str(out_root)],
@@ -104,7 +104,7 @@ def test_eval_video_without_moviepy_is_a_one_line_error(
     monkeypatch.delitem(sys.modules, "moviepy")
     _one_line_error(capsys, ["eval", str(gps_run), "--video", str(tmp_path / "file")],
                     "not a folder")
-    assert gps_sumo.experiment.evaluate.POLICY_FILE == "policy.pkl"
+    assert gps_sumo.experiment.evaluate.POLICY_FILE == "policy.npz"
 
 
 def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str], match: str) -> None:
@@ -121,9 +121,9 @@ def test_eval_bad_run_paths_give_one_line_errors(tmp_path: Path, gps_run: Path,
     no_policy = tmp_path / "run"
     no_policy.mkdir()
     (no_policy / "config.yaml").write_text((gps_run / "config.yaml").read_text())
-    _one_line_error(capsys, ["eval", str(no_policy)], "no policy.pkl")
-    (no_policy / "policy.pkl").write_bytes(b"not a pickle")
-    _one_line_error(capsys, ["eval", str(no_policy)], "not a readable checkpoint")
+    _one_line_error(capsys, ["eval", str(no_policy)], "no policy.npz")
+    (no_policy / "policy.npz").write_bytes(b"not a state file")
+    _one_line_error(capsys, ["eval", str(no_policy)], "not a gps-sumo state file")
     _one_line_error(capsys, ["eval", str(gps_run), "--episodes", "0"], "--episodes")
 
 

@@ -15,11 +15,13 @@ from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.experiment.metrics import REQUIRED_COLUMNS, MetricsWriter, read_metrics
 from gps_sumo.experiment.plot import CSV_COLUMNS, discover_runs, plot_learning_curves
 from gps_sumo.experiment.run_folder import (
-    atomic_pickle,
+    CHECKPOINT_FILE,
+    POLICY_FILE,
     atomic_write_bytes,
     create_run_folder,
-    load_pickle,
+    load_run_file,
     read_run_config_file,
+    save_run_file,
     write_run_files,
 )
 from gps_sumo.experiment.stats import (
@@ -89,18 +91,17 @@ def test_load_run_config_errors(tmp_path: Path) -> None:
         read_run_config_file(tmp_path)
 
 
-def test_atomic_pickle_and_errors(tmp_path: Path) -> None:
-    path = tmp_path / "ckpt.pkl"
-    atomic_pickle(path, {"mean": np.arange(3.0), "it": 4})
-    atomic_pickle(path, {"mean": np.arange(4.0), "it": 5})  # replaces
-    obj = load_pickle(path)
-    assert obj["it"] == 5 and obj["mean"].shape == (4,)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["ckpt.pkl"]  # no temp files left
-    with pytest.raises(GpsSumoError, match="checkpoint not found"):
-        load_pickle(tmp_path / "missing.pkl")
-    atomic_write_bytes(tmp_path / "bad.pkl", b"garbage")
-    with pytest.raises(GpsSumoError, match="not a readable checkpoint"):
-        load_pickle(tmp_path / "bad.pkl")
+def test_run_files_are_state_files_written_atomically(tmp_path: Path) -> None:
+    save_run_file(tmp_path, CHECKPOINT_FILE, {"mean": np.arange(3.0), "it": 4})
+    save_run_file(tmp_path, CHECKPOINT_FILE, {"mean": np.arange(4.0), "it": 5})  # replaces
+    obj = load_run_file(tmp_path, CHECKPOINT_FILE)
+    assert obj["it"] == 5 and obj["mean"].tolist() == [0.0, 1.0, 2.0, 3.0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [CHECKPOINT_FILE]  # no temp files
+    with pytest.raises(GpsSumoError, match="not found"):
+        load_run_file(tmp_path, POLICY_FILE)
+    atomic_write_bytes(tmp_path / POLICY_FILE, b"garbage")
+    with pytest.raises(GpsSumoError, match="not a gps-sumo state file"):
+        load_run_file(tmp_path, POLICY_FILE)
 
 
 # ----------------------------------------------------------------------------- metrics

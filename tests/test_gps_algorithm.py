@@ -57,8 +57,8 @@ def test_checkpoint_round_trip_gives_identical_next_iteration(tmp_path) -> None:
     rng = np.random.default_rng(3)
     for _ in range(2):
         gps.iteration([sample(true, p, 4, rng, cost) for p in gps.policies])
-    gps.save(tmp_path / "gps.pkl")
-    loaded = GPS.load(tmp_path / "gps.pkl", cost)
+    gps.save(tmp_path / "gps.npz")
+    loaded = GPS.load(tmp_path / "gps.npz", cost)
     batches = [sample(true, p, 4, rng, cost) for p in gps.policies]
     log_a = gps.iteration(batches)
     log_b = loaded.iteration(batches)

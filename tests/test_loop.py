@@ -5,7 +5,6 @@ CLI and the loop name no algorithm; the loop's TensorBoard events match metrics.
 from __future__ import annotations
 
 import ast
-import pickle
 import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -24,6 +23,7 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
 from gps_sumo.experiment.loop import BASE_COLUMNS, resume_run, start_run
 from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.run_folder import POLICY_FILE, load_run_file
 from gps_sumo.experiment.tensorboard import TENSORBOARD_DIR, tensorboard_dir
 from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Progress, RoundResult
@@ -114,7 +114,7 @@ def test_a_learner_from_outside_the_package_trains_evaluates_and_resumes(
     assert m["round"].tolist() == list(range(len(m["round"])))
     assert np.all(np.diff(m["best_cost"][1:]) <= 0)  # random search keeps its best
     # the last row is the evaluation of the exported policy, as an in-process evaluation gives
-    payload = pickle.loads((run / "policy.pkl").read_bytes())
+    payload = load_run_file(run, POLICY_FILE)
     assert payload["algo"] == "random" and payload["env_steps"] == m["env_steps"][-1]
     env = config.make_env()
     try:

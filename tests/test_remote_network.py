@@ -5,7 +5,6 @@ worker surfaces as itself; closing stops the worker at once."""
 from __future__ import annotations
 
 import os
-import pickle
 import subprocess
 import sys
 import time
@@ -18,6 +17,7 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
 from gps_sumo.experiment.loop import start_run
 from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.run_folder import CHECKPOINT_FILE, POLICY_FILE, load_run_file
 from gps_sumo.nn.global_policy import GlobalPolicy, GlobalPolicyConfig
 from gps_sumo.nn.remote import RemoteGlobalPolicy
 
@@ -126,8 +126,7 @@ def test_network_rollouts_in_the_worker_equal_those_in_the_trainer(tmp_path: Pat
     for column in set(a) - TIMING:
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
     assert (here / "global_policy.pt").read_bytes() == (worker / "global_policy.pt").read_bytes()
-    x, y = (pickle.loads((run / "checkpoint.pkl").read_bytes())["trainer"]["visited"]
-            for run in (here, worker))
+    x, y = (load_run_file(run, CHECKPOINT_FILE)["trainer"]["visited"] for run in (here, worker))
     assert len(x) == len(y) and all(len(p[1]) == len(q[1]) for p, q in zip(x, y, strict=True))
     for (_, xs), (_, ys) in zip(x, y, strict=True):
         for X, Y in zip(xs, ys, strict=True):
@@ -136,7 +135,7 @@ def test_network_rollouts_in_the_worker_equal_those_in_the_trainer(tmp_path: Pat
 
 @pytest.mark.sumo
 def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path) -> None:
-    """Metrics, the network file and the network's state in policy.pkl and checkpoint.pkl.
+    """Metrics, the network file and the network's state in policy.npz and checkpoint.npz.
     (An interrupted pipelined run keeps its last whole round and resumes to the uninterrupted
     one: tests/test_training.py, whose GPS runs have the worker.)"""
     here = _run(tmp_path, "here", **{"gps.global_worker": False})
@@ -147,9 +146,9 @@ def test_a_run_with_the_network_in_its_worker_equals_one_without(tmp_path: Path)
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
     assert b["wall_s"][0] == 0.0 and (np.diff(b["wall_s"]) > 0).all()
     assert (here / "global_policy.pt").read_bytes() == (worker / "global_policy.pt").read_bytes()
-    for name, key in (("policy.pkl", "global_policy"), ("checkpoint.pkl", "global")):
-        x, y = (pickle.loads((run / name).read_bytes()) for run in (here, worker))
-        if name == "checkpoint.pkl":
+    for name, key in ((POLICY_FILE, "global_policy"), (CHECKPOINT_FILE, "global")):
+        x, y = (load_run_file(run, name) for run in (here, worker))
+        if name == CHECKPOINT_FILE:
             x, y = x["trainer"], y["trainer"]
         for k, w in x[key]["weights"].items():
             np.testing.assert_array_equal(w, y[key]["weights"][k])

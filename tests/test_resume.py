@@ -5,7 +5,6 @@ terminal and the final step count is printed (issue 11)."""
 from __future__ import annotations
 
 import os
-import pickle
 import shutil
 import signal
 import subprocess
@@ -17,7 +16,7 @@ import pytest
 
 from gps_sumo.cli import main
 from gps_sumo.experiment.loop import CHECKPOINT_FILE
-from gps_sumo.experiment.run_folder import RunLock
+from gps_sumo.experiment.run_folder import RunLock, load_run_file, save_run_file
 
 FAST = ["--algo", "gps", "--scenario", "straight", "--set", "gps.global_policy=false",
         "--set", "env.sim.horizon=20", "--set", "eval.episodes=1"]
@@ -56,7 +55,7 @@ def test_resume_rebuilds_lost_rows_from_the_checkpoint(
      "header only": lambda: metrics.write_text(header + "\n"),
      "garbage": lambda: metrics.write_text("a,b\n1,2\n")}[damage]()
     err = _extend(run, capsys)
-    assert "rebuilt its 3 rows from checkpoint.pkl" in err
+    assert "rebuilt its 3 rows from checkpoint.npz" in err
     ref_rows = reference.joinpath("metrics.csv").read_text().splitlines()
     rows = metrics.read_text().splitlines()
     assert len(rows) == len(ref_rows) == 5  # header, row 0, 3 rounds
@@ -67,9 +66,9 @@ def test_resume_rebuilds_lost_rows_from_the_checkpoint(
 def test_resume_with_an_old_checkpoint_and_no_rows_refuses(
         finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run = _copy(finished_run, tmp_path)
-    state = pickle.loads((run / CHECKPOINT_FILE).read_bytes())
+    state = load_run_file(run, CHECKPOINT_FILE)
     del state["rows"]  # as written before the checkpoint held the rows
-    (run / CHECKPOINT_FILE).write_bytes(pickle.dumps(state))
+    save_run_file(run, CHECKPOINT_FILE, state)
     (run / "metrics.csv").write_text("")
     assert main(["train", "--resume", str(run), "--steps", "240"]) == 2
     err = capsys.readouterr().err.strip()
@@ -221,10 +220,10 @@ def test_a_run_from_before_a_new_metrics_column_resumes(
     lines = [ln.split(",") for ln in metrics.read_text().splitlines()]
     at = lines[0].index("dyn_reg")
     metrics.write_text("".join(",".join(ln[:at] + ln[at + 1:]) + "\n" for ln in lines))
-    state = pickle.loads((run / CHECKPOINT_FILE).read_bytes())
+    state = load_run_file(run, CHECKPOINT_FILE)
     for row in state["rows"]:
         del row["dyn_reg"]
-    (run / CHECKPOINT_FILE).write_bytes(pickle.dumps(state))
+    save_run_file(run, CHECKPOINT_FILE, state)
     _extend(run, capsys)
     ref_rows = [ln.split(",") for ln in reference.joinpath("metrics.csv").read_text().splitlines()]
     rows = [ln.split(",") for ln in metrics.read_text().splitlines()]

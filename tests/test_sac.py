@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import math
-import pickle
 import subprocess
 import sys
 from pathlib import Path
@@ -23,6 +22,7 @@ from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.config import resolve_config
 from gps_sumo.experiment.loop import BASE_COLUMNS, CHECKPOINT_FILE
 from gps_sumo.experiment.metrics import read_metrics
+from gps_sumo.experiment.run_folder import POLICY_FILE, load_run_file
 from gps_sumo.learners.sac import SACLearner, actor_state, make_policy
 
 FAST = ["--set", "sac.learning_starts=100", "--set", "sac.eval_every=150",
@@ -30,8 +30,7 @@ FAST = ["--set", "sac.learning_starts=100", "--set", "sac.eval_every=150",
 
 
 def _checkpoint_steps(run: Path) -> int:
-    with (run / CHECKPOINT_FILE).open("rb") as f:
-        return int(pickle.load(f)["env_steps"])
+    return int(load_run_file(run, CHECKPOINT_FILE)["env_steps"])
 
 
 def _cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
@@ -47,7 +46,7 @@ def test_sac_trains_writes_metrics_and_resumes(tmp_path: Path) -> None:
     out = _cli("train", "--algo", "sac", "--steps", "300", "--out", str(tmp_path), *FAST)
     run = Path(out.stdout.strip().splitlines()[-1])
     assert run.parent == tmp_path / "straight" / "sac" and run.name.startswith("seed0-")
-    for name in ("config.yaml", "command.txt", "metrics.csv", "policy.pkl", CHECKPOINT_FILE):
+    for name in ("config.yaml", "command.txt", "metrics.csv", POLICY_FILE, CHECKPOINT_FILE):
         assert (run / name).is_file(), name
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["algo"] == "sac" and config["sac"]["batch_size"] == 64
@@ -62,8 +61,7 @@ def test_sac_trains_writes_metrics_and_resumes(tmp_path: Path) -> None:
     assert m["gradient_steps"].tolist() == [0, 50, 200]  # updates start after learning_starts
     assert math.isnan(m["actor_loss"][0]) and np.isfinite(m["actor_loss"][1:]).all()
     assert _checkpoint_steps(run) == 300
-    with (run / "policy.pkl").open("rb") as f:
-        payload = pickle.load(f)
+    payload = load_run_file(run, POLICY_FILE)
     assert payload["kind"] == "sac" and payload["env_steps"] == 300
     assert payload["algo"] == "sac" and payload["config"]["seed"] == 0
 
@@ -148,7 +146,7 @@ def test_a_sigkilled_sac_run_resumes_from_its_last_round(tmp_path: Path) -> None
     deadline = time.monotonic() + 240
     runs: list[Path] = []
     while time.monotonic() < deadline:
-        runs = list(tmp_path.glob("straight/sac/*/checkpoint.pkl"))
+        runs = list(tmp_path.glob(f"straight/sac/*/{CHECKPOINT_FILE}"))
         if runs:
             break
         time.sleep(0.2)

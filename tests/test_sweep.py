@@ -119,11 +119,11 @@ def test_a_killed_sweep_resumes_to_the_uninterrupted_result(tmp_path: Path) -> N
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     run = tmp_path / "killed" / "straight" / "gps" / "seed0"
     deadline = time.monotonic() + 240
-    while not (run / "checkpoint.pkl").is_file() and time.monotonic() < deadline:
+    while not (run / "checkpoint.npz").is_file() and time.monotonic() < deadline:
         time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGKILL)  # the sweep, its pool worker and the training with it
     proc.wait()
-    assert (run / "checkpoint.pkl").is_file()
+    assert (run / "checkpoint.npz").is_file()
     assert read_metrics(run / "metrics.csv")["env_steps"][-1] < 600
     resumed = run_sweep(path, workers=1, out=tmp_path / "killed")
     assert [o.status for o in resumed] == ["resumed"]
@@ -175,9 +175,9 @@ def test_a_ray_worker_killed_mid_run_is_retried_and_resumes_to_the_uninterrupted
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     run = tmp_path / "ray" / "straight" / "gps" / "seed0"
     deadline = time.monotonic() + 300
-    while not (run / "checkpoint.pkl").is_file() and time.monotonic() < deadline:
+    while not (run / "checkpoint.npz").is_file() and time.monotonic() < deadline:
         time.sleep(0.2)
-    assert (run / "checkpoint.pkl").is_file(), "the run never checkpointed"
+    assert (run / "checkpoint.npz").is_file(), "the run never checkpointed"
     worker = int((run / ".lock").read_text().split()[0])
     assert worker != proc.pid  # the training runs in the Ray worker, not the sweep's driver
     os.kill(worker, signal.SIGKILL)

@@ -50,7 +50,7 @@ def test_gps_on_junction_beats_pd_init_and_approaches_the_oracle(tmp_path: Path)
     # Same evaluation starts: GPS after 700 steps is within 25% of the exact-model optimum.
     assert final <= 1.25 * oracle.cost_mean
     assert final >= oracle.cost_mean * 0.98  # the oracle is a lower bound (up to iLQR tolerance)
-    for name in ("config.yaml", "command.txt", "policy.pkl", "checkpoint.pkl"):
+    for name in ("config.yaml", "command.txt", "policy.npz", "checkpoint.npz"):
         assert (run / name).is_file()
 
 
