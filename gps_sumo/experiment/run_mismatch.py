@@ -25,7 +25,7 @@ __all__ = ["LEGACY_CHECKPOINT", "check_resumable", "checkpoint_facts", "config_t
            "env_shape"]
 
 LEGACY_CHECKPOINT = LEGACY_FILES[CHECKPOINT_FILE]
-_LOOP_KEYS = frozenset({"trainer", "env_steps", "round", "wall_s", "rows"})
+_LOOP_KEYS = frozenset({"trainer", "env_steps", "round", "wall_s"})  # and "rows" (newer)
 
 
 def config_text(config: RunConfig) -> str:
