@@ -212,7 +212,8 @@ def test_migrate_needs_trust_and_converts_an_old_run_once(tmp_path: Path,
 # ----------------------------------------------------------------------- links, full disks
 def test_writes_never_follow_a_symlink(tmp_path: Path) -> None:
     outside = tmp_path / "outside.csv"
-    outside.write_text("precious\n")
+    outside.write_text("env_steps,cost_mean,cost_std,wall_s\n0,1.5,0.0,0.0\n")  # valid: appendable
+    precious = outside.read_text()
     run = tmp_path / "run"
     run.mkdir()
     (run / "metrics.csv").symlink_to(outside)
@@ -220,7 +221,7 @@ def test_writes_never_follow_a_symlink(tmp_path: Path) -> None:
         MetricsWriter(run / "metrics.csv", ["env_steps", "cost_mean", "cost_std", "wall_s"])
     assert "\n" not in str(info.value)
     atomic_write_bytes(run / "metrics.csv", b"new\n")  # replaces the link itself
-    assert outside.read_text() == "precious\n" and not (run / "metrics.csv").is_symlink()
+    assert outside.read_text() == precious and not (run / "metrics.csv").is_symlink()
 
 
 @pytest.mark.sumo
@@ -255,6 +256,7 @@ def test_disk_errors_are_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     with pytest.raises(GpsSumoError, match=r"x\.npz: cannot write \(simulated\)") as info:
         atomic_write_bytes(tmp_path / "x.npz", b"data")
     assert "\n" not in str(info.value) and list(tmp_path.iterdir()) == []  # no temp file left
+    monkeypatch.undo()
     writer = MetricsWriter(tmp_path / "m.csv", ["env_steps", "cost_mean", "cost_std", "wall_s"])
 
     class Full(io.StringIO):
@@ -284,10 +286,14 @@ def test_a_full_disk_at_the_first_checkpoint_leaves_a_resumable_run(
 
     monkeypatch.setattr(gps_sumo.state_tree.np, "savez", third_fails)
     argv = [*GPS_RUN[:-1], "160", "--out", str(tmp_path)]
-    err = _one_line_error(capsys, argv, f"{CHECKPOINT_FILE}: cannot write (No space left")
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    (line,) = [ln for ln in err.splitlines() if not ln.startswith("gps straight: ")]  # progress
+    assert line.startswith("gps-sumo: error: ") and "Traceback" not in err
+    assert f"{CHECKPOINT_FILE}: cannot write (No space left" in line
     monkeypatch.undo()
     (run,) = tmp_path.glob("*/*/*")
-    assert str(run) in err and not (run / CHECKPOINT_FILE).exists()
+    assert str(run) in line and not (run / CHECKPOINT_FILE).exists()
     assert read_metrics(run / "metrics.csv")["round"].tolist() == [0]  # no row without its
     assert main(["train", "--resume", str(run)]) == 0  # checkpoint: it restarts from step 0
     assert read_metrics(run / "metrics.csv")["env_steps"].tolist() == [0, 80, 160]
@@ -375,7 +381,7 @@ def test_a_mismatched_resume_is_one_line_and_rewrites_nothing(
         config["gps"]["kl_step"] = config["gps"]["kl_step"] * 2
         match = "config.yaml was edited since this checkpoint (gps.kl_step changed)"
     elif damage == "edited scenario key":
-        config["env"] = {**config["env"], "sim": {"horizon": 30}}
+        config["env"] = {**config["env"], "sim.horizon": 30}
         match = "(env.sim.horizon changed)"
     else:  # the scenario's files changed under a run that keeps no copy of them
         state = load_run_file(run, CHECKPOINT_FILE)
