@@ -39,6 +39,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import fmt, load_json, markdown_table
 from jobs import REPO, log, write_result
 
+from gps_sumo.experiment.run_folder import POLICY_FILE
 from gps_sumo.experiment.sweep import RESULT_FILES
 from gps_sumo.nn import GLOBAL_POLICY_FILE
 
@@ -211,7 +212,7 @@ def collect() -> list[Path]:
     for metrics in sorted(m for root in RUN_ROOTS for m in root.glob("*/*/*/metrics.csv")):
         run = metrics.parent
         config = yaml.safe_load((run / "config.yaml").read_text())
-        if not (run / "policy.pkl").exists():
+        if not (run / POLICY_FILE).exists():
             continue
         rows = metrics.read_text().strip().splitlines()
         if len(rows) < 2 or int(float(rows[-1].split(",")[0])) < int(config["steps"]):
@@ -740,7 +741,7 @@ def _seed_run(task: str, variant: str, which: str = "median",
     pick = order[0] if which == "best" else order[len(order) // 2]
     folder = RESULTS / task / variant / rows[int(pick)]["seed"]
     run = REPO / (folder / "run_folder.txt").read_text().strip()
-    kept = GLOBAL_POLICY_FILE if policy == "global" else "policy.pkl"
+    kept = GLOBAL_POLICY_FILE if policy == "global" else POLICY_FILE
     return run if (run / kept).exists() else None
 
 

@@ -57,7 +57,7 @@ def test_smoke_pipeline(tmp_path: Path) -> None:
         assert (stored / "metrics.csv").is_file(), proc.stderr[-3000:]
         assert (stored / "config.yaml").is_file()
         assert (stored / "bench_run.json").is_file()
-        assert not list(stored.glob("*.pkl")), "no checkpoints in the stored results"
+        assert not list(stored.glob("checkpoint.*")), "no checkpoints in the stored results"
     report = (tmp_path / "results.md").read_text()
     assert (tmp_path / "figures" / "comparison_no_obstacle.png").stat().st_size > 0
     assert "## straight" in report and "Sample efficiency against GPS" in report

@@ -79,7 +79,7 @@ def test_ray_backend_matches_local_backend(tmp_path: Path, ray_module, capsys) -
         assert Path(info["source_run"]).is_dir(), "the run folder (checkpoint) is kept"
         assert sorted(p.name for p in rj.dest.iterdir()) == sorted(
             p.name for p in lj.dest.iterdir())
-        assert not list(rj.dest.glob("*.pkl")), "no checkpoints in the stored results"
+        assert not list(rj.dest.glob("checkpoint.*")), "no checkpoints in the stored results"
     assert not list((tmp_path / "ray" / "results").glob(".*tmp*")), "no temporary leftovers"
 
     # stored: nothing to run, Ray is not even started

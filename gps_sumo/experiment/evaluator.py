@@ -2,7 +2,7 @@
 
 libsumo allows one simulation per process, and a learner's training env must not be reset
 behind its back (SB3 keeps the env's last observation between rounds), so the training loop
-evaluates every round's policy payload (exactly what ``policy.pkl`` holds) here: a persistent
+evaluates every round's policy payload (exactly what ``policy.npz`` holds) here: a persistent
 ``multiprocessing`` 'spawn' worker builds the run's env once and runs the payload's
 deterministic action (``learner.act_for_payload``, the class passed by reference) from the
 run's fixed ``evaluation_starts``. Same payload + starts -> the same numbers as an in-process

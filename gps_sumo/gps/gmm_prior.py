@@ -48,7 +48,8 @@ class NIWPrior:
 class GMMPrior:
     """Mixture of Gaussians over the transitions of the last ``max_samples`` trajectories.
 
-    Mutable (it is the learner's memory); pickles with its sklearn model for checkpoints.
+    Mutable (it is the learner's memory); checkpointed with its sklearn model as plain arrays
+    (gps_sumo/gps/state_types.py).
     """
 
     def __init__(self, config: GMMPriorConfig | None = None) -> None:

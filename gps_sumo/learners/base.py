@@ -40,8 +40,8 @@ class RoundResult:
 @dataclass(frozen=True)
 class SavedRound:
     """What the loop writes for a round once the learner's work on it is done: the learner's
-    metrics that came last (extra columns), the policy payload (``policy.pkl``), the files of
-    ``export_files`` and the state for ``checkpoint.pkl``."""
+    metrics that came last (extra columns), the policy payload (``policy.npz``), the files of
+    ``export_files`` and the state for ``checkpoint.npz``."""
 
     metrics: dict[str, float]
     payload: dict[str, Any]
@@ -63,7 +63,7 @@ class Learner(Protocol):
     # converged, no round better by over 1% in this many (gps_sumo.experiment.stopping), so
     # default_steps is then a cap; an explicit budget is used in full unless stop.patience.
     # Optional: ``export_files(env_steps) -> {file name: bytes}``: files the loop writes into the
-    # run folder (atomically) beside policy.pkl every time it saves the policy (GPS: the global
+    # run folder (atomically) beside policy.npz every time it saves the policy (GPS: the global
     # network as a plain torch file, gps_sumo.nn.global_policy.load_global_policy reads it).
     # Optional: ``round_saver(env_steps) -> finish``, called right after each round: it captures
     # the round (the learner may move on), and ``finish() -> SavedRound`` blocks until the
@@ -89,12 +89,14 @@ class Learner(Protocol):
         ...
 
     def policy_payload(self) -> dict[str, Any]:
-        """The deployable policy as plain, picklable data (``policy.pkl``; evaluated by the
+        """The deployable policy as a state tree (plain data and arrays,
+        :mod:`gps_sumo.state_tree`: ``policy.npz``; evaluated by the
         loop through :meth:`act_for_payload` after every round)."""
         ...
 
     def state_dict(self) -> Any:
-        """Everything needed to continue exactly (picklable)."""
+        """Everything needed to continue exactly: a state tree (plain data, arrays and the
+        types registered with :mod:`gps_sumo.state_tree`; never pickled)."""
         ...
 
     def load_state_dict(self, state: Any) -> None:

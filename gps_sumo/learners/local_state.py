@@ -2,7 +2,7 @@
 *state* vs the network's *observation*, ``gps.local_state`` / ``gps.local_features``).
 
 The local controllers (their samples' dynamics fit, cost and LQR) then work on ``x[features]``;
-everything that meets the env (sampling, evaluation, the exported ``policy.pkl``) uses them
+everything that meets the env (sampling, evaluation, the exported ``policy.npz``) uses them
 embedded in the whole observation, with zero gains on the other features.
 """
 
