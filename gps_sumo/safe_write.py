@@ -20,7 +20,7 @@ from typing import IO
 
 from gps_sumo.errors import GpsSumoError
 
-__all__ = ["DISK_ERRNOS", "atomic_write", "atomic_write_bytes", "disk_error",
+__all__ = ["DISK_ERRNOS", "atomic_write", "atomic_write_bytes", "check_inside", "disk_error",
            "open_append_nofollow"]
 
 DISK_ERRNOS = frozenset({errno.ENOSPC, errno.EFBIG, errno.EROFS, errno.EDQUOT})
@@ -61,6 +61,17 @@ def atomic_write(path: Path, write: Callable[[IO[bytes]], None]) -> None:
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """:func:`atomic_write` of ``data``."""
     atomic_write(path, lambda f: f.write(data))
+
+
+def check_inside(run_dir: Path, path: Path) -> Path:
+    """``path``, after checking that it resolves inside ``run_dir`` (no symbolic link on the
+    way leads out of it; one-line GpsSumoError otherwise): for the folders a run writes into."""
+    path, root = Path(path), Path(run_dir).resolve()
+    resolved = path.resolve()
+    if resolved != root and root not in resolved.parents:
+        raise GpsSumoError(f"{path}: leads out of the run folder {run_dir} (a symbolic link); "
+                           "run files are never written through a link")
+    return path
 
 
 def open_append_nofollow(path: Path) -> IO[str]:

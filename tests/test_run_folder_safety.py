@@ -224,6 +224,37 @@ def test_writes_never_follow_a_symlink(tmp_path: Path) -> None:
     assert outside.read_text() == precious and not (run / "metrics.csv").is_symlink()
 
 
+def test_the_lock_and_the_event_folder_are_never_written_through_a_link(tmp_path: Path) -> None:
+    from gps_sumo.experiment.run_folder import RunLock
+    from gps_sumo.experiment.tensorboard import tensorboard_dir
+
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (outside / "notes.txt").write_text("precious")
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / ".lock").symlink_to(outside / "notes.txt")
+    with pytest.raises(GpsSumoError, match="symbolic link") as info:
+        RunLock(run)
+    assert "\n" not in str(info.value) and (outside / "notes.txt").read_text() == "precious"
+    (run / "tensorboard").symlink_to(outside)
+    with pytest.raises(GpsSumoError, match="leads out of the run folder"):
+        tensorboard_dir(run, None)
+    assert tensorboard_dir(run, tmp_path / "tb") == tmp_path / "tb" / Path(*run.parts[-3:])
+
+
+@pytest.mark.sumo
+def test_replay_record_never_writes_through_a_link(runs: dict[str, Path], tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy(runs["gps"], tmp_path)
+    outside = tmp_path / "outside"
+    (outside / "episode0").mkdir(parents=True)
+    (outside / "episode0" / "notes.txt").write_text("precious")
+    (run / "replay").symlink_to(outside)
+    _one_line_error(capsys, ["replay", str(run), "--record"], "leads out of the run folder")
+    assert (outside / "episode0" / "notes.txt").read_text() == "precious"
+
+
 @pytest.mark.sumo
 def test_resume_through_a_symlinked_metrics_file_writes_nothing_outside(
         runs: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

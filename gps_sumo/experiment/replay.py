@@ -53,6 +53,7 @@ from gps_sumo.experiment.recording import (
     package_recording,
 )
 from gps_sumo.run_config import RunConfig
+from gps_sumo.safe_write import check_inside
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.cosim import EGO_ID
 from gps_sumo.sim.sumo import SumoSimulation, connection_lost_error, sumo_binary
@@ -201,7 +202,7 @@ def record_run(run_dir: Path, policy: str = "local") -> list[Recording]:
         env.close()
     recordings = []
     for k, ((condition, seed), step_length) in enumerate(zip(starts, steps, strict=True)):
-        folder = run_dir / RECORDINGS_DIR / f"episode{k}"
+        folder = check_inside(run_dir, run_dir / RECORDINGS_DIR / f"episode{k}")
         if folder.exists():
             shutil.rmtree(folder)
         folder.mkdir(parents=True)

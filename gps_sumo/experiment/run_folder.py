@@ -22,6 +22,7 @@ overwritten: a name clash (two runs started in the same second) appends ``-1``, 
 from __future__ import annotations
 
 import datetime as _dt
+import errno
 import os
 import shlex
 from collections.abc import Mapping
@@ -179,7 +180,13 @@ class RunLock:
         import fcntl
 
         path = Path(run_dir) / LOCK_FILE
-        self._fd: int | None = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:  # never through a link: the PID would be written into its target
+            self._fd: int | None = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+        except OSError as exc:
+            if exc.errno != errno.ELOOP:
+                raise
+            raise GpsSumoError(f"{path}: is a symbolic link; run files are never written "
+                               "through a link (remove it)") from None
         try:
             fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

@@ -21,9 +21,11 @@ TENSORBOARD_DIR = "tensorboard"
 
 def tensorboard_dir(run_dir: Path, root: Path | None) -> Path:
     """Where a run's events go: ``RUN/tensorboard`` or ``root/<last 3 parts of RUN>``."""
+    from gps_sumo.safe_write import check_inside
+
     run_dir = Path(run_dir)
-    if root is None:
-        return run_dir / TENSORBOARD_DIR
+    if root is None:  # the run's own folder: never through a link out of it
+        return check_inside(run_dir, run_dir / TENSORBOARD_DIR)
     return Path(root).joinpath(*run_dir.resolve().parts[-3:])
 
 
