@@ -297,6 +297,14 @@ def main(argv: list[str] | None = None) -> int:
     except GpsSumoError as exc:
         print(f"gps-sumo: error: {exc}", file=sys.stderr)
         return USER_ERROR_EXIT_CODE
+    except OSError as exc:  # a full disk, a file too large, a read-only file system anywhere
+        from gps_sumo.safe_write import DISK_ERRNOS
+
+        if exc.errno not in DISK_ERRNOS:
+            raise
+        where = exc.filename if exc.filename is not None else "a file"
+        print(f"gps-sumo: error: {where}: cannot write ({exc.strerror or exc})", file=sys.stderr)
+        return USER_ERROR_EXIT_CODE
     except KeyboardInterrupt:
         print("gps-sumo: interrupted (resume a training run with --resume RUN)", file=sys.stderr)
         return 130

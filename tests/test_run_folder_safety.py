@@ -300,6 +300,23 @@ def test_disk_errors_are_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     writer.close()
 
 
+@pytest.mark.parametrize("code", [errno.ENOSPC, errno.EFBIG, errno.EROFS])
+def test_a_disk_error_in_any_command_is_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                 capsys: pytest.CaptureFixture[str],
+                                                 code: int) -> None:
+    import gps_sumo.experiment.plot
+
+    target = tmp_path / "curves.png"
+
+    def full(*args: Any, **kwargs: Any) -> None:
+        raise OSError(code, "simulated", str(target))
+
+    monkeypatch.setattr(gps_sumo.experiment.plot, "discover_runs", lambda paths: [])
+    monkeypatch.setattr(gps_sumo.experiment.plot, "plot_learning_curves", full)
+    _one_line_error(capsys, ["plot", str(tmp_path), "-o", str(target)],
+                    f"{target}: cannot write (simulated)")
+
+
 @pytest.mark.sumo
 def test_a_full_disk_at_the_first_checkpoint_leaves_a_resumable_run(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
