@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import io
 import json
+import pickle
 import zipfile
 from typing import Any
 
@@ -50,6 +51,9 @@ def load_model(model_zip: bytes, fresh: Any, env: Any) -> Any:
     custom = {name: getattr(fresh, name, None) for name in _serialized_fields(model_zip)}
     try:
         return SAC.load(io.BytesIO(model_zip), env=env, device="cpu", custom_objects=custom)
+    except pickle.UnpicklingError:  # torch's own text would say how to load it unsafely
+        raise GpsSumoError("SAC checkpoint: its weights hold objects beyond tensors and plain "
+                           "data, which gps-sumo never loads") from None
     except Exception as exc:  # SB3 and torch raise many kinds
         first = str(exc).splitlines()[0] if str(exc) else ""
         raise GpsSumoError(f"SAC checkpoint: cannot load its model ({type(exc).__name__}: "
