@@ -442,3 +442,16 @@ def test_a_mismatched_resume_is_one_line_and_rewrites_nothing(
                     str(run / CHECKPOINT_FILE), match, "cannot resume")
     assert _files(run) == before
 
+
+
+@pytest.mark.sumo
+def test_a_setting_added_since_the_checkpoint_is_not_a_mismatch(
+        runs: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    run = _copy(runs["gps"], tmp_path)
+    state = load_run_file(run, CHECKPOINT_FILE)
+    recorded = yaml.safe_load(state["config"])
+    del recorded["gps"]["kl_step"]  # as a checkpoint of a version before the setting
+    state["config"] = yaml.safe_dump(recorded)
+    save_run_file(run, CHECKPOINT_FILE, state)
+    assert main(["train", "--resume", str(run), "--steps", "160"]) == 0
+    assert read_metrics(run / "metrics.csv")["env_steps"].tolist() == [0, 80, 160]

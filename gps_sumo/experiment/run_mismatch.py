@@ -6,7 +6,8 @@ resume may raise it) and its env's shape (conditions, observation size, horizons
 :func:`check_resumable` reads the checkpoint and compares the first two with ``config.yaml``
 before anything is rewritten; the loop compares the env's shape once the env is built. A
 mismatch (a CEM checkpoint in a GPS run, an edited config or scenario) is one line naming the
-file and the keys.
+file and the keys; a setting that only one side has (added by a newer gps-sumo, with its
+default) is not a mismatch, so a run recorded before it still resumes.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.run_folder import CHECKPOINT_FILE, LEGACY_FILES, _plain, load_run_file
 from gps_sumo.run_config import RunConfig
 from gps_sumo.state_tree import StateFileError
+from gps_sumo.yaml_io import load_yaml
 
 __all__ = ["LEGACY_CHECKPOINT", "check_resumable", "checkpoint_facts", "config_text",
            "env_shape"]
@@ -46,11 +48,18 @@ def checkpoint_facts(config: RunConfig, env: Any) -> dict[str, Any]:
     return {"algo": config.algo, "config": config_text(config), "env": env_shape(env)}
 
 
+_MISSING = object()
+
+
 def _diff(a: Any, b: Any, key: str = "") -> list[str]:
-    """The dotted keys where two YAML trees differ."""
+    """The dotted keys where two YAML trees differ; a key only one of them has is a setting
+    added (or retired) by another gps-sumo version, not an edit, and is skipped."""
+    if a is _MISSING or b is _MISSING:
+        return []
     if isinstance(a, dict) and isinstance(b, dict):
         return [d for k in sorted(set(a) | set(b), key=str)
-                for d in _diff(a.get(k), b.get(k), f"{key}.{k}" if key else str(k))]
+                for d in _diff(a.get(k, _MISSING), b.get(k, _MISSING),
+                               f"{key}.{k}" if key else str(k))]
     return [] if a == b else [key or "(all)"]
 
 
@@ -69,9 +78,13 @@ def check_resumable(run_dir: Path, config: RunConfig) -> dict[str, Any]:
                            f"{config.algo!r}: cannot resume (restore config.yaml or start a "
                            "new run)")
     stored = state.get("config")
-    if isinstance(stored, str) and stored != config_text(config):
-        keys = _diff(yaml.safe_load(stored), yaml.safe_load(config_text(config)))
-        changed = ", ".join(keys[:5]) or "its text"
+    try:
+        keys = (_diff(load_yaml(stored), load_yaml(config_text(config)))
+                if isinstance(stored, str) else [])
+    except yaml.YAMLError:
+        raise StateFileError(f"{path}: its recorded config is not YAML") from None
+    if keys:
+        changed = ", ".join(keys[:5])
         raise GpsSumoError(f"{path}: config.yaml was edited since this checkpoint ({changed} "
                            "changed): cannot resume; restore it, or start a new run with the "
                            "new config")
