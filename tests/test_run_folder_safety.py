@@ -124,7 +124,7 @@ def test_eval_of_the_global_policy_reads_no_policy_file(runs: dict[str, Path], t
     buffer = io.BytesIO()
     torch.save({"format": "x", "payload": _Touch(marker)}, buffer)  # a crafted network file
     (run / GLOBAL_POLICY_FILE).write_bytes(buffer.getvalue())
-    _one_line_error(capsys, ["eval", str(run), "--policy", "global"], "not a plain weights file")
+    _one_line_error(capsys, ["eval", str(run), "--policy", "global"], "not plain weights")
     assert not marker.exists()
 
 

@@ -250,8 +250,8 @@ def load_global_policy(path: str | Path) -> DeployedGlobalPolicy:
     try:
         content = torch.load(path, map_location="cpu", weights_only=True)
     except pickle.UnpicklingError:  # torch's own text would say how to load it unsafely
-        raise GpsSumoError(f"{path}: not a plain weights file (it holds objects beyond tensors "
-                           "and plain data, which gps-sumo never loads)") from None
+        raise GpsSumoError(f"{path}: not a readable global policy file (not plain weights: "
+                           "gps-sumo loads only tensors and plain data from it)") from None
     except Exception as exc:  # torch raises many kinds (zip, runtime)
         why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise GpsSumoError(f"{path}: not a readable global policy file ({why})") from None
