@@ -455,3 +455,26 @@ def test_a_setting_added_since_the_checkpoint_is_not_a_mismatch(
     save_run_file(run, CHECKPOINT_FILE, state)
     assert main(["train", "--resume", str(run), "--steps", "160"]) == 0
     assert read_metrics(run / "metrics.csv")["env_steps"].tolist() == [0, 80, 160]
+
+
+@pytest.mark.sumo
+def test_a_migrated_old_run_resumes_as_the_original(runs: dict[str, Path], tmp_path: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """An old-format folder (the same trees pickled, as the old loop wrote them: GPS's objects,
+    its sklearn GMM, the network's arrays; no run facts in the checkpoint) migrates and resumes
+    to the same rows as the folder it came from."""
+    original, old = _copy(runs["gps"], tmp_path, "original"), _copy(runs["gps"], tmp_path, "old")
+    for name in (POLICY_FILE, CHECKPOINT_FILE):
+        tree = load_run_file(old, name)
+        if name == CHECKPOINT_FILE:  # the old loop recorded no run facts
+            for fact in ("algo", "config", "env"):
+                del tree[fact]
+        (old / LEGACY_FILES[name]).write_bytes(pickle.dumps(tree, protocol=5))
+        (old / name).unlink()
+    assert main(["migrate", str(old), "--trust-pickles"]) == 0
+    for run in (original, old):
+        assert main(["train", "--resume", str(run), "--steps", "160"]) == 0
+    capsys.readouterr()
+    a, b = (read_metrics(run / "metrics.csv") for run in (original, old))
+    for column in ("env_steps", "cost_mean", "cost_std", "kl", "eta", "global_cost_mean"):
+        np.testing.assert_array_equal(a[column], b[column], err_msg=column)
