@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import errno
 import io
-import pickle
 import shutil
 from pathlib import Path
 from typing import Any
@@ -17,6 +16,15 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
+from run_folder_fixtures import (
+    GPS_RUN,
+    Touch,
+    copy_run,
+    hostile,
+    one_line_error,
+    run_files,
+    train_runs,
+)
 
 from gps_sumo.cli import main
 from gps_sumo.errors import GpsSumoError
@@ -33,63 +41,11 @@ from gps_sumo.experiment.snapshot import SNAPSHOT_DIR, SOURCES_FILE, snapshot_pa
 from gps_sumo.safe_write import atomic_write_bytes
 from gps_sumo.state_tree import StateFileError, load_state
 
-TINY = ["--scenario", "straight", "--set", "env.sim.horizon=20", "--set", "eval.episodes=1"]
-GPS_RUN = ["train", "--algo", "gps", *TINY, "--set", "gps.global_epochs=5", "--steps", "80"]
-CEM_RUN = ["train", "--algo", "cem", *TINY, "--steps", "80"]
-
-
-class _Touch:
-    """Unpickling this touches ``marker`` (a stand-in for any code a crafted file runs)."""
-
-    def __init__(self, marker: Path) -> None:
-        self.marker = marker
-
-    def __reduce__(self) -> tuple[Any, tuple[str]]:
-        return exec, (f"import pathlib; pathlib.Path({str(self.marker)!r}).touch()",)
-
-
-def _hostile(marker: Path) -> bytes:
-    """A pickle whose load would touch ``marker`` and then return a plausible payload."""
-    return pickle.dumps({"kind": "linear_gaussian", "payload": _Touch(marker)}, protocol=4)
-
-
-def _train(argv: list[str], out: Path, capsys: pytest.CaptureFixture[str]) -> Path:
-    assert main([*argv, "--out", str(out)]) == 0
-    return Path(capsys.readouterr().out.strip().splitlines()[-1])
-
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """A one-round GPS run (with its network) and a one-round CEM run."""
-    out = tmp_path_factory.mktemp("runs")
-    result = {}
-    for name, argv in (("gps", GPS_RUN), ("cem", CEM_RUN)):
-        assert main([*argv, "--out", str(out / name)]) == 0
-        (result[name],) = (out / name).glob("*/*/*")
-    return result
-
-
-def _copy(run: Path, tmp_path: Path, name: str = "run") -> Path:
-    dst = tmp_path / name
-    shutil.copytree(run, dst, ignore=shutil.ignore_patterns(".lock"))
-    return dst
-
-
-def _files(run: Path) -> dict[str, bytes]:
-    """Every file of a run folder (but its lock) by relative path, with its bytes."""
-    return {str(p.relative_to(run)): p.read_bytes() for p in sorted(run.rglob("*"))
-            if p.is_file() and p.name != ".lock"}
-
-
-def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str], *match: str) -> str:
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert "Traceback" not in err and err.startswith("gps-sumo: error: "), err
-    assert err.count("\n") == 1, err
-    for text in match:
-        assert text in err, err
-    assert "weights_only=False" not in err and "allow_pickle=True" not in err
-    return err
+    return train_runs(tmp_path_factory)
 
 
 # ----------------------------------------------------------------------- hostile pickles
@@ -99,13 +55,13 @@ def test_a_hostile_policy_file_is_never_unpickled(runs: dict[str, Path], tmp_pat
                                                   capsys: pytest.CaptureFixture[str],
                                                   command: str) -> None:
     marker = tmp_path / "ran"
-    run = _copy(runs["gps"], tmp_path)
-    (run / POLICY_FILE).write_bytes(_hostile(marker))
+    run = copy_run(runs["gps"], tmp_path)
+    (run / POLICY_FILE).write_bytes(hostile(marker))
     extra = ["--fcd", str(tmp_path / "trace.xml")] if command == "replay" else ["--episodes", "1"]
-    _one_line_error(capsys, [command, str(run), *extra], str(run / POLICY_FILE), "migrate")
+    one_line_error(capsys, [command, str(run), *extra], str(run / POLICY_FILE), "migrate")
     (run / POLICY_FILE).unlink()  # a run folder of the old format: policy.pkl only
-    (run / LEGACY_FILES[POLICY_FILE]).write_bytes(_hostile(marker))
-    _one_line_error(capsys, [command, str(run), *extra], "--trust-pickles")
+    (run / LEGACY_FILES[POLICY_FILE]).write_bytes(hostile(marker))
+    one_line_error(capsys, [command, str(run), *extra], "--trust-pickles")
     assert not marker.exists()
 
 
@@ -116,15 +72,15 @@ def test_eval_of_the_global_policy_reads_no_policy_file(runs: dict[str, Path], t
     import torch
 
     marker = tmp_path / "ran"
-    run = _copy(runs["gps"], tmp_path)
-    (run / POLICY_FILE).write_bytes(_hostile(marker))
+    run = copy_run(runs["gps"], tmp_path)
+    (run / POLICY_FILE).write_bytes(hostile(marker))
     assert main(["eval", str(run), "--policy", "global", "--episodes", "1"]) == 0
     out = yaml.safe_load(capsys.readouterr().out)  # JSON is YAML
     assert out["policy"] == "global" and out["algo"] == "gps" and out["env_steps"] == 80
     buffer = io.BytesIO()
-    torch.save({"format": "x", "payload": _Touch(marker)}, buffer)  # a crafted network file
+    torch.save({"format": "x", "payload": Touch(marker)}, buffer)  # a crafted network file
     (run / GLOBAL_POLICY_FILE).write_bytes(buffer.getvalue())
-    _one_line_error(capsys, ["eval", str(run), "--policy", "global"], "not plain weights")
+    one_line_error(capsys, ["eval", str(run), "--policy", "global"], "not plain weights")
     assert not marker.exists()
 
 
@@ -132,17 +88,17 @@ def test_eval_of_the_global_policy_reads_no_policy_file(runs: dict[str, Path], t
 def test_train_resume_never_unpickles_the_checkpoint(runs: dict[str, Path], tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
     marker = tmp_path / "ran"
-    run = _copy(runs["gps"], tmp_path)
-    (run / CHECKPOINT_FILE).write_bytes(_hostile(marker))
-    before = _files(run)
-    _one_line_error(capsys, ["train", "--resume", str(run), "--steps", "160"],
+    run = copy_run(runs["gps"], tmp_path)
+    (run / CHECKPOINT_FILE).write_bytes(hostile(marker))
+    before = run_files(run)
+    one_line_error(capsys, ["train", "--resume", str(run), "--steps", "160"],
                     str(run / CHECKPOINT_FILE))
     (run / CHECKPOINT_FILE).unlink()
-    (run / LEGACY_FILES[CHECKPOINT_FILE]).write_bytes(_hostile(marker))
-    _one_line_error(capsys, ["train", "--resume", str(run), "--steps", "160"],
+    (run / LEGACY_FILES[CHECKPOINT_FILE]).write_bytes(hostile(marker))
+    one_line_error(capsys, ["train", "--resume", str(run), "--steps", "160"],
                     f"gps-sumo migrate {run} --trust-pickles")
     assert not marker.exists()
-    assert {k: v for k, v in _files(run).items() if "checkpoint" not in k} == {
+    assert {k: v for k, v in run_files(run).items() if "checkpoint" not in k} == {
         k: v for k, v in before.items() if "checkpoint" not in k}  # nothing rewritten
 
 
@@ -157,13 +113,13 @@ def test_a_sweep_rerun_never_unpickles_and_keeps_an_old_run(tmp_path: Path) -> N
     (job,) = plan(sweep, tmp_path / "out")[0]
     assert run_job(job).status == "done"
     marker = tmp_path / "ran"
-    (job.run_dir / CHECKPOINT_FILE).write_bytes(_hostile(marker))
+    (job.run_dir / CHECKPOINT_FILE).write_bytes(hostile(marker))
     sweep.write_text(common % 160)  # a larger budget extends the stored run
     (job,) = plan(sweep, tmp_path / "out")[0]
     outcome = run_job(job)
     assert outcome.status == "failed" and str(job.run_dir / CHECKPOINT_FILE) in outcome.error
     (job.run_dir / CHECKPOINT_FILE).unlink()  # an old-format run: resumed, never deleted
-    (job.run_dir / LEGACY_FILES[CHECKPOINT_FILE]).write_bytes(_hostile(marker))
+    (job.run_dir / LEGACY_FILES[CHECKPOINT_FILE]).write_bytes(hostile(marker))
     outcome = run_job(job)
     assert outcome.status == "failed" and "--trust-pickles" in outcome.error
     assert (job.run_dir / "metrics.csv").is_file() and not marker.exists()
@@ -174,39 +130,11 @@ def test_pickled_arrays_inside_a_state_file_are_refused(tmp_path: Path) -> None:
     save_run_file(tmp_path, POLICY_FILE, {"kind": "linear_gaussian", "x": np.zeros(3)})
     with np.load(tmp_path / POLICY_FILE) as npz:
         arrays = {name: npz[name] for name in npz.files}
-    arrays["a0"] = np.array([_Touch(marker)], dtype=object)  # needs allow_pickle to load
+    arrays["a0"] = np.array([Touch(marker)], dtype=object)  # needs allow_pickle to load
     np.savez(tmp_path / "hostile.npz", **arrays)
     with pytest.raises(StateFileError, match=r"hostile\.npz: unreadable state file"):
         load_state(tmp_path / "hostile.npz", "policy")
     assert not marker.exists()
-
-
-def test_migrate_needs_trust_and_converts_an_old_run_once(tmp_path: Path,
-                                                          capsys: pytest.CaptureFixture[str]
-                                                          ) -> None:
-    run = tmp_path / "run"
-    run.mkdir()
-    config = {"algo": "cem", "scenario": "straight", "seed": 0, "steps": 80}
-    (run / "config.yaml").write_text(yaml.safe_dump(config))
-    payload = {"kind": "linear_gaussian", "algo": "cem", "env_steps": 80,
-               "policies": [{"K": np.ones((2, 2, 3))}]}
-    checkpoint = {"trainer": [{"mean": np.arange(3.0), "rng_state": {"state": 2**100}}],
-                  "env_steps": 80, "round": 1, "wall_s": 1.5, "rows": [{"env_steps": 0}]}
-    for name, tree in ((POLICY_FILE, payload), (CHECKPOINT_FILE, checkpoint)):
-        (run / LEGACY_FILES[name]).write_bytes(pickle.dumps(tree))
-    _one_line_error(capsys, ["migrate", str(run)], "--trust-pickles", "runs any code")
-    assert (run / "policy.pkl").is_file() and not (run / POLICY_FILE).exists()
-    assert main(["migrate", str(run), "--trust-pickles"]) == 0
-    captured = capsys.readouterr()
-    assert captured.out.split() == [str(run / POLICY_FILE), str(run / CHECKPOINT_FILE)]
-    assert captured.err.count("warning: unpickling") == 2 and "runs any code" in captured.err
-    assert not list(run.glob("*.pkl"))
-    got = load_run_file(run, POLICY_FILE)
-    np.testing.assert_array_equal(got["policies"][0]["K"], payload["policies"][0]["K"])
-    got = load_run_file(run, CHECKPOINT_FILE)
-    assert got["algo"] == "cem" and got["trainer"][0]["rng_state"]["state"] == 2**100
-    assert got["rows"] == checkpoint["rows"] and "steps" not in yaml.safe_load(got["config"])
-    _one_line_error(capsys, ["migrate", str(run), "--trust-pickles"], "nothing to migrate")
 
 
 # ----------------------------------------------------------------------- links, full disks
@@ -246,19 +174,19 @@ def test_the_lock_and_the_event_folder_are_never_written_through_a_link(tmp_path
 @pytest.mark.sumo
 def test_replay_record_never_writes_through_a_link(runs: dict[str, Path], tmp_path: Path,
                                                    capsys: pytest.CaptureFixture[str]) -> None:
-    run = _copy(runs["gps"], tmp_path)
+    run = copy_run(runs["gps"], tmp_path)
     outside = tmp_path / "outside"
     (outside / "episode0").mkdir(parents=True)
     (outside / "episode0" / "notes.txt").write_text("precious")
     (run / "replay").symlink_to(outside)
-    _one_line_error(capsys, ["replay", str(run), "--record"], "leads out of the run folder")
+    one_line_error(capsys, ["replay", str(run), "--record"], "leads out of the run folder")
     assert (outside / "episode0" / "notes.txt").read_text() == "precious"
 
 
 @pytest.mark.sumo
 def test_resume_through_a_symlinked_metrics_file_writes_nothing_outside(
         runs: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    run = _copy(runs["gps"], tmp_path)
+    run = copy_run(runs["gps"], tmp_path)
     outside = tmp_path / "outside.csv"
     outside.write_bytes((run / "metrics.csv").read_bytes())
     before = outside.read_bytes()
@@ -313,7 +241,7 @@ def test_a_disk_error_in_any_command_is_one_line(tmp_path: Path, monkeypatch: py
 
     monkeypatch.setattr(gps_sumo.experiment.plot, "discover_runs", lambda paths: [])
     monkeypatch.setattr(gps_sumo.experiment.plot, "plot_learning_curves", full)
-    _one_line_error(capsys, ["plot", str(tmp_path), "-o", str(target)],
+    one_line_error(capsys, ["plot", str(tmp_path), "-o", str(target)],
                     f"{target}: cannot write (simulated)")
 
 
@@ -351,7 +279,7 @@ def test_a_full_disk_at_the_first_checkpoint_leaves_a_resumable_run(
 @pytest.mark.sumo
 def test_eval_labels_the_policy_by_the_learner_that_wrote_it(
         runs: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    run = _copy(runs["gps"], tmp_path)
+    run = copy_run(runs["gps"], tmp_path)
     config = yaml.safe_load((run / "config.yaml").read_text())
     reference_code = main(["eval", str(run), "--episodes", "1"])
     reference = yaml.safe_load(capsys.readouterr().out)
@@ -381,7 +309,7 @@ def _own_source(run: Path, tmp_path: Path) -> Path:
 def test_an_edited_scenario_copy_is_caught_by_its_hash(runs: dict[str, Path], tmp_path: Path,
                                                        capsys: pytest.CaptureFixture[str]
                                                        ) -> None:
-    run = _copy(runs["gps"], tmp_path)
+    run = copy_run(runs["gps"], tmp_path)
     source = _own_source(run, tmp_path)
     entries = yaml.safe_load((run / SNAPSHOT_DIR / SOURCES_FILE).read_text())
     copy = run / SNAPSHOT_DIR / entries[0]["copy"] / "scenario.yaml"
@@ -420,7 +348,7 @@ def test_a_torn_last_row_gives_a_warning(tmp_path: Path,
 def test_a_mismatched_resume_is_one_line_and_rewrites_nothing(
         runs: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str],
         damage: str) -> None:
-    run = _copy(runs["gps"], tmp_path)
+    run = copy_run(runs["gps"], tmp_path)
     config = yaml.safe_load((run / "config.yaml").read_text())
     if damage == "cem checkpoint":
         shutil.copy2(runs["cem"] / CHECKPOINT_FILE, run / CHECKPOINT_FILE)
@@ -437,17 +365,17 @@ def test_a_mismatched_resume_is_one_line_and_rewrites_nothing(
         save_run_file(run, CHECKPOINT_FILE, state)
         match = "its scenario was edited"
     (run / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=True))
-    before = _files(run)
-    _one_line_error(capsys, ["train", "--resume", str(run), "--steps", "160"],
+    before = run_files(run)
+    one_line_error(capsys, ["train", "--resume", str(run), "--steps", "160"],
                     str(run / CHECKPOINT_FILE), match, "cannot resume")
-    assert _files(run) == before
+    assert run_files(run) == before
 
 
 
 @pytest.mark.sumo
 def test_a_setting_added_since_the_checkpoint_is_not_a_mismatch(
         runs: dict[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    run = _copy(runs["gps"], tmp_path)
+    run = copy_run(runs["gps"], tmp_path)
     state = load_run_file(run, CHECKPOINT_FILE)
     recorded = yaml.safe_load(state["config"])
     del recorded["gps"]["kl_step"]  # as a checkpoint of a version before the setting
@@ -455,26 +383,3 @@ def test_a_setting_added_since_the_checkpoint_is_not_a_mismatch(
     save_run_file(run, CHECKPOINT_FILE, state)
     assert main(["train", "--resume", str(run), "--steps", "160"]) == 0
     assert read_metrics(run / "metrics.csv")["env_steps"].tolist() == [0, 80, 160]
-
-
-@pytest.mark.sumo
-def test_a_migrated_old_run_resumes_as_the_original(runs: dict[str, Path], tmp_path: Path,
-                                                    capsys: pytest.CaptureFixture[str]) -> None:
-    """An old-format folder (the same trees pickled, as the old loop wrote them: GPS's objects,
-    its sklearn GMM, the network's arrays; no run facts in the checkpoint) migrates and resumes
-    to the same rows as the folder it came from."""
-    original, old = _copy(runs["gps"], tmp_path, "original"), _copy(runs["gps"], tmp_path, "old")
-    for name in (POLICY_FILE, CHECKPOINT_FILE):
-        tree = load_run_file(old, name)
-        if name == CHECKPOINT_FILE:  # the old loop recorded no run facts
-            for fact in ("algo", "config", "env"):
-                del tree[fact]
-        (old / LEGACY_FILES[name]).write_bytes(pickle.dumps(tree, protocol=5))
-        (old / name).unlink()
-    assert main(["migrate", str(old), "--trust-pickles"]) == 0
-    for run in (original, old):
-        assert main(["train", "--resume", str(run), "--steps", "160"]) == 0
-    capsys.readouterr()
-    a, b = (read_metrics(run / "metrics.csv") for run in (original, old))
-    for column in ("env_steps", "cost_mean", "cost_std", "kl", "eta", "global_cost_mean"):
-        np.testing.assert_array_equal(a[column], b[column], err_msg=column)

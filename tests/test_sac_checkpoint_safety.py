@@ -7,21 +7,11 @@ from __future__ import annotations
 import io
 import pickle
 from pathlib import Path
-from typing import Any
 
 import pytest
+from run_folder_fixtures import Touch
 
 from gps_sumo.errors import GpsSumoError
-
-
-class _Touch:
-    """Unpickling this touches ``marker``."""
-
-    def __init__(self, marker: Path) -> None:
-        self.marker = marker
-
-    def __reduce__(self) -> tuple[Any, tuple[str]]:
-        return exec, (f"import pathlib; pathlib.Path({str(self.marker)!r}).touch()",)
 
 
 def test_a_crafted_sac_model_file_is_loaded_without_unpickling(tmp_path: Path) -> None:
@@ -48,7 +38,7 @@ def test_a_crafted_sac_model_file_is_loaded_without_unpickling(tmp_path: Path) -
             if item.filename == "data":
                 tree = json.loads(data)
                 assert any(isinstance(v, dict) and SERIALIZED in v for v in tree.values())
-                payload = base64.b64encode(pickle.dumps(_Touch(marker))).decode()
+                payload = base64.b64encode(pickle.dumps(Touch(marker))).decode()
                 tree["observation_space"] = {SERIALIZED: payload}
                 tree["gamma_evil"] = {SERIALIZED: payload}
                 data = json.dumps(tree).encode()
@@ -75,7 +65,7 @@ def test_crafted_sac_weights_are_refused_in_one_line(tmp_path: Path) -> None:
     buffer = io.BytesIO()
     fresh.save(buffer)
     evil = io.BytesIO()
-    torch.save({"weights": _Touch(marker)}, evil)
+    torch.save({"weights": Touch(marker)}, evil)
     crafted = io.BytesIO()
     with zipfile.ZipFile(io.BytesIO(buffer.getvalue())) as src, \
             zipfile.ZipFile(crafted, "w") as dst:
