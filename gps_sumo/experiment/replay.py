@@ -53,6 +53,7 @@ from gps_sumo.experiment.recording import (
     package_recording,
 )
 from gps_sumo.run_config import RunConfig
+from gps_sumo.safe_write import check_inside
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.cosim import EGO_ID
 from gps_sumo.sim.sumo import SumoSimulation, connection_lost_error, sumo_binary
@@ -108,7 +109,7 @@ def fcd_args(path: Path) -> list[str]:
 
 def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
                fcd: Path | None = None, policy: str = "local") -> Path | str:
-    """Replay one episode of the run's ``policy`` ("local": ``policy.pkl``; "global": the
+    """Replay one episode of the run's ``policy`` ("local": ``policy.npz``; "global": the
     network ``global_policy.pt``) from ``reset(seed, condition)``.
 
     With ``fcd`` returns the written trace's path (and writes :func:`vtypes_path` beside it);
@@ -116,8 +117,8 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
     """
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
-    config, payload = load_run_policy(run_dir)
     check_policy_choice(run_dir, policy)
+    config, payload = load_run_policy(run_dir, policy)
     source = (Path(run_dir), policy)
     if fcd is not None:
         fcd = Path(fcd).resolve()
@@ -192,8 +193,8 @@ def record_run(run_dir: Path, policy: str = "local") -> list[Recording]:
     from gps_sumo.envs.rollout import evaluation_starts
 
     run_dir = Path(run_dir)
-    config, payload = load_run_policy(run_dir)
     check_policy_choice(run_dir, policy)
+    config, payload = load_run_policy(run_dir, policy)
     env = config.make_env()
     try:
         starts = evaluation_starts(env.num_conditions, config.eval.episodes, config.eval.seed)
@@ -202,7 +203,7 @@ def record_run(run_dir: Path, policy: str = "local") -> list[Recording]:
         env.close()
     recordings = []
     for k, ((condition, seed), step_length) in enumerate(zip(starts, steps, strict=True)):
-        folder = run_dir / RECORDINGS_DIR / f"episode{k}"
+        folder = check_inside(run_dir, run_dir / RECORDINGS_DIR / f"episode{k}")
         try:
             if folder.is_symlink() or folder.is_file():
                 folder.unlink()  # a link is removed, never followed
