@@ -239,7 +239,7 @@ def test_a_disk_error_in_any_command_is_one_line(tmp_path: Path, monkeypatch: py
     def full(*args: Any, **kwargs: Any) -> None:
         raise OSError(code, "simulated", str(target))
 
-    monkeypatch.setattr(gps_sumo.experiment.plot, "discover_runs", lambda paths: [])
+    monkeypatch.setattr(gps_sumo.experiment.plot, "discover_runs", lambda paths, *rest: [])
     monkeypatch.setattr(gps_sumo.experiment.plot, "plot_learning_curves", full)
     one_line_error(capsys, ["plot", str(tmp_path), "-o", str(target)],
                     f"{target}: cannot write (simulated)")
