@@ -11,6 +11,7 @@ from gps_sumo.gps.algorithm import GPS, GPSConfig
 from gps_sumo.gps.dynamics import LinearGaussianDynamics
 from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
 from gps_sumo.gps.traj_opt import CostQuadratic, expected_cost, quadratize_cost
+from gps_sumo.learners.gps_state import load_gps, save_gps
 
 DX, DU, T = 4, 2, 20
 
@@ -56,8 +57,8 @@ def test_checkpoint_round_trip_gives_identical_next_iteration(tmp_path) -> None:
     rng = np.random.default_rng(3)
     for _ in range(2):
         gps.iteration([sample(true, p, 4, rng, cost) for p in gps.policies])
-    gps.save(tmp_path / "gps.npz")
-    loaded = GPS.load(tmp_path / "gps.npz", cost)
+    save_gps(gps, tmp_path / "gps.npz")
+    loaded = load_gps(tmp_path / "gps.npz", cost)
     batches = [sample(true, p, 4, rng, cost) for p in gps.policies]
     log_a = gps.iteration(batches)
     log_b = loaded.iteration(batches)

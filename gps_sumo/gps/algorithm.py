@@ -14,7 +14,6 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 from gps_sumo.errors import ConfigError, check_in
@@ -391,27 +390,3 @@ class GPS:
         obj._priors = list(state["priors"])
         obj.iteration_count = int(state["iteration_count"])
         return obj
-
-    def save(self, path: str | Path) -> None:
-        """Write :meth:`state_dict` to ``path`` as a state file (:mod:`gps_sumo.state_tree`:
-        an ``.npz`` archive, no pickle), atomically."""
-        from gps_sumo.gps import state_types  # noqa: F401  (registers GPS's types)
-        from gps_sumo.state_tree import save_state
-
-        save_state(Path(path), self.state_dict(), "gps")
-
-    @classmethod
-    def load(cls, path: str | Path,
-             cost_fn: CostFunction | Sequence[CostFunction]) -> GPS:
-        """Load a checkpoint written by :meth:`save` (never unpickles: a malformed or old
-        pickle file is a one-line :class:`~gps_sumo.state_tree.StateFileError`)."""
-        from gps_sumo.gps import state_types  # noqa: F401
-        from gps_sumo.state_tree import StateFileError, check_keys, load_state
-
-        state = load_state(Path(path), "gps")
-        try:
-            check_keys(state, {"version", "config", "conditions", "iteration_count", "states",
-                               "priors"}, what="GPS state")
-            return cls.from_state(state, cost_fn)
-        except (ValueError, TypeError) as exc:
-            raise StateFileError(f"{path}: {exc}") from None

@@ -49,7 +49,7 @@ class GMMPrior:
     """Mixture of Gaussians over the transitions of the last ``max_samples`` trajectories.
 
     Mutable (it is the learner's memory); checkpointed with its sklearn model as plain arrays
-    (gps_sumo/gps/state_types.py).
+    (gps_sumo/learners/gps_state.py).
     """
 
     def __init__(self, config: GMMPriorConfig | None = None) -> None:

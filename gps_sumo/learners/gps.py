@@ -30,9 +30,9 @@ from gps_sumo.envs.rollout import (
     to_sample_batch,
 )
 from gps_sumo.errors import ConfigError
-from gps_sumo.gps import state_types  # noqa: F401  (GPS's objects in checkpoints)
 from gps_sumo.gps.algorithm import GPS, GPSConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
+from gps_sumo.learners import gps_state  # noqa: F401  (registers GPS's objects for checkpoints)
 from gps_sumo.learners.base import (
     Progress,
     RoundResult,

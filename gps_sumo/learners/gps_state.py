@@ -4,22 +4,33 @@ per-condition states, policies, dynamics, cost models and GMM priors without pic
 A policy keeps all five arrays with their memory layouts (as its pickled form did: numpy picks
 its kernel by layout, so a rebuilt policy acts bit for bit as the saved one); the GMM prior's
 scikit-learn mixture is stored as its constructor parameters and fitted arrays and rebuilt.
-Imported by :mod:`gps_sumo.gps.algorithm`, so the types are known wherever GPS is.
+Imported by :mod:`gps_sumo.learners.gps`, so the types are known wherever GPS is trained or
+resumed; it lives outside the GPS core, which imports nothing of the project but its errors.
 """
 
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from gps_sumo.gps.algorithm import ConditionState, GPSConfig
+from gps_sumo.gps.algorithm import GPS, ConditionState, GPSConfig
+from gps_sumo.gps.cost import CostFunction
 from gps_sumo.gps.dynamics import LinearGaussianDynamics
 from gps_sumo.gps.gmm_prior import GMMPrior, GMMPriorConfig
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.gps.traj_opt import CostQuadratic, EtaSearchConfig
-from gps_sumo.state_tree import check_keys, register, register_dataclass
+from gps_sumo.state_tree import (
+    StateFileError,
+    check_keys,
+    load_state,
+    register,
+    register_dataclass,
+    save_state,
+)
 
 _POLICY_ARRAYS = ("K", "k", "cov", "chol", "inv_cov")
 # a fitted GaussianMixture: its constructor's parameters plus these attributes
@@ -106,3 +117,21 @@ register(GMMPrior, "gps.GMMPrior", _prior_tree, _prior_from_tree)
 for _cls in (ConditionState, GPSConfig, LinearGaussianDynamics, GMMPriorConfig, CostQuadratic,
              EtaSearchConfig):
     register_dataclass(_cls, f"gps.{_cls.__name__}")
+
+
+def save_gps(gps: GPS, path: Path) -> None:
+    """Write ``gps.state_dict()`` to ``path`` as a state file (an ``.npz`` archive and a JSON
+    manifest, no pickle), atomically."""
+    save_state(Path(path), gps.state_dict(), "gps")
+
+
+def load_gps(path: Path, cost_fn: CostFunction | Sequence[CostFunction]) -> GPS:
+    """The :class:`GPS` that :func:`save_gps` wrote (never unpickles: a malformed file or an
+    old pickle is a one-line :class:`~gps_sumo.state_tree.StateFileError`)."""
+    state = load_state(Path(path), "gps")
+    try:
+        check_keys(state, {"version", "config", "conditions", "iteration_count", "states",
+                           "priors"}, what="GPS state")
+        return GPS.from_state(state, cost_fn)
+    except (ValueError, TypeError) as exc:
+        raise StateFileError(f"{path}: {exc}") from None
