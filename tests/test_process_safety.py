@@ -202,3 +202,37 @@ def test_a_second_identical_sweep_neither_deletes_nor_trains_in_the_first_s_run(
         first.wait()
         for pid in _group(first.pid):
             os.kill(pid, signal.SIGKILL)
+
+
+REAP_PROBE = '''
+import os, sys
+from pathlib import Path
+from gps_sumo import cli
+from gps_sumo.worker_process import reap_children
+
+def children():
+    return {int(c) for task in Path(f"/proc/{os.getpid()}/task").iterdir()
+            for c in (task / "children").read_text().split()}
+
+if __name__ == "__main__":
+    code = cli.main(["train", "--algo", "gps", "--steps", "1", "--workers", "2",
+                     "--out", sys.argv[1]])
+    before = children()
+    reap_children()
+    print(code, len(before), len(children()))
+'''
+
+
+@pytest.mark.sumo
+def test_reaping_is_what_leaves_no_child_behind(tmp_path: Path) -> None:
+    """Discriminating where the group check above is not (a leftover child exits within
+    milliseconds anyway): right after ``main`` returns, ``train`` still has a child process
+    (the check can fail), and :func:`reap_children`, which ``console_main`` calls then, leaves
+    none."""
+    probe = tmp_path / "probe.py"
+    probe.write_text(REAP_PROBE)
+    out = subprocess.run([sys.executable, str(probe), str(tmp_path / "runs")], cwd=REPO,
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    code, before, after = (int(v) for v in out.stdout.split()[-3:])  # after the run folder
+    assert code == 0 and before >= 1 and after == 0, (before, after)
