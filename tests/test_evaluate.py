@@ -51,6 +51,9 @@ def test_eval_is_deterministic_and_depends_on_the_seed(gps_run: Path) -> None:
     for key, (low, high) in intervals.items():
         assert low <= a[key] <= high, key
     assert intervals["collision_rate"] == list(wilson_interval(round(2 * a["collision_rate"]), 2))
+    assert set(a["infractions"]) == {"collision_obstacle", "collision_blocker",
+                                     "collision_traffic", "offroad"}
+    assert a["infractions"]["offroad"] == round(2 * a["offroad_rate"])
 
 
 def test_eval_defaults_to_100_episodes_per_scenario(gps_run: Path) -> None:

@@ -1,5 +1,5 @@
 """Evaluation intervals (gps_sumo/experiment/intervals.py) against closed forms and Monte Carlo
-coverage, and the default number of evaluation episodes."""
+coverage, the default number of evaluation episodes, and the infraction counts."""
 
 from __future__ import annotations
 
@@ -8,12 +8,15 @@ import math
 import numpy as np
 import pytest
 
+from gps_sumo.envs.rollout import Episode, infraction_counts
 from gps_sumo.experiment.intervals import (
     bootstrap_mean_interval,
     default_episodes_per_condition,
     evaluation_intervals,
     wilson_interval,
 )
+from gps_sumo.sim.cosim import BLOCKER_ID
+from gps_sumo.sim.perception import OBSTACLE_ID
 
 Z95 = 1.959963984540054  # the standard normal's 97.5% quantile
 
@@ -77,3 +80,14 @@ def test_default_episodes_give_every_scenario_100(scenarios: list[int], want: in
     per_condition = default_episodes_per_condition(scenarios)
     assert per_condition == want
     assert min(np.bincount(scenarios)) * per_condition >= 100
+
+
+def test_infractions_count_episodes_by_what_the_ego_hit() -> None:
+    def episode(hit: tuple[str, ...], offroad: bool = False) -> Episode:
+        return Episode(0, 0, np.zeros((2, 3)), np.zeros((1, 2)), np.zeros(1),
+                       collision=bool(hit), offroad=offroad, route_end=False, collided_with=hit)
+
+    episodes = [episode(()), episode((OBSTACLE_ID,)), episode(("flow1.0", BLOCKER_ID)),
+                episode(("flow2.3",)), episode((), offroad=True)]
+    assert dict(infraction_counts(episodes)) == {
+        "collision_obstacle": 1, "collision_blocker": 1, "collision_traffic": 2, "offroad": 1}

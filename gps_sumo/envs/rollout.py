@@ -15,6 +15,8 @@ import numpy as np
 
 from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.gps.samples import SampleBatch
+from gps_sumo.sim.cosim import BLOCKER_ID
+from gps_sumo.sim.perception import OBSTACLE_ID
 
 ActFn = Callable[[int, np.ndarray], np.ndarray]  # (t, x (dx,)) -> u (du,)
 
@@ -34,6 +36,7 @@ class Episode:
     route_end: bool
     lane_changed: bool = False
     overtook: bool | None = None
+    collided_with: tuple[str, ...] = ()  # the vehicle ids its box overlapped at the end
 
     @property
     def steps(self) -> int:
@@ -87,7 +90,8 @@ def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
     lane_changed, overtook = _lane_change_and_overtake(lanes, info,
                                                        not (collision or offroad))
     return Episode(condition, seed, np.array(xs), np.array(us), np.array(costs), collision,
-                   offroad, bool(info["route_end"]), lane_changed, overtook)
+                   offroad, bool(info["route_end"]), lane_changed, overtook,
+                   tuple(info.get("collided_with", ())))
 
 
 def to_sample_batch(episodes: Sequence[Episode], T: int, cost: DrivingCost) -> SampleBatch:
@@ -130,6 +134,9 @@ class EvalSummary:
     lane_change_rate: float = 0.0
     overtake_rate: float = float("nan")  # NaN without obstacle
     episode_costs: tuple[float, ...] = ()  # (episodes,) in the order of the starts
+    # episodes per infraction: "collision_obstacle", "collision_blocker", "collision_traffic"
+    # (by what the ego hit; one episode may count in several), "offroad"
+    infractions: tuple[tuple[str, int], ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary."""
@@ -140,6 +147,7 @@ class EvalSummary:
             "per_condition_cost": list(self.per_condition_cost),
             "lane_change_rate": self.lane_change_rate,
             "overtake_rate": None if np.isnan(self.overtake_rate) else self.overtake_rate,
+            "infractions": dict(self.infractions),
         }
 
 
@@ -167,11 +175,26 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
         collision_rate=float(np.mean([ep.collision for ep in episodes])),
         offroad_rate=float(np.mean([ep.offroad for ep in episodes])),
         episodes=len(episodes), per_condition_cost=per_cond,
-        episode_costs=tuple(float(c) for c in costs),
+        episode_costs=tuple(float(c) for c in costs), infractions=infraction_counts(episodes),
         lane_change_rate=float(np.mean([ep.lane_changed for ep in episodes])),
         overtake_rate=(float("nan") if any(ep.overtook is None for ep in episodes)
                        else float(np.mean([ep.overtook for ep in episodes]))))
     return summary, episodes
+
+
+def infraction_counts(episodes: Sequence[Episode]) -> tuple[tuple[str, int], ...]:
+    """Episodes per infraction kind (see :class:`EvalSummary`), every kind listed."""
+    def hit(episode: Episode, kind: str) -> bool:
+        ids = episode.collided_with
+        if kind == "obstacle":
+            return OBSTACLE_ID in ids
+        if kind == "blocker":
+            return BLOCKER_ID in ids
+        return any(i not in (OBSTACLE_ID, BLOCKER_ID) for i in ids)
+
+    counts = [(f"collision_{kind}", sum(hit(ep, kind) for ep in episodes))
+              for kind in ("obstacle", "blocker", "traffic")]
+    return (*counts, ("offroad", sum(ep.offroad for ep in episodes)))
 
 
 def scenario_costs(env: Any, summary: EvalSummary, prefix: str = "cost_"
