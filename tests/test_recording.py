@@ -1,19 +1,24 @@
 """Self-contained recordings (gps-sumo replay RUN --record): a copied folder replays in plain
-SUMO with no other file, the ego where the trace says; and a headless screenshot shows it."""
+SUMO with no other file, the ego where the trace says; a headless screenshot shows it; and a
+recording edited to make sumo-gui write files is refused."""
 
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
-from gps_sumo.experiment.recording import CONFIG_NAME, ego_rows
+from gps_sumo.cli import main
+from gps_sumo.errors import GpsSumoError
+from gps_sumo.experiment.recording import CONFIG_NAME, ego_rows, find_recording
 from gps_sumo.sim.cosim import EGO_COLOR
 from gps_sumo.sim.sumo import sumo_binary
 
@@ -80,3 +85,56 @@ def test_screenshot_shows_the_ego(recorded_run: Path, tmp_path: Path) -> None:
     ys, xs = np.nonzero(ego)
     h, w = ego.shape
     assert abs(xs.mean() - w / 2) < w / 4 and abs(ys.mean() - h / 2) < h / 4  # near the centre
+
+
+def test_a_genuine_recording_passes_the_check(recorded_run: Path) -> None:
+    recording = find_recording(recorded_run, 0)
+    assert recording.end > recording.begin
+
+
+@pytest.mark.parametrize(("name", "edit", "message"), [
+    ("view.xml", lambda t, m: t.replace("</viewsettings>",
+                                         f'<snapshot file="{m}" time="0"/></viewsettings>'),
+     "<snapshot>"),
+    ("replay.sumocfg", lambda t, m: t.replace("</configuration>",
+                                               f'<output><log value="{m}"/></output>'
+                                               "</configuration>"),
+     "not the configuration gps-sumo writes"),
+    ("vtypes.xml", lambda t, m: t.replace("</additional>",
+                                           f'<edgeData id="x" file="{m}"/></additional>'),
+     "<edgeData> with file"),
+    ("vtypes.xml", lambda t, m: t.replace('<vType id="ego_type"',
+                                           f'<vType output="{m}" id="ego_type"'),
+     "with output"),
+    ("trace.xml", lambda t, m: t.replace("<fcd-export", f'<!DOCTYPE x SYSTEM "{m}">'
+                                                        "<fcd-export", 1),
+     "document type"),
+])
+def test_a_recording_that_would_make_sumo_gui_write_is_refused(
+        recorded_run: Path, tmp_path: Path, name: str, edit: Any, message: str) -> None:
+    """A shared run folder's recording is data: anything that would have sumo-gui write a
+    file (a snapshot, a log, an edge-data output) is refused before sumo-gui sees it."""
+    run = tmp_path / "run"
+    shutil.copytree(recorded_run, run)
+    marker = tmp_path / "outside.txt"
+    path = run / "replay" / "episode0" / name
+    text = path.read_text()
+    edited = edit(text, marker)
+    assert edited != text, "the edit must change the file"
+    path.write_text(edited)
+    with pytest.raises(GpsSumoError, match=re.escape(message)) as info:
+        find_recording(run, 0)
+    assert "\n" not in str(info.value) and name in str(info.value)
+    assert main(["replay", str(run), "--screenshot", str(tmp_path / "s.png")]) == 2
+    assert not marker.exists() and not (tmp_path / "s.png").exists()
+
+
+def test_a_linked_recording_file_is_refused(recorded_run: Path, tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    shutil.copytree(recorded_run, run)
+    view = run / "replay" / "episode0" / "view.xml"
+    outside = tmp_path / "view.xml"
+    view.rename(outside)
+    view.symlink_to(outside)
+    with pytest.raises(GpsSumoError, match="not a plain file"):
+        find_recording(run, 0)

@@ -99,6 +99,15 @@ def write_view(path: Path, rows: list[tuple[float, float, float]], net: Path) ->
 
 def write_config(folder: Path, begin: float, end: float, step_length: float) -> Path:
     """``replay.sumocfg`` referencing the folder's own files (relative paths)."""
+    root = _config_tree(begin, end, step_length)
+    ET.indent(root)
+    path = folder / CONFIG_NAME
+    ET.ElementTree(root).write(path, encoding="UTF-8", xml_declaration=True)
+    return path
+
+
+def _config_tree(begin: float, end: float, step_length: float) -> ET.Element:
+    """The ``<configuration>`` of :func:`write_config`."""
     root = ET.Element("configuration")
     inputs = ET.SubElement(root, "input")
     ET.SubElement(inputs, "net-file", value="net.xml")
@@ -113,10 +122,7 @@ def write_config(folder: Path, begin: float, end: float, step_length: float) -> 
     ET.SubElement(gui, "window-size", value=f"{WINDOW_SIZE[0]},{WINDOW_SIZE[1]}")
     report = ET.SubElement(root, "report")
     ET.SubElement(report, "no-step-log", value="true")
-    ET.indent(root)
-    path = folder / CONFIG_NAME
-    ET.ElementTree(root).write(path, encoding="UTF-8", xml_declaration=True)
-    return path
+    return root
 
 
 def package_recording(folder: Path, trace: Path, vtypes: Path, step_length: float,
@@ -144,5 +150,51 @@ def find_recording(run_dir: Path, episode: int) -> Recording:
     if not (folder / CONFIG_NAME).is_file():
         raise GpsSumoError(f"{folder}: no recording (record them with 'gps-sumo replay "
                            f"{run_dir} --record')")
+    check_recording(folder)
     rows = ego_rows(folder / "trace.xml")
     return Recording(folder, rows[0][0], rows[-1][0])
+
+
+# what package_recording writes into view.xml and vtypes.xml: nothing else is handed to sumo-gui
+_VIEW_TAGS = frozenset({"viewsettings", "scheme", "viewport", "delay"})
+_VTYPE_TAGS = frozenset({"additional", "vType", "param"})
+RECORDING_FILES = ("replay.sumocfg", "view.xml", "vtypes.xml", "net.xml", "trace.xml")
+
+
+def check_recording(folder: Path) -> None:
+    """Refuse a recording folder (perhaps from elsewhere) whose files could make sumo-gui do
+    more than play it: each file a plain file in ``folder`` (no link) and well-formed XML without
+    a document type; ``replay.sumocfg`` exactly what :func:`write_config` writes (only its times
+    may differ); ``view.xml`` only the view settings :func:`write_view` writes (no snapshot,
+    no breakpoint, no file); ``vtypes.xml`` only vehicle types, none naming a file. A one-line
+    :class:`GpsSumoError` naming the file otherwise."""
+    from gps_sumo.errors import ScenarioError
+    from gps_sumo.scenario.build import check_xml
+
+    trees = {}
+    for name in RECORDING_FILES:
+        path = folder / name
+        if path.is_symlink() or not path.is_file():
+            raise GpsSumoError(f"{path}: not a plain file of the recording (a link or missing)")
+        try:
+            trees[name] = check_xml(path).getroot()
+        except ScenarioError as exc:
+            raise GpsSumoError(str(exc)) from None
+    config = trees["replay.sumocfg"]
+    try:
+        times = [float(config.find(f"time/{key}").get("value"))  # type: ignore[union-attr]
+                 for key in ("begin", "end", "step-length")]
+        expected = _config_tree(*times)
+    except (AttributeError, TypeError, ValueError):
+        expected = None
+    if expected is None or ET.canonicalize(ET.tostring(config), strip_text=True) != \
+            ET.canonicalize(ET.tostring(expected), strip_text=True):
+        raise GpsSumoError(f"{folder / CONFIG_NAME}: not the configuration gps-sumo writes "
+                           "(it is passed to sumo-gui, so nothing else is accepted)")
+    for name, tags in (("view.xml", _VIEW_TAGS), ("vtypes.xml", _VTYPE_TAGS)):
+        for element in trees[name].iter():
+            files = [a for a in element.attrib if "file" in a.lower() or "output" in a.lower()]
+            if element.tag not in tags or files:
+                raise GpsSumoError(f"{folder / name}: <{element.tag}> "
+                                   f"{'with ' + files[0] + ' ' if files else ''}is not part of "
+                                   "a recording (it is passed to sumo-gui)")
