@@ -97,10 +97,39 @@ def test_build_nets_warns_when_the_ego_must_yield_to_traffic_it_cannot_see(
     assert main(["build-nets", str(folder)]) == 0
     err = capsys.readouterr().err
     assert (f"{yaml_file}: warning: at junction 'C' the ego's W_in -> N_out must yield to "
-            "flow(s) 'oncoming' (E_in -> W_out), which the observation cannot see") in err
+            "1 background flow(s) or trip(s) on 1 connection(s) (E_in -> W_out: 'oncoming'), "
+            "which the observation cannot see") in err
     assert main(["build-nets", str(nets_root() / "junction")]) == 0
     assert "warning" not in capsys.readouterr().err
     assert main(["build-nets", str(nets_root() / "roundabout")]) == 0
     err = capsys.readouterr().err
-    assert ("at junction 'R_S' the ego's S_in -> ring_SE must yield to flow(s) 'west_east' "
-            "(ring_WS -> ring_SE), 'north_east' (ring_WS -> ring_SE)") in err
+    assert ("at junction 'R_S' the ego's S_in -> ring_SE must yield to 2 background flow(s) or "
+            "trip(s) on 1 connection(s) (ring_WS -> ring_SE: 'west_east', 'north_east')") in err
+
+
+@pytest.mark.sumo
+def test_the_yield_warning_summarises_a_real_demand_and_knows_signals(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """500 trips across the ego's left turn give one short line with the counts (not one
+    entry per trip); at a signalised junction the line names the light."""
+    import shutil
+
+    folder = tmp_path / "demand"
+    shutil.copytree(nets_root() / "junction", folder, ignore=shutil.ignore_patterns(".build"))
+    yaml_file = folder / "scenario.yaml"
+    yaml_file.write_text(yaml_file.read_text().replace("route: [W_in, S_out]",
+                                                       "route: [W_in, N_out]"))
+    routes = folder / "junction.rou.xml"
+    trips = "".join(f'    <trip id="t{k}" type="car" depart="{k}" from="E_in" to="W_out"/>\n'
+                    for k in range(500))
+    routes.write_text(routes.read_text().replace("</routes>", trips + "</routes>"))
+    assert main(["build-nets", str(folder)]) == 0
+    lines = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
+    assert len(lines) == 1 and len(lines[0]) < 500, lines
+    assert ("must yield to 501 background flow(s) or trip(s) on 1 connection(s) "
+            "(E_in -> W_out: 'oncoming', 't0', 't1' +498 more)") in lines[0]
+    nodes = folder / "junction.nod.xml"
+    nodes.write_text(nodes.read_text().replace('type="priority"', 'type="traffic_light"'))
+    assert main(["build-nets", str(folder)]) == 0
+    lines = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
+    assert len(lines) == 1 and "at signalised junction 'C' (traffic light 'C'" in lines[0]

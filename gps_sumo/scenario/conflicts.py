@@ -46,26 +46,52 @@ def _ego_connections(ref: EgoReference, net: Any) -> list[Any]:
     return out
 
 
+MAX_CONNECTIONS_LISTED = 4  # per warning line, the busiest first; then "and N more"
+MAX_NAMES_LISTED = 3  # flow / trip ids per connection
+
+
 def unseen_priority_conflicts(spec: ScenarioSpec, ref: EgoReference, net: Any) -> list[str]:
-    """One warning line per junction where a background flow's connection has priority over
-    the ego's (the ego must yield to vehicles it does not observe)."""
+    """One warning line per junction where background traffic has priority over the ego's
+    connection (the ego must yield to vehicles it does not observe), summarised: how many flows
+    and trips, on how many connections, the busiest few named (a real demand has thousands of
+    trips). At a signalised junction the line says so: there the phases separate the crossing
+    streams, and what the ego yields to is traffic moving on the same green (a permissive
+    turn)."""
     found: list[str] = []
     flows = _flow_routes(spec, net)
     for ego_conn in _ego_connections(ref, net):
         node = ego_conn.getFrom().getToNode()
-        foes = []
+        foes: dict[tuple[str, str], list[str]] = {}
         for flow, edges in flows.items():
             for c, d in itertools.pairwise(edges):
                 if not (net.hasEdge(c) and net.hasEdge(d)) or net.getEdge(c).getToNode() != node:
                     continue
                 if any(node.forbids(k, ego_conn)
                        for k in net.getEdge(c).getConnections(net.getEdge(d))):
-                    foes.append(f"'{flow}' ({c} -> {d})")
+                    foes.setdefault((c, d), []).append(flow)
                     break
         if foes:
-            found.append(
-                f"{spec.yaml_path}: warning: at junction '{node.getID()}' the ego's "
-                f"{ego_conn.getFrom().getID()} -> {ego_conn.getTo().getID()} must yield to "
-                f"flow(s) {', '.join(foes)}, which the observation cannot see (it holds only "
-                "the vehicle ahead on the ego's path): collisions will depend on timing")
+            found.append(_warning(spec, node, ego_conn, foes))
     return found
+
+
+def _warning(spec: ScenarioSpec, node: Any, ego_conn: Any,
+             foes: dict[tuple[str, str], list[str]]) -> str:
+    """The summary line of one junction (see :func:`unseen_priority_conflicts`)."""
+    busiest = sorted(foes.items(), key=lambda item: (-len(item[1]), item[0]))
+    listed = []
+    for (c, d), names in busiest[:MAX_CONNECTIONS_LISTED]:
+        shown = ", ".join(f"'{n}'" for n in names[:MAX_NAMES_LISTED])
+        more = f" +{len(names) - MAX_NAMES_LISTED} more" if len(names) > MAX_NAMES_LISTED else ""
+        listed.append(f"{c} -> {d}: {shown}{more}")
+    if len(busiest) > MAX_CONNECTIONS_LISTED:
+        listed.append(f"and {len(busiest) - MAX_CONNECTIONS_LISTED} more connection(s)")
+    n_flows = sum(len(names) for names in foes.values())
+    tls = ego_conn.getTLSID()
+    where = (f"signalised junction '{node.getID()}' (traffic light '{tls}': traffic moving on "
+             "the same green, a permissive turn)") if tls else f"junction '{node.getID()}'"
+    return (f"{spec.yaml_path}: warning: at {where} the ego's {ego_conn.getFrom().getID()} -> "
+            f"{ego_conn.getTo().getID()} must yield to {n_flows} background flow(s) or trip(s) "
+            f"on {len(foes)} connection(s) ({'; '.join(listed)}), which the observation cannot "
+            "see (it holds only the vehicle ahead on the ego's path): collisions will depend on "
+            "timing")
