@@ -40,7 +40,7 @@ from jobs import write_result
 
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.scenario.build import sumo_version
-from gps_sumo.scenario.spec import load_scenario
+from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.sim.cosim import EGO_ID
 from gps_sumo.sim.scenario_geometry import ScenarioGeometry
 from gps_sumo.sim.sumo import MOVE_MATCH_RADIUS, sumo_args

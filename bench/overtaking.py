@@ -528,7 +528,7 @@ SCRIPTED = REPO / "docs" / "bench" / "scripted_manoeuvres_{task}.json"
 def scripted_reference() -> list[str]:
     """The scripted two-phase controllers' best following and best overtaking per task
     (``bench/scripted_manoeuvres.py``), where stored."""
-    from gps_sumo.scenario.spec import load_scenario
+    from gps_sumo.scenario.loader import load_scenario
 
     rows = []
     for task in TASKS:

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from jobs import write_result
 
-from gps_sumo.scenario.spec import load_scenario
+from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.sim.scenario_geometry import ScenarioGeometry
 from gps_sumo.sim.sumo import sumo_args, sumo_binary
 

@@ -15,7 +15,7 @@ import gps_sumo  # noqa: F401  (registers the ids)
 from gps_sumo.cli import main
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.errors import ActionError, ConfigError, EnvStateError, GpsSumoError
-from gps_sumo.scenario.spec import nets_root
+from gps_sumo.scenario.loader import nets_root
 
 # ------------------------------------------------------------------------ the CLI table
 # (arguments after "train", a piece of the one-line message)

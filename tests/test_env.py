@@ -24,7 +24,7 @@ from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.errors import ActionError, ConfigError, SimulationError
 from gps_sumo.scenario.cost_params import CostParams
-from gps_sumo.scenario.spec import load_scenario
+from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.sim.collision import overlaps_any, separated_on_own_axes
 from gps_sumo.sim.cosim import EGO_ID, Cosimulation
 from gps_sumo.sim.detection import FRONT_CORRIDOR

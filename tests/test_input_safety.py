@@ -28,12 +28,12 @@ from gps_sumo.errors import ConfigError, EnvStateError, GpsSumoError, ScenarioEr
 from gps_sumo.experiment.metrics import REQUIRED_COLUMNS, MetricsWriter
 from gps_sumo.experiment.run_folder import RunLock, create_run_folder, write_run_files
 from gps_sumo.scenario.build import build_net, netconvert_binary
+from gps_sumo.scenario.loader import load_scenario, nets_root
 from gps_sumo.scenario.netconvert_options import (
     BOOL_OPTIONS,
     VALUE_OPTIONS,
     netconvert_args_problem,
 )
-from gps_sumo.scenario.spec import load_scenario, nets_root
 from gps_sumo.yaml_io import MAX_DEPTH, MAX_FILE_BYTES, MAX_NODES, NumberLoader, load_yaml
 
 REPO = Path(__file__).resolve().parents[1]

@@ -21,7 +21,7 @@ from gps_sumo.envs.rollout import run_episode
 from gps_sumo.errors import ConfigError
 from gps_sumo.experiment.oracle import exact_model, oracle_costs, oracle_episode
 from gps_sumo.scenario.cost_params import CostParams
-from gps_sumo.scenario.spec import load_scenario, nets_root
+from gps_sumo.scenario.loader import load_scenario, nets_root
 from gps_sumo.sim.detection import FRONT_RANGE
 from gps_sumo.sim.lanes import LaneLayout, LaneTracker
 

@@ -192,7 +192,7 @@ def test_a_run_keeps_a_copy_of_its_scenario_and_warns_when_the_source_changed(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     import json
 
-    from gps_sumo.scenario.spec import nets_root
+    from gps_sumo.scenario.loader import nets_root
 
     folder = tmp_path / "mine"
     shutil.copytree(nets_root() / "straight", folder, ignore=shutil.ignore_patterns(".build"))

@@ -11,16 +11,9 @@ import pytest
 
 from gps_sumo.cli import main
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.loader import load_scenario, nets_root
 from gps_sumo.scenario.schema import SCHEMA, leaves
-from gps_sumo.scenario.spec import (
-    BlockerSpec,
-    EgoSpec,
-    ObstacleSpec,
-    Randomization,
-    SimSpec,
-    load_scenario,
-    nets_root,
-)
+from gps_sumo.scenario.spec import BlockerSpec, EgoSpec, ObstacleSpec, Randomization, SimSpec
 from gps_sumo.scenario.template import REFERENCE_DOC, defaults, reference_markdown
 
 

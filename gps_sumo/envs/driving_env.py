@@ -44,7 +44,8 @@ from gps_sumo.envs.observation import (
 )
 from gps_sumo.errors import ActionError, ConfigError, EnvStateError
 from gps_sumo.scenario.cost_params import CostParams
-from gps_sumo.scenario.spec import ScenarioSpec, load_scenario
+from gps_sumo.scenario.loader import load_scenario
+from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.cosim import BLOCKER_ID, EGO_ID, Cosimulation, EgoStart, Snapshot
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.perception import OBSTACLE_ID

@@ -1,6 +1,7 @@
 """Scenarios: SUMO plain-XML folders + scenario.yaml, cached netconvert builds, reference paths."""
 
 from gps_sumo.scenario.build import build_all, build_net, scenario_reference, validate_scenario
+from gps_sumo.scenario.loader import builtin_scenarios, load_scenario, nets_root
 from gps_sumo.scenario.reference import (
     EgoReference,
     lane_widths,
@@ -16,9 +17,6 @@ from gps_sumo.scenario.spec import (
     Randomization,
     ScenarioSpec,
     SimSpec,
-    builtin_scenarios,
-    load_scenario,
-    nets_root,
 )
 
 __all__ = [

@@ -21,9 +21,10 @@ from pathlib import Path
 from typing import Any
 
 from gps_sumo.errors import ScenarioError
+from gps_sumo.scenario.loader import load_scenario, nets_root
 from gps_sumo.scenario.netconvert_options import netconvert_args_problem
 from gps_sumo.scenario.reference import EgoReference, build_reference, load_net
-from gps_sumo.scenario.spec import SCENARIO_FILE, ScenarioSpec, load_scenario, nets_root
+from gps_sumo.scenario.spec import SCENARIO_FILE, ScenarioSpec
 
 BUILD_DIR = ".build"
 BASE_NETCONVERT_ARGS: tuple[str, ...] = (

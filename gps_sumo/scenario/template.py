@@ -1,6 +1,6 @@
 """The scenario.yaml reference table and a commented template, both generated from the
 validator's key tree (:data:`gps_sumo.scenario.schema.SCHEMA`) and the spec dataclasses'
-defaults, so they cannot drift from what :func:`~gps_sumo.scenario.spec.load_scenario` accepts.
+defaults, so they cannot drift from what :func:`~gps_sumo.scenario.loader.load_scenario` accepts.
 
 ``python -m gps_sumo.scenario.template`` rewrites ``docs/scenario_format.md``;
 ``gps-sumo new-scenario FOLDER`` calls :func:`new_scenario`.
@@ -17,6 +17,7 @@ import yaml
 
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.loader import load_scenario, nets_root
 from gps_sumo.scenario.schema import SCHEMA, Key, leaves
 from gps_sumo.scenario.spec import (
     COST_KEYS,
@@ -26,8 +27,6 @@ from gps_sumo.scenario.spec import (
     ObstacleSpec,
     Randomization,
     SimSpec,
-    load_scenario,
-    nets_root,
 )
 from gps_sumo.yaml_io import load_yaml
 
