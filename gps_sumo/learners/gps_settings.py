@@ -1,0 +1,113 @@
+"""The ``gps`` section of a run's config: the GPS algorithm's hyper-parameters
+(:class:`~gps_sumo.gps.algorithm.GPSConfig`) plus what a driving run adds (initial controllers,
+the global network, the local controllers' state), each field with its meaning and checks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from gps_sumo.envs.controllers import INITIAL_CONTROLLERS
+from gps_sumo.gps.algorithm import GPSConfig
+from gps_sumo.learners.local_state import LOCAL_STATES
+from gps_sumo.sections import check_in, check_range
+from gps_sumo.state_tree import register_dataclass
+
+# the cap of a perturbed feature's standard deviation, in its typical scales (observation
+# table): a diverging forward pass of a poor dynamics fit otherwise predicts any spread
+AUGMENT_MAX_SCALES = 3.0
+
+
+@dataclass(frozen=True)
+class GPSSettings(GPSConfig):
+    """The ``gps`` section: :class:`GPSConfig` (the algorithm's hyper-parameters) plus what the
+    run adds. ``seed`` is the run's; the eta search keeps its defaults."""
+
+    HIDDEN: ClassVar[tuple[str, ...]] = ("seed", "eta_search")
+
+    init_variance: float = 0.1  # variance of the PD initialisation (normalised action units)
+    global_policy: bool = True  # distil a global MLP from the local controllers every iteration
+    global_epochs: int = 100  # training epochs of the network per iteration
+    global_hidden: tuple[int, ...] = (64, 64)  # the network's hidden layer sizes
+    global_buffer_iterations: int = 10  # iterations of visited states kept for re-labelling
+    # one local controller per condition and entry, each started from that PD controller
+    initial_controllers: tuple[str, ...] = ("lane_keep",)
+    # "distil": the local controllers ignore the network, which is regressed onto them after
+    # each iteration; "mdgps": mirror-descent GPS, each local controller's KL bound is to the
+    # network's linearisation at its samples (gps_sumo/gps/mdgps.py), then the same regression
+    global_mode: str = "distil"
+    global_lin_strength: float = 0.01  # NIW prior pseudo-samples of the MDGPS linearisation
+    # episodes per condition and iteration driven by the network itself (deterministic), whose
+    # states join the regression buffer labelled by the local controllers (DAgger-style: the
+    # network learns where it actually goes); their env steps count towards the budget
+    global_rollouts: int = 0
+    # regress the network onto the local controllers' mean actions clipped to the action
+    # bounds [-1, 1], i.e. what the environment applies (a linear controller's action far from
+    # its samples can be several times the bound; fitting it distorts the network elsewhere)
+    global_clip_targets: bool = False
+    # what the local controllers see: "observation" (all of it) or "paper" (only the paper's
+    # features of it, 3 or 6 with the obstacle: their dynamics fit, cost and LQR run on those,
+    # while the network still sees the whole observation, e.g. the preview's path ahead; GPS's
+    # state vs observation)
+    local_state: str = "observation"
+    # the features the local controllers see, by name (empty: as local_state says); e.g. the
+    # overtaking layout without its neighbour vehicles
+    local_features: tuple[str, ...] = ()
+    # perturbed copies of every buffered state in the network's regression, each labelled by
+    # its local controller: the state moved by delta ~ N(0, global_augment_scale^2 Sigma_t),
+    # Sigma_t the controller's predicted state spread under its fitted dynamics, each
+    # feature's std capped at AUGMENT_MAX_SCALES of its typical scale (the observation
+    # table's), then clipped to the observation's bounds (gps_sumo/gps/augment.py); 0: the
+    # visited states only
+    global_augment: int = 0
+    global_augment_scale: float = 1.0  # scale of global_augment's state spread (above)
+    # distil mode: fit and evaluate the network (and drive its global_rollouts episodes) in a
+    # worker process of its own (gps_sumo/nn/remote.py), the fit overlapping the next iteration
+    # on another core; the same numbers. Only on a machine with 2 or more cores.
+    global_worker: bool = True
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        check_range(1 <= len(self.initial_controllers) <= len(INITIAL_CONTROLLERS)
+                    and len(set(self.initial_controllers)) == len(self.initial_controllers),
+                    "gps.initial_controllers", "must list distinct names of "
+                    + ", ".join(INITIAL_CONTROLLERS), list(self.initial_controllers))
+        for i, name in enumerate(self.initial_controllers):
+            check_range(name in INITIAL_CONTROLLERS, f"gps.initial_controllers[{i}]",
+                        f"must be one of {', '.join(INITIAL_CONTROLLERS)}", name)
+        # normalised actions live in [-1, 1]: a variance above 10 (std 3.2) only saturates
+        check_in("gps.init_variance", self.init_variance, 0.0, 10.0, lo_open=True)
+        check_in("gps.global_epochs", self.global_epochs, 1, 100_000)
+        check_in("gps.global_buffer_iterations", self.global_buffer_iterations, 1, 10_000)
+        check_range(1 <= len(self.global_hidden) <= 10, "gps.global_hidden",
+                    "must list 1 to 10 layer widths", list(self.global_hidden))
+        for i, width in enumerate(self.global_hidden):
+            check_in(f"gps.global_hidden[{i}]", width, 1, 4096)
+        check_range(self.global_mode in ("distil", "mdgps"), "gps.global_mode",
+                    "must be 'distil' or 'mdgps'", self.global_mode)
+        check_range(self.global_mode != "mdgps" or self.global_policy, "gps.global_mode",
+                    "'mdgps' needs gps.global_policy: true", self.global_mode)
+        check_in("gps.global_lin_strength", self.global_lin_strength, 0.0, 1e6, lo_open=True)
+        check_in("gps.global_rollouts", self.global_rollouts, 0, 1000)
+        check_in("gps.global_augment", self.global_augment, 0, 100)
+        check_in("gps.global_augment_scale", self.global_augment_scale, 0.0, 10.0,
+                 lo_open=True)
+        check_range(self.global_augment == 0 or self.global_policy, "gps.global_augment",
+                    "needs gps.global_policy: true", self.global_augment)
+        check_range(self.global_rollouts == 0 or self.global_policy, "gps.global_rollouts",
+                    "needs gps.global_policy: true", self.global_rollouts)
+        check_range(self.local_state in LOCAL_STATES, "gps.local_state",
+                    f"must be one of {', '.join(LOCAL_STATES)}", self.local_state)
+        check_range(not (self.local_features and self.local_state != "observation"),
+                    "gps.local_features", "give gps.local_state or gps.local_features, not both",
+                    list(self.local_features))
+        check_range(not self.local_features or self.global_mode == "distil",
+                    "gps.local_features", "needs gps.global_mode: distil (as gps.local_state)",
+                    list(self.local_features))
+        check_range(self.local_state == "observation" or self.global_mode == "distil",
+                    "gps.local_state", "'paper' needs gps.global_mode: distil (MDGPS bounds "
+                    "the local controllers to the network's linearisation in their own state)",
+                    self.local_state)
+
+
+register_dataclass(GPSSettings, "gps.GPSSettings")  # the config GPS's checkpoint state holds
