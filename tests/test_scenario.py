@@ -347,3 +347,51 @@ def test_netconvert_resolves() -> None:
     out = subprocess.run([build_mod.netconvert_binary(), "--version"], capture_output=True,
                          text=True, check=False)
     assert out.returncode == 0 and "netconvert" in out.stdout
+
+
+def _with_sidewalk(tmp_path: Path, lane: str | None) -> Path:
+    """The straight road with a 2 m pedestrian-only lane 0 on the ego's edge (as many
+    OSM-derived networks have); ``lane`` is written as ``ego.lane`` (None: the key left out)."""
+    folder = _copy("straight", tmp_path)
+    edges = folder / "straight.edg.xml"
+    edges.write_text(edges.read_text().replace(
+        '<edge id="fwd" from="A" to="B" priority="2" numLanes="2" speed="13.89" width="3.2"/>',
+        '<edge id="fwd" from="A" to="B" priority="2" numLanes="3" speed="13.89" width="3.2">'
+        '<lane index="0" allow="pedestrian" width="2.0"/></edge>'))
+    yaml_file = folder / "scenario.yaml"
+    yaml_file.write_text(yaml_file.read_text().replace(
+        "  lane: 0\n", "" if lane is None else f"  lane: {lane}\n", 1))
+    return folder
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize("lane", [None, "auto"])
+def test_ego_lane_auto_skips_a_sidewalk(tmp_path: Path, lane: str | None) -> None:
+    """The default (``auto``) takes the rightmost lane that allows passenger cars: the ego's
+    reference and SUMO's lane for it are fwd_1, not the sidewalk fwd_0."""
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.sim.cosim import EGO_ID
+
+    folder = _with_sidewalk(tmp_path, lane)
+    spec = load_scenario(folder)
+    assert spec.ego.lane == "auto"
+    assert scenario_reference(spec).lane_ids == ("fwd_1",)
+    env = DrivingEnv(str(folder))
+    try:
+        env.reset(seed=0)
+        env.step(np.zeros(2))
+        assert env.cosimulation(0).sim.lane_of(EGO_ID) == "fwd_1"
+    finally:
+        env.close()
+
+
+@pytest.mark.sumo
+def test_an_ego_lane_that_bars_cars_names_the_lanes_that_allow_them(tmp_path: Path) -> None:
+    folder = _with_sidewalk(tmp_path, "0")
+    with pytest.raises(ScenarioError) as info:
+        scenario_reference(load_scenario(folder))
+    assert str(info.value) == (
+        f"{folder / 'scenario.yaml'}: ego.lane: lane 'fwd_0' does not allow passenger cars (it "
+        "allows pedestrian); lanes of 'fwd' that do: 1, 2 (or ego.lane: auto)")
+    with pytest.raises(ConfigError, match=r"ego\.lane: must be an integer >= 0 or auto, got 'x'"):
+        load_scenario(folder, {"ego.lane": "x"})

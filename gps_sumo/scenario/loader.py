@@ -18,6 +18,7 @@ import yaml
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.scenario.cost_params import NEAR_GRADIENTS
 from gps_sumo.scenario.netconvert_options import netconvert_args_problem
+from gps_sumo.scenario.reference import AUTO_LANE
 from gps_sumo.scenario.schema import SCHEMA
 from gps_sumo.scenario.spec import (
     MAX_NAME_CHARS,
@@ -245,6 +246,16 @@ class _Section:
         return _Section(self.data.get(key), f"{self.prefix}{key}.", self.src, self.overridden)
 
 
+def _ego_lane(sec: _Section, default: int | str) -> int | str:
+    """``ego.lane``: an index >= 0, or ``auto``."""
+    value = sec.raw("lane", default)
+    if value == AUTO_LANE:
+        return AUTO_LANE
+    if isinstance(value, str):
+        raise sec.fail("lane", f"must be an integer >= 0 or {AUTO_LANE}, got {value!r}")
+    return sec.integer("lane", default)
+
+
 def _speed_profile(sec: _Section, default: tuple[tuple[float, float], ...] =
                    ObstacleSpec.speed_profile) -> tuple[tuple[float, float], ...]:
     value = sec.raw("speed_profile", default)
@@ -328,7 +339,7 @@ def load_scenario(
     d_ego = EgoSpec(route=("",))
     ego = EgoSpec(
         route=ego_sec.strings("route", _REQUIRED, nonempty=True),
-        lane=ego_sec.integer("lane", d_ego.lane),
+        lane=_ego_lane(ego_sec, d_ego.lane),
         start_pos=ego_sec.num("start_pos", d_ego.start_pos, lo=0.0),
         v_ref=ego_sec.num("v_ref", d_ego.v_ref, lo=0.0, strict=True),
         length=ego_sec.num("length", d_ego.length, lo=0.0, strict=True),

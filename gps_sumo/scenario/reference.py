@@ -34,20 +34,53 @@ def _pick(connections: list[Any], lane_index: int) -> Any:
                                            c.getToLane().getIndex()))
 
 
-def reference_lanes(net: Any, route_edges: Sequence[str], lane_index: int) -> list[str]:
-    """Lane ids followed from ``lane_index`` of the first edge, internal lanes included."""
+EGO_CLASS = "passenger"  # the SUMO vehicle class the ego drives as
+AUTO_LANE = "auto"
+
+
+def _lane_classes(lane: Any) -> str:
+    """What a lane allows, for an error message: e.g. ``pedestrian``."""
+    allowed = sorted(lane.getPermissions())
+    return ", ".join(allowed) if 0 < len(allowed) <= 4 else "other classes" if allowed else \
+        "no vehicle class"
+
+
+def reference_lanes(net: Any, route_edges: Sequence[str], lane_index: int | str) -> list[str]:
+    """Lane ids followed from ``lane_index`` of the first edge, internal lanes included;
+    ``"auto"``: the rightmost lane of the first edge that allows passenger cars and from which
+    the route can be followed. A lane that does not allow passenger cars is a ScenarioError
+    naming the ones that do."""
     if not route_edges:
         raise ScenarioError("ego.route: must not be empty")
     for edge_id in route_edges:
         if not net.hasEdge(edge_id):
             raise ScenarioError(f"ego.route: edge '{edge_id}' does not exist in the network")
     first = net.getEdge(route_edges[0])
-    if not 0 <= lane_index < first.getLaneNumber():
+    usable = [lane.getIndex() for lane in first.getLanes() if lane.allows(EGO_CLASS)]
+    if lane_index == AUTO_LANE:
+        if not usable:
+            raise ScenarioError(f"ego.lane: auto: no lane of edge '{first.getID()}' allows "
+                                f"{EGO_CLASS} cars")
+        problem: ScenarioError | None = None
+        for index in usable:  # rightmost first
+            try:
+                return reference_lanes(net, route_edges, index)
+            except ScenarioError as exc:
+                problem = problem or exc
+        assert problem is not None
+        raise problem
+    if isinstance(lane_index, bool) or not isinstance(lane_index, int) or not (
+            0 <= lane_index < first.getLaneNumber()):
         raise ScenarioError(
             f"ego.lane: edge '{first.getID()}' has {first.getLaneNumber()} lane(s), "
             f"no lane {lane_index}"
         )
     lane = first.getLane(lane_index)
+    if not lane.allows(EGO_CLASS):
+        raise ScenarioError(
+            f"ego.lane: lane '{lane.getID()}' does not allow {EGO_CLASS} cars (it allows "
+            f"{_lane_classes(lane)}); lanes of '{first.getID()}' that do: "
+            f"{', '.join(map(str, usable)) or 'none'} (or ego.lane: auto)")
     lanes = [lane.getID()]
     for prev_id, next_id in itertools.pairwise(route_edges):
         conns = [c for c in lane.getOutgoing() if c.getTo().getID() == next_id]
@@ -116,7 +149,7 @@ class EgoReference:
 
 
 def build_reference(
-    net_path: str | Path, route_edges: Sequence[str], lane_index: int
+    net_path: str | Path, route_edges: Sequence[str], lane_index: int | str
 ) -> EgoReference:
     """:class:`EgoReference` of a route in the (built) net at ``net_path``."""
     net = load_net(net_path)

@@ -45,10 +45,12 @@ SCHEMA: dict[str, Any] = {
     "ego": {
         "route": Key("list of edge ids", "the ego's edges in order (each must follow the "
                      "previous one)", True),
-        "lane": Key("integer >= 0", "lane index on the route's FIRST edge (0 = rightmost); "
-                    "later lanes follow that lane's connections, so a left turn needs the "
-                    "left lane. The reference path is these lanes plus the junctions' internal "
-                    "lanes"),
+        "lane": Key("integer >= 0 or auto", "lane index on the route's FIRST edge (0 = "
+                    "rightmost); auto (the default): the rightmost lane that allows passenger "
+                    "cars and from which the route can be followed (a sidewalk or bus lane 0 "
+                    "is skipped). Later lanes follow that lane's connections, so a left turn "
+                    "needs the left lane. The reference path is these lanes plus the "
+                    "junctions' internal lanes"),
         "start_pos": Key("number >= 0 (m)", "the front bumper's start, metres along the "
                          "reference path (condition 0)"),
         "v_ref": Key("number > 0 (m/s)", "reference speed of the cost (eq. 11)"),

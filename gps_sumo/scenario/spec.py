@@ -61,7 +61,7 @@ class EgoSpec:
     """
 
     route: tuple[str, ...]
-    lane: int = 0
+    lane: int | str = "auto"  # the first edge's lane index, or "auto"
     start_pos: float = 20.0
     v_ref: float = 8.0
     length: float = 4.5
