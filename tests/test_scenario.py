@@ -395,3 +395,37 @@ def test_an_ego_lane_that_bars_cars_names_the_lanes_that_allow_them(tmp_path: Pa
         "allows pedestrian); lanes of 'fwd' that do: 1, 2 (or ego.lane: auto)")
     with pytest.raises(ConfigError, match=r"ego\.lane: must be an integer >= 0 or auto, got 'x'"):
         load_scenario(folder, {"ego.lane": "x"})
+
+
+@pytest.mark.sumo
+def test_a_late_demand_needs_sim_begin(tmp_path: Path, capsys: pytest.CaptureFixture[str]
+                                       ) -> None:
+    """A demand that starts at 500 s: build-nets warns and an env is a one-line error (the ego
+    would drive an empty network); with sim.begin the warm-up starts there, the ego is
+    inserted at begin + warmup among the traffic, and nothing is warned."""
+    from gps_sumo.cli import main
+    from gps_sumo.envs.driving_env import DrivingEnv
+
+    folder = _copy("straight", tmp_path)
+    routes = folder / "straight.rou.xml"
+    assert routes.read_text().count('begin="0"') >= 2
+    routes.write_text(routes.read_text().replace('begin="0"', 'begin="500"'))
+    assert main(["build-nets", str(folder)]) == 0
+    err = capsys.readouterr().err
+    assert (f"{folder / 'scenario.yaml'}: warning: the background traffic of straight.rou.xml "
+            "departs from 500 s on, but the ego is inserted at sim.begin + sim.warmup = 20 s, "
+            "into an empty network: set sim.begin (e.g. 500)") in err
+    with pytest.raises(ScenarioError, match=r"inserted at sim\.begin \+ sim\.warmup = 20 s"):
+        DrivingEnv(str(folder))
+    env = DrivingEnv(str(folder), config={"sim.begin": 490.0})
+    try:
+        env.reset(seed=0)
+        sim = env.cosimulation(0).sim
+        assert sim.time == pytest.approx(490.0 + 20.0 + 0.1)  # the warm-up, then one step
+        assert len(sim.vehicle_ids()) > 1  # the ego and background traffic
+    finally:
+        env.close()
+    yaml_file = folder / "scenario.yaml"
+    _edit(yaml_file, "\nsim:\n", "\nsim:\n  begin: 490.0\n")
+    assert main(["build-nets", str(folder)]) == 0
+    assert "warning" not in capsys.readouterr().err

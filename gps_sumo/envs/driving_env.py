@@ -42,8 +42,9 @@ from gps_sumo.envs.observation import (
     observe,
     observe_values,
 )
-from gps_sumo.errors import ActionError, ConfigError, EnvStateError
+from gps_sumo.errors import ActionError, ConfigError, EnvStateError, ScenarioError
 from gps_sumo.scenario.cost_params import CostParams
+from gps_sumo.scenario.demand import empty_network_problem
 from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.cosim import BLOCKER_ID, EGO_ID, Cosimulation, EgoStart, Snapshot
@@ -131,6 +132,10 @@ class DrivingEnv(gym.Env):
             obstacle = True  # one state for the six: the front-vehicle features
         overrides = flatten_config(config)
         self.specs = [load_scenario(name, overrides) for name in names]
+        for spec in self.specs:
+            problem = empty_network_problem(spec)
+            if problem is not None:
+                raise ScenarioError(problem)
         self.obstacle = bool(obstacle)  # the state has the front vehicle's features
         self.with_obstacle = tuple(with_obstacle)
         # whether a scenario's front-vehicle features (if the state has them) read what is ahead;

@@ -294,8 +294,11 @@ def build_all(root: Path | None = None) -> list[tuple[str, Path, bool, list[str]
     """Build and validate ``root`` (a scenario folder) or every scenario folder under it
     (default: the built-ins): ``[(name, net path, built now (False: cached), warnings)]``;
     warnings: junctions where the ego must yield to traffic it cannot observe
-    (:func:`gps_sumo.scenario.conflicts.unseen_priority_conflicts`)."""
+    (:func:`gps_sumo.scenario.conflicts.unseen_priority_conflicts`), and an ego inserted
+    before any background traffic departs (:func:`gps_sumo.scenario.demand.empty_network_problem`;
+    an error when an env is made)."""
     from gps_sumo.scenario.conflicts import unseen_priority_conflicts
+    from gps_sumo.scenario.demand import empty_network_problem
 
     results = []
     for folder in scenario_folders(root):
@@ -306,5 +309,9 @@ def build_all(root: Path | None = None) -> list[tuple[str, Path, bool, list[str]
         path = validate_scenario(spec)
         ref = scenario_reference(spec)
         warnings = unseen_priority_conflicts(spec, ref, load_net(ref.net_path))
+        empty = empty_network_problem(spec)
+        if empty is not None:
+            warnings.append(empty.replace(": the background traffic", ": warning: the "
+                                          "background traffic", 1))
         results.append((spec.name, path, not cached, warnings))
     return results

@@ -363,6 +363,7 @@ def load_scenario(
         horizon=sim_sec.integer("horizon", d_sim.horizon, lo=1),
         warmup=sim_sec.num("warmup", d_sim.warmup, lo=0.0),
         ego_clearance=sim_sec.num("ego_clearance", d_sim.ego_clearance, lo=0.0),
+        begin=sim_sec.num("begin", d_sim.begin, lo=0.0),
     )
 
     obs_sec = top.section("obstacle")

@@ -86,6 +86,9 @@ SCHEMA: dict[str, Any] = {
                       "fills the roads)"),
         "ego_clearance": Key("number >= 0 (m)", "background vehicles this close to the ego's "
                              "(and obstacle's) start are removed at insertion"),
+        "begin": Key("number >= 0 (s)", "SUMO time at which the warm-up starts; the ego is "
+                     "inserted at begin + warmup. A real demand often starts late (25200 is "
+                     "7:00): an ego inserted before any traffic departs is an error"),
     },
     "obstacle": {
         "gap": Key("number > 0 (m)", "obstacle variant: the front vehicle's rear this far "

@@ -88,6 +88,7 @@ class SimSpec:
     horizon: int = 50
     warmup: float = 20.0
     ego_clearance: float = 8.0
+    begin: float = 0.0  # SUMO time (s) at which the warm-up starts
 
 
 @dataclass(frozen=True)

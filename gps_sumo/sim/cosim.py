@@ -137,7 +137,7 @@ class Cosimulation:
         """(Re)start SUMO with ``sumo_seed``, warm up the traffic, insert the ego (and obstacle)."""
         spec = self.spec
         self.sim.start(self.geometry.net_file, [spec.routes_file], spec.sim.step_length,
-                       sumo_seed, self.extra_sumo_args)
+                       sumo_seed, self.extra_sumo_args, begin=spec.sim.begin)
         self.sim.steps(round(spec.sim.warmup / spec.sim.step_length))
         self._state = self.initial_state(start)
         clear_points = [centre_point(self._state, self.vehicle)]

@@ -65,8 +65,9 @@ def sumo_binary(gui: bool = False) -> str:
 
 
 def sumo_args(net_file: Path, route_files: list[Path], step_length: float, seed: int,
-              extra_args: list[str] | None = None) -> list[str]:
-    """The command-line options :meth:`SumoSimulation.start` gives SUMO (without the binary)."""
+              extra_args: list[str] | None = None, begin: float = 0.0) -> list[str]:
+    """The command-line options :meth:`SumoSimulation.start` gives SUMO (without the binary);
+    ``begin``: the simulation's start time (s)."""
     args = [
         "-n", str(net_file),
         "--step-length", repr(float(step_length)),
@@ -75,7 +76,7 @@ def sumo_args(net_file: Path, route_files: list[Path], step_length: float, seed:
         "--collision.check-junctions", "true",
         "--no-step-log", "true",
         "--no-warnings", "true",
-        "--begin", "0",
+        "--begin", "0" if begin == 0 else repr(float(begin)),
     ]
     if route_files:
         args += ["-r", ",".join(str(f) for f in route_files)]
@@ -128,10 +129,11 @@ class SumoSimulation:
         return self._live
 
     def start(self, net_file: Path, route_files: list[Path], step_length: float, seed: int,
-              extra_args: list[str] | None = None) -> None:
-        """Start (or reload, when already live) SUMO with a deterministic ``--seed``."""
-        self.start_with_options(sumo_args(net_file, route_files, step_length, seed, extra_args),
-                                str(net_file))
+              extra_args: list[str] | None = None, begin: float = 0.0) -> None:
+        """Start (or reload, when already live) SUMO with a deterministic ``--seed``, its clock
+        at ``begin`` (s)."""
+        self.start_with_options(sumo_args(net_file, route_files, step_length, seed, extra_args,
+                                          begin), str(net_file))
 
     def start_with_options(self, args: list[str], what: str = "its options") -> None:
         """Start (or reload, when already live) SUMO with exactly the options ``args`` (without
