@@ -429,3 +429,60 @@ def test_a_late_demand_needs_sim_begin(tmp_path: Path, capsys: pytest.CaptureFix
     _edit(yaml_file, "\nsim:\n", "\nsim:\n  begin: 490.0\n")
     assert main(["build-nets", str(folder)]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+def _built_net_folder(tmp_path: Path) -> tuple[Path, Path]:
+    """The straight road as a built ``.net.xml`` (the plain folder's own build) in a folder of
+    its own: ``(folder, plain folder)``."""
+    plain = _copy("straight", tmp_path / "plain")
+    net = build_net(load_scenario(plain))
+    folder = tmp_path / "built"
+    folder.mkdir()
+    shutil.copyfile(net, folder / "city.net.xml")
+    shutil.copyfile(plain / "straight.rou.xml", folder / "straight.rou.xml")
+    text = (plain / "scenario.yaml").read_text()
+    start, end = text.index("net:\n"), text.index("routes:")
+    (folder / "scenario.yaml").write_text(text[:start] + "net:\n  file: city.net.xml\n"
+                                          + text[end:])
+    return folder, plain
+
+
+@pytest.mark.sumo
+def test_a_built_network_is_used_as_it_is(tmp_path: Path) -> None:
+    """``net.file``: no netconvert (no build cache, the file's bytes unchanged), the same
+    reference path and the same episode as the plain folder it was built from."""
+    from gps_sumo.envs.driving_env import DrivingEnv
+
+    folder, plain = _built_net_folder(tmp_path)
+    before = (folder / "city.net.xml").read_bytes()
+    spec = load_scenario(folder)
+    assert spec.net.file == folder / "city.net.xml" and spec.net.nodes is None
+    assert validate_scenario(spec) == folder / "city.net.xml"
+    assert not (folder / ".build").exists()
+    assert (folder / "city.net.xml").read_bytes() == before
+    assert scenario_reference(spec).lane_ids == scenario_reference(load_scenario(plain)).lane_ids
+    observations = []
+    for source in (folder, plain):
+        env = DrivingEnv(str(source))
+        try:
+            obs, _ = env.reset(seed=3)
+            steps = [env.step(np.array([0.2, 0.0]))[0] for _ in range(5)]
+            observations.append(np.array([obs, *steps]))
+        finally:
+            env.close()
+    np.testing.assert_array_equal(observations[0], observations[1])
+
+
+@pytest.mark.sumo
+def test_a_built_network_with_plain_sources_or_not_a_net_is_one_line(tmp_path: Path) -> None:
+    folder, _ = _built_net_folder(tmp_path)
+    yaml_file = folder / "scenario.yaml"
+    _edit(yaml_file, "  file: city.net.xml\n", "  file: city.net.xml\n  nodes: city.net.xml\n")
+    with pytest.raises(ConfigError, match=r"net\.file: a built network is used as it is: "
+                                          r"leave out net\.nodes"):
+        load_scenario(folder)
+    _edit(yaml_file, "  file: city.net.xml\n  nodes: city.net.xml\n",
+          "  file: straight.rou.xml\n")
+    with pytest.raises(ScenarioError, match=r"net\.file: straight\.rou\.xml is not a SUMO "
+                                            r"network"):
+        build_net(load_scenario(folder))

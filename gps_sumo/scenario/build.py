@@ -126,7 +126,10 @@ def _net_file_name(spec: ScenarioSpec) -> str:
 
 
 def net_path(spec: ScenarioSpec) -> Path:
-    """Where the cached build of ``spec`` lives (it may not exist yet)."""
+    """Where the cached build of ``spec`` lives (it may not exist yet); ``net.file`` itself
+    for a built network."""
+    if spec.net.file is not None:
+        return spec.net.file
     return spec.folder / BUILD_DIR / net_hash(spec) / _net_file_name(spec)
 
 
@@ -142,6 +145,12 @@ def build_net(spec: ScenarioSpec) -> Path:
     """The built ``.net.xml`` of ``spec``, running netconvert only when the cache misses."""
     for path in (*spec.net.sources(), spec.routes_file):
         check_xml(path)
+    if spec.net.file is not None:  # a built network, as it is
+        if check_xml(spec.net.file).getroot().tag != "net":
+            raise ScenarioError(f"{spec.folder / SCENARIO_FILE}: net.file: "
+                                f"{spec.net.file.name} is not a SUMO network (its root "
+                                "element is not <net>)")
+        return spec.net.file
     target = net_path(spec)
     if target.is_file():
         return target

@@ -313,15 +313,23 @@ def load_scenario(
 
     top = _Section(data, "", src, _overridden_keys(original, overrides or {}))
     net_sec = top.section("net")
-    nodes = net_sec.file("nodes", folder, required=True)
-    edges = net_sec.file("edges", folder, required=True)
+    built = net_sec.file("file", folder)
+    if built is not None:
+        given = [k for k in ("nodes", "edges", "connections") if net_sec.raw(k, None) is not None]
+        if given or net_sec.strings("netconvert_args", []):
+            raise net_sec.fail("file", "a built network is used as it is: leave out net."
+                               f"{(given or ['netconvert_args'])[0]} (plain XML and "
+                               "netconvert are for building one)")
+    nodes = None if built else net_sec.file("nodes", folder, required=True)
+    edges = None if built else net_sec.file("edges", folder, required=True)
     routes_file = top.file("routes", folder, required=True)
-    assert nodes is not None and edges is not None and routes_file is not None
+    assert routes_file is not None
     net = NetSpec(
         nodes=nodes,
         edges=edges,
-        connections=net_sec.file("connections", folder),
-        netconvert_args=net_sec.strings("netconvert_args", []),
+        connections=None if built else net_sec.file("connections", folder),
+        netconvert_args=() if built else net_sec.strings("netconvert_args", []),
+        file=built,
     )
     problem = netconvert_args_problem(net.netconvert_args)
     if problem is not None:

@@ -31,8 +31,13 @@ SCHEMA: dict[str, Any] = {
                        "the paper's 3 (or 6) and the path's heading change 5 m and 15 m "
                        "ahead"),
     "net": {
-        "nodes": Key("file", "SUMO plain-XML nodes (*.nod.xml), relative to the folder", True),
-        "edges": Key("file", "SUMO plain-XML edges (*.edg.xml)", True),
+        "file": Key("file or null", "a built SUMO network (*.net.xml, e.g. from OpenStreetMap) "
+                    "used as it is: no netconvert, its speeds, connections and signal plans "
+                    "unchanged; then leave out nodes, edges, connections and netconvert_args"),
+        "nodes": Key("file", "SUMO plain-XML nodes (*.nod.xml), relative to the folder "
+                     "(required unless net.file)", True),
+        "edges": Key("file", "SUMO plain-XML edges (*.edg.xml; required unless net.file)",
+                     True),
         "connections": Key("file or null", "SUMO plain-XML connections (*.con.xml); null: "
                            "netconvert guesses them"),
         "netconvert_args": Key("list of strings", "extra netconvert arguments, after the "

@@ -28,15 +28,20 @@ COST_KEYS = tuple(f.name for f in dataclasses.fields(CostParams) if f.name not i
 
 @dataclass(frozen=True)
 class NetSpec:
-    """Plain-XML sources of the network (absolute paths) and extra netconvert arguments."""
+    """The network: plain-XML sources (absolute paths) and extra netconvert arguments, or a
+    built SUMO network (``file``, a ``.net.xml``) used as it is, without netconvert."""
 
-    nodes: Path
-    edges: Path
+    nodes: Path | None
+    edges: Path | None
     connections: Path | None = None
     netconvert_args: tuple[str, ...] = ()
+    file: Path | None = None
 
     def sources(self) -> tuple[Path, ...]:
-        """The plain XML files netconvert reads, in a fixed order."""
+        """The network's files (the plain XML netconvert reads, or the built net), in a fixed
+        order."""
+        if self.file is not None:
+            return (self.file,)
         return tuple(p for p in (self.nodes, self.edges, self.connections) if p is not None)
 
 

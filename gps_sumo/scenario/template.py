@@ -39,7 +39,8 @@ def defaults() -> dict[str, Any]:
     """``{dotted key: default}`` as the validator applies them (``REQUIRED`` where none)."""
     out: dict[str, Any] = {"name": "the folder's name", "description": "",
                            "observation": "paper",
-                           "net.connections": None, "net.netconvert_args": []}
+                           "net.file": None, "net.connections": None,
+                           "net.netconvert_args": []}
     for prefix, obj in (("ego.", EgoSpec(route=("",))), ("ego.randomize.", Randomization()),
                         ("sim.", SimSpec()), ("obstacle.", ObstacleSpec()),
                         ("blocker.", BlockerSpec())):
@@ -106,8 +107,9 @@ def scenario_template(values: dict[str, Any]) -> str:
     """A commented scenario.yaml listing every key with ``values`` (a raw scenario.yaml tree;
     missing keys get their defaults)."""
     head = ["# scenario.yaml: every key, its type, default and meaning (docs/scenario_format.md).",
-            "# Only net.nodes, net.edges, routes and ego.route are required; delete any other",
-            "# line to use its default. Check it with: gps-sumo build-nets THIS_FOLDER"]
+            "# Only net.nodes and net.edges (or net.file, a built .net.xml), routes and ego.route",
+            "# are required; delete any other line to use its default. Check it with:",
+            "# gps-sumo build-nets THIS_FOLDER"]
     return "\n".join([*head, *_template_lines(SCHEMA, values, defaults(), "", "")]) + "\n"
 
 
