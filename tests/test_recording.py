@@ -138,3 +138,29 @@ def test_a_linked_recording_file_is_refused(recorded_run: Path, tmp_path: Path) 
     view.symlink_to(outside)
     with pytest.raises(GpsSumoError, match="not a plain file"):
         find_recording(run, 0)
+
+
+@pytest.mark.parametrize("demand_colour", ["255,0,0", "red", None])
+def test_recorded_traffic_is_drawn_in_its_own_colour(tmp_path: Path,
+                                                     demand_colour: str | None) -> None:
+    """Whatever colour the demand gives its vehicle types (red passes for the ego), the
+    recording draws the traffic in TRAFFIC_RGB and the ego in EGO_COLOR."""
+    from gps_sumo.experiment.replay import write_vtypes
+    from gps_sumo.scenario.loader import load_scenario, nets_root
+    from gps_sumo.sim.render import TRAFFIC_RGB
+
+    folder = tmp_path / "straight"
+    shutil.copytree(nets_root() / "straight", folder, ignore=shutil.ignore_patterns(".build"))
+    routes = folder / "straight.rou.xml"
+    tree = ET.parse(routes)
+    for vtype in tree.getroot().iter("vType"):
+        if demand_colour is None:
+            vtype.attrib.pop("color", None)
+        else:
+            vtype.set("color", demand_colour)
+    tree.write(routes)
+    out = write_vtypes([load_scenario(folder)], True, tmp_path / "vtypes.xml")
+    colours = {v.get("id"): v.get("color") for v in ET.parse(out).getroot().iter("vType")}
+    background = {t.get("id") for t in tree.getroot().iter("vType")}
+    assert background and all(colours[t] == ",".join(map(str, TRAFFIC_RGB)) for t in background)
+    assert colours["ego_type"] == ",".join(map(str, EGO_COLOR))

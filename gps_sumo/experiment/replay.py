@@ -70,11 +70,14 @@ def vtypes_path(fcd: Path) -> Path:
 
 
 def write_vtypes(specs: list[ScenarioSpec], obstacle: bool, path: Path) -> Path:
-    """An additional file with every vehicle type a trace of these scenarios can contain."""
+    """An additional file with every vehicle type a trace of these scenarios can contain: the
+    background types drawn in :data:`~gps_sumo.sim.render.TRAFFIC_RGB`, the ego's, the
+    obstacle's and the blocker's in their own colours."""
     from xml.etree import ElementTree as ET
 
     from gps_sumo.sim.cosim import EGO_COLOR, EGO_ID, OBSTACLE_COLOR
     from gps_sumo.sim.perception import OBSTACLE_ID
+    from gps_sumo.sim.render import TRAFFIC_RGB
 
     root = ET.Element("additional")
     seen: set[str] = set()
@@ -86,6 +89,9 @@ def write_vtypes(specs: list[ScenarioSpec], obstacle: bool, path: Path) -> Path:
         for vtype in types:
             if vtype.get("id") not in seen:
                 seen.add(vtype.get("id", ""))
+                # the traffic in its own colour, whatever the demand sets (a red vType would
+                # pass for the ego): TRAFFIC_RGB, as in the env's rgb_array frames
+                vtype.set("color", ",".join(str(c) for c in TRAFFIC_RGB))
                 root.append(vtype)
         own = [(EGO_ID, spec.ego.length, spec.ego.width, EGO_COLOR)]
         if obstacle:

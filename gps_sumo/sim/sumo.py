@@ -27,6 +27,7 @@ _live_libsumo_owner: SumoSimulation | None = None
 # the call several times cheaper next to junctions, where many internal lanes are in range.
 MOVE_MATCH_RADIUS = 20.0
 GUI_VIEW = "View #0"  # sumo-gui's first (only) view
+GUI_HIGHLIGHT = (255, 215, 0, 255)  # the ring sumo-gui draws around the ego (gold)
 # traci.start launches SUMO again, on another port, each time it cannot connect; when sumo-gui
 # dies at once (no X display) the default 60 retries take over a minute to fail. Each retry also
 # waits up to this many seconds for the port, ample for sumo-gui to load our small nets.
@@ -350,6 +351,8 @@ class SumoSimulation:
             self.gui_scheme(scheme)
         self.gui_set_boundary(x - radius, y - radius, x + radius, y + radius)
         self._api.gui.trackVehicle(GUI_VIEW, veh_id)
+        with contextlib.suppress(self._traci_exception):  # a ring around it: whatever colours
+            self._api.vehicle.highlight(veh_id, GUI_HIGHLIGHT)  # the demand gives the traffic
 
 
 def connection_lost_error() -> type[Exception]:
