@@ -51,9 +51,11 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
                         "rate of a few percent shows; rates come with 95%% Wilson intervals)")
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the held-out starts (default 7000000: never a training start)")
-    p.add_argument("--policy", choices=("local", "global"), default="local",
-                   help="local: the per-condition controllers of policy.npz (default); global: "
-                   "GPS's network global_policy.pt")
+    p.add_argument("--policy", choices=("local", "best", "global"), default="local",
+                   help="local: the per-condition controllers of policy.npz, the last round's "
+                   "(default); best: policy_best.npz, the round with the lowest training-"
+                   "evaluation cost (its round is in the JSON); global: GPS's network "
+                   "global_policy.pt")
     p.add_argument("--video", type=Path, metavar="DIR",
                    help="record every episode as an MP4 into DIR (the 'video' extra)")
 
@@ -100,8 +102,9 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--condition", type=int, default=0)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--fcd", type=Path, help="record an FCD trace to this file instead of a GUI")
-    p.add_argument("--policy", choices=("local", "global"), default="local",
-                   help="local: policy.npz's controllers (default); global: global_policy.pt")
+    p.add_argument("--policy", choices=("local", "best", "global"), default="local",
+                   help="local: policy.npz's controllers, the last round's (default); best: "
+                   "policy_best.npz, the best round's; global: global_policy.pt")
     p.add_argument("--record", action="store_true",
                    help="record every evaluation episode into RUN/replay/episode<K>/ "
                    "(self-contained: sumo-gui -c RUN/replay/episode<K>/replay.sumocfg)")

@@ -15,9 +15,12 @@ import yaml
 import gps_sumo.experiment.evaluate
 from gps_sumo.cli import main
 from gps_sumo.envs.rollout import evaluation_starts
+from gps_sumo.experiment.config import load_run_config
 from gps_sumo.experiment.evaluate import evaluate_run, load_run_policy, policy_act_for
 from gps_sumo.experiment.intervals import wilson_interval
+from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.replay import vtypes_path
+from gps_sumo.experiment.run_folder import BEST_POLICY_FILE, load_run_file
 
 pytestmark = pytest.mark.sumo
 
@@ -170,3 +173,28 @@ def test_replay_errors(gps_run: Path, tmp_path: Path, monkeypatch: pytest.Monkey
     assert main(["replay", str(gps_run), "--fcd", str(tmp_path / "new" / "t.xml")]) == 0
     assert (tmp_path / "new" / "t.xml").is_file()
     assert (tmp_path / "new" / "t.vtypes.xml").is_file()
+
+
+@pytest.mark.sumo
+def test_the_best_round_is_exported_and_eval_says_which_policy_it_used(tmp_path: Path) -> None:
+    """A run whose curve goes down and up again (junction with the obstacle, seed 1: best at
+    round 2 of 4): ``policy_best.npz`` holds the round with the lowest training-evaluation
+    cost, and evaluated on the training starts it gives exactly that row's cost, while
+    ``--policy local`` gives the last row's."""
+    out = subprocess.run([sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps",
+                          "--scenario", "junction", "--obstacle", "--steps", "800", "--seed",
+                          "1", "--set", "eval.episodes=2", "--set", "gps.global_policy=false",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    run = Path(out.stdout.strip().splitlines()[-1])
+    costs = read_metrics(run / "metrics.csv")["cost_mean"]
+    best = int(np.argmin(costs))
+    assert 0 < best < len(costs) - 1, costs  # the case this test is about
+    saved = load_run_file(run, BEST_POLICY_FILE)
+    assert saved["round"] == best and saved["train_eval_cost"] == costs[best]
+    config = load_run_config(run)
+    at_best = evaluate_run(run, config.eval.episodes, config.eval.seed, policy="best")
+    last = evaluate_run(run, config.eval.episodes, config.eval.seed)
+    assert at_best["cost_mean"] == costs[best] and last["cost_mean"] == costs[-1]
+    assert at_best["policy"] == "best" and at_best["policy_round"] == best
+    assert "policy" not in last  # the default, the last round's policy.npz

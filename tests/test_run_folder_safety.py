@@ -249,18 +249,23 @@ def test_a_disk_error_in_any_command_is_one_line(tmp_path: Path, monkeypatch: py
 def test_a_full_disk_at_the_first_checkpoint_leaves_a_resumable_run(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
         capsys: pytest.CaptureFixture[str]) -> None:
+    import gps_sumo.experiment.run_folder
     import gps_sumo.state_tree
 
-    calls: list[int] = []
-    savez = np.savez
+    kinds: list[str] = []  # the kind of state file being written
+    savez, save_state = np.savez, gps_sumo.state_tree.save_state
 
-    def third_fails(f: Any, *args: Any, **kwargs: Any) -> None:
-        calls.append(1)
-        if len(calls) == 3:  # policy.npz (row 0), policy.npz, then round 1's checkpoint
+    def noting_the_kind(path: Path, tree: Any, kind: str) -> None:
+        kinds.append(kind)
+        save_state(path, tree, kind)
+
+    def checkpoint_fails(f: Any, *args: Any, **kwargs: Any) -> None:
+        if kinds[-1] == "checkpoint":  # the policy files of rows 0 and 1 go through
             raise OSError(errno.ENOSPC, "No space left on device")
         savez(f, *args, **kwargs)
 
-    monkeypatch.setattr(gps_sumo.state_tree.np, "savez", third_fails)
+    monkeypatch.setattr(gps_sumo.state_tree.np, "savez", checkpoint_fails)
+    monkeypatch.setattr(gps_sumo.experiment.run_folder, "save_state", noting_the_kind)
     argv = [*GPS_RUN[:-1], "160", "--out", str(tmp_path)]
     assert main(argv) == 2
     err = capsys.readouterr().err

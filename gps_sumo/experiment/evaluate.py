@@ -37,6 +37,7 @@ from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.config import RunConfig, load_run_config
 from gps_sumo.experiment.intervals import default_episodes_per_condition, evaluation_intervals
 from gps_sumo.experiment.run_folder import (
+    BEST_POLICY_FILE,
     CONFIG_FILE,
     GLOBAL_POLICY_FILE,
     LEGACY_FILES,
@@ -44,14 +45,17 @@ from gps_sumo.experiment.run_folder import (
     load_run_file,
 )
 
-POLICY_CHOICES = ("local", "global")
+POLICY_CHOICES = ("local", "best", "global")
+# the file each local choice reads: the last round's controllers, or the best round's
+LOCAL_POLICY_FILES = {"local": POLICY_FILE, "best": BEST_POLICY_FILE}
 HELD_OUT_SEED = 7_000_000  # the default starts of gps-sumo eval: never a training-time start
 
 
 def load_run_policy(run_dir: Path, policy: str = "local") -> tuple[RunConfig, dict[str, Any]]:
     """``(config, policy payload)`` of a run folder; GpsSumoError (one line) if it is not a run
     folder, has no policy yet, or the policy file is unreadable. ``policy="global"`` reads no
-    ``policy.npz`` (the payload is ``{}``: the network is ``global_policy.pt``). The payload's
+    ``policy.npz`` (the payload is ``{}``: the network is ``global_policy.pt``); ``"best"``
+    reads ``policy_best.npz``, the best round's (by the training evaluation). The payload's
     ``algo`` (the learner that wrote it) is checked: a ``config.yaml`` that names another one
     gives a warning, and the policy file's own learner reads and labels it
     (:func:`payload_algo`)."""
@@ -59,11 +63,13 @@ def load_run_policy(run_dir: Path, policy: str = "local") -> tuple[RunConfig, di
     config = load_run_config(run_dir)
     if policy == "global":
         return config, {}
-    path = run_dir / POLICY_FILE
-    if not path.is_file() and not (run_dir / LEGACY_FILES[POLICY_FILE]).is_file():
-        raise GpsSumoError(f"{run_dir}: no {POLICY_FILE} yet (the run has not finished its "
-                           "first learning round)")
-    payload = load_run_file(run_dir, POLICY_FILE)
+    name = LOCAL_POLICY_FILES.get(policy, POLICY_FILE)
+    path = run_dir / name
+    if not path.is_file() and not (run_dir / LEGACY_FILES.get(name, name)).is_file():
+        raise GpsSumoError(f"{run_dir}: no {name} yet" + (
+            " (the run has not finished its first learning round)" if policy == "local" else
+            " (written by runs since gps-sumo exports the best round; use --policy local)"))
+    payload = load_run_file(run_dir, name)
     if not isinstance(payload, dict) or "kind" not in payload:
         raise GpsSumoError(f"{path}: not a policy file (no 'kind')")
     algo = payload_algo(config, payload, path)
@@ -161,7 +167,7 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
         from gps_sumo.nn.global_policy import load_global_policy
 
         global_meta = load_global_policy(global_policy_file(run_dir)).meta
-    algo = (payload_algo(config, payload, Path(POLICY_FILE)) if policy == "local"
+    algo = (payload_algo(config, payload, Path(POLICY_FILE)) if policy != "global"
             else str(global_meta.get("algo", "gps")))  # only GPS writes the network
     env = config.make_env(render_mode=None if video is None else "rgb_array")
     recorder = None
@@ -186,7 +192,7 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
             with contextlib.suppress(Exception):  # closed above unless it failed
                 recorder.close()
         env.close()
-    env_steps = payload.get("env_steps") if policy == "local" else global_meta.get("env_steps")
+    env_steps = payload.get("env_steps") if policy != "global" else global_meta.get("env_steps")
     return {
         "run": str(run_dir),
         "algo": algo,
@@ -197,6 +203,8 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
         "held_out": seed != config.eval.seed,
         "episodes_per_condition": episodes,
         **({} if policy == "local" else {"policy": policy}),
+        **({} if policy != "best" else {"policy_round": int(payload["round"]),
+                                        "policy_train_eval_cost": payload["train_eval_cost"]}),
         **summary.as_dict(),
         "intervals": evaluation_intervals(summary.as_dict(), summary.episode_costs),
         **({} if recorder is None else {"videos": [

@@ -8,8 +8,10 @@ Each round (:meth:`gps_sumo.learners.base.Learner.learn_round`) is followed by
    of the exported payload in a worker process
    (:class:`~gps_sumo.experiment.evaluator.PolicyEvaluator`); those steps are not counted in
    ``env_steps`` and their time is ``eval_s``, not ``wall_s``,
-2. the policy export ``policy.npz`` (``{"config", "algo", "env_steps", **policy_payload}``),
-   and, each atomically, the files of the learner's optional ``export_files(env_steps)``
+2. the policy export ``policy.npz`` (``{"config", "algo", "env_steps", **policy_payload}``);
+   when the round's evaluation cost is the lowest so far (row 0 included), the same again as
+   ``policy_best.npz`` with its ``round`` and ``train_eval_cost``; and, each atomically, the
+   files of the learner's optional ``export_files(env_steps)``
    (``{file name: bytes}``; GPS: ``global_policy.pt``),
 3. an atomic ``checkpoint.npz`` (learner state + loop counters + the rows so far, this
    round's included; from round 1), written before the row, so that every round in
@@ -48,6 +50,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import math
 import sys
 import time
 from collections.abc import Callable
@@ -62,6 +65,7 @@ from gps_sumo.experiment.evaluator import PolicyEvaluator
 from gps_sumo.experiment.metrics import METRICS_FILE, MetricsWriter, read_metrics, write_metrics
 from gps_sumo.experiment.progress import Progress
 from gps_sumo.experiment.run_folder import (
+    BEST_POLICY_FILE,
     CHECKPOINT_FILE,
     COMMAND_FILE,
     POLICY_FILE,
@@ -300,6 +304,11 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             saved = finish()
             waited = time.perf_counter() - t0 if pipelined and done > 0 else 0.0
             save_run_file(run_dir, POLICY_FILE, policy_file(saved.payload, steps))
+            if summary.cost_mean < best_cost[0]:  # the best round so far (NaN never is)
+                best_cost[0] = summary.cost_mean
+                save_run_file(run_dir, BEST_POLICY_FILE, {
+                    **policy_file(saved.payload, steps), "round": done,
+                    "train_eval_cost": summary.cost_mean})
             for name, data in saved.files.items():
                 atomic_write_bytes(run_dir / name, data)
             row = _row(steps, summary, round_wall + waited, done, eval_s,
@@ -311,6 +320,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             record(row)
             return waited
 
+        best_cost = [math.inf]  # the lowest training-evaluation cost written so far
         if state is None:
             finish = saver()
             summary, eval_s = evaluate_round(finish)
@@ -319,6 +329,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             writer.truncate_after(env_steps)
         costs = ([float(r["cost_mean"]) for r in rows] if rows is not None
                  else list(read_metrics(run_dir / METRICS_FILE)["cost_mean"]))
+        best_cost[0] = min((c for c in costs if math.isfinite(c)), default=math.inf)
         stop = converged(costs, config.stop.patience, config.stop.rel_tol)
         progress = Progress(budget, env_steps, f"{config.algo} {config.scenario_label}")
         pending: Callable[[], float] | None = None  # a pipelined round's save, not done yet

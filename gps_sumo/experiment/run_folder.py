@@ -38,6 +38,7 @@ from gps_sumo.state_tree import LegacyPickleError, load_state, save_state
 from gps_sumo.yaml_io import load_yaml_file
 
 __all__ = [
+    "BEST_POLICY_FILE",
     "CHECKPOINT_FILE",
     "COMMAND_FILE",
     "CONFIG_FILE",
@@ -57,10 +58,12 @@ __all__ = [
 CONFIG_FILE = "config.yaml"
 COMMAND_FILE = "command.txt"
 POLICY_FILE = "policy.npz"  # the saved policy that eval and replay load
+# the policy of the round with the lowest training-evaluation cost so far (row 0 included)
+BEST_POLICY_FILE = "policy_best.npz"
 CHECKPOINT_FILE = "checkpoint.npz"  # what train --resume continues from
 # the pickle files of the format before, by the file that replaces each
 LEGACY_FILES = {POLICY_FILE: "policy.pkl", CHECKPOINT_FILE: "checkpoint.pkl"}
-_KINDS = {POLICY_FILE: "policy", CHECKPOINT_FILE: "checkpoint"}
+_KINDS = {POLICY_FILE: "policy", BEST_POLICY_FILE: "policy", CHECKPOINT_FILE: "checkpoint"}
 _MAX_SUFFIX = 10_000
 
 
@@ -146,8 +149,8 @@ def read_run_config_file(run_dir: Path) -> dict[str, Any]:
 
 
 def save_run_file(run_dir: Path, name: str, tree: Any) -> None:
-    """Write ``tree`` (a state tree: plain data and arrays) to ``run_dir/name`` (POLICY_FILE or
-    CHECKPOINT_FILE) atomically; never through a link."""
+    """Write ``tree`` (a state tree: plain data and arrays) to ``run_dir/name`` (POLICY_FILE,
+    BEST_POLICY_FILE or CHECKPOINT_FILE) atomically; never through a link."""
     save_state(Path(run_dir) / name, tree, _KINDS[name])
 
 
@@ -156,8 +159,8 @@ def load_run_file(run_dir: Path, name: str) -> Any:
     :class:`~gps_sumo.state_tree.LegacyPickleError` for a run folder of the old pickle format
     (pointing at ``gps-sumo migrate``), a StateFileError for a missing or malformed file."""
     run_dir = Path(run_dir)
-    legacy = run_dir / LEGACY_FILES[name]
-    if not (run_dir / name).exists() and legacy.is_file():
+    legacy = run_dir / LEGACY_FILES.get(name, name)
+    if name in LEGACY_FILES and not (run_dir / name).exists() and legacy.is_file():
         raise LegacyPickleError(
             f"{legacy}: a run folder of the old format, whose pickle files gps-sumo no longer "
             f"opens (unpickling a file runs code from it); convert it once with 'gps-sumo "
