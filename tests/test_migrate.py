@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from run_folder_fixtures import copy_run, one_line_error, train_runs
+from run_folder_fixtures import copy_run, hostile, one_line_error, train_runs
 
 from gps_sumo.cli import main
 from gps_sumo.experiment.metrics import read_metrics
@@ -78,3 +78,54 @@ def test_a_migrated_old_run_resumes_as_the_original(runs: dict[str, Path], tmp_p
     a, b = (read_metrics(run / "metrics.csv") for run in (original, old))
     for column in ("env_steps", "cost_mean", "cost_std", "kl", "eta", "global_cost_mean"):
         np.testing.assert_array_equal(a[column], b[column], err_msg=column)
+
+
+def _old_run(tmp_path: Path, policy: bytes, checkpoint: bytes | None = None) -> Path:
+    """A CEM run folder of the old format holding these pickle bytes."""
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "config.yaml").write_text(yaml.safe_dump({"algo": "cem", "scenario": "straight",
+                                                     "seed": 0, "steps": 80}))
+    (run / LEGACY_FILES[POLICY_FILE]).write_bytes(policy)
+    if checkpoint is not None:
+        (run / LEGACY_FILES[CHECKPOINT_FILE]).write_bytes(checkpoint)
+    return run
+
+
+def test_migrate_runs_no_code_even_when_trusted(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    """--trust-pickles resolves only the old run files' own types: a crafted pickle's
+    ``exec`` (and torch's own storage rebuild, which would load unsafely) never runs."""
+    marker = tmp_path / "ran"
+    run = _old_run(tmp_path, hostile(marker))
+    assert main(["migrate", str(run), "--trust-pickles"]) == 2
+    warning, error = capsys.readouterr().err.strip().splitlines()
+    assert warning.startswith("gps-sumo: warning: unpickling ")
+    assert error == (f"gps-sumo: error: {run / 'policy.pkl'}: not an old run file "
+                     "(builtins.exec is not a type of the old run files)")
+    assert not marker.exists() and (run / "policy.pkl").is_file()
+    assert not (run / POLICY_FILE).exists()
+
+
+def test_migrate_reads_an_older_network_state_of_torch_tensors(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The network state of older runs held torch tensors and a GlobalPolicyConfig: they
+    arrive as arrays and a mapping (the storage read with weights_only=True)."""
+    import torch
+
+    from gps_sumo.nn.global_policy import GlobalPolicyConfig
+
+    weights = torch.arange(6.0).reshape(2, 3)
+    network = {"weights": {"w": weights}, "config": GlobalPolicyConfig(),
+               "generator": torch.Generator().manual_seed(3).get_state()}
+    policy = {"kind": "linear_gaussian", "algo": "cem", "env_steps": 80, "policies": []}
+    checkpoint = {"trainer": {"network": network}, "env_steps": 80, "round": 1,
+                  "wall_s": 1.0, "rows": [{"env_steps": 0}]}
+    run = _old_run(tmp_path, pickle.dumps(policy, protocol=4),
+                   pickle.dumps(checkpoint, protocol=4))
+    assert main(["migrate", str(run), "--trust-pickles"]) == 0
+    capsys.readouterr()
+    got = load_run_file(run, CHECKPOINT_FILE)["trainer"]["network"]
+    np.testing.assert_array_equal(got["weights"]["w"], weights.numpy())
+    assert tuple(got["config"]["hidden"]) == GlobalPolicyConfig().hidden
+    np.testing.assert_array_equal(got["generator"], network["generator"].numpy())
