@@ -39,10 +39,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import shlex
-import subprocess
 import sys
 import tempfile
 import time
@@ -50,12 +47,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from jobs import replace_marked_block
+from common import markdown_table
+from jobs import replace_marked_block, run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from gps_sumo.experiment.metrics import read_metrics, scaled_differences  # noqa: E402
+from gps_sumo.machine import arithmetic  # noqa: E402
 
 FIXTURES = ROOT / "tests" / "fixtures" / "regression"
 OUT = ROOT / "docs" / "bench" / "fixture_sensitivity.json"
@@ -93,13 +92,8 @@ def run_variant(name: str, variant: str) -> dict[str, Any]:
     argv, extra_env = variant_command(argv, variant)
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "gps_sumo.cli", *argv, "--out", out],
-                              cwd=ROOT, env={**os.environ, **extra_env}, capture_output=True,
-                              text=True, check=False)
+        run = Path(run_cli([*argv, "--out", out], extra_env).strip().splitlines()[-1])
         wall = time.perf_counter() - start
-        if proc.returncode != 0:
-            raise SystemExit(f"{name}/{variant}: exit {proc.returncode}: {proc.stderr[-2000:]}")
-        run = Path(proc.stdout.strip().splitlines()[-1])
         now = read_metrics(run / "metrics.csv")
     diffs = scaled_differences(now, read_metrics(FIXTURES / name / "metrics.csv"))
     return {"command": shlex.join(["gps-sumo", *argv]), "env": extra_env,
@@ -116,21 +110,6 @@ def as_arrays(metrics: dict[str, list[float | None]]) -> dict[str, np.ndarray]:
             for c, values in metrics.items()}
 
 
-def machine() -> dict[str, Any]:
-    """The CPU and the BLAS kernels numpy selected here."""
-    import scipy.linalg  # noqa: F401  (scipy's own BLAS, loaded to be listed)
-    import torch
-    from threadpoolctl import threadpool_info
-
-    model = next((line.split(":", 1)[1].strip() for line in
-                  Path("/proc/cpuinfo").read_text().splitlines()
-                  if line.startswith("model name")), platform.processor())
-    return {"cpu": model, "blas": [{k: lib.get(k) for k in
-                                    ("internal_api", "version", "architecture")}
-                                   for lib in threadpool_info()],
-            "torch_cpu_capability": torch.backends.cpu.get_cpu_capability()}
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fixtures", nargs="*",
@@ -139,7 +118,7 @@ def main() -> None:
     parser.add_argument("--force", action="store_true", help="re-run finished pairs")
     args = parser.parse_args()
     result: dict[str, Any] = json.loads(OUT.read_text()) if OUT.is_file() else {}
-    result["machine"] = machine()
+    result["machine"] = arithmetic()
     runs = result.setdefault("runs", {})
     for name in args.fixtures:
         for variant in args.variants:
@@ -166,21 +145,21 @@ def report_table(result: dict[str, Any]) -> str:
         text = f"{entry['max_difference']:.1e}"
         return f"{text} ({entry['vs_rerun']:.1e})" if own and "vs_rerun" in entry else text
 
-    rows = ["| fixture | re-run here | again (vs re-run) | ulp | OpenBLAS Sandybridge | "
-            "OpenBLAS Prescott | torch `default` | another seed: `cost_mean` |",
-            "|---|---|---|---|---|---|---|---|"]
+    headers = ["fixture", "re-run here", "again (vs re-run)", "ulp", "OpenBLAS Sandybridge",
+               "OpenBLAS Prescott", "torch `default`", "another seed: `cost_mean`"]
+    rows = []
     for name, variants in sorted(result["runs"].items()):
         seed = variants.get("other_seed")
-        rows.append(" | ".join([
-            f"| `{name}`", cell(variants.get("rerun"), own=False),
-            cell(variants.get("rerun_twice")), cell(variants.get("ulp")),
-            cell(variants.get("blas_Sandybridge")), cell(variants.get("blas_Prescott")),
-            cell(variants.get("torch_default")),
-            f"{seed['columns']['cost_mean']:.2g}" if seed else "–"]) + " |")
+        rows.append([f"`{name}`", cell(variants.get("rerun"), own=False),
+                     cell(variants.get("rerun_twice")), cell(variants.get("ulp")),
+                     cell(variants.get("blas_Sandybridge")), cell(variants.get("blas_Prescott")),
+                     cell(variants.get("torch_default")),
+                     f"{seed['columns']['cost_mean']:.2g}" if seed else "–"])
     machine = result["machine"]
     kernels = ", ".join(sorted({str(b["architecture"]) for b in machine["blas"]
                                 if b["architecture"]}))
-    return ("\n".join(rows) + f"\n\nMeasured on {machine['cpu']} (OpenBLAS kernels: {kernels}; "
+    return (markdown_table(headers, rows)
+            + f"\n\nMeasured on {machine['cpu']} (OpenBLAS kernels: {kernels}; "
             f"torch CPU capability {machine['torch_cpu_capability']}); "
             "`docs/bench/fixture_sensitivity.json`, `bench/fixture_sensitivity.py`.")
 

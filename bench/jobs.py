@@ -61,6 +61,20 @@ def cli_command() -> list[str]:
     return [sys.executable, "-m", "gps_sumo.cli"]
 
 
+def run_cli(args: list[str], env: Mapping[str, str] | None = None) -> str:
+    """Run ``gps-sumo ARGS`` in a subprocess from the repository (``env``: variables added to
+    this process's); its stdout, or SystemExit with the command and its stderr's tail."""
+    import shlex
+    import subprocess
+
+    proc = subprocess.run([*cli_command(), *args], cwd=REPO, capture_output=True, text=True,
+                          env={**os.environ, **(env or {})}, check=False)
+    if proc.returncode != 0:
+        raise SystemExit(f"gps-sumo {shlex.join(args)}: exit {proc.returncode}: "
+                         f"{proc.stderr[-2000:]}")
+    return proc.stdout
+
+
 @dataclass(frozen=True)
 class Job:
     """One training run: ``gps-sumo train`` with these keys (``sets``: ``KEY=VALUE`` config

@@ -16,9 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import shlex
-import subprocess
 import sys
 import tempfile
 import time
@@ -26,7 +24,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from jobs import replace_marked_block
+from common import markdown_table
+from jobs import replace_marked_block, run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -45,16 +44,6 @@ OUTCOMES = ("success_rate", "collision_rate", "offroad_rate", "overtake_rate")
 ULP_SET = f"pd.k_dy={float(np.nextafter(PDGains().k_dy, np.inf))!r}"
 
 
-def cli(args: list[str]) -> str:
-    """Run ``gps-sumo ARGS`` in a subprocess; its stdout (exit on failure)."""
-    proc = subprocess.run([sys.executable, "-m", "gps_sumo.cli", *args], cwd=ROOT,
-                          env=dict(os.environ), capture_output=True, text=True, check=False)
-    if proc.returncode != 0:
-        raise SystemExit(f"gps-sumo {shlex.join(args)}: exit {proc.returncode}: "
-                         f"{proc.stderr[-2000:]}")
-    return proc.stdout
-
-
 def summary(evaluation: dict[str, Any]) -> dict[str, float]:
     """The outcome rates and the cost of one ``gps-sumo eval`` JSON."""
     return {k: float(evaluation[k]) for k in (*OUTCOMES, "cost_mean") if k in evaluation}
@@ -71,10 +60,10 @@ def run_seed(seed_dir: Path, variant: str) -> dict[str, Any]:
     out: dict[str, Any] = {"command": shlex.join(["gps-sumo", *argv])}
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
-        run = cli([*argv, "--out", tmp]).strip().splitlines()[-1]
+        run = run_cli([*argv, "--out", tmp]).strip().splitlines()[-1]
         out["train_s"] = round(time.perf_counter() - start, 1)
         for policy, stored in evals.items():
-            now = json.loads(cli(["eval", run, "--policy", policy,
+            now = json.loads(run_cli(["eval", run, "--policy", policy,
                                   "--episodes", str(stored["episodes_per_condition"]),
                                   "--seed", str(stored["eval_seed"])]))
             out[policy] = summary(now)
@@ -134,8 +123,9 @@ def outcome(evaluation: dict[str, float] | None) -> str:
 def report_table(result: dict[str, Any]) -> str:
     """The markdown table of docs/reproducibility.md: per probed result, seed and policy, the
     stored outcome, this machine's re-run and the ulp run, fragile rows in bold."""
-    rows = ["| stored result | seed | policy | stored | re-run here | one ulp of `pd.k_dy` |",
-            "|---|---|---|---|---|---|"]
+    headers = ["stored result", "seed", "policy", "stored", "re-run here",
+               "one ulp of `pd.k_dy`"]
+    rows = []
     for name, entry in sorted(result.get("results", {}).items()):
         for seed, variants in sorted(entry["seeds"].items(), key=lambda kv: int(kv[0][4:])):
             for policy in ("local", "global"):
@@ -145,9 +135,9 @@ def report_table(result: dict[str, Any]) -> str:
                          for v in ("stored", "rerun", "ulp")]
                 bold = f"{seed}/{policy}" in entry.get("fragile", [])
                 cells = [f"**{c}**" for c in cells] if bold else cells
-                rows.append(f"| `{name.removeprefix('docs/results/')}` | {seed[4:]} | "
-                            f"{policy} | " + " | ".join(cells) + " |")
-    return "\n".join(rows) + ("\n\n`docs/bench/last_bit_fragility.json`, "
+                rows.append([f"`{name.removeprefix('docs/results/')}`", seed[4:], policy,
+                             *cells])
+    return markdown_table(headers, rows) + ("\n\n`docs/bench/last_bit_fragility.json`, "
                               "`bench/last_bit_fragility.py` (held-out starts as stored).")
 
 

@@ -18,8 +18,6 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import os
-import platform
 import subprocess
 import sys
 import time
@@ -32,6 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from gps_sumo.envs.driving_env import DrivingEnv  # noqa: E402
+from gps_sumo.machine import arithmetic  # noqa: E402
 from gps_sumo.scenario.build import netconvert_binary  # noqa: E402
 
 OUT = ROOT / "docs" / "bench" / "network_scale.json"
@@ -112,8 +111,7 @@ def main() -> None:
     parser.add_argument("--force", action="store_true", help="re-run finished grids")
     args = parser.parse_args()
     result: dict[str, Any] = json.loads(OUT.read_text()) if OUT.is_file() else {}
-    result["machine"] = {"cpu": platform.processor() or platform.machine(),
-                         "cpus": os.cpu_count()}
+    result["machine"] = {k: v for k, v in arithmetic().items() if k in ("cpu", "cpus")}
     grids = result.setdefault("grids", {})
     for n in args.grids:
         if str(n) in grids and not args.force:
