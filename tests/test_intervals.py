@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from gps_sumo.envs.rollout import Episode, infraction_counts
+from gps_sumo.envs.rollout import Episode, EvalSummary, infraction_counts
 from gps_sumo.experiment.intervals import (
     bootstrap_mean_interval,
     default_episodes_per_condition,
@@ -65,9 +65,10 @@ def test_bootstrap_interval_of_a_mean_is_near_the_normal_one_and_deterministic()
 
 
 def test_evaluation_intervals_leave_out_undefined_rates() -> None:
-    summary = {"episodes": 4, "cost_mean": 2.5, "success_rate": 0.75, "collision_rate": 0.25,
-               "offroad_rate": 0.0, "lane_change_rate": 0.0, "overtake_rate": None}
-    out = evaluation_intervals(summary, [1.0, 2.0, 3.0, 4.0])
+    summary = EvalSummary(cost_mean=2.5, cost_std=1.1, success_rate=0.75, collision_rate=0.25,
+                          offroad_rate=0.0, episodes=4, per_condition_cost=(2.5,),
+                          episode_costs=(1.0, 2.0, 3.0, 4.0))  # overtake_rate: NaN
+    out = evaluation_intervals(summary)
     assert set(out) == {"cost_mean", "success_rate", "collision_rate", "offroad_rate",
                         "lane_change_rate"}
     assert out["collision_rate"] == list(wilson_interval(1, 4))

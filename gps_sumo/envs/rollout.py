@@ -184,17 +184,15 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
 
 def infraction_counts(episodes: Sequence[Episode]) -> tuple[tuple[str, int], ...]:
     """Episodes per infraction kind (see :class:`EvalSummary`), every kind listed."""
-    def hit(episode: Episode, kind: str) -> bool:
-        ids = episode.collided_with
-        if kind == "obstacle":
-            return OBSTACLE_ID in ids
-        if kind == "blocker":
-            return BLOCKER_ID in ids
-        return any(i not in (OBSTACLE_ID, BLOCKER_ID) for i in ids)
-
-    counts = [(f"collision_{kind}", sum(hit(ep, kind) for ep in episodes))
-              for kind in ("obstacle", "blocker", "traffic")]
-    return (*counts, ("offroad", sum(ep.offroad for ep in episodes)))
+    counts = dict.fromkeys(("collision_obstacle", "collision_blocker", "collision_traffic",
+                            "offroad"), 0)
+    for episode in episodes:
+        hit = set(episode.collided_with)
+        counts["collision_obstacle"] += OBSTACLE_ID in hit
+        counts["collision_blocker"] += BLOCKER_ID in hit
+        counts["collision_traffic"] += bool(hit - {OBSTACLE_ID, BLOCKER_ID})
+        counts["offroad"] += episode.offroad
+    return tuple(counts.items())
 
 
 def scenario_costs(env: Any, summary: EvalSummary, prefix: str = "cost_"

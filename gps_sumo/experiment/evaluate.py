@@ -206,7 +206,7 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
         **({} if policy != "best" else {"policy_round": int(payload["round"]),
                                         "policy_train_eval_cost": payload["train_eval_cost"]}),
         **summary.as_dict(),
-        "intervals": evaluation_intervals(summary.as_dict(), summary.episode_costs),
+        "intervals": evaluation_intervals(summary),
         **({} if recorder is None else {"videos": [
             str(Path(video) / f"{recorder.name_prefix}-episode-{k}.mp4")
             for k in range(summary.episodes)]}),

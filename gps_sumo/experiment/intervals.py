@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import stats
+
+if TYPE_CHECKING:
+    from gps_sumo.envs.rollout import EvalSummary
 
 __all__ = ["CONFIDENCE", "MIN_EPISODES_PER_SCENARIO", "RATES", "bootstrap_mean_interval",
            "default_episodes_per_condition", "evaluation_intervals", "wilson_interval"]
@@ -45,17 +48,16 @@ def bootstrap_mean_interval(values: Sequence[float], confidence: float = CONFIDE
     return float(result.confidence_interval.low), float(result.confidence_interval.high)
 
 
-def evaluation_intervals(summary: dict[str, Any], episode_costs: Sequence[float]
-                         ) -> dict[str, list[float]]:
-    """``{"cost_mean": [low, high], "<rate>": [low, high], ...}`` (95%) for an evaluation's
-    JSON ``summary`` (its rates and ``episodes``) and its per-episode costs ``(episodes,)``;
-    a rate that is ``None`` (not defined for the task) is left out."""
-    n = int(summary["episodes"])
-    out = {"cost_mean": list(bootstrap_mean_interval(episode_costs))}
+def evaluation_intervals(summary: EvalSummary) -> dict[str, list[float]]:
+    """``{"cost_mean": [low, high], "<rate>": [low, high], ...}`` (95%) of an evaluation: its
+    rates over ``summary.episodes`` and its per-episode costs; a rate that is NaN (not defined
+    for the task: the overtake rate without the obstacle) is left out."""
+    n = summary.episodes
+    out = {"cost_mean": list(bootstrap_mean_interval(summary.episode_costs))}
     for rate in RATES:
-        value = summary.get(rate)
-        if value is not None and not (isinstance(value, float) and math.isnan(value)):
-            out[rate] = list(wilson_interval(round(float(value) * n), n))
+        value = float(getattr(summary, rate))
+        if not math.isnan(value):
+            out[rate] = list(wilson_interval(round(value * n), n))
     return out
 
 
