@@ -300,15 +300,16 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
                  summary: EvalSummary, eval_s: float, metrics: dict[str, float]) -> float:
             """Write a round: its policy files, metrics row and checkpoint; returns the seconds
             spent waiting for the learner's background work (learning time)."""
+            nonlocal best_cost
             t0 = time.perf_counter()
             saved = finish()
             waited = time.perf_counter() - t0 if pipelined and done > 0 else 0.0
-            save_run_file(run_dir, POLICY_FILE, policy_file(saved.payload, steps))
-            if summary.cost_mean < best_cost[0]:  # the best round so far (NaN never is)
-                best_cost[0] = summary.cost_mean
+            exported = policy_file(saved.payload, steps)
+            save_run_file(run_dir, POLICY_FILE, exported)
+            if summary.cost_mean < best_cost:  # the best round so far (NaN never is)
+                best_cost = summary.cost_mean
                 save_run_file(run_dir, BEST_POLICY_FILE, {
-                    **policy_file(saved.payload, steps), "round": done,
-                    "train_eval_cost": summary.cost_mean})
+                    **exported, "round": done, "train_eval_cost": summary.cost_mean})
             for name, data in saved.files.items():
                 atomic_write_bytes(run_dir / name, data)
             row = _row(steps, summary, round_wall + waited, done, eval_s,
@@ -320,7 +321,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             record(row)
             return waited
 
-        best_cost = [math.inf]  # the lowest training-evaluation cost written so far
+        best_cost = math.inf  # the lowest training-evaluation cost written so far
         if state is None:
             finish = saver()
             summary, eval_s = evaluate_round(finish)
@@ -329,7 +330,7 @@ def _loop(env: DrivingEnv, learner: Learner, config: RunConfig, run_dir: Path,
             writer.truncate_after(env_steps)
         costs = ([float(r["cost_mean"]) for r in rows] if rows is not None
                  else list(read_metrics(run_dir / METRICS_FILE)["cost_mean"]))
-        best_cost[0] = min((c for c in costs if math.isfinite(c)), default=math.inf)
+        best_cost = min((c for c in costs if math.isfinite(c)), default=math.inf)
         stop = converged(costs, config.stop.patience, config.stop.rel_tol)
         progress = Progress(budget, env_steps, f"{config.algo} {config.scenario_label}")
         pending: Callable[[], float] | None = None  # a pipelined round's save, not done yet
