@@ -317,6 +317,8 @@ def main(argv: list[str] | None = None) -> int:
     except GpsSumoError as exc:
         print(f"gps-sumo: error: {exc}", file=sys.stderr)
         return USER_ERROR_EXIT_CODE
+    except BrokenPipeError:  # stdout closed while printing (``| head -1``): stop quietly
+        return _stdout_gone()
     except OSError as exc:  # a full disk, a file too large, a read-only file system anywhere
         from gps_sumo.safe_write import DISK_ERRNOS
 
@@ -328,8 +330,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("gps-sumo: interrupted (resume a training run with --resume RUN)", file=sys.stderr)
         return 130
-    except BrokenPipeError:  # stdout closed while printing (``| head -1``): stop quietly
-        return _stdout_gone()
 
 
 BROKEN_PIPE_EXIT_CODE = 128 + 13  # as a shell reports a command ended by SIGPIPE
