@@ -144,6 +144,43 @@ class QuadraticTerm:
 
 
 @dataclass(frozen=True)
+class TrackingTerm:
+    """``weight * (x[index] - x[target_index])^2``: a feature tracking another feature (the
+    speed tracking the stopping rule's ``v_target``). Zero when ``x`` lacks either. Gradient
+    ``±2 weight e`` and Hessian ``2 weight [[1, -1], [-1, 1]]`` on the two entries."""
+
+    name: str
+    weight: float
+    index: int
+    target_index: int
+
+    def value(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        if max(self.index, self.target_index) >= x.shape[-1]:
+            return np.zeros(x.shape[:-1])
+        e = x[..., self.index] - x[..., self.target_index]
+        return self.weight * (e * e)
+
+    def value_floats(self, x: Sequence[float], u: Sequence[float]) -> float:
+        if max(self.index, self.target_index) >= len(x):
+            return 0.0
+        e = x[self.index] - x[self.target_index]
+        return self.weight * (e * e)
+
+    def add_derivatives(self, x: np.ndarray, u: np.ndarray, d: Derivatives) -> None:
+        i, j = self.index, self.target_index
+        if max(i, j) >= x.shape[-1]:
+            return
+        c = 2 * self.weight
+        e = x[:, i] - x[:, j]
+        d.add("lx", (i,), c * e)
+        d.add("lx", (j,), -c * e)
+        d.add("lxx", (i, i), c)
+        d.add("lxx", (j, j), c)
+        d.add("lxx", (i, j), -c)
+        d.add("lxx", (j, i), -c)
+
+
+@dataclass(frozen=True)
 class HingeSquaredTerm:
     """``weight * max(0, x[index] - threshold)^2``: a quadratic wall beyond ``threshold``. Zero
     when ``x`` has no entry ``index``. Gradient ``2 weight (x - threshold)`` and curvature
@@ -352,10 +389,17 @@ def driving_terms(params: CostParams, layout: ObservationLayout | None = None
             return layout.index(name) if name in layout else _ABSENT
     gate = FrontVehicleGate(idx("gap"), idx("dlat_front"), params.gap_threshold,
                             params.lane_corridor)
+    # eq. 11's speed term; with a traffic light in the state it tracks the stopping rule's
+    # v_target (v_ref unless the ego must stop: docs/signals.md), so waiting at red is not
+    # charged as driving too slowly
+    speed: CostTerm = (
+        TrackingTerm("speed", params.alpha_v, idx("v"), idx("v_target"))
+        if layout is not None and "v_target" in layout
+        else QuadraticTerm("speed", params.alpha_v, "x", idx("v"), target=params.v_ref))
     return (
         QuadraticTerm("lateral", params.alpha_lat, "x", idx("dy")),
         QuadraticTerm("yaw", params.alpha_yaw, "x", idx("dphi")),
-        QuadraticTerm("speed", params.alpha_v, "x", idx("v"), target=params.v_ref),
+        speed,
         QuadraticTerm("accel", params.alpha_acc, "u", U_ACC, scale=params.accel_limit),
         QuadraticTerm("steer", params.alpha_steer, "u", U_STEER, scale=params.steer_limit),
         # beta_gap (gap_threshold - gap) and beta_dv (v - v_front) = -beta_dv dv_front

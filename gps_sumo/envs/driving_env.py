@@ -6,11 +6,17 @@
 * Action ``float32 (2,)`` in ``[-1, 1]``: ``[acceleration, steering]`` scaled by the scenario's
   ``ego.accel_limit`` and ``ego.steer_limit``; values outside are clipped, NaN/inf are errors.
 * Cost of a step: eq. 11 (+ eq. 12 with the obstacle, :class:`gps_sumo.envs.cost.DrivingCost`)
-  of the state before the action and the action, plus ``cost.collision_cost`` on a collision
-  and ``cost.offroad_cost`` when the ego's centre leaves the road, both charged once at the
+  of the state before the action and the action, plus ``cost.collision_cost`` on a collision,
+  ``cost.offroad_cost`` when the ego's centre leaves the road and ``cost.red_light_cost`` when
+  its front bumper crosses a stop line the stopping rule says to stop at (any scenario whose
+  route crosses a traffic light, :mod:`gps_sumo.sim.signals`), each charged once at the
   terminating step. ``reward = -cost``.
-* ``terminated`` on collision, leaving the road or reaching the end of the route; ``truncated``
-  after the scenario's horizon ``sim.horizon`` steps.
+* ``terminated`` on collision, leaving the road, running a red light or reaching the end of the
+  route; ``truncated`` after the scenario's horizon ``sim.horizon`` steps.
+* ``observation: auto`` (the default) is the signals state when the ego's route crosses a
+  traffic light and the paper's otherwise. A start waits ``sim.warmup`` plus a seeded draw in
+  ``[0, sim.warmup_jitter]`` s (by default a full cycle of the route's lights), so episodes
+  meet every signal phase.
 * ``info["is_success"]`` on the last step of an episode: no collision and still on the road
   (stable-baselines3 logs success rates from it). ``render_mode="rgb_array"``: ``render()``
   returns a top-down frame (:mod:`gps_sumo.sim.render`); ``"human"``: sumo-gui.
@@ -46,11 +52,12 @@ from gps_sumo.errors import ActionError, ConfigError, EnvStateError, ScenarioErr
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.demand import empty_network_problem
 from gps_sumo.scenario.loader import load_scenario
-from gps_sumo.scenario.spec import ScenarioSpec
+from gps_sumo.scenario.spec import AUTO, ScenarioSpec
 from gps_sumo.sim.cosim import BLOCKER_ID, EGO_ID, Cosimulation, EgoStart, Snapshot
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.perception import OBSTACLE_ID
 from gps_sumo.sim.render import BLOCKER_RGB, OBSTACLE_RGB, TRAFFIC_RGB, TopDownRenderer
+from gps_sumo.sim.scenario_geometry import ScenarioGeometry
 from gps_sumo.sim.sumo import SumoSimulation
 
 MIXED = ("straight", "junction", "roundabout")
@@ -156,7 +163,15 @@ class DrivingEnv(gym.Env):
                             else replace(params, beta_gap=0.0, beta_dv=0.0)
                             for params, ob in zip(self.cost_params, self.with_obstacle,
                                                   strict=True)]
-        kinds = sorted({spec.observation for spec in self.specs})
+        # observation: auto resolves on the built net (signals when the route crosses a light)
+        self._geometries: list[ScenarioGeometry | None] = [
+            ScenarioGeometry.from_spec(spec) if spec.observation == AUTO else None
+            for spec in self.specs]
+        self.observations = tuple(
+            spec.observation if geometry is None
+            else "signals" if geometry.signal_stops else "paper"
+            for spec, geometry in zip(self.specs, self._geometries, strict=True))
+        kinds = sorted(set(self.observations))
         if len(kinds) > 1:
             raise ConfigError(f"scenario {'+'.join(names)}: the scenarios' observation layouts "
                               f"differ ({', '.join(kinds)}); one env needs one state")
@@ -165,7 +180,7 @@ class DrivingEnv(gym.Env):
             for key, kinds_with in (("alpha_keep_right", LANE_KINDS),
                                     ("alpha_left_edge", LANE_KINDS), ("beta_side", LANE_KINDS),
                                     ("beta_near", ("passing",))):
-                if getattr(params, key) > 0 and spec.observation not in kinds_with:
+                if getattr(params, key) > 0 and self.observation_kind not in kinds_with:
                     raise ConfigError(f"{spec.yaml_path}: cost.{key} needs observation: "
                                       f"{' or '.join(kinds_with)} (its features are in that "
                                       "state only)")
@@ -212,6 +227,7 @@ class DrivingEnv(gym.Env):
         if cosim is None:
             cosim = Cosimulation(self.specs[scenario_index],
                                  obstacle=self.with_obstacle[scenario_index],
+                                 geometry=self._geometries[scenario_index],
                                  extra_sumo_args=self._sumo_args, sim=self._sim,
                                  lane_features=self.observation_kind in LANE_KINDS,
                                  heading_preview=PREVIEW_DISTANCES
@@ -228,7 +244,11 @@ class DrivingEnv(gym.Env):
                          lateral=rng.uniform(*rnd.lateral),
                          heading=rng.uniform(*rnd.heading),
                          speed=rng.uniform(*rnd.speed))
-        return start, int(rng.integers(0, 2**31 - 1))
+        sumo_seed = int(rng.integers(0, 2**31 - 1))
+        jitter = self.cosimulation(cond.scenario_index).warmup_jitter
+        if jitter > 0:  # drawn last, so a scenario without it draws what it always did
+            start = replace(start, warmup_extra=float(rng.uniform(0.0, jitter)))
+        return start, sumo_seed
 
     # ---- gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -267,7 +287,13 @@ class DrivingEnv(gym.Env):
         self._last_obs = obs
         self._last_x = obs.tolist()
         info = self._info(snap, {}, 0.0, obs)
-        info.update(sumo_seed=sumo_seed, start=start)
+        spec = self.specs[cond.scenario_index]
+        path = self._cosims[cond.scenario_index].path
+        # route completion's yardstick: driving at v_ref for the whole horizon, or to the end
+        # of the route when that is nearer (rollout.Episode.route_completion)
+        route_target = min(spec.ego.v_ref * self._horizon * spec.sim.step_length,
+                           max(path.length - 0.5 * spec.ego.length - 1.0 - snap.s, 1e-6))
+        info.update(sumo_seed=sumo_seed, start=start, route_target=route_target)
         return self._clip(obs), info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -284,8 +310,9 @@ class DrivingEnv(gym.Env):
         collision = bool(snap.collided_with)
         terms["collision"] = params.collision_cost if collision else 0.0
         terms["offroad"] = params.offroad_cost if snap.offroad else 0.0
-        cost += terms["collision"] + terms["offroad"]
-        terminated = collision or snap.offroad or snap.route_end
+        terms["red_light"] = params.red_light_cost if snap.red_light else 0.0
+        cost += terms["collision"] + terms["offroad"] + terms["red_light"]
+        terminated = collision or snap.offroad or snap.red_light or snap.route_end
         truncated = not terminated and self._steps >= self._horizon
         self._done = terminated or truncated
         self._last_x = x = observe_values(snap, self.obstacle, self.observation_kind,
@@ -293,7 +320,7 @@ class DrivingEnv(gym.Env):
         self._last_obs = obs = np.array(x)
         info = self._info(snap, terms, cost, obs)
         if self._done:  # SB3 logs success rates from it (rollout.Episode.success: the same rule)
-            info["is_success"] = not (collision or snap.offroad)
+            info["is_success"] = not (collision or snap.offroad or snap.red_light)
         return self._clip(x), -cost, terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
@@ -374,6 +401,9 @@ class DrivingEnv(gym.Env):
             "front_vehicle": snap.front.vehicle_id,
             "collision": bool(snap.collided_with),
             "collided_with": snap.collided_with,
+            "collision_kinds": snap.collision_kinds,
+            "red_light": snap.red_light,
+            "signal": snap.signal,
             "offroad": snap.offroad,
             "route_end": snap.route_end,
             "y_route": snap.y_route,

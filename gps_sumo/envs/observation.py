@@ -13,7 +13,11 @@ the reference path's heading change over the next ``PREVIEW_DISTANCES`` metres (
 start of a turn from the straight road) and the route's reference speed (what tells one
 scenario's speed target from another's, for a network that drives several). It is *not* a
 prefix of the overtaking layout, so a reader must look its features up by name (the cost takes
-the layout, the PD controller and CEM already do). The actions are
+the layout, the PD controller and CEM already do). The signals state (``observation:
+signals``, ``dx = 10``; what ``observation: auto`` picks when the ego's route crosses a traffic
+light) is the paper's 6 (the front vehicle's whether or not there is an obstacle: queues form
+at red lights) followed by ``SIGNAL_FEATURES``, the next light on the route
+(:mod:`gps_sumo.sim.signals`). The actions are
 ``u = [u_acc, u_steer]`` (``du = 2``) in the environment's normalised units ([-1, 1] each).
 
 Everything that reads a state (the cost :mod:`gps_sumo.envs.cost`, the PD controller
@@ -39,6 +43,7 @@ import numpy as np
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE, NEAR_LATERAL
+from gps_sumo.sim.signals import SIGNAL_RANGE, SIGNAL_TIME_CAP
 
 if TYPE_CHECKING:
     from gps_sumo.sim.cosim import Snapshot
@@ -187,7 +192,25 @@ PREVIEW_FEATURES = (
             "the route's reference speed, the scenario's ego.v_ref (m/s; the speed the cost "
             "tracks, which differs between scenarios; preview layout only)"),
 )
-LAYOUTS = ("paper", "overtaking", "passing", "preview")
+# The signals state (``observation: signals``): the paper's 6 features, then these.
+SIGNAL_FEATURES = (
+    Feature("signal_distance", 0.0, SIGNAL_RANGE, 10.0,
+            "the ego's front bumper to the next stop line of a traffic light on its route, "
+            f"along the path (m; {SIGNAL_RANGE:g} when there is none within {SIGNAL_RANGE:g} m; "
+            "signals layout only)"),
+    Feature("signal_state", 0.0, 1.0, 0.5,
+            "that light's colour for the ego's link: green 0, yellow 0.5, red 1 (off or none: "
+            "0; signals layout only)"),
+    Feature("signal_change", 0.0, SIGNAL_TIME_CAP, 5.0,
+            "seconds until that colour changes (exact for a fixed-time program, else the end of "
+            f"the current phase; at most and without a light {SIGNAL_TIME_CAP:g}; signals "
+            "layout only)"),
+    Feature("v_target", 0.0, MAX_SPEED, 2.0,
+            "the speed the cost tracks: v_ref, or while the stopping rule says stop (red, or "
+            "yellow early enough) the speed from which braking at cost.stop_decel stops "
+            "cost.stop_margin before the line (m/s; docs/signals.md; signals layout only)"),
+)
+LAYOUTS = ("paper", "overtaking", "passing", "preview", "signals")
 # the layouts that read the lanes beside the ego (Cosimulation(lane_features=True))
 LANE_KINDS = ("overtaking", "passing")
 
@@ -198,11 +221,14 @@ def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout
     prefix is the former). ``"overtaking"``: the 22-feature layout (the 6 first, whether or
     not there is an obstacle). ``"preview"``: the paper's layout followed by
     ``PREVIEW_FEATURES`` (6 features, 9 with ``obstacle``). ``"passing"``: the overtaking
-    layout followed by ``NEAR_FEATURES`` (25 features)."""
+    layout followed by ``NEAR_FEATURES`` (25 features). ``"signals"``: the 6-feature layout
+    followed by ``SIGNAL_FEATURES`` (10 features, with or without ``obstacle``)."""
     if kind == "overtaking":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES)
     if kind == "passing":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES + NEAR_FEATURES)
+    if kind == "signals":
+        return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + SIGNAL_FEATURES)
     if kind not in ("paper", "preview"):
         raise ConfigError(f"observation: unknown layout {kind!r} (valid: {', '.join(LAYOUTS)})")
     paper = EGO_FEATURES + (FRONT_FEATURES if obstacle else ())
@@ -216,6 +242,7 @@ def observe(snap: Snapshot, obstacle: bool, kind: str = "paper", front_vehicle: 
 
 
 _NONE = (FRONT_RANGE, 0.0, 0.0)
+_NO_SIGNAL = (SIGNAL_RANGE, 0.0, SIGNAL_TIME_CAP)
 
 
 def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
@@ -244,6 +271,15 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
     dv = front.speed - v if front.vehicle_id is not None else 0.0
     values = [snap.dy, snap.dphi, v, front.gap, dv, front.dlat]
     if kind == "paper":
+        return values
+    if kind == "signals":
+        signal = snap.signal
+        if signal is None:
+            values.extend(_NO_SIGNAL)
+            values.append(snap.v_ref)
+        else:
+            values.extend((signal.distance, signal.state, signal.time_to_change,
+                           signal.v_target))
         return values
     values.append(snap.y_route)
     scene = snap.lanes
@@ -295,6 +331,17 @@ def observation_markdown() -> str:
     for i, f in enumerate(PREVIEW_FEATURES):
         lines.append(f"| {3 + i} / {paper6 + i} | `{f.name}` | {f.low:g} | {f.high:g} | "
                      f"{f.scale:g} | {f.doc} |")
+    lines += ["", "## The signals layout", "",
+              "`observation: signals` (what `observation: auto`, the default, picks when the "
+              "ego's route crosses a traffic light; not the paper's) is the paper's 6 features, "
+              "the front vehicle's whether or not there is an obstacle (queues form at red "
+              "lights), followed by the next traffic light on the route. The cost's speed term "
+              "tracks `v_target` instead of `v_ref` in this layout; the stopping rule and the "
+              "red-light cost are in [Traffic lights](signals.md).", "",
+              "| # | feature | low | high | scale | meaning |", "|---|---|---|---|---|---|"]
+    for i, f in enumerate(SIGNAL_FEATURES):
+        lines.append(f"| {paper6 + i} | `{f.name}` | {f.low:g} | {f.high:g} | {f.scale:g} | "
+                     f"{f.doc} |")
     return "\n".join(lines) + "\n"
 
 

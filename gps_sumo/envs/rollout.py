@@ -16,9 +16,15 @@ import numpy as np
 from gps_sumo.envs.cost import DrivingCost
 from gps_sumo.gps.samples import SampleBatch
 from gps_sumo.sim.cosim import BLOCKER_ID
-from gps_sumo.sim.perception import OBSTACLE_ID
+from gps_sumo.sim.perception import COLLISION_KINDS, OBSTACLE_ID
 
 ActFn = Callable[[int, np.ndarray], np.ndarray]  # (t, x (dx,)) -> u (du,)
+
+# The driving score's infraction penalties, in the spirit of the CARLA leaderboard's (a
+# collision with a vehicle 0.60, running a red light 0.70): an episode scores its route
+# completion times the penalty of its infraction (episodes end at the first). Leaving the road
+# has no factor of its own: it ends the episode, which stops its route completion.
+SCORE_PENALTIES = {"collision": 0.60, "red_light": 0.70}
 
 
 @dataclass(frozen=True)
@@ -37,6 +43,11 @@ class Episode:
     lane_changed: bool = False
     overtook: bool | None = None
     collided_with: tuple[str, ...] = ()  # the vehicle ids its box overlapped at the end
+    collision_kinds: tuple[str, ...] = ()  # per collided_with id: rear_end, side or oncoming
+    red_light: bool = False  # it ended crossing a stop line the stopping rule said to stop at
+    # the distance driven over the env's yardstick (driving at v_ref for the horizon, or to the
+    # route's end when nearer), in [0, 1]
+    route_completion: float = float("nan")
 
     @property
     def steps(self) -> int:
@@ -50,8 +61,17 @@ class Episode:
 
     @property
     def success(self) -> bool:
-        """Finished (horizon or route end) without a collision or leaving the road."""
-        return not (self.collision or self.offroad)
+        """Finished (horizon or route end) without a collision, leaving the road or running a
+        red light."""
+        return not (self.collision or self.offroad or self.red_light)
+
+    @property
+    def driving_score(self) -> float:
+        """Route completion times the penalty of the infraction it ended with
+        (``SCORE_PENALTIES``)."""
+        penalty = (SCORE_PENALTIES["collision"] if self.collision else 1.0) * (
+            SCORE_PENALTIES["red_light"] if self.red_light else 1.0)
+        return self.route_completion * penalty
 
 
 def _lane_change_and_overtake(lanes: list[float], final_info: dict[str, Any], success: bool
@@ -72,6 +92,8 @@ def episode_seed(*keys: int) -> int:
 def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
     """Reset on ``condition`` with ``seed`` and run ``act`` until the episode ends."""
     _, info = env.reset(seed=seed, options={"condition": condition})
+    s_start = info.get("s", 0.0)
+    route_target = info.get("route_target")
     xs = [np.asarray(info["obs_raw"], dtype=float)]
     us, costs = [], []
     lanes = [info.get("lane", 0.0)]
@@ -87,11 +109,15 @@ def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
         if terminated or truncated:
             break
     collision, offroad = bool(info["collision"]), bool(info["offroad"])
+    red_light = bool(info.get("red_light", False))
     lane_changed, overtook = _lane_change_and_overtake(lanes, info,
-                                                       not (collision or offroad))
+                                                       not (collision or offroad or red_light))
+    completion = (float("nan") if route_target is None else
+                  min(max((info.get("s", s_start) - s_start) / route_target, 0.0), 1.0))
     return Episode(condition, seed, np.array(xs), np.array(us), np.array(costs), collision,
                    offroad, bool(info["route_end"]), lane_changed, overtook,
-                   tuple(info.get("collided_with", ())))
+                   tuple(info.get("collided_with", ())), tuple(info.get("collision_kinds", ())),
+                   red_light, completion)
 
 
 def to_sample_batch(episodes: Sequence[Episode], T: int, cost: DrivingCost) -> SampleBatch:
@@ -135,8 +161,15 @@ class EvalSummary:
     overtake_rate: float = float("nan")  # NaN without obstacle
     episode_costs: tuple[float, ...] = ()  # (episodes,) in the order of the starts
     # episodes per infraction: "collision_obstacle", "collision_blocker", "collision_traffic"
-    # (by what the ego hit; one episode may count in several), "offroad"
+    # (by what the ego hit), "collision_rear_end", "collision_side", "collision_oncoming" (by
+    # how; one episode may count in several), "offroad", "red_light"
     infractions: tuple[tuple[str, int], ...] = ()
+    red_light_rate: float = 0.0
+    route_completion: float = float("nan")  # mean over the episodes
+    driving_score: float = float("nan")  # mean over the episodes (rollout.SCORE_PENALTIES)
+    episode_scores: tuple[float, ...] = ()  # (episodes,) driving scores, as episode_costs
+    # per collision: (episode index in the order of the starts, the other vehicle's id, kind)
+    collisions: tuple[tuple[int, str, str], ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary."""
@@ -148,7 +181,17 @@ class EvalSummary:
             "lane_change_rate": self.lane_change_rate,
             "overtake_rate": None if np.isnan(self.overtake_rate) else self.overtake_rate,
             "infractions": dict(self.infractions),
+            "red_light_rate": self.red_light_rate,
+            "route_completion": _or_none(self.route_completion),
+            "driving_score": _or_none(self.driving_score),
+            "collisions": [{"episode": k, "other": other, "kind": kind}
+                           for k, other, kind in self.collisions],
         }
+
+
+def _or_none(value: float) -> float | None:
+    """``value``, or None for NaN (JSON has no NaN)."""
+    return None if np.isnan(value) else value
 
 
 def evaluation_starts(num_conditions: int, episodes: int, seed: int) -> list[tuple[int, int]]:
@@ -176,6 +219,13 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
         offroad_rate=float(np.mean([ep.offroad for ep in episodes])),
         episodes=len(episodes), per_condition_cost=per_cond,
         episode_costs=tuple(float(c) for c in costs), infractions=infraction_counts(episodes),
+        red_light_rate=float(np.mean([ep.red_light for ep in episodes])),
+        route_completion=float(np.mean([ep.route_completion for ep in episodes])),
+        driving_score=float(np.mean([ep.driving_score for ep in episodes])),
+        episode_scores=tuple(ep.driving_score for ep in episodes),
+        collisions=tuple((k, other, kind) for k, ep in enumerate(episodes)
+                         for other, kind in zip(ep.collided_with, ep.collision_kinds,
+                                                strict=False)),
         lane_change_rate=float(np.mean([ep.lane_changed for ep in episodes])),
         overtake_rate=(float("nan") if any(ep.overtook is None for ep in episodes)
                        else float(np.mean([ep.overtook for ep in episodes]))))
@@ -185,13 +235,17 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
 def infraction_counts(episodes: Sequence[Episode]) -> tuple[tuple[str, int], ...]:
     """Episodes per infraction kind (see :class:`EvalSummary`), every kind listed."""
     counts = dict.fromkeys(("collision_obstacle", "collision_blocker", "collision_traffic",
-                            "offroad"), 0)
+                            *(f"collision_{kind}" for kind in COLLISION_KINDS), "offroad",
+                            "red_light"), 0)
     for episode in episodes:
         hit = set(episode.collided_with)
         counts["collision_obstacle"] += OBSTACLE_ID in hit
         counts["collision_blocker"] += BLOCKER_ID in hit
         counts["collision_traffic"] += bool(hit - {OBSTACLE_ID, BLOCKER_ID})
+        for kind in set(episode.collision_kinds):
+            counts[f"collision_{kind}"] += 1
         counts["offroad"] += episode.offroad
+        counts["red_light"] += episode.red_light
     return tuple(counts.items())
 
 

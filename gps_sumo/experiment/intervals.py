@@ -23,7 +23,8 @@ __all__ = ["CONFIDENCE", "MIN_EPISODES_PER_SCENARIO", "RATES", "bootstrap_mean_i
 
 CONFIDENCE = 0.95
 MIN_EPISODES_PER_SCENARIO = 100  # gps-sumo eval's default: episodes per scenario, at least
-RATES = ("success_rate", "collision_rate", "offroad_rate", "lane_change_rate", "overtake_rate")
+RATES = ("success_rate", "collision_rate", "offroad_rate", "red_light_rate", "lane_change_rate",
+         "overtake_rate")
 BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 0  # fixed: the same episodes give the same interval
 
@@ -50,10 +51,14 @@ def bootstrap_mean_interval(values: Sequence[float], confidence: float = CONFIDE
 
 def evaluation_intervals(summary: EvalSummary) -> dict[str, list[float]]:
     """``{"cost_mean": [low, high], "<rate>": [low, high], ...}`` (95%) of an evaluation: its
-    rates over ``summary.episodes`` and its per-episode costs; a rate that is NaN (not defined
-    for the task: the overtake rate without the obstacle) is left out."""
+    rates over ``summary.episodes`` and its per-episode costs (and driving scores, bootstrap);
+    a rate that is NaN (not defined for the task: the overtake rate without the obstacle) is
+    left out."""
     n = summary.episodes
     out = {"cost_mean": list(bootstrap_mean_interval(summary.episode_costs))}
+    scores = summary.episode_scores
+    if scores and not any(math.isnan(s) for s in scores):
+        out["driving_score"] = list(bootstrap_mean_interval(scores))
     for rate in RATES:
         value = float(getattr(summary, rate))
         if not math.isnan(value):

@@ -89,7 +89,8 @@ from gps_sumo.learners import TRAINERS
 from gps_sumo.learners.base import Learner, SavedRound
 
 BASE_COLUMNS = ("env_steps", "cost_mean", "cost_std", "wall_s", "round", "success_rate",
-                "collision_rate", "offroad_rate", "eval_s", "lane_change_rate", "overtake_rate")
+                "collision_rate", "offroad_rate", "eval_s", "lane_change_rate", "overtake_rate",
+                "red_light_rate", "route_completion", "driving_score")
 
 
 def make_learner(env: DrivingEnv, config: RunConfig) -> Learner:
@@ -230,7 +231,9 @@ def _row(env_steps: int, summary: EvalSummary, wall: float, round_index: int, ev
            "wall_s": wall, "round": round_index, "success_rate": summary.success_rate,
            "collision_rate": summary.collision_rate, "offroad_rate": summary.offroad_rate,
            "eval_s": eval_s, "lane_change_rate": summary.lane_change_rate,
-           "overtake_rate": summary.overtake_rate}
+           "overtake_rate": summary.overtake_rate, "red_light_rate": summary.red_light_rate,
+           "route_completion": summary.route_completion,
+           "driving_score": summary.driving_score}
     row.update({c: extra.get(c, float("nan")) for c in columns})
     return row
 

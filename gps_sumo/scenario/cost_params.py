@@ -45,6 +45,9 @@ class CostParams:
     near_gradient: Literal["along", "full"] = "along"
     collision_cost: float = 1000.0
     offroad_cost: float = 1000.0
+    red_light_cost: float = 1000.0
+    stop_decel: float = 2.0  # m/s^2, the stopping rule's target speed (sim.signals)
+    stop_margin: float = 3.0  # m before the stop line
 
     def __post_init__(self) -> None:
         if self.near_gradient not in NEAR_GRADIENTS:
@@ -56,6 +59,9 @@ class CostParams:
             if not np.isfinite(value):
                 raise ConfigError(f"cost.{name}: must be a finite number, got {value!r}")
         for name in ("accel_limit", "steer_limit", "gap_threshold", "lane_corridor", "side_gap",
-                     "near_range", "left_edge"):
+                     "near_range", "left_edge", "stop_decel"):
             if getattr(self, name) <= 0:
                 raise ConfigError(f"cost.{name}: must be positive, got {getattr(self, name)!r}")
+        if self.stop_decel > self.accel_limit:
+            raise ConfigError(f"cost.stop_decel: {self.stop_decel:g} m/s^2 exceeds the ego's "
+                              f"braking, ego.accel_limit {self.accel_limit:g}")

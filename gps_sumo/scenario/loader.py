@@ -21,6 +21,7 @@ from gps_sumo.scenario.netconvert_options import netconvert_args_problem
 from gps_sumo.scenario.reference import AUTO_LANE
 from gps_sumo.scenario.schema import SCHEMA
 from gps_sumo.scenario.spec import (
+    AUTO,
     MAX_NAME_CHARS,
     NETS_ENV_VAR,
     OBSERVATIONS,
@@ -256,6 +257,16 @@ def _ego_lane(sec: _Section, default: int | str) -> int | str:
     return sec.integer("lane", default)
 
 
+def _warmup_jitter(sec: _Section, default: float | str) -> float | str:
+    """``sim.warmup_jitter``: a number >= 0 (s), or ``auto``."""
+    value = sec.raw("warmup_jitter", default)
+    if value == AUTO:
+        return AUTO
+    if isinstance(value, str):
+        raise sec.fail("warmup_jitter", f"must be a number >= 0 (s) or {AUTO}, got {value!r}")
+    return sec.num("warmup_jitter", 0.0, lo=0.0)
+
+
 def _speed_profile(sec: _Section, default: tuple[tuple[float, float], ...] =
                    ObstacleSpec.speed_profile) -> tuple[tuple[float, float], ...]:
     value = sec.raw("speed_profile", default)
@@ -372,6 +383,7 @@ def load_scenario(
         warmup=sim_sec.num("warmup", d_sim.warmup, lo=0.0),
         ego_clearance=sim_sec.num("ego_clearance", d_sim.ego_clearance, lo=0.0),
         begin=sim_sec.num("begin", d_sim.begin, lo=0.0),
+        warmup_jitter=_warmup_jitter(sim_sec, d_sim.warmup_jitter),
     )
 
     obs_sec = top.section("obstacle")
@@ -413,7 +425,7 @@ def load_scenario(
         sim=sim,
         obstacle=obstacle,
         cost=cost,
-        observation=top.choice("observation", "paper", OBSERVATIONS),
+        observation=top.choice("observation", AUTO, OBSERVATIONS),
         blocker=blocker,
     )
     try:

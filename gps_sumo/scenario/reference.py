@@ -20,7 +20,7 @@ _MAX_VIA_CHAIN = 16
 
 @functools.lru_cache(maxsize=16)
 def _load_net(path: str) -> Any:
-    return sumolib.net.readNet(path, withInternal=True)
+    return sumolib.net.readNet(path, withInternal=True, withPrograms=True)
 
 
 def load_net(net_path: str | Path) -> Any:

@@ -22,14 +22,18 @@ RANGE = "[lo, hi]"
 SCHEMA: dict[str, Any] = {
     "name": Key("string", "the scenario's name (runs/<name>/...), 1 to 100 characters"),
     "description": Key("string", "free text for people; not used by the code"),
-    "observation": Key("paper, overtaking, passing or preview", "the state: paper (default) "
-                       "the paper's 3 features, 6 with the obstacle; overtaking the first 22 of "
-                       "the observation table (the paper's 6, the ego's offset from the route "
-                       "lane, the obstacle wherever it is, and the nearest vehicles ahead and "
-                       "behind in the lanes left and right); passing all 25 (the overtaking "
-                       "state and the nearest car beside the ego, centre to centre); preview "
-                       "the paper's 3 (or 6) and the path's heading change 5 m and 15 m "
-                       "ahead"),
+    "observation": Key("auto, paper, overtaking, passing, preview or signals", "the state: "
+                       "auto (default) signals when the ego's route crosses a traffic light, "
+                       "else paper; paper the paper's 3 features, 6 with the obstacle; "
+                       "overtaking the first 22 of the observation table (the paper's 6, the "
+                       "ego's offset from the route lane, the obstacle wherever it is, and the "
+                       "nearest vehicles ahead and behind in the lanes left and right); passing "
+                       "all 25 (the overtaking state and the nearest car beside the ego, centre "
+                       "to centre); preview the paper's 3 (or 6) and the path's heading change "
+                       "5 m and 15 m ahead; signals the paper's 6 (the front vehicle's whether "
+                       "or not there is an obstacle) and the next traffic light on the route: "
+                       "its distance, colour, time to change and the target speed of the "
+                       "stopping rule (docs/signals.md)"),
     "net": {
         "file": Key("file or null", "a built SUMO network (*.net.xml, e.g. from OpenStreetMap) "
                     "used as it is: no netconvert, its speeds, connections and signal plans "
@@ -94,6 +98,11 @@ SCHEMA: dict[str, Any] = {
         "begin": Key("number >= 0 (s)", "SUMO time at which the warm-up starts; the ego is "
                      "inserted at begin + warmup. A real demand often starts late (25200 is "
                      "7:00): an ego inserted before any traffic departs is an error"),
+        "warmup_jitter": Key("number >= 0 (s) or auto", "extra warm-up drawn per start, "
+                             "uniformly in [0, warmup_jitter] from the reset's seed, so "
+                             "episodes meet every signal phase and other gaps in the traffic; "
+                             "auto (default): the longest cycle of the traffic lights on the "
+                             "ego's route, 0 when it crosses none"),
     },
     "obstacle": {
         "gap": Key("number > 0 (m)", "obstacle variant: the front vehicle's rear this far "
@@ -155,6 +164,13 @@ SCHEMA: dict[str, Any] = {
                              "(Gauss-Newton)"),
         "collision_cost": Key("number >= 0", "charged once on the step that collides"),
         "offroad_cost": Key("number >= 0", "charged once on the step that leaves the road"),
+        "red_light_cost": Key("number >= 0", "charged once on the step whose front bumper "
+                              "crosses a stop line while the stopping rule says stop (red, or "
+                              "yellow early enough to stop); the episode ends there "
+                              "(docs/signals.md)"),
+        "stop_decel": Key("number > 0 (m/s^2), <= ego.accel_limit", "the stopping rule's "
+                          "target speed brakes at this rate to the stop line (signals state)"),
+        "stop_margin": Key("number >= 0 (m)", "... and stops this far before it"),
     },
 }
 

@@ -82,7 +82,9 @@ class EgoSpec:
 
 
 REFERENCES = ("route_lane", "nearest_lane")
-OBSERVATIONS = ("paper", "overtaking", "passing", "preview")
+# "auto": "signals" when the ego's route crosses a traffic light, else "paper"
+OBSERVATIONS = ("auto", "paper", "overtaking", "passing", "preview", "signals")
+AUTO = "auto"
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,9 @@ class SimSpec:
     warmup: float = 20.0
     ego_clearance: float = 8.0
     begin: float = 0.0  # SUMO time (s) at which the warm-up starts
+    # extra warm-up (s) drawn per start in [0, warmup_jitter]; "auto": the longest cycle of the
+    # lights on the ego's route (every phase is met), 0 without one
+    warmup_jitter: float | str = AUTO
 
 
 @dataclass(frozen=True)
@@ -147,7 +152,7 @@ class ScenarioSpec:
     sim: SimSpec
     obstacle: ObstacleSpec
     cost: dict[str, float | str]
-    observation: str = "paper"
+    observation: str = AUTO
     blocker: BlockerSpec | None = None
 
     @property

@@ -20,6 +20,7 @@ from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.loader import load_scenario, nets_root
 from gps_sumo.scenario.schema import SCHEMA, Key, leaves
 from gps_sumo.scenario.spec import (
+    AUTO,
     COST_KEYS,
     SCENARIO_FILE,
     BlockerSpec,
@@ -38,7 +39,7 @@ OPTIONAL_SECTIONS = ("blocker",)  # absent means "none", so the template comment
 def defaults() -> dict[str, Any]:
     """``{dotted key: default}`` as the validator applies them (``REQUIRED`` where none)."""
     out: dict[str, Any] = {"name": "the folder's name", "description": "",
-                           "observation": "paper",
+                           "observation": AUTO,
                            "net.file": None, "net.connections": None,
                            "net.netconvert_args": []}
     for prefix, obj in (("ego.", EgoSpec(route=("",))), ("ego.randomize.", Randomization()),

@@ -5,8 +5,9 @@ Every step the ego's bicycle state is advanced in Python and pushed into SUMO (f
 override it while the traffic reacts to it (the ego has its full route). The optional obstacle is
 a SUMO vehicle inserted ahead of the ego on its lane, whose speed follows a scripted profile.
 
-What the ego perceives of the traffic is :mod:`gps_sumo.sim.perception`; the scenario's lanes
-and path, :mod:`gps_sumo.sim.scenario_geometry`.
+What the ego perceives of the traffic is :mod:`gps_sumo.sim.perception`, of the traffic lights
+on its route :mod:`gps_sumo.sim.signals`; the scenario's lanes and path,
+:mod:`gps_sumo.sim.scenario_geometry`.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gps_sumo.errors import ScenarioError
-from gps_sumo.scenario.spec import ScenarioSpec
+from gps_sumo.scenario.spec import AUTO, ScenarioSpec
 from gps_sumo.sim.lanes import LaneTracker
 from gps_sumo.sim.perception import (
     NO_FRONT,
@@ -25,9 +26,11 @@ from gps_sumo.sim.perception import (
     FrontVehicle,
     LaneScene,
     Perception,
+    collision_kind,
 )
 from gps_sumo.sim.render import Box
 from gps_sumo.sim.scenario_geometry import ScenarioGeometry
+from gps_sumo.sim.signals import SignalView, SignalWatch
 from gps_sumo.sim.sumo import SumoSimulation
 from gps_sumo.sim.vehicle import (
     VehicleParams,
@@ -49,12 +52,14 @@ BLOCKER_COLOR = (240, 160, 20, 255)
 @dataclass(frozen=True)
 class EgoStart:
     """Where the ego starts: front bumper at arc length ``s`` (m) of the reference path, offset
-    ``lateral`` (m, left +), heading ``heading`` (rad) relative to the path, speed (m/s)."""
+    ``lateral`` (m, left +), heading ``heading`` (rad) relative to the path, speed (m/s),
+    after ``warmup_extra`` s of warm-up beyond the scenario's ``sim.warmup``."""
 
     s: float
     lateral: float = 0.0
     heading: float = 0.0
     speed: float = 0.0
+    warmup_extra: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -69,7 +74,10 @@ class Snapshot:
     ``obstacle_gap`` the obstacle's signed gap (see :class:`Neighbour`; None without one);
     ``heading_ahead`` the path's heading change ahead of ``s`` (:meth:`ReferencePath.heading_ahead`
     at ``Cosimulation(heading_preview=...)``'s distances; empty without); ``v_ref`` the
-    route's reference speed (the scenario's ``ego.v_ref``, m/s).
+    route's reference speed (the scenario's ``ego.v_ref``, m/s); ``signal`` the next traffic
+    light on the route (:class:`~gps_sumo.sim.signals.SignalView`; None when the route crosses
+    none), ``red_light`` whether this step crossed a stop line the stopping rule said to stop
+    at; ``collision_kinds`` one of ``COLLISION_KINDS`` per ``collided_with`` id.
     """
 
     ego: np.ndarray
@@ -87,6 +95,9 @@ class Snapshot:
     lanes: LaneScene | None = None
     heading_ahead: tuple[float, ...] = ()
     v_ref: float = 0.0
+    signal: SignalView | None = None
+    red_light: bool = False
+    collision_kinds: tuple[str, ...] = ()
 
 
 class Cosimulation:
@@ -127,6 +138,17 @@ class Cosimulation:
         self._tracker = LaneTracker(self.geometry.lanes, ego.lane_hysteresis)
         self._nearest_lane = ego.reference == "nearest_lane"
         self.perception = Perception(self.path, self.geometry.lanes, self.vehicle)
+        params = spec.cost_params()
+        self.signals = SignalWatch(self.geometry.signal_stops, ego.v_ref, ego.accel_limit,
+                                   params.stop_decel, params.stop_margin
+                                   ) if self.geometry.signal_stops else None
+
+    @property
+    def warmup_jitter(self) -> float:
+        """The extra warm-up range (s) a start draws from: ``sim.warmup_jitter``, or with
+        ``auto`` the longest cycle of the route's traffic lights (0 without)."""
+        jitter = self.spec.sim.warmup_jitter
+        return self.geometry.signal_cycle if jitter == AUTO else float(jitter)
 
     # ---- life cycle -------------------------------------------------------------------------
     def close(self) -> None:
@@ -138,7 +160,7 @@ class Cosimulation:
         spec = self.spec
         self.sim.start(self.geometry.net_file, [spec.routes_file], spec.sim.step_length,
                        sumo_seed, self.extra_sumo_args, begin=spec.sim.begin)
-        self.sim.steps(round(spec.sim.warmup / spec.sim.step_length))
+        self.sim.steps(round((spec.sim.warmup + start.warmup_extra) / spec.sim.step_length))
         self._state = self.initial_state(start)
         clear_points = [centre_point(self._state, self.vehicle)]
         blocker = spec.blocker if self.obstacle else None
@@ -184,6 +206,8 @@ class Cosimulation:
         self._s = proj.s
         self._tracker.reset(proj.s, proj.d)
         self.perception.reset()
+        if self.signals is not None:
+            self.signals.reset(self.sim, proj.s + 0.5 * self.vehicle.length, self._xs[3])
         return self._snapshot()
 
     def initial_state(self, start: EgoStart) -> np.ndarray:
@@ -247,9 +271,13 @@ class Cosimulation:
         perception = self.perception
         collided: tuple[str, ...] = ()
         front: FrontVehicle = NO_FRONT
+        kinds: tuple[str, ...] = ()
         if rows:
             collided = perception.collisions(cx, cy, psi, cos_psi, sin_psi, rows)
             front = perception.front_vehicle(s_ego, d_ego, cx, cy, cos_psi, sin_psi, rows)
+            if collided:
+                headings = {r[0]: r[3] for r in rows}
+                kinds = tuple(collision_kind(psi, headings[vid]) for vid in collided)
         right, left = self.path.margins_at(s_ego)
         offroad = d_ego > left or d_ego < -right
         route_end = s_ego >= self.path.length - 0.5 * veh.length - 1.0
@@ -270,6 +298,12 @@ class Cosimulation:
         self._state = ego = np.array(self._xs)
         ahead = self.path.heading_ahead(s_ego, self.heading_preview) if self.heading_preview \
             else ()
+        signal = None
+        red_light = False
+        if self.signals is not None:
+            signal = self.signals.update(self.sim, s_ego + 0.5 * veh.length, v_ego)
+            red_light = self.signals.violation is not None
         return Snapshot(ego, s_ego, dy, dphi, front, collided, offroad, route_end, self._time,
-                        d_ego, lane, obstacle_gap, scene, ahead, self.spec.ego.v_ref)
+                        d_ego, lane, obstacle_gap, scene, ahead, self.spec.ego.v_ref, signal,
+                        red_light, kinds)
 

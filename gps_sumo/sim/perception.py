@@ -30,6 +30,20 @@ from gps_sumo.sim.vehicle import VehicleParams
 OBSTACLE_ID = "obstacle"
 ONCOMING_ANGLE = 2.0 * math.pi / 3.0  # rad; a vehicle heading further from the path is oncoming
 ONCOMING_COS = math.cos(ONCOMING_ANGLE)
+# how a collision is classed, by the other vehicle's heading relative to the ego's: within
+# REAR_END_ANGLE the same direction (one ran into the other's back), beyond ONCOMING_ANGLE head
+# on, in between from the side (crossing or merging)
+COLLISION_KINDS = ("rear_end", "side", "oncoming")
+REAR_END_ANGLE = math.pi / 4.0
+
+
+def collision_kind(ego_heading: float, other_heading: float) -> str:
+    """One of ``COLLISION_KINDS`` for a collision with a vehicle heading ``other_heading``
+    (rad) while the ego heads ``ego_heading``."""
+    angle = abs(math.remainder(other_heading - ego_heading, 2.0 * math.pi))
+    if angle < REAR_END_ANGLE:
+        return "rear_end"
+    return "oncoming" if angle > ONCOMING_ANGLE else "side"
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,6 @@
 """A scenario's geometry as the co-simulation needs it: the built net, the ego's reference
-path with its road margins, and where each lane of the route starts (sumolib, no SUMO run)."""
+path with its road margins, where each lane of the route starts and the signalised stop lines
+on it (sumolib, no SUMO run)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from gps_sumo.scenario.reference import load_net
 from gps_sumo.scenario.spec import ScenarioSpec
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.lanes import LaneLayout
+from gps_sumo.sim.signals import SignalStop, signal_stops
 
 INTERNAL_LANE_EXTRA_MARGIN = 1.5  # m, junction areas are wider than their internal lanes
 
@@ -46,6 +48,14 @@ def _lane_margins(lane: object) -> tuple[float, float]:
     return right, left
 
 
+def _cycle(net: object, tls_id: str) -> float:
+    """The longest program cycle (s, the sum of its phases' durations) of a light in a sumolib
+    net read with its programs."""
+    programs = net.getTLS(tls_id).getPrograms().values()
+    return max((sum(float(p.duration) for p in prog.getPhases()) for prog in programs),
+               default=0.0)
+
+
 _SINGLE_LANE = LaneLayout.single()
 
 
@@ -60,6 +70,8 @@ class ScenarioGeometry:
     lane_internal: tuple[bool, ...]
     path: ReferencePath
     lanes: LaneLayout = _SINGLE_LANE
+    signal_stops: tuple[SignalStop, ...] = ()
+    signal_cycle: float = 0.0  # s, the longest program cycle of the lights on the route
 
     @classmethod
     def from_spec(cls, spec: ScenarioSpec) -> ScenarioGeometry:
@@ -70,6 +82,12 @@ class ScenarioGeometry:
         lanes = [net.getLane(lane_id) for lane_id in ref.lane_ids]
         path = ReferencePath.from_segments(
             [(np.asarray(lane.getShape(), dtype=float), *_lane_margins(lane)) for lane in lanes])
+        # where each lane ends along the path (a stop line, when its link has a light)
+        ends = [*ref.lane_start_s[1:], None]
+        lane_end_s = [path.project(np.asarray(lane.getShape()[-1][:2], dtype=float),
+                                   s_hint=None if end is None else float(end)).s
+                      for lane, end in zip(lanes, ends, strict=True)]
+        stops = signal_stops(net, ref.lane_ids, lane_end_s)
         return cls(
             net_file=ref.net_path,
             lane_ids=ref.lane_ids,
@@ -79,6 +97,9 @@ class ScenarioGeometry:
             path=path,
             lanes=LaneLayout(tuple(float(s) for s in ref.lane_start_s),
                              tuple(_lane_offsets(lane) for lane in lanes)),
+            signal_stops=stops,
+            signal_cycle=max((_cycle(net, tls) for tls in {s.tls_id for s in stops}),
+                             default=0.0),
         )
 
     def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from gps_sumo.errors import SimulationError
+from gps_sumo.sim.signals import SignalPlan
 from gps_sumo.sim.vehicle import box_from_front_bumper
 
 _live_libsumo_owner: SumoSimulation | None = None
@@ -32,6 +33,7 @@ GUI_HIGHLIGHT = (255, 215, 0, 255)  # the ring sumo-gui draws around the ego (go
 # dies at once (no X display) the default 60 retries take over a minute to fail. Each retry also
 # waits up to this many seconds for the port, ample for sumo-gui to load our small nets.
 GUI_CONNECT_RETRIES = 10
+STATIC_PROGRAM = 0  # libsumo's TRAFFICLIGHT_TYPE_STATIC: a fixed-time program
 
 
 @dataclass(frozen=True)
@@ -196,6 +198,23 @@ class SumoSimulation:
     def time(self) -> float:
         """Simulation time (s)."""
         return float(self._api.simulation.getTime())
+
+    # ---- traffic lights ---------------------------------------------------------------------
+    def signal_plan(self, tls_id: str) -> SignalPlan:
+        """The program light ``tls_id`` runs now (its phases' durations and states)."""
+        light = self._api.trafficlight
+        program = light.getProgram(tls_id)
+        logics = light.getAllProgramLogics(tls_id)
+        logic = next((lg for lg in logics if lg.programID == program), logics[0])
+        return SignalPlan(tuple(float(p.duration) for p in logic.phases),
+                          tuple(str(p.state) for p in logic.phases),
+                          fixed_time=int(logic.type) == STATIC_PROGRAM)
+
+    def signal_phase(self, tls_id: str) -> tuple[int, float]:
+        """``(phase index, seconds left of it)`` of light ``tls_id`` now."""
+        light = self._api.trafficlight
+        return (int(light.getPhase(tls_id)),
+                float(light.getNextSwitch(tls_id)) - float(self._api.simulation.getTime()))
 
     # ---- vehicles ---------------------------------------------------------------------------
     def add_vehicle(self, veh_id: str, edges: list[str], *, length: float, width: float,
