@@ -6,6 +6,7 @@ new outcome columns on the built-in signal task."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from gps_sumo.envs.controllers import PDGains, initial_policies
 from gps_sumo.envs.cost import DrivingCost, TrackingTerm
 from gps_sumo.envs.observation import SIGNAL_FEATURES, observation_layout
 from gps_sumo.envs.rollout import SCORE_PENALTIES, Episode, evaluate, evaluation_starts
+from gps_sumo.errors import ConfigError
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.sim.perception import collision_kind
 from gps_sumo.sim.signals import (
@@ -95,7 +97,9 @@ def test_crossing_on_red_is_a_violation_and_on_green_is_not() -> None:
     assert red.violation is None
     view = red.update(clock, s_front=50.7, v=8.0)
     assert red.violation == SignalStop(50.0, "C", 1)
-    assert view.tls_id is None and view.distance == SIGNAL_RANGE  # no light beyond it
+    # the last state is the line it crossed, not the open road beyond it
+    assert (view.tls_id, view.state, view.must_stop, view.v_target) == ("C", 1.0, True, 0.0)
+    assert view.distance == pytest.approx(-0.7)
     green = _watch(link=0)
     green.reset(clock, s_front=40.0, v=8.0)
     green.update(clock, s_front=50.7, v=8.0)
@@ -282,9 +286,11 @@ def test_the_initial_pd_stops_for_red_and_the_evaluation_reports_the_new_outcome
 
     env = DrivingEnv("signal")
     try:
-        policy, = initial_policies(env, PDGains(), variance=0.1)  # its mean acts below
-        summary, episodes = evaluate(env, lambda c: (lambda t, x: policy.K[t] @ x + policy.k[t]),
-                                     evaluation_starts(1, 12, 5))
+        policies = initial_policies(env, PDGains(), variance=0.1)  # their means act below
+        assert len(policies) == env.num_conditions == 6  # one per phase slice
+        summary, episodes = evaluate(
+            env, lambda c: (lambda t, x: policies[c].K[t] @ x + policies[c].k[t]),
+            evaluation_starts(env.num_conditions, 2, 5))
         assert summary.red_light_rate == 0.0
         stopped = [ep for ep in episodes if ep.X[-1, 7] == 1.0]  # still red at the end
         assert stopped, "some of the 12 starts meet a red light"
@@ -298,3 +304,27 @@ def test_the_initial_pd_stops_for_red_and_the_evaluation_reports_the_new_outcome
             np.mean([ep.driving_score for ep in episodes]))
     finally:
         env.close()
+
+
+@pytest.mark.sumo
+def test_phase_slices_split_the_cycle_and_wait_at_pins_a_start_in_its_slice() -> None:
+    from gps_sumo.envs.driving_env import DrivingEnv
+
+    env = DrivingEnv("signal")
+    junction = DrivingEnv("junction")
+    try:
+        width = SIGNAL_CYCLE / 6  # auto: ceil(90 s / 15 s) slices of the 90 s cycle
+        assert env.num_conditions == 6 and junction.num_conditions == 1
+        for c in range(6):
+            _, drawn = env.reset(seed=11, options={"condition": c})
+            assert c * width <= drawn["start"].warmup_extra < (c + 1) * width
+            _, pinned = env.reset(seed=11, options={"condition": c, "wait_at": 0.5})
+            assert pinned["start"].warmup_extra == pytest.approx((c + 0.5) * width, abs=1e-12)
+            # the rest of the start is the seed's own draw
+            assert replace(pinned["start"], warmup_extra=0.0) == replace(drawn["start"],
+                                                                          warmup_extra=0.0)
+        with pytest.raises(ConfigError, match="wait_at must be a number in"):
+            env.reset(seed=0, options={"condition": 0, "wait_at": 1.5})
+    finally:
+        env.close()
+        junction.close()

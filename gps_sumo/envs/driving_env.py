@@ -53,7 +53,14 @@ from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.demand import empty_network_problem
 from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.scenario.spec import AUTO, ScenarioSpec
-from gps_sumo.sim.cosim import BLOCKER_ID, EGO_ID, Cosimulation, EgoStart, Snapshot
+from gps_sumo.sim.cosim import (
+    BLOCKER_ID,
+    EGO_ID,
+    Cosimulation,
+    EgoStart,
+    Snapshot,
+    phase_slices,
+)
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.perception import OBSTACLE_ID
 from gps_sumo.sim.render import BLOCKER_RGB, OBSTACLE_RGB, TRAFFIC_RGB, TopDownRenderer
@@ -105,10 +112,15 @@ def _check_front_detection(spec: ScenarioSpec, params: CostParams) -> None:
 
 @dataclass(frozen=True)
 class Condition:
-    """One start condition: which scenario and the base front-bumper arc length."""
+    """One start condition: which scenario, the base front-bumper arc length, and which of
+    the scenario's ``wait_slices`` equal slices of ``[0, sim.warmup_jitter]`` its extra warm-up
+    is drawn in (``wait_slice``), so that each condition meets its own part of a signal cycle
+    and together they meet all of it."""
 
     scenario_index: int
     base_s: float
+    wait_slice: int = 0
+    wait_slices: int = 1
 
 
 class DrivingEnv(gym.Env):
@@ -164,12 +176,14 @@ class DrivingEnv(gym.Env):
                             for params, ob in zip(self.cost_params, self.with_obstacle,
                                                   strict=True)]
         # observation: auto resolves on the built net (signals when the route crosses a light)
+        # (and so do the warm-up jitter and its phase slices)
         self._geometries: list[ScenarioGeometry | None] = [
-            ScenarioGeometry.from_spec(spec) if spec.observation == AUTO else None
-            for spec in self.specs]
+            ScenarioGeometry.from_spec(spec)
+            if AUTO in (spec.observation, spec.sim.warmup_jitter, spec.sim.phase_slices)
+            else None for spec in self.specs]
         self.observations = tuple(
-            spec.observation if geometry is None
-            else "signals" if geometry.signal_stops else "paper"
+            spec.observation if spec.observation != AUTO
+            else "signals" if geometry is not None and geometry.signal_stops else "paper"
             for spec, geometry in zip(self.specs, self._geometries, strict=True))
         kinds = sorted(set(self.observations))
         if len(kinds) > 1:
@@ -191,8 +205,12 @@ class DrivingEnv(gym.Env):
         self._low, self._high = low.astype(float), high.astype(float)
         self._bounds = list(zip(self._low.tolist(), self._high.tolist(), strict=True))
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(DU,), dtype=np.float32)
-        self.conditions = [Condition(k, spec.ego.start_pos + i * spec.ego.condition_spacing)
-                           for k, spec in enumerate(self.specs) for i in range(spec.ego.conditions)]
+        slices = [phase_slices(spec, geometry)
+                  for spec, geometry in zip(self.specs, self._geometries, strict=True)]
+        self.conditions = [Condition(k, spec.ego.start_pos + i * spec.ego.condition_spacing,
+                                     j, slices[k])
+                           for k, spec in enumerate(self.specs) for i in range(spec.ego.conditions)
+                           for j in range(slices[k])]
         self._backend = "traci" if render_mode == "human" else backend
         self._sumo_args = list(sumo_args or [])
         self._sim: SumoSimulation | None = None
@@ -235,9 +253,12 @@ class DrivingEnv(gym.Env):
             self._cosims[scenario_index] = cosim
         return cosim
 
-    def draw_start(self, rng: np.random.Generator, condition: int) -> tuple[EgoStart, int]:
+    def draw_start(self, rng: np.random.Generator, condition: int,
+                   wait_at: float | None = None) -> tuple[EgoStart, int]:
         """The randomised start of ``condition`` and a SUMO seed, drawn from ``rng`` (what
-        ``reset`` does; ``gymnasium.utils.seeding.np_random(seed)`` reproduces a reset's draw)."""
+        ``reset`` does; ``gymnasium.utils.seeding.np_random(seed)`` reproduces a reset's draw).
+        ``wait_at`` in [0, 1] places the extra warm-up in the condition's phase slice instead of
+        drawing it (0.5: the slice's centre)."""
         cond = self.conditions[condition]
         rnd = self.specs[cond.scenario_index].ego.randomize
         start = EgoStart(s=cond.base_s + rng.uniform(*rnd.pos),
@@ -247,7 +268,9 @@ class DrivingEnv(gym.Env):
         sumo_seed = int(rng.integers(0, 2**31 - 1))
         jitter = self.cosimulation(cond.scenario_index).warmup_jitter
         if jitter > 0:  # drawn last, so a scenario without it draws what it always did
-            start = replace(start, warmup_extra=float(rng.uniform(0.0, jitter)))
+            u = float(rng.uniform(0.0, 1.0)) if wait_at is None else wait_at
+            wait = jitter * (cond.wait_slice + u) / cond.wait_slices
+            start = replace(start, warmup_extra=float(wait))
         return start, sumo_seed
 
     # ---- gymnasium API ----------------------------------------------------------------------
@@ -262,8 +285,14 @@ class DrivingEnv(gym.Env):
                               f"got {options!r}")
         options = dict(options or {})
         condition = options.pop("condition", None)
+        wait_at = options.pop("wait_at", None)
         if options:
-            raise ConfigError(f"reset options: unknown key(s) {sorted(options)} (valid: condition)")
+            raise ConfigError(f"reset options: unknown key(s) {sorted(options)} (valid: "
+                              "condition, wait_at)")
+        if wait_at is not None and (isinstance(wait_at, bool) or not isinstance(
+                wait_at, int | float) or not 0.0 <= wait_at <= 1.0):
+            raise ConfigError(f"reset options: wait_at must be a number in [0, 1], got "
+                              f"{wait_at!r}")
         if condition is not None and (isinstance(condition, bool | np.bool_) or not isinstance(
                 condition, int | np.integer) or not 0 <= condition < self.num_conditions):
             raise ConfigError(f"reset options: condition must be an integer in "
@@ -273,7 +302,8 @@ class DrivingEnv(gym.Env):
             condition = int(self.np_random.integers(self.num_conditions))
         self.condition = int(condition)
         cond = self.conditions[self.condition]
-        start, sumo_seed = self.draw_start(self.np_random, self.condition)
+        start, sumo_seed = self.draw_start(self.np_random, self.condition,
+                                           None if wait_at is None else float(wait_at))
         self._active = cond.scenario_index
         snap = self.cosimulation(cond.scenario_index).reset(sumo_seed, start)
         if self.render_mode == "human" and self._sim is not None:

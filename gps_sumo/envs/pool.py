@@ -30,7 +30,8 @@ if TYPE_CHECKING:
 
 ENV_VAR = "GPS_SUMO_WORKERS"
 
-Job = tuple[ActFn, int, int]  # (act, condition, reset seed); act must pickle for a pool
+# (act, condition, reset seed[, wait_at]); act must pickle for a pool; wait_at: run_episode's
+Job = tuple[ActFn, int, int] | tuple[ActFn, int, int, float | None]
 
 
 def worker_count(conditions: int, requested: int | None = None) -> int:
@@ -78,8 +79,7 @@ def _init_worker(make_env: Callable[[], Any], parent_pid: int) -> None:
 
 
 def _run_job(job: Job) -> Episode:
-    act, condition, seed = job
-    return run_episode(_worker_env, act, condition, seed)
+    return run_episode(_worker_env, *job)
 
 
 class EpisodeRunner:
@@ -99,8 +99,8 @@ class EpisodeRunner:
         """The episodes of ``jobs``, in order; ``progress(steps)`` after each one."""
         if self.workers == 1 or len(jobs) == 1:
             episodes = []
-            for act, condition, seed in jobs:
-                episodes.append(run_episode(self.env, act, condition, seed))
+            for job in jobs:
+                episodes.append(run_episode(self.env, *job))
                 if progress is not None:
                     progress(episodes[-1].steps)
             return episodes

@@ -89,9 +89,14 @@ def episode_seed(*keys: int) -> int:
     return int(np.random.SeedSequence([int(k) for k in keys]).generate_state(1)[0])
 
 
-def run_episode(env: Any, act: ActFn, condition: int, seed: int) -> Episode:
-    """Reset on ``condition`` with ``seed`` and run ``act`` until the episode ends."""
-    _, info = env.reset(seed=seed, options={"condition": condition})
+def run_episode(env: Any, act: ActFn, condition: int, seed: int,
+                wait_at: float | None = None) -> Episode:
+    """Reset on ``condition`` with ``seed`` (and the reset option ``wait_at`` unless None) and
+    run ``act`` until the episode ends."""
+    options: dict[str, Any] = {"condition": condition}
+    if wait_at is not None:
+        options["wait_at"] = wait_at
+    _, info = env.reset(seed=seed, options=options)
     s_start = info.get("s", 0.0)
     route_target = info.get("route_target")
     xs = [np.asarray(info["obs_raw"], dtype=float)]

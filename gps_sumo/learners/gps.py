@@ -45,6 +45,8 @@ from gps_sumo.learners.local_state import local_state
 from gps_sumo.learners.regression_buffer import RegressionBuffer
 from gps_sumo.nn import GLOBAL_POLICY_FILE, remote
 
+PHASE_CENTRE = 0.5  # a local controller's samples wait to the centre of their phase slice
+
 if TYPE_CHECKING:
     from concurrent.futures import Future
 
@@ -155,8 +157,11 @@ class GPSLearner:
             acting = self._on_observation(policy)  # once per controller, not per sample
             for j in range(n):
                 rng = np.random.default_rng([self.seed, round_index, k, j, 1])
+                # at the centre of the condition's phase slice: a local controller is linear,
+                # so its samples meet one signal phase (docs/signals.md)
                 jobs.append((NoisyLinearGaussian(acting, policy.sample_noise(rng, 1)[0]),
-                             self.condition_of(k), episode_seed(self.seed, round_index, k, j)))
+                             self.condition_of(k), episode_seed(self.seed, round_index, k, j),
+                             PHASE_CENTRE))
         episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
         steps = sum(ep.steps for ep in episodes)
         # per local controller, its samples' whole observations of the real (not padded)

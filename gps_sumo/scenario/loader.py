@@ -267,6 +267,16 @@ def _warmup_jitter(sec: _Section, default: float | str) -> float | str:
     return sec.num("warmup_jitter", 0.0, lo=0.0)
 
 
+def _phase_slices(sec: _Section, default: int | str) -> int | str:
+    """``sim.phase_slices``: an integer >= 1, or ``auto``."""
+    value = sec.raw("phase_slices", default)
+    if value == AUTO:
+        return AUTO
+    if isinstance(value, str):
+        raise sec.fail("phase_slices", f"must be an integer >= 1 or {AUTO}, got {value!r}")
+    return sec.integer("phase_slices", 1, lo=1)
+
+
 def _speed_profile(sec: _Section, default: tuple[tuple[float, float], ...] =
                    ObstacleSpec.speed_profile) -> tuple[tuple[float, float], ...]:
     value = sec.raw("speed_profile", default)
@@ -384,6 +394,7 @@ def load_scenario(
         ego_clearance=sim_sec.num("ego_clearance", d_sim.ego_clearance, lo=0.0),
         begin=sim_sec.num("begin", d_sim.begin, lo=0.0),
         warmup_jitter=_warmup_jitter(sim_sec, d_sim.warmup_jitter),
+        phase_slices=_phase_slices(sim_sec, d_sim.phase_slices),
     )
 
     obs_sec = top.section("obstacle")

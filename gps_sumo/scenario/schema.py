@@ -103,6 +103,11 @@ SCHEMA: dict[str, Any] = {
                              "episodes meet every signal phase and other gaps in the traffic; "
                              "auto (default): the longest cycle of the traffic lights on the "
                              "ego's route, 0 when it crosses none"),
+        "phase_slices": Key("integer >= 1 or auto", "start conditions per ego condition, "
+                            "each drawing its extra warm-up in its own equal slice of "
+                            "[0, warmup_jitter] (GPS trains one local controller per slice, at "
+                            "its centre; together they meet every phase); auto (default): "
+                            "ceil(warmup_jitter / 15 s), 1 without jitter"),
     },
     "obstacle": {
         "gap": Key("number > 0 (m)", "obstacle variant: the front vehicle's rear this far "

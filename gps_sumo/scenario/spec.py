@@ -99,6 +99,10 @@ class SimSpec:
     # extra warm-up (s) drawn per start in [0, warmup_jitter]; "auto": the longest cycle of the
     # lights on the ego's route (every phase is met), 0 without one
     warmup_jitter: float | str = AUTO
+    # the start conditions per ego condition: equal slices of [0, warmup_jitter] (a start of
+    # slice i waits jitter * (i + u) / phase_slices, u in [0, 1) drawn); "auto":
+    # ceil(jitter / PHASE_SLICE_S), 1 without jitter
+    phase_slices: int | str = AUTO
 
 
 @dataclass(frozen=True)

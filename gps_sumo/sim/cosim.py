@@ -49,6 +49,25 @@ OBSTACLE_COLOR = (30, 90, 220, 255)
 BLOCKER_COLOR = (240, 160, 20, 255)
 
 
+PHASE_SLICE_S = 15.0  # s: the longest phase slice sim.phase_slices: auto makes (docs/signals.md)
+
+
+def warmup_jitter(spec: ScenarioSpec, geometry: ScenarioGeometry) -> float:
+    """The extra warm-up range (s) a start draws from: ``sim.warmup_jitter``, or with ``auto``
+    the longest cycle of the route's traffic lights (0 without)."""
+    jitter = spec.sim.warmup_jitter
+    return geometry.signal_cycle if jitter == AUTO else float(jitter)
+
+
+def phase_slices(spec: ScenarioSpec, geometry: ScenarioGeometry | None) -> int:
+    """The start conditions per ego condition (``sim.phase_slices``; ``auto``:
+    ``ceil(jitter / PHASE_SLICE_S)``, 1 without jitter; ``geometry`` is needed for ``auto``)."""
+    if spec.sim.phase_slices != AUTO:
+        return int(spec.sim.phase_slices)
+    assert geometry is not None, "sim.phase_slices: auto needs the scenario's geometry"
+    return max(1, math.ceil(warmup_jitter(spec, geometry) / PHASE_SLICE_S - 1e-9))
+
+
 @dataclass(frozen=True)
 class EgoStart:
     """Where the ego starts: front bumper at arc length ``s`` (m) of the reference path, offset
@@ -145,10 +164,8 @@ class Cosimulation:
 
     @property
     def warmup_jitter(self) -> float:
-        """The extra warm-up range (s) a start draws from: ``sim.warmup_jitter``, or with
-        ``auto`` the longest cycle of the route's traffic lights (0 without)."""
-        jitter = self.spec.sim.warmup_jitter
-        return self.geometry.signal_cycle if jitter == AUTO else float(jitter)
+        """The extra warm-up range (s) a start draws from (:func:`warmup_jitter`)."""
+        return warmup_jitter(self.spec, self.geometry)
 
     # ---- life cycle -------------------------------------------------------------------------
     def close(self) -> None:

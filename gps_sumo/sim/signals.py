@@ -203,11 +203,22 @@ class SignalWatch:
 
     def update(self, clock: SignalClock, s_front: float, v: float) -> SignalView:
         """The view after a step that brought the front bumper to ``s_front`` at speed ``v``;
-        sets :attr:`violation` when it crossed a stop line the previous view said to stop at."""
+        sets :attr:`violation` when it crossed a stop line the previous view said to stop at, and
+        then returns that line's view (distance <= 0, ``must_stop``, ``v_target`` 0)."""
         self.violation = None
         while self._next < len(self.stops) and self.stops[self._next].s_stop <= s_front:
-            if self._last.must_stop and self._last.tls_id is not None and self.violation is None:
+            if self._last.must_stop and self._last.tls_id is not None:
+                # the episode ends here; its last state is the line it crossed (distance <= 0,
+                # v_target 0), so what a learner is charged for it reads as a violation, not as
+                # an open road beyond the line
                 self.violation = self.stops[self._next]
+                plan = self._plans[self.violation.tls_id]
+                phase, remaining = clock.signal_phase(self.violation.tls_id)
+                self._last = SignalView(
+                    self.violation.tls_id, self.violation.s_stop - s_front,
+                    STATE_VALUES[plan.colour(phase, self.violation.link_index)],
+                    plan.time_to_change(phase, remaining, self.violation.link_index), True, 0.0)
+                return self._last
             self._next += 1
             self._yellow_stop = None
         self._last = self._view(clock, s_front, v)

@@ -1,0 +1,141 @@
+"""The signal task (issue #26): GPS, CEM and SAC at their defaults on ``sumo_nets/signal``, a
+fixed-time signalised intersection whose starts meet every phase of its 90 s cycle, measured on
+held-out starts against the exact-model oracle with the stop-line constraint.
+
+Steps (each resumable; a re-run skips what is stored):
+
+1. per learner and report seed: ``gps-sumo train --scenario signal`` at the defaults (runs under
+   the git-ignored ``bench/out/signal``), then ``gps-sumo eval`` on the held-out starts (seed
+   ``EVAL_SEED``, the default episodes: at least 100); GPS is evaluated with its network
+   (``--policy global``: its local controllers each own one phase slice, docs/signals.md), CEM
+   and SAC with their own policies. The run's small files and ``eval.json`` go to
+   ``docs/results/signal/<algo>/seed<N>/``;
+2. the oracle on the same held-out starts (``docs/results/signal/oracle.json``);
+3. ``docs/results/signal/summary.json`` and the table in ``docs/signals.md``.
+
+Seeds: the settings this task's defaults came from were chosen on ``TUNING_SEEDS`` (training
+seed 0, its own evaluation starts 100000); the report uses other training seeds and the
+held-out starts only.
+
+Usage::
+
+    .venv/bin/python bench/signal_task.py [--algos gps,cem,sac] [--no-oracle] [--only-report]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from common import fmt, load_json, markdown_table, parse_list
+from jobs import REPO, log, replace_marked_block, run_cli, write_result
+
+SCENARIO = "signal"
+TUNING_SEEDS = (0,)  # what the defaults were chosen on (with eval seed 100000)
+REPORT_SEEDS = {"gps": (1, 2, 3, 4, 5), "cem": (1, 2, 3, 4, 5), "sac": (1, 2, 3)}
+STEPS = {"gps": 5000, "cem": 12_000, "sac": 100_000}  # GPS: the issue's budget; others: their caps
+EVAL_SEED = 7_000_000
+POLICY = {"gps": "global", "cem": "local", "sac": "local"}
+RUNS = REPO / "bench" / "out" / "signal"
+RESULTS = REPO / "docs" / "results" / "signal"
+REPORT = REPO / "docs" / "signals.md"
+SMALL_FILES = ("metrics.csv", "config.yaml", "command.txt")
+BEGIN, END = "<!-- signal-table:begin -->", "<!-- signal-table:end -->"
+
+
+def run_one(algo: str, seed: int) -> None:
+    """Train and evaluate one learner/seed unless its eval.json is stored."""
+    dest = RESULTS / algo / f"seed{seed}"
+    if (dest / "eval.json").is_file():
+        return
+    log(f"signal: {algo} seed {seed}: training {STEPS[algo]} steps")
+    out = run_cli(["train", "--algo", algo, "--scenario", SCENARIO, "--seed", str(seed),
+                   "--steps", str(STEPS[algo]), "--out", str(RUNS)])
+    run_dir = Path(out.strip().splitlines()[-1])
+    log(f"signal: {algo} seed {seed}: evaluating {run_dir}")
+    evaluation = json.loads(run_cli(["eval", str(run_dir), "--seed", str(EVAL_SEED),
+                                     "--policy", POLICY[algo]]))
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in SMALL_FILES:
+        if (run_dir / name).is_file():
+            shutil.copy2(run_dir / name, dest / name)
+    write_result(dest / "eval.json", evaluation)
+
+
+def run_oracle() -> None:
+    """The oracle on the held-out starts, unless stored."""
+    path = RESULTS / "oracle.json"
+    if path.is_file():
+        return
+    log("signal: the oracle on the held-out starts")
+    write_result(path, json.loads(run_cli(["oracle", "--scenario", SCENARIO,
+                                           "--seed", str(EVAL_SEED)])))
+
+
+def _row(algo: str, evals: list[dict[str, Any]], oracle: float | None) -> list[Any]:
+    episodes = sum(e["episodes"] for e in evals)
+    red = sum(e["infractions"]["red_light"] for e in evals)
+    crashes = sum(round(e["collision_rate"] * e["episodes"]) for e in evals)
+    costs = [e["cost_mean"] for e in evals]
+    worst = max(costs)
+    mean = sum(costs) / len(costs)
+    ratio = "–" if not oracle else f"{mean / oracle:.2f}× (worst {worst / oracle:.2f}×)"
+    return [algo.upper(), f"{len(evals)} ({', '.join(str(e['seed']) for e in evals)})",
+            episodes, f"{red} / {episodes}", f"{crashes} / {episodes}", fmt(mean), ratio,
+            fmt(sum(e["driving_score"] for e in evals) / len(evals))]
+
+
+def report() -> dict[str, Any]:
+    """summary.json and the docs table from the stored files alone."""
+    oracle_json = load_json(RESULTS / "oracle.json")
+    oracle = None if oracle_json is None else float(oracle_json["cost_mean"])
+    summary: dict[str, Any] = {"scenario": SCENARIO, "eval_seed": EVAL_SEED,
+                               "tuning_seeds": list(TUNING_SEEDS), "steps": STEPS,
+                               "oracle_cost_mean": oracle, "learners": {}}
+    rows = []
+    for algo, seeds in REPORT_SEEDS.items():
+        evals = []
+        for seed in seeds:
+            e = load_json(RESULTS / algo / f"seed{seed}" / "eval.json")
+            if e is not None:
+                evals.append({**e, "seed": seed})
+        if not evals:
+            continue
+        summary["learners"][algo] = [
+            {k: e[k] for k in ("seed", "episodes", "cost_mean", "collision_rate",
+                               "red_light_rate", "route_completion", "driving_score",
+                               "infractions", "intervals")} | {"policy": POLICY[algo]}
+            for e in evals]
+        rows.append(_row(algo, evals, oracle))
+    write_result(RESULTS / "summary.json", summary)
+    table = markdown_table(["learner", "seeds", "held-out episodes", "red-light violations",
+                            "collisions", "mean cost", "× oracle", "driving score"], rows)
+    if REPORT.is_file() and BEGIN in REPORT.read_text():
+        replace_marked_block(REPORT, BEGIN, END, table)
+    print(table)
+    return summary
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--algos", default="gps,cem,sac", help="learners to run (gps,cem,sac)")
+    parser.add_argument("--only-report", action="store_true", help="no training, the report")
+    parser.add_argument("--no-oracle", action="store_true", help="leave the oracle out")
+    args = parser.parse_args()
+    if not args.only_report:
+        for algo in parse_list(args.algos):
+            for seed in REPORT_SEEDS[algo]:
+                run_one(algo, seed)
+        if not args.no_oracle:
+            run_oracle()
+    report()
+
+
+if __name__ == "__main__":
+    main()
