@@ -217,7 +217,7 @@ def _oracle(args: argparse.Namespace) -> int:
     from gps_sumo.errors import check_in
     from gps_sumo.experiment.config import MAX_SEED, parse_set
     from gps_sumo.experiment.evaluate import HELD_OUT_SEED
-    from gps_sumo.experiment.oracle import oracle_costs
+    from gps_sumo.experiment.oracle import oracle_costs, oracle_models
 
     seed = HELD_OUT_SEED if args.seed is None else args.seed
     if args.episodes < 1:
@@ -227,14 +227,16 @@ def _oracle(args: argparse.Namespace) -> int:
                      config=parse_set(args.sets))
     try:
         result = oracle_costs(env, args.episodes, seed, PDGains())
+        models = oracle_models(env)
     finally:
         env.close()
     print(json.dumps({"scenario": args.scenario, "obstacle": args.obstacle, "eval_seed": seed,
                       "episodes_per_condition": args.episodes,
-                      "model": "the exact ego model without the background traffic (and with "
-                               "the scripted obstacle when there is one): a lower bound only "
-                               "where the traffic does not constrain the ego",
-                      **result.as_dict()}, indent=2))
+                      "model": "the exact ego model without the background traffic (with the "
+                               "scripted obstacle when there is one, and the schedule of "
+                               "fixed-time traffic lights): a lower bound only where the "
+                               "traffic does not constrain the ego ('bound')",
+                      "models": models, **result.as_dict()}, indent=2))
     return 0
 
 

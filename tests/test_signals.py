@@ -328,3 +328,79 @@ def test_phase_slices_split_the_cycle_and_wait_at_pins_a_start_in_its_slice() ->
     finally:
         env.close()
         junction.close()
+
+
+def _pd_episode(env, condition: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """The env's observations ``(n+1, 10)`` and the PD's actions ``(n, 2)`` from a start."""
+    policy = initial_policies(env, PDGains(), variance=0.1)[condition]
+    _, info = env.reset(seed=seed, options={"condition": condition})
+    xs, us = [info["obs_raw"]], []
+    for t in range(env.horizon()):
+        u = np.clip(policy.K[t] @ xs[-1] + policy.k[t], -1.0, 1.0)
+        _, _, terminated, truncated, info = env.step(u)
+        xs.append(info["obs_raw"])
+        us.append(u)
+        if terminated or truncated:
+            break
+    return np.array(xs), np.array(us)
+
+
+@pytest.mark.sumo
+# red; red turning green; green; green turning yellow (the warm-up 20 s plus the slice's wait)
+@pytest.mark.parametrize("condition", [0, 1, 3, 4])
+def test_the_exact_model_sees_the_lights_as_the_cosimulation_does(condition: int) -> None:
+    from gymnasium.utils.seeding import np_random
+
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.oracle import exact_model
+
+    env = DrivingEnv("signal")
+    try:
+        seed = 41 + condition
+        X_env, U = _pd_episode(env, condition, seed)
+        start, _ = env.draw_start(np_random(seed)[0], condition)
+        model = exact_model(env, condition, start, seed)  # the lights' phase at insertion
+        W = model.rollout(env.cosimulation(0).initial_state(start), U)
+        X_model, _ = model.observe_trajectory(W)
+        ego_and_light = [0, 1, 2, 6, 7, 8, 9]  # the model has no traffic: not the front car
+        np.testing.assert_allclose(X_model[:, ego_and_light], X_env[:, ego_and_light],
+                                   atol=1e-6)
+    finally:
+        env.close()
+
+
+@pytest.mark.sumo
+def test_the_exact_model_ends_a_red_run_where_the_env_does_and_charges_it() -> None:
+    from gymnasium.utils.seeding import np_random
+
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.oracle import exact_model, oracle_models
+
+    env = DrivingEnv("signal")
+    try:
+        seed, condition = 5, 0  # red for the whole episode
+        _, info = env.reset(seed=seed, options={"condition": condition})
+        U = np.tile([0.3, 0.0], (env.horizon(), 1))
+        steps = 0
+        for u in U:
+            _, _, terminated, _, info = env.step(u)
+            steps += 1
+            if terminated:
+                break
+        assert info["red_light"]
+        start, _ = env.draw_start(np_random(seed)[0], condition)
+        model = exact_model(env, condition, start, seed)
+        W = model.rollout(env.cosimulation(0).initial_state(start), U)
+        assert model.ends_at(W) == (steps, env.cost_params[0].red_light_cost)
+        models = oracle_models(env)
+        assert models["signals"] and not models["background_traffic"]
+        assert models["traffic_crosses"] and not models["bound"]  # crossing traffic left out
+    finally:
+        env.close()
+    straight = DrivingEnv("straight")
+    try:
+        assert oracle_models(straight) == {
+            "signals": False, "background_traffic": False, "obstacle": False,
+            "ego_gives_way": False, "traffic_crosses": False, "bound": True}
+    finally:
+        straight.close()

@@ -9,6 +9,14 @@ With an :class:`ObstacleTrack` the obstacle is in it too, driving its scripted s
 along the route's lane (known in advance: the oracle's privilege), and a trajectory's cost
 includes the collision and off-road penalties and ends where the env would end the episode.
 Without one, ``observe`` and the cost are exactly those of the obstacle-free oracle.
+
+With ``signals`` (a :class:`~gps_sumo.sim.signals.SignalWatch` and the
+:class:`~gps_sumo.sim.signals.FixedTimeClock` of the route's fixed-time lights from the start)
+the signals state reads the lights as the co-simulation does, step by step along a trajectory
+(the yellow decision latched as the env latches it), and a trajectory that crosses a stop line
+while it must stop ends there with ``cost.red_light_cost``. The finite-difference Jacobian keeps
+each step's decision (the light's colour, whether to stop) and moves the stop-line distance and
+``v_target`` with the perturbed state.
 """
 
 from __future__ import annotations
@@ -25,6 +33,7 @@ from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.lanes import LaneLayout, LaneTracker
+from gps_sumo.sim.signals import FixedTimeClock, SignalView, SignalWatch
 from gps_sumo.sim.vehicle import VehicleParams, centre_point, step_bicycle, wrap_angle
 
 FD_EPS = 1e-5
@@ -75,7 +84,8 @@ class ExactEgoModel:
     def __init__(self, path: ReferencePath, vehicle: VehicleParams, cost: CostParams,
                  dt: float, layout: ObservationLayout | None = None,
                  obstacle: ObstacleTrack | None = None,
-                 reference: LaneReference | None = None) -> None:
+                 reference: LaneReference | None = None,
+                 signals: tuple[SignalWatch, FixedTimeClock] | None = None) -> None:
         self.path = path
         self.vehicle = vehicle
         self.cost = cost
@@ -90,6 +100,9 @@ class ExactEgoModel:
                          and PREVIEW_FEATURES[0].name in layout else ())
         self._dim = 3 if layout is None else layout.dim
         self._base_dim = self._dim - (len(PREVIEW_FEATURES) if self._preview else 0)
+        # the signals layout: the front vehicle's 3 features, then the light's 4
+        self._signal_layout = layout is not None and "v_target" in layout
+        self.signals = signals
 
     def step(self, w: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Next world state ``(4,)``; actions are clipped to [-1, 1] as the environment does."""
@@ -101,10 +114,29 @@ class ExactEgoModel:
         """The body centre ``(2,)`` of world state ``w (4,)``."""
         return centre_point(np.asarray(w, dtype=float), self.vehicle)
 
+    def front_s(self, s: float) -> float:
+        """The front bumper's arc length (m) of a body centre projected at ``s``."""
+        return s + 0.5 * self.vehicle.length
+
+    def signal_step(self, t: int, w: np.ndarray, s: float) -> tuple[SignalView, bool]:
+        """Step ``t`` of a trajectory's sequential pass over the lights (``t = 0`` starts
+        it; call in order): the view at world state ``w`` (centre projected at ``s``) and
+        whether this step ran a red light."""
+        assert self.signals is not None
+        watch, clock = self.signals
+        clock.time = t * self.dt
+        if t == 0:
+            return watch.reset(clock, self.front_s(s), float(w[3])), False
+        view = watch.update(clock, self.front_s(s), float(w[3]))
+        return view, watch.violation is not None
+
     def observe(self, w: np.ndarray, s_hint: float | None = None, t: int = 0,
-                lane: float = 0.0) -> tuple[np.ndarray, float]:
+                lane: float = 0.0, signal: tuple[SignalView, float] | None = None
+                ) -> tuple[np.ndarray, float]:
         """``(x (dx,), s)`` of a world state at step ``t`` with the ego in the lane at offset
-        ``lane`` (centre of the body projected; ``dx = 3``: ``[dy, dphi, v]``)."""
+        ``lane`` (centre of the body projected; ``dx = 3``: ``[dy, dphi, v]``). The signals
+        layout reads ``signal = (view, s)``, the light's view at a state whose centre projects
+        at ``s``, moved to this state (None: no light)."""
         centre = centre_point(np.asarray(w, dtype=float), self.vehicle)
         proj = self.path.project(centre, s_hint)
         dphi = float(wrap_angle(w[2] - proj.heading))
@@ -114,6 +146,8 @@ class ExactEgoModel:
         values = [dy, dphi, float(w[3])]
         if self._base_dim > 3:
             values += self._front_and_obstacle(proj.s, proj.d, float(w[3]), t)
+        if self._signal_layout:
+            values = [*values[:6], *self._signal_features(signal, proj.s)]
         if self._preview:
             values = [*values[: self._base_dim], *self.path.heading_ahead(proj.s, self._preview),
                       self.cost.v_ref]
@@ -138,22 +172,43 @@ class ExactEgoModel:
                 front = [max(gap, 0.0), dv, dlat]
         return [*front, d, *obst, *([FRONT_RANGE, 0.0, 0.0] * 5)]
 
+    def _signal_features(self, signal: tuple[SignalView, float] | None, s: float
+                         ) -> list[float]:
+        """``[distance, state, time_to_change, v_target]`` of ``signal`` moved to a state
+        projected at ``s``."""
+        if signal is None or self.signals is None:
+            none = SignalWatch((), self.cost.v_ref, 1.0, 1.0, 0.0).none
+            return [none.distance, none.state, none.time_to_change, none.v_target]
+        view = self.signals[0].moved(signal[0], s - signal[1])
+        return [view.distance, view.state, view.time_to_change, view.v_target]
+
     def observe_trajectory(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``W (T, 4)`` -> observations ``(T, dx)`` and arc lengths ``(T,)``, projected in order
         (the lane the ego is in tracked as the co-simulation tracks it)."""
-        X, S, _ = self._observe_all(W)
+        X, S, _, _, _ = self._observe_all(W)
         return X, S
 
-    def _observe_all(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[float]]:
-        """:meth:`observe_trajectory` plus the lane offset at each step."""
+    def _observe_all(self, W: np.ndarray) -> tuple[
+            np.ndarray, np.ndarray, list[float], list[SignalView] | None, int | None]:
+        """:meth:`observe_trajectory` plus the lane offset and (with signals) the light's view
+        at each step and the first step that ran a red light (None: none)."""
         lanes = self.lanes_along(W) if self.reference.nearest else [0.0] * len(W)
         xs, ss = [], []
+        views: list[SignalView] | None = [] if self.signals is not None else None
+        red_at = None
         s = None
         for t, w in enumerate(W):
-            x, s = self.observe(w, s, t, lanes[t])
+            signal = None
+            if views is not None:
+                _, s_now = self.observe(w, s, t, lanes[t])
+                view, ran = self.signal_step(t, w, s_now)
+                views.append(view)
+                red_at = t if ran and red_at is None else red_at
+                signal = (view, s_now)
+            x, s = self.observe(w, s, t, lanes[t], signal)
             xs.append(x)
             ss.append(s)
-        return np.array(xs), np.array(ss), lanes
+        return np.array(xs), np.array(ss), lanes, views, red_at
 
     def lanes_along(self, W: np.ndarray) -> list[float]:
         """The lane offset the ego is in at each state of ``W (T, 4)`` (hysteresis applied)."""
@@ -171,12 +226,15 @@ class ExactEgoModel:
         (``n = T`` when it runs to the horizon) and charge ``penalty`` there (collision with the
         obstacle, leaving the road). Only with an obstacle track (else ``(T, 0)``)."""
         T = len(W) - 1
+        red_at = None if self.signals is None else self._observe_all(W)[4]
         track = self.obstacle
         if track is None:
-            return T, 0.0
+            return (T, 0.0) if red_at is None else (red_at, self.cost.red_light_cost)
         veh = self.vehicle
         s = None
         for t in range(1, T + 1):
+            if t == red_at:
+                return t, self.cost.red_light_cost
             centre = centre_point(W[t], veh)
             proj = self.path.project(centre, s)
             s = proj.s
@@ -214,16 +272,17 @@ class ExactEgoModel:
         """Gauss-Newton expansion in world coordinates: ``lx = J^T l_x``, ``lxx = J^T l_xx J``
         with ``J (T, 3, 4)`` the finite-difference Jacobian of the observation."""
         W = np.asarray(W, dtype=float)[: len(U)]
-        X, S, lanes = self._observe_all(W)
+        X, S, lanes, views, _ = self._observe_all(W)
         exp = self.cost_fn(X, np.clip(U, -1, 1))
         J = np.zeros((len(W), self._dim, 4))
         for t, (w, s) in enumerate(zip(W, S, strict=True)):
             lane = lanes[t]
+            signal = None if views is None else (views[t], float(s))
             for j in range(4):
                 dw = np.zeros(4)
                 dw[j] = FD_EPS
-                xp, _ = self.observe(w + dw, s, t, lane)
-                xm, _ = self.observe(w - dw, s, t, lane)
+                xp, _ = self.observe(w + dw, s, t, lane, signal)
+                xm, _ = self.observe(w - dw, s, t, lane, signal)
                 diff = xp - xm
                 diff[1] = wrap_angle(diff[1])
                 J[t, :, j] = diff / (2 * FD_EPS)

@@ -11,6 +11,12 @@ blocker) are left out, so on a task whose passing lane is busy the oracle is opt
 runs from each PD warm start that exists for the condition (lane keeping and, with a lane to
 the left and the overtaking state, the lane-change prior) and the cheapest result counts, its
 cost including the collision / off-road penalty where the trajectory has one.
+
+Traffic lights: where every light on the route runs a fixed-time program, its schedule is in
+the model (read from SUMO at the start's insertion, so it is the env's phase), with the
+stop-line rule and the red-light penalty (:mod:`gps_sumo.envs.exact_model`). An actuated light
+is not. :func:`oracle_models` says what the model holds and whether its cost is a lower bound:
+not where the ego gives way to traffic the model leaves out, or a light it cannot know.
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ from gps_sumo.gps.ilqr import ilqr
 from gps_sumo.gps.policy import LinearGaussianPolicy
 from gps_sumo.sim.cosim import EgoStart
 from gps_sumo.sim.lanes import LaneTracker
+from gps_sumo.sim.signals import SignalWatch
 
 if TYPE_CHECKING:
     from gps_sumo.run_config import RunConfig
@@ -62,13 +69,46 @@ class OracleResult:
                 "costs": list(self.costs), "starts": [list(s) for s in self.starts]}
 
 
-def exact_model(env: DrivingEnv, condition: int, start: EgoStart | None = None
-                ) -> ExactEgoModel:
+def oracle_models(env: DrivingEnv) -> dict[str, Any]:
+    """What the oracle's model of ``env`` holds (``signals``: every light on the routes known,
+    fixed-time; ``background_traffic``: never; ``obstacle``), where the traffic it leaves out
+    meets the ego (``ego_gives_way``; ``traffic_crosses``: a junction other roads enter, so
+    vehicles cross ahead and eq. 12 charges them) and ``bound``: whether its cost is a lower
+    bound, i.e. neither of those and no light unknown."""
+    signals, yields, crosses, unknown_lights = [], False, False, False
+    for k, spec in enumerate(env.specs):
+        cosim = env.cosimulation(k)
+        yields = yields or cosim.geometry.yields
+        crosses = crosses or cosim.geometry.crosses_traffic
+        if cosim.signals is not None:
+            cosim.reset(0, EgoStart(s=spec.ego.start_pos))
+            known = cosim.fixed_time_clock() is not None
+            signals.append(known)
+            unknown_lights = unknown_lights or not known
+    return {"signals": bool(signals) and all(signals), "background_traffic": False,
+            "obstacle": any(env.with_obstacle), "ego_gives_way": yields,
+            "traffic_crosses": crosses, "bound": not (yields or crosses or unknown_lights)}
+
+
+def exact_model(env: DrivingEnv, condition: int, start: EgoStart | None = None,
+                seed: int | None = None) -> ExactEgoModel:
     """The exact model of a condition's scenario: the env's state layout and lane reference,
-    and when its scenario has the obstacle the obstacle's track from ``start`` (needed then)."""
+    when its scenario has the obstacle the obstacle's track from ``start`` (needed then), and
+    when its route crosses fixed-time lights their schedule from the insertion of
+    ``reset(seed)`` (needed then; it resets the env)."""
     k = env.conditions[condition].scenario_index
     cosim = env.cosimulation(k)
     spec = env.specs[k]
+    signals = None
+    if cosim.signals is not None:
+        if seed is None:
+            raise ConfigError("exact_model: a route with traffic lights needs the start's seed")
+        env.reset(seed=seed, options={"condition": condition})  # the lights' phase there
+        clock = cosim.fixed_time_clock()
+        if clock is not None:
+            w = cosim.signals
+            signals = (SignalWatch(w.stops, w.v_ref, w.accel_limit, w.stop_decel,
+                                   w.stop_margin), clock)
     track = None
     if env.with_obstacle[k]:
         if start is None:
@@ -81,7 +121,7 @@ def exact_model(env: DrivingEnv, condition: int, start: EgoStart | None = None
     reference = LaneReference(cosim.geometry.lanes, spec.ego.reference == "nearest_lane",
                               spec.ego.lane_hysteresis)
     return ExactEgoModel(cosim.path, cosim.vehicle, env.cost_params[k], spec.sim.step_length,
-                         layout, track, reference)
+                         layout, track, reference, signals)
 
 
 def _warm_start(model: ExactEgoModel, w0: np.ndarray, T: int,
@@ -95,7 +135,8 @@ def _warm_start(model: ExactEgoModel, w0: np.ndarray, T: int,
         _, s_now = model.observe(w, s, t)
         d = model.path.project(model.centre(w), s).d
         lane = tracker.reset(s_now, d) if t == 0 else tracker.update(s_now, d)
-        x, s = model.observe(w, s, t, lane)
+        signal = None if model.signals is None else (model.signal_step(t, w, s_now)[0], s_now)
+        x, s = model.observe(w, s, t, lane, signal)
         U0[t] = np.clip(policy.mean_action(t, x), -1, 1)
         w = model.step(w, U0[t])
     return U0
@@ -110,7 +151,7 @@ def oracle_episode(env: DrivingEnv, condition: int, seed: int,
     warm-started from ``init_policy`` (None: zero actions) and each of ``extra_inits``; the
     cheapest result."""
     start, _ = env.draw_start(np_random(seed)[0], condition)
-    model = exact_model(env, condition, start)
+    model = exact_model(env, condition, start, seed)
     k = env.conditions[condition].scenario_index
     w0 = env.cosimulation(k).initial_state(start)
     T = env.horizon(condition)

@@ -30,7 +30,7 @@ from gps_sumo.sim.perception import (
 )
 from gps_sumo.sim.render import Box
 from gps_sumo.sim.scenario_geometry import ScenarioGeometry
-from gps_sumo.sim.signals import SignalView, SignalWatch
+from gps_sumo.sim.signals import FixedTimeClock, SignalView, SignalWatch
 from gps_sumo.sim.sumo import SumoSimulation
 from gps_sumo.sim.vehicle import (
     VehicleParams,
@@ -226,6 +226,18 @@ class Cosimulation:
         if self.signals is not None:
             self.signals.reset(self.sim, proj.s + 0.5 * self.vehicle.length, self._xs[3])
         return self._snapshot()
+
+    def fixed_time_clock(self) -> FixedTimeClock | None:
+        """The route's lights as a :class:`FixedTimeClock` from now (``time = 0`` is the
+        current step, e.g. the reset's observation), when every one runs a fixed-time program;
+        None when one does not or the route crosses none."""
+        if self.signals is None:
+            return None
+        ids = sorted({stop.tls_id for stop in self.signals.stops})
+        plans = {tls: self.sim.signal_plan(tls) for tls in ids}
+        if not all(plan.fixed_time for plan in plans.values()):
+            return None
+        return FixedTimeClock(plans, {tls: self.sim.signal_phase(tls) for tls in ids})
 
     def initial_state(self, start: EgoStart) -> np.ndarray:
         """Rear-axle world state ``(4,)`` of a start (no SUMO needed)."""

@@ -4,6 +4,7 @@ on it (sumolib, no SUMO run)."""
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,6 +57,43 @@ def _cycle(net: object, tls_id: str) -> float:
                default=0.0)
 
 
+# link states of a connection where the ego gives way (SUMO's net.xml: m minor, = equal,
+# s stop, w all-way stop; a signal's g is a permitted but yielding green)
+_YIELD_STATES = frozenset("m=sw")
+
+
+def _route_yields(net: object, lane_ids: tuple[str, ...]) -> bool:
+    """Whether the ego must give way somewhere on its lanes: a connection to the next normal
+    lane of minor priority, or under a light whose program ever gives that link a yielding
+    green (``g``)."""
+    normal = [lane_id for lane_id in lane_ids if not lane_id.startswith(":")]
+    for here, there in itertools.pairwise(normal):
+        for conn in net.getLane(here).getOutgoing():
+            if conn.getToLane().getID() != there:
+                continue
+            if conn.getTLSID():
+                link = conn.getTLLinkIndex()
+                programs = net.getTLS(conn.getTLSID()).getPrograms().values()
+                if any(ph.state[link] == "g" for prog in programs for ph in prog.getPhases()):
+                    return True
+            elif conn.getState() in _YIELD_STATES:
+                return True
+    return False
+
+
+def _crosses_other_arms(net: object, lane_ids: tuple[str, ...]) -> bool:
+    """Whether the ego's path passes a junction that other roads enter (besides its own
+    approach and the opposite direction of its exit): where traffic may cross ahead of it."""
+    edges = [net.getLane(lane_id).getEdge() for lane_id in lane_ids
+             if not lane_id.startswith(":")]
+    for here, there in itertools.pairwise(edges):
+        node = here.getToNode()
+        own = {here.getFromNode().getID(), there.getToNode().getID()}
+        if {e.getFromNode().getID() for e in node.getIncoming()} - own:
+            return True
+    return False
+
+
 _SINGLE_LANE = LaneLayout.single()
 
 
@@ -72,6 +110,8 @@ class ScenarioGeometry:
     lanes: LaneLayout = _SINGLE_LANE
     signal_stops: tuple[SignalStop, ...] = ()
     signal_cycle: float = 0.0  # s, the longest program cycle of the lights on the route
+    yields: bool = False  # the ego gives way to other traffic somewhere on its route
+    crosses_traffic: bool = False  # its path passes a junction other roads enter
 
     @classmethod
     def from_spec(cls, spec: ScenarioSpec) -> ScenarioGeometry:
@@ -100,6 +140,8 @@ class ScenarioGeometry:
             signal_stops=stops,
             signal_cycle=max((_cycle(net, tls) for tls in {s.tls_id for s in stops}),
                              default=0.0),
+            yields=_route_yields(net, ref.lane_ids),
+            crosses_traffic=_crosses_other_arms(net, ref.lane_ids),
         )
 
     def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:

@@ -34,11 +34,12 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Protocol
 
 SIGNAL_RANGE = 100.0  # m: the "none" distance, and how far ahead a stop line is seen
 SIGNAL_TIME_CAP = 60.0  # s: time_to_change is capped here (and reads it without a signal)
+CLOCK_TOLERANCE = 1e-6  # s: FixedTimeClock's times within this of a switch read its old phase
 GREEN, YELLOW, RED = "green", "yellow", "red"
 STATE_VALUES = {GREEN: 0.0, YELLOW: 0.5, RED: 1.0}
 _COLOURS = {"G": GREEN, "g": GREEN, "s": GREEN, "o": GREEN, "O": GREEN, "y": YELLOW, "Y": YELLOW,
@@ -129,8 +130,10 @@ class FixedTimeClock:
         elapsed = self.time
         n = len(plan.durations)
         for _ in range(100 * n):  # at most 100 cycles ahead
-            if elapsed < remaining - 1e-9:
-                return phase, remaining - elapsed
+            # SUMO still reports a phase at the instant it ends (0 s left), and switches in the
+            # step after it
+            if elapsed <= remaining + CLOCK_TOLERANCE:
+                return phase, max(remaining - elapsed, 0.0)
             elapsed -= remaining
             phase = (phase + 1) % n
             remaining = plan.durations[phase]
@@ -241,10 +244,23 @@ class SignalWatch:
         else:
             self._yellow_stop = None
             must_stop = colour == RED
-        v_target = self.v_ref
-        if must_stop:
-            room = max(0.0, distance - self.stop_margin)
-            v_target = min(self.v_ref, math.sqrt(2.0 * self.stop_decel * room))
         return SignalView(stop.tls_id, distance, STATE_VALUES[colour],
                           plan.time_to_change(phase, remaining, stop.link_index), must_stop,
-                          v_target)
+                          self.target_speed(must_stop, distance))
+
+    def target_speed(self, must_stop: bool, distance: float) -> float:
+        """``v_target`` (m/s) at ``distance`` (m) from the stop line (module docstring)."""
+        if not must_stop:
+            return self.v_ref
+        room = max(0.0, distance - self.stop_margin)
+        return min(self.v_ref, math.sqrt(2.0 * self.stop_decel * room))
+
+    def moved(self, view: SignalView, ds: float) -> SignalView:
+        """``view`` with the front bumper ``ds`` (m) further along the path and the light's
+        decision kept: its distance and ``v_target`` there (the exact model's perturbed
+        states)."""
+        if view.tls_id is None:
+            return view
+        distance = view.distance - ds
+        return replace(view, distance=distance,
+                       v_target=self.target_speed(view.must_stop, distance))
