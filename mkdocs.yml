@@ -65,6 +65,7 @@ nav:
       - Config keys: reference/config.md
       - Scenario keys: scenario_format.md
       - Observation: observation.md
+      - Traffic lights: signals.md
       - Environment: reference/environment.md
       - Run folder: reference/run_folder.md
       - Python API: reference/api.md
@@ -78,6 +79,7 @@ nav:
       - One network (summary): report/one_network.md
       - One network (full report): global_policy.md
       - Roundabout recipe and stopping: report/roundabout.md
+      - The signal task: report/signals.md
       - Generalisation: report/generalisation.md
       - Performance: report/performance.md
   - Design:

@@ -11,7 +11,7 @@ Steps (each resumable; a re-run skips what is stored):
    and SAC with their own policies. The run's small files and ``eval.json`` go to
    ``docs/results/signal/<algo>/seed<N>/``;
 2. the oracle on the same held-out starts (``docs/results/signal/oracle.json``);
-3. ``docs/results/signal/summary.json`` and the table in ``docs/signals.md``.
+3. ``docs/results/signal/summary.json`` and the table in ``docs/report/signals.md``.
 
 Seeds: the settings this task's defaults came from were chosen on ``TUNING_SEEDS`` (training
 seed 0, its own evaluation starts 100000); the report uses other training seeds and the
@@ -44,7 +44,7 @@ EVAL_SEED = 7_000_000
 POLICY = {"gps": "global", "cem": "local", "sac": "local"}
 RUNS = REPO / "bench" / "out" / "signal"
 RESULTS = REPO / "docs" / "results" / "signal"
-REPORT = REPO / "docs" / "signals.md"
+REPORT = REPO / "docs" / "report" / "signals.md"
 SMALL_FILES = ("metrics.csv", "config.yaml", "command.txt")
 BEGIN, END = "<!-- signal-table:begin -->", "<!-- signal-table:end -->"
 
@@ -73,9 +73,15 @@ def run_oracle() -> None:
     path = RESULTS / "oracle.json"
     if path.is_file():
         return
-    log("signal: the oracle on the held-out starts")
-    write_result(path, json.loads(run_cli(["oracle", "--scenario", SCENARIO,
-                                           "--seed", str(EVAL_SEED)])))
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.experiment.intervals import default_episodes_per_condition
+
+    env = DrivingEnv(SCENARIO)  # the evaluation's starts per condition, as gps-sumo eval
+    episodes = default_episodes_per_condition([c.scenario_index for c in env.conditions])
+    env.close()
+    log(f"signal: the oracle on the held-out starts ({episodes} per condition)")
+    write_result(path, json.loads(run_cli(["oracle", "--scenario", SCENARIO, "--episodes",
+                                           str(episodes), "--seed", str(EVAL_SEED)])))
 
 
 def _row(algo: str, evals: list[dict[str, Any]], oracle: float | None) -> list[Any]:
@@ -128,8 +134,12 @@ def main() -> None:
     parser.add_argument("--only-report", action="store_true", help="no training, the report")
     parser.add_argument("--no-oracle", action="store_true", help="leave the oracle out")
     args = parser.parse_args()
+    algos = parse_list(args.algos)
+    unknown = sorted(set(algos) - set(REPORT_SEEDS))
+    if unknown:
+        parser.error(f"--algos: unknown {', '.join(unknown)} (valid: {', '.join(REPORT_SEEDS)})")
     if not args.only_report:
-        for algo in parse_list(args.algos):
+        for algo in algos:
             for seed in REPORT_SEEDS[algo]:
                 run_one(algo, seed)
         if not args.no_oracle:

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gps_sumo.envs.cost import DrivingCost, QuadraticTerm, driving_terms
+from gps_sumo.envs.cost import DrivingCost, driving_terms
+from gps_sumo.envs.cost_terms import QuadraticTerm
 from gps_sumo.envs.observation import Feature, ObservationLayout, observation_layout
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.cost import CostExpansion, CostFunction

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from gps_sumo.envs.controllers import PDGains, initial_policies
-from gps_sumo.envs.cost import DrivingCost, ProximityTerm
+from gps_sumo.envs.cost import DrivingCost
+from gps_sumo.envs.cost_terms import ProximityTerm
 from gps_sumo.envs.driving_env import DrivingEnv
 from gps_sumo.envs.observation import observation_layout
 from gps_sumo.envs.rollout import run_episode
@@ -267,7 +268,7 @@ def test_side_term_value_and_gradient_against_finite_differences() -> None:
         a, b = max(0, 1 - x[0] / 10), max(0, 1 - abs(x[1]) / 2.6)
         assert term.value_floats(x.tolist(), [0, 0]) == pytest.approx(5 * a * b, abs=1e-12)
         assert float(term.value(x, np.zeros(2))) == term.value_floats(x.tolist(), [0, 0])
-        from gps_sumo.envs.cost import Derivatives
+        from gps_sumo.envs.cost_terms import Derivatives
         d = Derivatives.zeros(1, 2, 2)
         term.add_derivatives(x[None], np.zeros((1, 2)), d)
         h = 1e-6
@@ -283,7 +284,7 @@ def test_near_term_value_and_its_expansion(gradient: str) -> None:
     and its Hessian ``2 w J J^T``, ``J`` the finite-difference gradient of ``a b`` (positive
     semi-definite, with the cross term). ``"along"``: the exact first and second derivatives
     along the road of ``w b0^2 a^2`` (the overlap held), nothing across it."""
-    from gps_sumo.envs.cost import Derivatives, SquaredProximityTerm
+    from gps_sumo.envs.cost_terms import Derivatives, SquaredProximityTerm
 
     w = 7.0
     term = SquaredProximityTerm("near", w, 0, 1, 10.0, 2.6, gradient)  # type: ignore[arg-type]

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from gps_sumo.envs.controllers import PDGains, initial_policies
-from gps_sumo.envs.cost import DrivingCost, TrackingTerm
+from gps_sumo.envs.cost import DrivingCost
+from gps_sumo.envs.cost_terms import TrackingTerm
 from gps_sumo.envs.observation import SIGNAL_FEATURES, observation_layout
 from gps_sumo.envs.rollout import SCORE_PENALTIES, Episode, evaluate, evaluation_starts
 from gps_sumo.errors import ConfigError
