@@ -19,7 +19,8 @@ held-out starts only.
 
 Usage::
 
-    .venv/bin/python bench/signal_task.py [--algos gps,cem,sac] [--no-oracle] [--only-report]
+    .venv/bin/python bench/signal_task.py [--algos gps,cem,sac] [--seeds 1-3] [--no-oracle]
+        [--only-report]
 """
 
 from __future__ import annotations
@@ -133,15 +134,19 @@ def main() -> None:
     parser.add_argument("--algos", default="gps,cem,sac", help="learners to run (gps,cem,sac)")
     parser.add_argument("--only-report", action="store_true", help="no training, the report")
     parser.add_argument("--no-oracle", action="store_true", help="leave the oracle out")
+    parser.add_argument("--seeds", default="", help="only these report seeds (e.g. 1-3; "
+                        "two processes can share the work)")
     args = parser.parse_args()
     algos = parse_list(args.algos)
     unknown = sorted(set(algos) - set(REPORT_SEEDS))
     if unknown:
         parser.error(f"--algos: unknown {', '.join(unknown)} (valid: {', '.join(REPORT_SEEDS)})")
     if not args.only_report:
+        only = set(parse_list(args.seeds, int))
         for algo in algos:
             for seed in REPORT_SEEDS[algo]:
-                run_one(algo, seed)
+                if not only or seed in only:
+                    run_one(algo, seed)
         if not args.no_oracle:
             run_oracle()
     report()

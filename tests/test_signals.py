@@ -405,3 +405,31 @@ def test_the_exact_model_ends_a_red_run_where_the_env_does_and_charges_it() -> N
             "ego_gives_way": False, "traffic_crosses": False, "bound": True}
     finally:
         straight.close()
+
+
+@pytest.mark.parametrize(("heading", "lead"), [
+    (0.0, True),               # a car ahead in the lane
+    (math.pi / 6, True),       # one merging in at 30 degrees
+    (math.pi / 2, False),      # one crossing the path at a junction ahead
+    (-math.pi / 2, False),     # ... from the other side
+    (math.pi, False),          # oncoming
+])
+def test_only_a_vehicle_heading_along_the_path_is_the_front_vehicle(heading: float,
+                                                                    lead: bool) -> None:
+    from gps_sumo.sim.geometry import ReferencePath
+    from gps_sumo.sim.lanes import LaneLayout
+    from gps_sumo.sim.perception import Perception
+    from gps_sumo.sim.vehicle import VehicleParams
+
+    vehicle = VehicleParams(length=4.5, width=1.8, wheelbase=2.7, accel_limit=4.0, steer_limit=0.5)
+    perception = Perception(ReferencePath(np.array([[0.0, 0.0], [200.0, 0.0]])),
+                            LaneLayout.single(), vehicle)
+    # the ego's centre at s = 50 heading along the path; the other car's centre 20 m ahead
+    row = ("car", 70.0, 0.5, heading, 4.5, 1.8, 6.0)
+    front = perception.front_vehicle(50.0, 0.0, 50.0, 0.0, 1.0, 0.0, [row])
+    if lead:
+        assert front.vehicle_id == "car"
+        assert front.gap == pytest.approx(20.0 - 0.5 * (vehicle.length + 4.5), abs=1e-6)
+        assert front.dlat == pytest.approx(0.5, abs=1e-6)
+    else:
+        assert front.vehicle_id is None

@@ -7,8 +7,9 @@ coordinates on the ego's :class:`~gps_sumo.sim.geometry.ReferencePath`.
 
 Front vehicle: the nearest vehicle ahead along the reference path whose centre lies within
 ``FRONT_CORRIDOR`` metres laterally of the ego's centre (its lane, not the next one: lanes are
-3.2 m apart), within ``FRONT_RANGE`` metres (bumper to bumper), and that is not oncoming (heading
-more than ``ONCOMING_ANGLE`` away from the path's). When there is none the observation uses
+3.2 m apart), within ``FRONT_RANGE`` metres (bumper to bumper), and that leads the ego: heading
+within ``LEAD_ANGLE`` of the path's there (not oncoming, and not crossing the path at a junction
+in front of it: crossing traffic is no vehicle to follow). When there is none the observation uses
 ``gap = FRONT_RANGE``, ``dv_front = 0`` and ``dlat_front = 0`` (so eq. 12 is inactive and the
 state size is fixed).
 """
@@ -30,6 +31,10 @@ from gps_sumo.sim.vehicle import VehicleParams
 OBSTACLE_ID = "obstacle"
 ONCOMING_ANGLE = 2.0 * math.pi / 3.0  # rad; a vehicle heading further from the path is oncoming
 ONCOMING_COS = math.cos(ONCOMING_ANGLE)
+# rad; a front vehicle heads within this of the path (a lead car, or one merging in at a shallow
+# angle); one crossing at a junction (about 90 degrees) is not followed
+LEAD_ANGLE = math.pi / 3.0
+LEAD_COS = math.cos(LEAD_ANGLE)
 # how a collision is classed, by the other vehicle's heading relative to the ego's: within
 # REAR_END_ANGLE the same direction (one ran into the other's back), beyond ONCOMING_ANGLE head
 # on, in between from the side (crossing or merging)
@@ -230,7 +235,7 @@ class Perception:
             gap = s_other - s_ego - 0.5 * (ego_length + r[4])
             dlat = d_other - d_ego
             if (gap < FRONT_RANGE and abs(dlat) < FRONT_CORRIDOR and gap < best_gap
-                    and math.cos(r[3] - self.path.heading_at(s_other)) > ONCOMING_COS):
+                    and math.cos(r[3] - self.path.heading_at(s_other)) > LEAD_COS):
                 best, best_gap, best_dlat = r, gap, dlat
         if best is None:
             return NO_FRONT
