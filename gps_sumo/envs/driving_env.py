@@ -249,7 +249,8 @@ class DrivingEnv(gym.Env):
                                  extra_sumo_args=self._sumo_args, sim=self._sim,
                                  lane_features=self.observation_kind in LANE_KINDS,
                                  heading_preview=PREVIEW_DISTANCES
-                                 if self.observation_kind == "preview" else ())
+                                 if self.observation_kind == "preview" else (),
+                                 foe_features=self.observation_kind == "conflicts")
             self._cosims[scenario_index] = cosim
         return cosim
 

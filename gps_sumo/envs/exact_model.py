@@ -31,6 +31,7 @@ from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
+from gps_sumo.sim.foes import foe_features
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.lanes import LaneLayout, LaneTracker
 from gps_sumo.sim.signals import FixedTimeClock, SignalView, SignalWatch
@@ -103,6 +104,8 @@ class ExactEgoModel:
         # the signals layout: the front vehicle's 3 features, then the light's 4
         self._signal_layout = layout is not None and "v_target" in layout
         self.signals = signals
+        self._no_foes = (foe_features(()) if layout is not None and "foe1_distance" in layout
+                         else [])
 
     def step(self, w: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Next world state ``(4,)``; actions are clipped to [-1, 1] as the environment does."""
@@ -146,8 +149,8 @@ class ExactEgoModel:
         values = [dy, dphi, float(w[3])]
         if self._base_dim > 3:
             values += self._front_and_obstacle(proj.s, proj.d, float(w[3]), t)
-        if self._signal_layout:
-            values = [*values[:6], *self._signal_features(signal, proj.s)]
+        if self._signal_layout:  # the signals or conflicts layout (no traffic: no foes)
+            values = [*values[:6], *self._signal_features(signal, proj.s), *self._no_foes]
         if self._preview:
             values = [*values[: self._base_dim], *self.path.heading_ahead(proj.s, self._preview),
                       self.cost.v_ref]

@@ -43,6 +43,7 @@ import numpy as np
 
 from gps_sumo.errors import ConfigError
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE, NEAR_LATERAL
+from gps_sumo.sim.foes import FOE_RANGE, FOE_SLOTS, foe_features
 from gps_sumo.sim.signals import SIGNAL_RANGE, SIGNAL_TIME_CAP
 
 if TYPE_CHECKING:
@@ -210,7 +211,27 @@ SIGNAL_FEATURES = (
             "yellow early enough) the speed from which braking at cost.stop_decel stops "
             "cost.stop_margin before the line (m/s; docs/signals.md; signals layout only)"),
 )
-LAYOUTS = ("paper", "overtaking", "passing", "preview", "signals")
+_ORDINALS = {1: "first", 2: "second", 3: "third", 4: "fourth"}
+# The conflicts state (``observation: conflicts``): the signals state, then per foe slot these
+# (gps_sumo.sim.foes: the vehicles heading for a conflict point with the ego's path).
+FOE_FEATURES = tuple(
+    feature
+    for k in range(1, FOE_SLOTS + 1)
+    for feature in (
+        Feature(f"foe{k}_distance", 0.0, FOE_RANGE, 10.0,
+                f"the {_ORDINALS[k]} nearest vehicle heading for a conflict point with the "
+                "ego's path at a junction (crossing it, turning across it from the oncoming "
+                "approach, or merging into the ego's exit): its front bumper's distance to "
+                f"that point along its lanes (m; {FOE_RANGE:g} when there is none; conflicts "
+                "layout only)"),
+        Feature(f"foe{k}_speed", 0.0, MAX_SPEED, 2.0,
+                "that vehicle's speed (m/s; 0 when there is none; conflicts layout only)"),
+        Feature(f"foe{k}_ego_distance", -FOE_RANGE, FOE_RANGE, 10.0,
+                "the ego's front bumper's distance to that conflict point along its path "
+                f"(m, negative once past it; {FOE_RANGE:g} when there is none; conflicts "
+                "layout only)"),
+    ))
+LAYOUTS = ("paper", "overtaking", "passing", "preview", "signals", "conflicts")
 # the layouts that read the lanes beside the ego (Cosimulation(lane_features=True))
 LANE_KINDS = ("overtaking", "passing")
 
@@ -222,13 +243,16 @@ def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout
     not there is an obstacle). ``"preview"``: the paper's layout followed by
     ``PREVIEW_FEATURES`` (6 features, 9 with ``obstacle``). ``"passing"``: the overtaking
     layout followed by ``NEAR_FEATURES`` (25 features). ``"signals"``: the 6-feature layout
-    followed by ``SIGNAL_FEATURES`` (10 features, with or without ``obstacle``)."""
+    followed by ``SIGNAL_FEATURES`` (10 features, with or without ``obstacle``);
+    ``"conflicts"``: the signals layout followed by ``FOE_FEATURES`` (16 features)."""
     if kind == "overtaking":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES)
     if kind == "passing":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES + NEAR_FEATURES)
     if kind == "signals":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + SIGNAL_FEATURES)
+    if kind == "conflicts":
+        return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + SIGNAL_FEATURES + FOE_FEATURES)
     if kind not in ("paper", "preview"):
         raise ConfigError(f"observation: unknown layout {kind!r} (valid: {', '.join(LAYOUTS)})")
     paper = EGO_FEATURES + (FRONT_FEATURES if obstacle else ())
@@ -272,7 +296,7 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
     values = [snap.dy, snap.dphi, v, front.gap, dv, front.dlat]
     if kind == "paper":
         return values
-    if kind == "signals":
+    if kind in ("signals", "conflicts"):
         signal = snap.signal
         if signal is None:
             values.extend(_NO_SIGNAL)
@@ -280,6 +304,11 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
         else:
             values.extend((signal.distance, signal.state, signal.time_to_change,
                            signal.v_target))
+        if kind == "conflicts":
+            if snap.foes is None:
+                raise ValueError("observe_values: the conflicts layout needs a snapshot with "
+                                 "foes (Cosimulation(foe_features=True))")
+            values.extend(foe_features(snap.foes))
         return values
     values.append(snap.y_route)
     scene = snap.lanes
@@ -341,6 +370,16 @@ def observation_markdown() -> str:
               "| # | feature | low | high | scale | meaning |", "|---|---|---|---|---|---|"]
     for i, f in enumerate(SIGNAL_FEATURES):
         lines.append(f"| {paper6 + i} | `{f.name}` | {f.low:g} | {f.high:g} | {f.scale:g} | "
+                     f"{f.doc} |")
+    signals = paper6 + len(SIGNAL_FEATURES)
+    lines += ["", "## The conflicts layout", "",
+              "`observation: conflicts` (opt-in; not the paper's) is the signals layout followed "
+              f"by the {FOE_SLOTS} nearest vehicles heading for a conflict point with the ego's "
+              "path at a junction, from SUMO's foe links (`gps_sumo/sim/foes.py`), nearest to "
+              "its point first.", "",
+              "| # | feature | low | high | scale | meaning |", "|---|---|---|---|---|---|"]
+    for i, f in enumerate(FOE_FEATURES):
+        lines.append(f"| {signals + i} | `{f.name}` | {f.low:g} | {f.high:g} | {f.scale:g} | "
                      f"{f.doc} |")
     return "\n".join(lines) + "\n"
 

@@ -22,7 +22,8 @@ RANGE = "[lo, hi]"
 SCHEMA: dict[str, Any] = {
     "name": Key("string", "the scenario's name (runs/<name>/...), 1 to 100 characters"),
     "description": Key("string", "free text for people; not used by the code"),
-    "observation": Key("auto, paper, overtaking, passing, preview or signals", "the state: "
+    "observation": Key("auto, paper, overtaking, passing, preview, signals or conflicts",
+                       "the state: "
                        "auto (default) signals when the ego's route crosses a traffic light, "
                        "else paper; paper the paper's 3 features, 6 with the obstacle; "
                        "overtaking the first 22 of the observation table (the paper's 6, the "
@@ -33,7 +34,9 @@ SCHEMA: dict[str, Any] = {
                        "5 m and 15 m ahead; signals the paper's 6 (the front vehicle's whether "
                        "or not there is an obstacle) and the next traffic light on the route: "
                        "its distance, colour, time to change and the target speed of the "
-                       "stopping rule (docs/signals.md)"),
+                       "stopping rule (docs/signals.md); conflicts the signals state and the "
+                       "2 nearest vehicles heading for a conflict point with the ego's path at "
+                       "a junction (docs/observation.md)"),
     "net": {
         "file": Key("file or null", "a built SUMO network (*.net.xml, e.g. from OpenStreetMap) "
                     "used as it is: no netconvert, its speeds, connections and signal plans "

@@ -83,7 +83,7 @@ class EgoSpec:
 
 REFERENCES = ("route_lane", "nearest_lane")
 # "auto": "signals" when the ego's route crosses a traffic light, else "paper"
-OBSERVATIONS = ("auto", "paper", "overtaking", "passing", "preview", "signals")
+OBSERVATIONS = ("auto", "paper", "overtaking", "passing", "preview", "signals", "conflicts")
 AUTO = "auto"
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from gps_sumo.errors import ScenarioError
 from gps_sumo.scenario.spec import AUTO, ScenarioSpec
+from gps_sumo.sim.foes import Foe, FoeWatch
 from gps_sumo.sim.lanes import LaneTracker
 from gps_sumo.sim.perception import (
     NO_FRONT,
@@ -96,7 +97,9 @@ class Snapshot:
     route's reference speed (the scenario's ``ego.v_ref``, m/s); ``signal`` the next traffic
     light on the route (:class:`~gps_sumo.sim.signals.SignalView`; None when the route crosses
     none), ``red_light`` whether this step crossed a stop line the stopping rule said to stop
-    at; ``collision_kinds`` one of ``COLLISION_KINDS`` per ``collided_with`` id.
+    at; ``collision_kinds`` one of ``COLLISION_KINDS`` per ``collided_with`` id; ``foes`` the
+    vehicles heading for the ego's conflict points at junctions
+    (:class:`~gps_sumo.sim.foes.FoeWatch`; None unless ``Cosimulation(foe_features=True)``).
     """
 
     ego: np.ndarray
@@ -117,6 +120,7 @@ class Snapshot:
     signal: SignalView | None = None
     red_light: bool = False
     collision_kinds: tuple[str, ...] = ()
+    foes: tuple[Foe, ...] | None = None
 
 
 class Cosimulation:
@@ -130,7 +134,7 @@ class Cosimulation:
                  gui: bool = False, extra_sumo_args: list[str] | None = None,
                  geometry: ScenarioGeometry | None = None,
                  sim: SumoSimulation | None = None, lane_features: bool = False,
-                 heading_preview: tuple[float, ...] = ()) -> None:
+                 heading_preview: tuple[float, ...] = (), foe_features: bool = False) -> None:
         self.spec = spec
         self.obstacle = obstacle
         self.lane_features = lane_features
@@ -161,6 +165,7 @@ class Cosimulation:
         self.signals = SignalWatch(self.geometry.signal_stops, ego.v_ref, ego.accel_limit,
                                    params.stop_decel, params.stop_margin
                                    ) if self.geometry.signal_stops else None
+        self.foes = FoeWatch(self.geometry.foe_links, ego.length) if foe_features else None
 
     @property
     def warmup_jitter(self) -> float:
@@ -332,7 +337,9 @@ class Cosimulation:
         if self.signals is not None:
             signal = self.signals.update(self.sim, s_ego + 0.5 * veh.length, v_ego)
             red_light = self.signals.violation is not None
+        foes = (None if self.foes is None
+                else self.foes.observe(self.sim.lane_vehicles, s_ego + 0.5 * veh.length))
         return Snapshot(ego, s_ego, dy, dphi, front, collided, offroad, route_end, self._time,
                         d_ego, lane, obstacle_gap, scene, ahead, self.spec.ego.v_ref, signal,
-                        red_light, kinds)
+                        red_light, kinds, foes)
 

@@ -13,6 +13,7 @@ import numpy as np
 from gps_sumo.scenario.build import scenario_reference
 from gps_sumo.scenario.reference import load_net
 from gps_sumo.scenario.spec import ScenarioSpec
+from gps_sumo.sim.foes import FoeLink, foe_links
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.lanes import LaneLayout
 from gps_sumo.sim.signals import SignalStop, signal_stops
@@ -112,6 +113,7 @@ class ScenarioGeometry:
     signal_cycle: float = 0.0  # s, the longest program cycle of the lights on the route
     yields: bool = False  # the ego gives way to other traffic somewhere on its route
     crosses_traffic: bool = False  # its path passes a junction other roads enter
+    foe_links: tuple[FoeLink, ...] = ()  # the links that conflict with the ego's, path order
 
     @classmethod
     def from_spec(cls, spec: ScenarioSpec) -> ScenarioGeometry:
@@ -142,6 +144,7 @@ class ScenarioGeometry:
                              default=0.0),
             yields=_route_yields(net, ref.lane_ids),
             crosses_traffic=_crosses_other_arms(net, ref.lane_ids),
+            foe_links=foe_links(net, ref.lane_ids, path),
         )
 
     def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:

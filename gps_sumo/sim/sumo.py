@@ -275,6 +275,13 @@ class SumoSimulation:
         """IDs of every vehicle in the network."""
         return tuple(self._api.vehicle.getIDList())
 
+    def lane_vehicles(self, lane_id: str) -> list[tuple[str, float, float]]:
+        """``(id, front-bumper position on the lane (m), speed (m/s))`` of the vehicles on a
+        lane, from the last step."""
+        v = self._api.vehicle
+        return [(str(i), float(v.getLanePosition(i)), float(v.getSpeed(i)))
+                for i in self._api.lane.getLastStepVehicleIDs(lane_id)]
+
     def remove_vehicle(self, veh_id: str) -> None:
         """Remove a vehicle from the simulation."""
         self._api.vehicle.remove(veh_id)
