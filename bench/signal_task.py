@@ -40,7 +40,11 @@ from jobs import REPO, log, replace_marked_block, run_cli, write_result
 SCENARIO = "signal"
 TUNING_SEEDS = (0,)  # what the defaults were chosen on (with eval seed 100000)
 REPORT_SEEDS = {"gps": (1, 2, 3, 4, 5), "cem": (1, 2, 3, 4, 5), "sac": (1, 2, 3)}
-STEPS = {"gps": 5000, "cem": 12_000, "sac": 100_000}  # GPS: the budget; others: their caps
+# GPS: the 5,000 steps hold whole rounds only (a round is never cut short): 6 phase
+# slices x 4 samples x 80 steps = 1,920 a round, so 2 rounds (a third would end at 5,760);
+# CEM and SAC: their caps
+GPS_ROUND = 6 * 4 * 80
+STEPS = {"gps": 2 * GPS_ROUND, "cem": 12_000, "sac": 100_000}
 EVAL_SEED = 7_000_000
 POLICY = {"gps": "global", "cem": "local", "sac": "local"}
 RUNS = REPO / "bench" / "out" / "signal"

@@ -433,3 +433,26 @@ def test_only_a_vehicle_heading_along_the_path_is_the_front_vehicle(heading: flo
         assert front.dlat == pytest.approx(0.5, abs=1e-6)
     else:
         assert front.vehicle_id is None
+
+
+@pytest.mark.sumo
+def test_a_short_gps_run_on_the_signal_task_writes_the_new_columns(
+        tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    from pathlib import Path
+
+    from gps_sumo.cli import main
+    from gps_sumo.experiment.metrics import read_metrics
+
+    # 2 phase slices x 4 samples x 30 steps a round: two rounds
+    assert main(["train", "--algo", "gps", "--scenario", "signal", "--steps", "400",
+                 "--set", "env.sim.horizon=30", "--set", "env.sim.phase_slices=2",
+                 "--out", str(tmp_path)]) == 0
+    run = Path(capsys.readouterr().out.strip().splitlines()[-1])
+    m = read_metrics(run / "metrics.csv")
+    assert list(m["env_steps"]) == [0, 240, 480]
+    for column in ("red_light_rate", "route_completion", "driving_score", "success_rate"):
+        assert np.all((m[column] >= 0) & (m[column] <= 1)), column
+    # the PD start stops for red: no violation in training's own evaluation
+    assert m["red_light_rate"][0] == 0.0
+    assert np.all(m["driving_score"] <= m["route_completion"] + 1e-12)
+    assert np.all(np.isfinite(m["global_cost_mean"][1:]))
