@@ -92,6 +92,11 @@ def test_build_nets_warns_when_the_ego_must_yield_to_traffic_it_cannot_see(
     assert (f"{yaml_file}: warning: at junction 'C' the ego's W_in -> N_out must yield to "
             "1 background flow(s) or trip(s) on 1 connection(s) (E_in -> W_out: 'oncoming'), "
             "which the observation cannot see") in err
+    assert "observation: conflicts adds the vehicles heading for" in err
+    # with the conflicts state the ego sees them: no warning
+    yaml_file.write_text(yaml_file.read_text() + "observation: conflicts\n")
+    assert main(["build-nets", str(folder)]) == 0
+    assert "warning" not in capsys.readouterr().err
     assert main(["build-nets", str(nets_root() / "junction")]) == 0
     assert "warning" not in capsys.readouterr().err
     assert main(["build-nets", str(nets_root() / "roundabout")]) == 0

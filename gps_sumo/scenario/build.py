@@ -317,7 +317,8 @@ def build_all(root: Path | None = None) -> list[tuple[str, Path, bool, list[str]
         cached = net_path(spec).is_file()
         path = validate_scenario(spec)
         ref = scenario_reference(spec)
-        warnings = unseen_priority_conflicts(spec, ref, load_net(ref.net_path))
+        warnings = ([] if spec.observation == "conflicts"  # the state sees them
+                    else unseen_priority_conflicts(spec, ref, load_net(ref.net_path)))
         empty = empty_network_problem(spec)
         if empty is not None:
             warnings.append(empty.replace(": the background traffic", ": warning: the "

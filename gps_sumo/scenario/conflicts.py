@@ -94,4 +94,5 @@ def _warning(spec: ScenarioSpec, node: Any, ego_conn: Any,
             f"{ego_conn.getTo().getID()} must yield to {n_flows} background flow(s) or trip(s) "
             f"on {len(foes)} connection(s) ({'; '.join(listed)}), which the observation cannot "
             "see (it holds only the vehicle ahead on the ego's path): collisions will depend on "
-            "timing")
+            "timing; observation: conflicts adds the vehicles heading for the ego's conflict "
+            "points")

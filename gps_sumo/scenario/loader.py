@@ -257,24 +257,16 @@ def _ego_lane(sec: _Section, default: int | str) -> int | str:
     return sec.integer("lane", default)
 
 
-def _warmup_jitter(sec: _Section, default: float | str) -> float | str:
-    """``sim.warmup_jitter``: a number >= 0 (s), or ``auto``."""
-    value = sec.raw("warmup_jitter", default)
+def _number_or_auto(sec: _Section, key: str, default: float | str, integer: bool,
+                    lo: float) -> float | str:
+    """A key that is ``auto`` or a number >= ``lo`` (an integer with ``integer``)."""
+    value = sec.raw(key, default)
     if value == AUTO:
         return AUTO
+    what = f"an integer >= {lo:g}" if integer else f"a number >= {lo:g}"
     if isinstance(value, str):
-        raise sec.fail("warmup_jitter", f"must be a number >= 0 (s) or {AUTO}, got {value!r}")
-    return sec.num("warmup_jitter", 0.0, lo=0.0)
-
-
-def _phase_slices(sec: _Section, default: int | str) -> int | str:
-    """``sim.phase_slices``: an integer >= 1, or ``auto``."""
-    value = sec.raw("phase_slices", default)
-    if value == AUTO:
-        return AUTO
-    if isinstance(value, str):
-        raise sec.fail("phase_slices", f"must be an integer >= 1 or {AUTO}, got {value!r}")
-    return sec.integer("phase_slices", 1, lo=1)
+        raise sec.fail(key, f"must be {what} or {AUTO}, got {value!r}")
+    return sec.integer(key, int(lo), lo=int(lo)) if integer else sec.num(key, lo, lo=lo)
 
 
 def _speed_profile(sec: _Section, default: tuple[tuple[float, float], ...] =
@@ -393,8 +385,8 @@ def load_scenario(
         warmup=sim_sec.num("warmup", d_sim.warmup, lo=0.0),
         ego_clearance=sim_sec.num("ego_clearance", d_sim.ego_clearance, lo=0.0),
         begin=sim_sec.num("begin", d_sim.begin, lo=0.0),
-        warmup_jitter=_warmup_jitter(sim_sec, d_sim.warmup_jitter),
-        phase_slices=_phase_slices(sim_sec, d_sim.phase_slices),
+        warmup_jitter=_number_or_auto(sim_sec, "warmup_jitter", d_sim.warmup_jitter, False, 0.0),
+        phase_slices=_number_or_auto(sim_sec, "phase_slices", d_sim.phase_slices, True, 1),
     )
 
     obs_sec = top.section("obstacle")
