@@ -102,6 +102,32 @@ def _row(algo: str, evals: list[dict[str, Any]], oracle: float | None) -> list[A
             fmt(sum(e["driving_score"] for e in evals) / len(evals))]
 
 
+# the built-in task's light for the ego over an episode started in each slice (its warm-up of
+# 20 s plus the slice's wait; green 45-87 s of the 90 s cycle, 8 s episodes)
+SLICE_LIGHTS = ("red", "red, turning green", "green", "green", "green, turning yellow and red",
+                "red")
+
+
+def _slice_rows(oracle_json: dict[str, Any] | None) -> list[dict[str, Any]]:
+    """Per phase slice: the oracle's and each learner's mean cost over its seeds."""
+    if oracle_json is None:
+        return []
+    n = len(SLICE_LIGHTS)
+    per = len(oracle_json["costs"]) // n
+    rows = []
+    for c in range(n):
+        learners = {}
+        for algo, seeds in REPORT_SEEDS.items():
+            costs = [e["per_condition_cost"][c] for seed in seeds
+                     if (e := load_json(RESULTS / algo / f"seed{seed}" / "eval.json"))]
+            if costs:
+                learners[algo] = sum(costs) / len(costs)
+        rows.append({"slice": c, "light": SLICE_LIGHTS[c],
+                     "oracle": sum(oracle_json["costs"][c * per:(c + 1) * per]) / per,
+                     "learners": learners})
+    return rows
+
+
 def report() -> dict[str, Any]:
     """summary.json and the docs table from the stored files alone."""
     oracle_json = load_json(RESULTS / "oracle.json")
@@ -124,9 +150,18 @@ def report() -> dict[str, Any]:
                                "infractions", "intervals")} | {"policy": POLICY[algo]}
             for e in evals]
         rows.append(_row(algo, evals, oracle))
+    slices = _slice_rows(oracle_json)
+    summary["per_slice"] = slices
     write_result(RESULTS / "summary.json", summary)
     table = markdown_table(["learner", "seeds", "held-out episodes", "red-light violations",
                             "collisions", "mean cost", "× oracle", "driving score"], rows)
+    if slices:
+        table += "\n\nPer phase slice (mean cost over the seeds and the slice's starts):\n\n"
+        table += markdown_table(["slice", "the ego's light over the episode", "oracle",
+                                 *(algo.upper() for algo in slices[0]["learners"])],
+                                [[row["slice"], row["light"], fmt(row["oracle"]),
+                                  *(fmt(v) for v in row["learners"].values())]
+                                 for row in slices])
     if REPORT.is_file() and BEGIN in REPORT.read_text():
         replace_marked_block(REPORT, BEGIN, END, table)
     print(table)

@@ -211,7 +211,7 @@ SIGNAL_FEATURES = (
             "yellow early enough) the speed from which braking at cost.stop_decel stops "
             "cost.stop_margin before the line (m/s; docs/signals.md; signals layout only)"),
 )
-_ORDINALS = {1: "first", 2: "second", 3: "third", 4: "fourth"}
+_ORDINALS = {1: "", 2: "second ", 3: "third ", 4: "fourth "}  # "the [second ]nearest"
 # The conflicts state (``observation: conflicts``): the signals state, then per foe slot these
 # (gps_sumo.sim.foes: the vehicles heading for a conflict point with the ego's path).
 FOE_FEATURES = tuple(
@@ -219,7 +219,7 @@ FOE_FEATURES = tuple(
     for k in range(1, FOE_SLOTS + 1)
     for feature in (
         Feature(f"foe{k}_distance", 0.0, FOE_RANGE, 10.0,
-                f"the {_ORDINALS[k]} nearest vehicle heading for a conflict point with the "
+                f"the {_ORDINALS[k]}nearest vehicle heading for a conflict point with the "
                 "ego's path at a junction (crossing it, turning across it from the oncoming "
                 "approach, or merging into the ego's exit): its front bumper's distance to "
                 f"that point along its lanes (m; {FOE_RANGE:g} when there is none; conflicts "
