@@ -15,13 +15,15 @@
   route; ``truncated`` after the scenario's horizon ``sim.horizon`` steps.
 * ``observation: auto`` (the default) is the signals state when the ego's route crosses a
   traffic light and the paper's otherwise. A start waits ``sim.warmup`` plus a seeded draw in
-  ``[0, sim.warmup_jitter]`` s (by default a full cycle of the route's lights), so episodes
-  meet every signal phase.
+  its condition's slice of ``[0, sim.warmup_jitter]`` s (by default a full cycle of the route's
+  lights, split into ``sim.phase_slices`` slices), so the conditions together meet every signal
+  phase; ``reset(options={"wait_at": f})`` places it at fraction ``f`` of the slice instead.
 * ``info["is_success"]`` on the last step of an episode: no collision and still on the road
   (stable-baselines3 logs success rates from it). ``render_mode="rgb_array"``: ``render()``
   returns a top-down frame (:mod:`gps_sumo.sim.render`); ``"human"``: sumo-gui.
-* Conditions: each scenario has ``ego.conditions`` start conditions (GPS trains one controller
-  each); ``reset(options={"condition": i})`` picks one, otherwise one is drawn at random.
+* Conditions: each scenario has ``ego.conditions`` start positions times ``sim.phase_slices``
+  start conditions (GPS trains one controller each); ``reset(options={"condition": i})``
+  picks one, otherwise one is drawn at random.
   ``Mixed`` concatenates the conditions of straight, junction and roundabout; ``mixed_all``
   (``MixedAll``) those of the three without and with the obstacle, six tasks in one env with
   the front-vehicle state (a task without the obstacle reads the documented "no front vehicle"
