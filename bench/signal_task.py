@@ -32,6 +32,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import fmt, load_json, markdown_table, parse_list
@@ -168,11 +170,72 @@ def report() -> dict[str, Any]:
     return summary
 
 
+FIGURE = REPO / "docs" / "figures" / "signal_speed.png"
+
+
+def figure() -> None:
+    """The ego's speed on the first held-out start of each phase slice: GPS's network (seed 1's
+    run, where its folder exists) against the oracle, with the light's colour and v_target."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from gymnasium.utils.seeding import np_random
+
+    from gps_sumo.envs.controllers import PDGains, initial_policies
+    from gps_sumo.envs.rollout import evaluation_starts, run_episode
+    from gps_sumo.experiment.evaluate import load_run_policy, run_act_for
+    from gps_sumo.experiment.oracle import exact_model, oracle_episode
+
+    evaluation = load_json(RESULTS / "gps" / f"seed{REPORT_SEEDS['gps'][0]}" / "eval.json")
+    if evaluation is None or not Path(evaluation["run"]).is_dir():
+        log("signal: no GPS run folder for the figure; skipped")
+        return
+    run = Path(evaluation["run"])
+    config, payload = load_run_policy(run, "global")
+    env = config.make_env()
+    try:
+        act_for = run_act_for(run, config, payload, env, "global")
+        inits = initial_policies(env, PDGains(), variance=1.0)
+        names = env.layout.names
+        iv, ist, ivt = (names.index(k) for k in ("v", "signal_state", "v_target"))
+        starts = [s for s in evaluation_starts(env.num_conditions, 1, EVAL_SEED)]
+        fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharey=True)
+        dt = env.specs[0].sim.step_length
+        for ax, (c, seed) in zip(axes.flat, starts, strict=True):
+            ep = run_episode(env, act_for(c), c, seed)
+            _, W, _ = oracle_episode(env, c, seed, inits[c])
+            start, _ = env.draw_start(np_random(seed)[0], c)
+            X_oracle, _ = exact_model(env, c, start, seed).observe_trajectory(W)
+            t = np.arange(len(ep.X)) * dt
+            for k in range(len(t) - 1):
+                colour = {0.0: "#d8f0d8", 0.5: "#fff0b0", 1.0: "#f6d0d0"}[float(ep.X[k, ist])]
+                ax.axvspan(t[k], t[k + 1], color=colour, lw=0)
+            ax.plot(t, ep.X[:, ivt], "k:", lw=1, label="v_target (GPS's episode)")
+            ax.plot(np.arange(len(X_oracle)) * dt, X_oracle[:, iv], "C1", label="oracle")
+            ax.plot(t, ep.X[:, iv], "C0", label="GPS network")
+            ax.set_title(f"slice {c}: {SLICE_LIGHTS[c]}", fontsize=9)
+            ax.set_xlabel("t (s)")
+        axes[0, 0].set_ylabel("speed (m/s)")
+        axes[1, 0].set_ylabel("speed (m/s)")
+        axes[0, 0].legend(fontsize=7, loc="lower left")
+        fig.suptitle("The ego's speed on the first held-out start of each phase slice "
+                     "(background: its light, green / yellow / red)", fontsize=10)
+        fig.tight_layout()
+        FIGURE.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(FIGURE, dpi=110)
+        print(f"wrote {FIGURE}")
+    finally:
+        env.close()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--algos", default="gps,cem,sac", help="learners to run (gps,cem,sac)")
     parser.add_argument("--only-report", action="store_true", help="no training, the report")
     parser.add_argument("--no-oracle", action="store_true", help="leave the oracle out")
+    parser.add_argument("--figure", action="store_true", help="also draw " + str(FIGURE.name)
+                        + " (needs GPS's first report run folder)")
     parser.add_argument("--seeds", default="", help="only these report seeds (e.g. 1-3; "
                         "two processes can share the work)")
     args = parser.parse_args()
@@ -189,6 +252,8 @@ def main() -> None:
         if not args.no_oracle:
             run_oracle()
     report()
+    if args.figure:
+        figure()
 
 
 if __name__ == "__main__":
