@@ -104,10 +104,9 @@ def _row(algo: str, evals: list[dict[str, Any]], oracle: float | None) -> list[A
             fmt(sum(e["driving_score"] for e in evals) / len(evals))]
 
 
-# the built-in task's light for the ego over an episode started in each slice (its warm-up of
-# 20 s plus the slice's wait; green 45-87 s of the 90 s cycle, 8 s episodes)
-SLICE_LIGHTS = ("red", "red, turning green", "green", "green", "green, turning yellow and red",
-                "red")
+# the built-in task's light for the ego over an episode started at each slice's centre (20 s of
+# warm-up plus 7.5 + 15 i s; green 45-87 s and yellow 87-90 s of the 90 s cycle, 8 s episodes)
+SLICE_LIGHTS = ("red", "red, turning green", "green", "green", "yellow, turning red", "red")
 
 
 def _slice_rows(oracle_json: dict[str, Any] | None) -> list[dict[str, Any]]:
@@ -159,7 +158,7 @@ def report() -> dict[str, Any]:
                             "collisions", "mean cost", "× oracle", "driving score"], rows)
     if slices:
         table += "\n\nPer phase slice (mean cost over the seeds and the slice's starts):\n\n"
-        table += markdown_table(["slice", "the ego's light over the episode", "oracle",
+        table += markdown_table(["slice", "the ego's light from the slice's centre", "oracle",
                                  *(algo.upper() for algo in slices[0]["learners"])],
                                 [[row["slice"], row["light"], fmt(row["oracle"]),
                                   *(fmt(v) for v in row["learners"].values())]
