@@ -211,7 +211,12 @@ def test_a_dead_worker_is_one_line_and_the_run_resumes(tmp_path: Path,
 
     def kill_the_worker(self: GPSLearner, round_index: int, *args: object) -> object:
         if round_index == 2:  # as the kernel's OOM killer would
-            os.kill(self._remote._process.pid.result(), signal.SIGKILL)  # type: ignore[union-attr]
+            process = self._remote._process  # type: ignore[union-attr]
+            # once its earlier requests are done (they run in order): a worker killed while it
+            # writes a result can leave CPython's ProcessPoolExecutor reading the half-written
+            # message forever (seen once in CI), a limit of the executor, not of this run
+            process.pool.submit(os.getpid).result()
+            os.kill(process.pid.result(), signal.SIGKILL)
         return original(self, round_index, *args)
 
     monkeypatch.setattr(GPSLearner, "learn_round", kill_the_worker)
