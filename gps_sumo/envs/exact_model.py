@@ -34,7 +34,15 @@ from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.foes import foe_features
 from gps_sumo.sim.geometry import ReferencePath
 from gps_sumo.sim.lanes import LaneLayout, LaneTracker
-from gps_sumo.sim.signals import FixedTimeClock, SignalView, SignalWatch
+from gps_sumo.sim.signals import (
+    GREEN,
+    SIGNAL_RANGE,
+    SIGNAL_TIME_CAP,
+    STATE_VALUES,
+    FixedTimeClock,
+    SignalView,
+    SignalWatch,
+)
 from gps_sumo.sim.vehicle import VehicleParams, centre_point, step_bicycle, wrap_angle
 
 FD_EPS = 1e-5
@@ -180,8 +188,7 @@ class ExactEgoModel:
         """``[distance, state, time_to_change, v_target]`` of ``signal`` moved to a state
         projected at ``s``."""
         if signal is None or self.signals is None:
-            none = SignalWatch((), self.cost.v_ref, 1.0, 1.0, 0.0).none
-            return [none.distance, none.state, none.time_to_change, none.v_target]
+            return [SIGNAL_RANGE, STATE_VALUES[GREEN], SIGNAL_TIME_CAP, self.cost.v_ref]
         view = self.signals[0].moved(signal[0], s - signal[1])
         return [view.distance, view.state, view.time_to_change, view.v_target]
 
