@@ -55,3 +55,40 @@ def test_build_nets_summarises_the_permissive_merge(city: Path, capsys: pytest.C
     assert main(["build-nets", str(city)]) == 0
     err = capsys.readouterr().err
     assert err.count("warning") == 1 and "signalised junction 'gneJ21'" in err
+
+
+def test_a_recording_that_starts_mid_demand_replays_in_plain_sumo(city: Path, tmp_path: Path
+                                                                  ) -> None:
+    """Issue #27 item 6: at the example's 110 s warm-up vehicles are inside junctions when the
+    ego enters, and SUMO's fcd-replay segfaulted on some of them (6 of 8 recorded episodes).
+    A packaged recording starts every vehicle on a normal lane and plays to its end."""
+    import subprocess
+
+    import numpy as np
+
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.envs.rollout import run_episode
+    from gps_sumo.experiment.recording import ego_rows, package_recording
+    from gps_sumo.experiment.replay import fcd_args, vtypes_path, write_vtypes
+    from gps_sumo.sim.sumo import sumo_binary
+    from gps_sumo.xml_io import parse_xml
+
+    trace = tmp_path / "trace.xml"
+    env = DrivingEnv(str(city), config={"sim.horizon": 20, "sim.reset": "cold"},
+                     sumo_args=fcd_args(trace))
+    try:
+        run_episode(env, lambda t, x: np.zeros(2), condition=0, seed=0)
+    finally:
+        env.close()
+    write_vtypes(env.specs, env.obstacle, vtypes_path(trace))
+    recording = package_recording(tmp_path, trace, vtypes_path(trace), 0.1,
+                                  env.specs[0].additional_files, {})
+    first_lanes: dict[str, str] = {}
+    for vehicle in parse_xml(tmp_path / "trace.xml").getroot().iter("vehicle"):
+        first_lanes.setdefault(vehicle.get("id", ""), vehicle.get("lane", ""))
+    assert len(first_lanes) > 20 and not any(lane.startswith(":")
+                                              for lane in first_lanes.values())
+    assert recording.begin >= 110.0 and len(ego_rows(tmp_path / "trace.xml")) > 1
+    done = subprocess.run([sumo_binary(), "-c", str(recording.config)], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-500:]

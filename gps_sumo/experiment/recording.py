@@ -15,6 +15,14 @@ writes, per episode K::
 so ``sumo-gui -c RUN/replay/episode0/replay.sumocfg`` plays it anywhere (the folder can be
 copied to another machine), after the scenario sources are edited too. The replay starts at
 the ego's insertion (after ``sim.warmup``) at real time.
+
+A recording starts mid-demand, with vehicles inside junctions. SUMO's ``fcd-replay`` device
+segfaults on some vehicles whose trace begins on a junction's internal lane (measured on the
+Ingolstadt example at its 110 s warm-up: 6 of 8 recorded episodes crashed ``sumo -c``, each
+from 1 or 2 of its 20-odd vehicles that began inside a junction), so a recording
+(:func:`trim_trace`) starts at the ego's insertion and drops each vehicle's rows until it first
+shows on a normal lane: such a vehicle appears as it leaves the junction. If SUMO still dies,
+``replay`` says so in one line with the time (:func:`gps_sumo.experiment.replay.sumo_died`).
 """
 
 from __future__ import annotations
@@ -130,6 +138,36 @@ def _config_tree(begin: float, end: float, step_length: float,
     return root
 
 
+def trim_trace(trace: Path, ego_id: str = "ego") -> int:
+    """Rewrite an FCD trace to start at the ego's first row (a cold reset's trace holds the
+    whole warm-up) with every vehicle's first row on a normal lane (its rows on a junction's
+    internal lane, ``:...``, before that are dropped; the module docstring says why); the
+    number of vehicle rows dropped."""
+    tree = parse_xml(trace)
+    root = tree.getroot()
+    on_road: set[str] = set()
+    dropped = 0
+    ego_seen = False
+    for timestep in [child for child in root if child.tag == "timestep"]:
+        ego_seen = ego_seen or any(v.get("id") == ego_id for v in timestep)
+        if not ego_seen:
+            dropped += len(timestep)
+            root.remove(timestep)
+            continue
+        for vehicle in list(timestep):
+            vehicle_id = vehicle.get("id", "")
+            if vehicle_id in on_road:
+                continue
+            if vehicle.get("lane", "").startswith(":"):
+                timestep.remove(vehicle)
+                dropped += 1
+            else:
+                on_road.add(vehicle_id)
+    if dropped:
+        tree.write(trace, encoding="UTF-8", xml_declaration=True)
+    return dropped
+
+
 def package_recording(folder: Path, trace: Path, vtypes: Path, step_length: float,
                       additional: Sequence[Path], summary: dict[str, object]) -> Recording:
     """Turn a trace (and its vtypes file) in ``folder`` into a self-contained recording, with
@@ -143,6 +181,7 @@ def package_recording(folder: Path, trace: Path, vtypes: Path, step_length: floa
         shutil.move(trace, folder / "trace.xml")
     if vtypes != folder / "vtypes.xml":
         shutil.move(vtypes, folder / "vtypes.xml")
+    trim_trace(folder / "trace.xml")
     rows = ego_rows(folder / "trace.xml")
     begin, end = rows[0][0], rows[-1][0]
     write_view(folder / "view.xml", rows, folder / "net.xml")

@@ -251,12 +251,18 @@ def screenshot_recording(recording: Recording, png: Path, at: float | None = Non
     sim = SumoSimulation(backend="traci", gui=True)
     sim.start_with_options(["-c", str(recording.config), "--start", "--quit-on-end"],
                            str(recording.config))
+    now = recording.begin  # the last time SUMO answered (it cannot be asked once it died)
     try:
-        while sim.time < recording.begin + at - 1e-6:
+        while now < recording.begin + at - 1e-6:
             sim.step()
+            now = sim.time
         sim.gui_follow(EGO_ID, radius)
         sim.screenshot(png)
         sim.step()  # sumo-gui writes the screenshot at the next step
+    except connection_lost_error():
+        raise GpsSumoError(sumo_died(recording, f"in the step after {now:.1f} s "
+                                     f"({now - recording.begin:.1f} s after the ego's "
+                                     "insertion)")) from None
     finally:
         sim.close()
     if not png.is_file():
@@ -278,8 +284,19 @@ def open_in_gui(recording: Recording) -> int:
     if not os.environ.get("DISPLAY"):
         raise GpsSumoError("replay: no display (DISPLAY is unset) for sumo-gui; use "
                            "--screenshot PNG (headless), or 'xvfb-run -a'")
-    return subprocess.run([sumo_binary(gui=True), "-c", str(recording.config)],
+    code = subprocess.run([sumo_binary(gui=True), "-c", str(recording.config)],
                           check=False).returncode
+    if code < 0 or code > 128:  # killed by a signal (a segfault is -11, or 139 from a shell)
+        raise GpsSumoError(sumo_died(recording, f"with exit code {code}"))
+    return code
+
+
+def sumo_died(recording: Recording, when: str) -> str:
+    """The one-line error when SUMO dies playing a recording, with its likely cause."""
+    return (f"{recording.config}: SUMO died {when} while replaying the trace (a SUMO crash; "
+            "its fcd-replay device crashes on vehicles whose trace begins inside a junction, "
+            "and gps-sumo's recordings now start those as they leave it: an older recording "
+            "or an edited trace may not; record it again with 'gps-sumo replay RUN --record')")
 
 
 def rerun_under_xvfb(cli_args: list[str]) -> int:
