@@ -20,6 +20,13 @@ ego (``step_over_raw``, cold only), and the reset's cost in episodes
 a reset that first meets one of the bank's runs also simulates that run (once per process):
 those are reported apart (``build_reset_ms``), the median is over the others.
 
+``reinsert`` is issue #27's other way, measured outside the env (which does not offer it): one
+SUMO simulation warmed up once, and every "reset" removes the ego, steps once and inserts it
+again at its start, the traffic going on from where the last episode left it; the episode is
+SUMO driving the ego (no env work). Its reset is a floor for that way; it is not reproducible
+per seed, as a start depends on every episode before it (what the policy did, how long it
+lasted).
+
 Resumable: a finished (network, mode) is kept in ``docs/bench/network_scale.json`` and
 skipped on a re-run (``--force`` re-runs it); the generated networks go to
 ``bench/out/network_scale/`` (git-ignored).
@@ -57,8 +64,9 @@ OUT = ROOT / "docs" / "bench" / "network_scale.json"
 WORK = ROOT / "bench" / "out" / "network_scale"
 NETWORKS = ("grid3", "grid5", "grid10", "grid10_cut", "city", "city_routed")
 CUT_MARGIN_M = 150.0  # grid10_cut: gps-sumo cut-scenario grid10 --margin 150
-MODES = ("cold", "saved")
-RESETS = {"cold": 3, "saved": 24}  # saved: the bank's 8 runs are built within the first resets
+MODES = ("cold", "saved", "reinsert")
+# saved: the bank's 8 runs are built within the first resets
+RESETS = {"cold": 3, "saved": 24, "reinsert": 24}
 HORIZON = 60  # steps of 0.1 s after each reset, as in the issue's measurement
 WARMUP = 100.0  # s, so that the demand fills the streets
 DEMAND_PERIOD_S = 0.2  # a trip every 0.2 s for the whole warm-up and episode
@@ -194,6 +202,50 @@ def measure(name: str, mode: str, resets: int) -> dict[str, Any]:
     return out
 
 
+def measure_reinsert(name: str, resets: int) -> dict[str, Any]:
+    """Reset and step times of one network when the ego is re-inserted into one running
+    simulation (see the module docstring)."""
+    from gps_sumo.scenario.loader import load_scenario
+    from gps_sumo.sim.scenario_geometry import ScenarioGeometry
+
+    spec = load_scenario(str(make_network(name)))
+    geometry = ScenarioGeometry.from_spec(spec)
+    lane = int(geometry.lane_ids[0].rsplit("_", 1)[1])
+    reset_s, step_s, vehicles, delayed = [], [], [], 0
+    sim = SumoSimulation()
+    api = sim._api
+    try:
+        sim.start(geometry.net_file, [spec.routes_file], spec.sim.step_length, 0,
+                  begin=spec.sim.begin)
+        sim.steps(round(spec.sim.warmup / spec.sim.step_length))
+        api.route.add("ego_route", list(spec.ego.route))
+        for _ in range(resets):
+            t0 = time.perf_counter()
+            if sim.has_vehicle(EGO_ID):
+                sim.remove_vehicle(EGO_ID)
+                sim.step()
+            api.vehicle.add(EGO_ID, "ego_route", depart="now", departLane=str(lane),
+                            departPos=str(spec.ego.start_pos), departSpeed="max")
+            sim.step()
+            reset_s.append(time.perf_counter() - t0)
+            vehicles.append(len(sim.vehicle_ids()))
+            if not sim.has_vehicle(EGO_ID):
+                delayed += 1  # the start was occupied: SUMO inserts it later
+            for _ in range(HORIZON):
+                t0 = time.perf_counter()
+                sim.step()
+                step_s.append(time.perf_counter() - t0)
+    finally:
+        sim.close()
+    reset_ms = 1e3 * float(np.median(reset_s))
+    step_ms = 1e3 * float(np.median(step_s))
+    return {"vehicles_at_insertion": int(np.median(vehicles)), "reset_ms": round(reset_ms, 2),
+            "step_ms": round(step_ms, 3),
+            "reset_over_episode": round(reset_ms / (HORIZON * step_ms), 3),
+            "delayed_insertions": delayed, "resets": resets, "horizon": HORIZON,
+            "warmup_s": spec.sim.warmup}
+
+
 def raw_step_s(spec: Any, net_file: Path) -> float:
     """The median time (s) of one plain SUMO step of the warmed-up network, without the ego or
     the env (the "raw SUMO step" env.step is compared with)."""
@@ -221,20 +273,24 @@ def table(result: dict[str, Any]) -> str:
     """The markdown table of docs/report/performance.md ("Resets on larger networks")."""
     rows = ["| network | vehicles at insertion | warm-up | cold reset | saved reset | speed-up | "
             "cold / 60 steps | saved / 60 steps | a reset that builds a bank run | "
-            "`env.step` / raw SUMO step |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
+            "`env.step` / raw SUMO step | re-insert reset (not reproducible) | "
+            "re-insert / 60 steps |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name in NETWORKS:
         entry = result["networks"].get(name, {})
         if "cold" not in entry or "saved" not in entry:
             continue
         cold, saved = entry["cold"], entry["saved"]
+        again = entry.get("reinsert")  # its episode: 60 env steps of the saved mode
+        reinsert = ("– | –" if again is None else f"{again['reset_ms']:.1f} ms | "
+                    f"{again['reset_ms'] / (HORIZON * saved['step_ms']):.3f}×")
         warmup = f"{cold['warmup_s']:g} s" + (f" + a {cold['warmup_jitter_s']:g} s cycle"
                                               if cold["warmup_jitter_s"] else "")
         rows.append(f"| {LABELS[name]} | {cold['vehicles_at_insertion']} | {warmup} | "
                     f"{cold['reset_ms']:.0f} ms | {saved['reset_ms']:.0f} ms | "
                     f"{entry['saved_speedup']:.1f}× | {cold['reset_over_episode']:.1f}× | "
                     f"{saved['reset_over_episode']:.2f}× | {saved['build_reset_ms']:.0f} ms | "
-                    f"{cold['step_over_raw']:.2f}× |")
+                    f"{cold['step_over_raw']:.2f}× | {reinsert} |")
     return "\n".join(rows)
 
 
@@ -258,7 +314,8 @@ def main() -> None:
             entry = networks.setdefault(name, {})
             if mode in entry and not args.force:
                 continue
-            entry[mode] = measure(name, mode, RESETS[mode])
+            entry[mode] = (measure_reinsert(name, RESETS[mode]) if mode == "reinsert"
+                           else measure(name, mode, RESETS[mode]))
             if "cold" in entry and "saved" in entry:
                 entry["saved_speedup"] = round(entry["cold"]["reset_ms"]
                                                / entry["saved"]["reset_ms"], 1)
