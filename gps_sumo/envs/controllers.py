@@ -52,6 +52,18 @@ class PDGains:
     line (measured: 24 of 40 PD starts on the signal task ran the red light with ``k_stop = 0``;
     with 0.1, none, stopping 2.8 m before the line with the default ``cost.stop_margin`` 3 m).
 
+    The gains are those of the **reference vehicle** (``REFERENCE_VEHICLE``: a 2.7 m wheelbase,
+    ``steer_limit`` 0.5 rad, ``accel_limit`` 4 m/s^2, every built-in's ego); on another ego
+    :meth:`for_vehicle` derives the gains that give the same closed loop. Linearised about the
+    lane in arc length ``s`` (the kinematic bicycle, ``dy`` at the car's centre, half a wheelbase
+    ahead of the rear axle, ``delta = -steer_limit (k_dy dy + k_dphi dphi)``): ``dphi' =
+    delta / L`` and ``dy' = dphi + delta / 2``, so the characteristic polynomial is ``l^2 + (a/2
+    + b/L) l + a/L`` with ``a = steer_limit k_dy``, ``b = steer_limit k_dphi``. The reference
+    gains give ``a/L = 0.0556 /m^2`` (the lateral error decays over ``1/sqrt(a/L) = 4.2 m``,
+    whatever the speed) and damping 0.75; :meth:`for_vehicle` solves for the ``k_dy, k_dphi``
+    of the same two coefficients. The speed, front-vehicle and stop gains (m/s^2 per unit of
+    error) scale with ``1 / accel_limit``.
+
     ``lane_change_delay`` (s) is not a gain: the ``lane_change_left`` prior keeps its lane (the
     lane-keeping gains and set point) for that long before it steers to the left lane; 0, the
     default, steers at once. ``lane_change_delays`` (s, default none): GPS then starts one
@@ -85,6 +97,38 @@ class PDGains:
         if len(set(self.lane_change_delays)) != len(self.lane_change_delays):
             raise ConfigError(f"pd.lane_change_delays: must be distinct, got "
                               f"{list(self.lane_change_delays)}")
+
+    def for_vehicle(self, wheelbase: float, steer_limit: float, accel_limit: float) -> PDGains:
+        """These gains (the reference vehicle's) for an ego of this ``wheelbase`` (m),
+        ``steer_limit`` (rad) and ``accel_limit`` (m/s^2): the same closed loop (the class
+        docstring's two coefficients, and the same m/s^2 per unit of error); the reference
+        vehicle gets exactly these."""
+        ref = REFERENCE_VEHICLE
+        if (wheelbase, steer_limit, accel_limit) == (ref.wheelbase, ref.steer_limit,
+                                                     ref.accel_limit):
+            return self
+        stiffness = ref.steer_limit * self.k_dy / ref.wheelbase  # a / L (1/m^2)
+        damping = ref.steer_limit * (self.k_dy / 2 + self.k_dphi / ref.wheelbase)  # a/2 + b/L
+        k_dy = stiffness * wheelbase / steer_limit
+        k_dphi = (damping - steer_limit * k_dy / 2) * wheelbase / steer_limit
+        longitudinal = ref.accel_limit / accel_limit
+        return replace(self, k_dy=k_dy, k_dphi=max(k_dphi, 0.0), k_v=self.k_v * longitudinal,
+                       k_gap=self.k_gap * longitudinal,
+                       k_dv_front=self.k_dv_front * longitudinal,
+                       k_stop=self.k_stop * longitudinal)
+
+
+@dataclass(frozen=True)
+class ReferenceVehicle:
+    """The ego :class:`PDGains`' numbers are for (``ego.wheelbase``, ``ego.steer_limit``,
+    ``ego.accel_limit`` of every built-in)."""
+
+    wheelbase: float = 2.7  # m
+    steer_limit: float = 0.5  # rad
+    accel_limit: float = 4.0  # m/s^2
+
+
+REFERENCE_VEHICLE = ReferenceVehicle()
 
 
 def set_point(layout: ObservationLayout, params: CostParams) -> np.ndarray:
@@ -190,7 +234,8 @@ def left_lane_offset(env: DrivingEnv, condition: int) -> float | None:
 def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
                      kind: str = "lane_keep") -> list[LinearGaussianPolicy]:
     """The paper's PD initialisation (``kind="lane_keep"``), one per condition of ``env`` (its
-    horizon and its scenario's ``v_ref``); shared by GPS, CEM and the oracle's warm start.
+    horizon, its scenario's ``v_ref`` and ``gains`` scaled to its ego,
+    :meth:`PDGains.for_vehicle`); shared by GPS, CEM and the oracle's warm start.
     ``"lane_change_left"``: the lane-change prior to the lane left of the route's lane, after
     ``gains.lane_change_delay`` s (ConfigError when a condition has none, the state has no
     ``y_route`` or the delay is not shorter than the condition's horizon);
@@ -219,7 +264,9 @@ def initial_policies(env: DrivingEnv, gains: PDGains, variance: float,
         if kind == "lane_keep_follow" and not {"gap", "dv_front"} <= set(env.layout.names):
             raise ConfigError("initial controller lane_keep_follow: needs the front vehicle's "
                               "features (the obstacle variant, --obstacle, or mixed_all)")
-        policies.append(driving_pd_policy(env.horizon(c), env.layout, params.v_ref, gains,
+        ego = env.specs[env.conditions[c].scenario_index].ego
+        scaled = gains.for_vehicle(ego.wheelbase, ego.steer_limit, ego.accel_limit)
+        policies.append(driving_pd_policy(env.horizon(c), env.layout, params.v_ref, scaled,
                                           variance, target, follow=kind == "lane_keep_follow",
                                           lane_change_after=after))
     return policies
