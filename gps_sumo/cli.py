@@ -44,6 +44,16 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
                    "results do not depend on it)")
 
 
+def _add_zero_shot(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--scenario", help="with --policy global: drive the run's network on this "
+                   "scenario instead (a built-in name or a folder; zero-shot, features matched "
+                   "by name, those the road lacks at their 'none' values)")
+    p.add_argument("--obstacle", action="store_true",
+                   help="with --scenario: its front-vehicle variant")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="with --scenario: a scenario override, e.g. sim.horizon=40")
+
+
 def _add_others(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("eval", help="evaluate a run's saved policy on held-out starts (JSON)")
     p.add_argument("run", type=Path)
@@ -59,6 +69,7 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
                    "global_policy.pt")
     p.add_argument("--video", type=Path, metavar="DIR",
                    help="record every episode as an MP4 into DIR (the 'video' extra)")
+    _add_zero_shot(p)
 
     p = sub.add_parser("plot", help="learning curves of runs (PNG + CSV)")
     p.add_argument("paths", type=Path, nargs="+", metavar="RUN_OR_DIR")
@@ -125,6 +136,7 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
                    help="render one frame of recording K (default 0) headless and exit")
     p.add_argument("--at", type=float, metavar="SECONDS",
                    help="with --screenshot: seconds after the ego's insertion (default: mid)")
+    _add_zero_shot(p)
 
     p = sub.add_parser("migrate", help="convert a run folder of the old format (policy.pkl, "
                        "checkpoint.pkl) once; it unpickles them, so only for folders you trust")
@@ -199,11 +211,14 @@ def _oracle_reference(run_dir: Path) -> dict[str, dict[str, float]]:
 
 
 def _eval(args: argparse.Namespace) -> int:
+    from gps_sumo.experiment.config import parse_set
     from gps_sumo.experiment.evaluate import HELD_OUT_SEED, evaluate_run
 
     seed = HELD_OUT_SEED if args.seed is None else args.seed
-    print(json.dumps(evaluate_run(args.run, args.episodes, seed,
-                                   video=args.video, policy=args.policy), indent=2))
+    print(json.dumps(evaluate_run(args.run, args.episodes, seed, video=args.video,
+                                  policy=args.policy, scenario=args.scenario,
+                                  obstacle=args.obstacle, overrides=parse_set(args.sets)),
+                     indent=2))
     return 0
 
 
@@ -297,13 +312,19 @@ def _new_scenario(args: argparse.Namespace) -> int:
 
 def _replay(args: argparse.Namespace) -> int:
     from gps_sumo.experiment import replay
+    from gps_sumo.experiment.config import parse_set
 
+    other_road = args.scenario is not None or args.obstacle or args.sets
+    if other_road and (args.record or args.episode is not None or args.screenshot is not None):
+        raise GpsSumoError("--scenario: replays one episode live or with --fcd; --record, "
+                           "--episode and --screenshot are the run's own evaluation episodes")
     if args.record:
         for recording in replay.record_run(args.run, args.policy):
             print(recording.config)
         return 0
     if args.episode is None and args.screenshot is None:
-        print(replay.replay_run(args.run, args.condition, args.seed, args.fcd, args.policy))
+        print(replay.replay_run(args.run, args.condition, args.seed, args.fcd, args.policy,
+                                args.scenario, args.obstacle, parse_set(args.sets)))
         return 0
     recording = replay.recording_of(args.run, args.episode or 0)
     if args.screenshot is None:

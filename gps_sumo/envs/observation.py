@@ -68,6 +68,10 @@ class Feature:
     high: float
     scale: float
     doc: str
+    # what it reads when there is nothing to see (no vehicle, no light, no foe): also what a
+    # network trained with it reads on a road whose env lacks it (gps_sumo.envs.feature_map);
+    # None: it has no such value
+    none: float | None = None
 
 
 @dataclass(frozen=True)
@@ -130,11 +134,12 @@ EGO_FEATURES = (
 FRONT_FEATURES = (
     Feature("gap", 0.0, FRONT_RANGE, 10.0,
             "bumper-to-bumper distance to the front vehicle along the reference path "
-            "(m; FRONT_RANGE when there is none)"),
+            "(m; FRONT_RANGE when there is none)", none=FRONT_RANGE),
     Feature("dv_front", -MAX_SPEED, MAX_SPEED, 2.0,
-            "front vehicle's speed minus the ego's (m/s; 0 when there is none)"),
+            "front vehicle's speed minus the ego's (m/s; 0 when there is none)", none=0.0),
     Feature("dlat_front", -FRONT_CORRIDOR, FRONT_CORRIDOR, 1.0,
-            "front vehicle's lateral offset minus the ego's (m; 0 when there is none)"),
+            "front vehicle's lateral offset minus the ego's (m; 0 when there is none)",
+            none=0.0),
 )
 
 
@@ -145,11 +150,12 @@ def _neighbour_features(prefix: str, what: str, signed: bool = False) -> tuple[F
                else "bumper-to-bumper distance along the path (m; FRONT_RANGE when there is "
                "none)")
     return (
-        Feature(f"{prefix}_gap", low, FRONT_RANGE, 10.0, f"{what}: {gap_doc}"),
+        Feature(f"{prefix}_gap", low, FRONT_RANGE, 10.0, f"{what}: {gap_doc}", none=FRONT_RANGE),
         Feature(f"{prefix}_dv", -MAX_SPEED, MAX_SPEED, 2.0,
-                f"{what}: its speed minus the ego's (m/s; 0 when there is none)"),
+                f"{what}: its speed minus the ego's (m/s; 0 when there is none)", none=0.0),
         Feature(f"{prefix}_dlat", -MAX_LATERAL, MAX_LATERAL, 1.0,
-                f"{what}: its lateral offset minus the ego's (m; 0 when there is none)"),
+                f"{what}: its lateral offset minus the ego's (m; 0 when there is none)",
+                none=0.0),
     )
 
 
@@ -173,13 +179,13 @@ NEAR_FEATURES = (
             "the nearest same-direction vehicle other than the obstacle within "
             f"{NEAR_LATERAL:g} m laterally, in any lane: its centre's arc length minus the "
             "ego's (m, > 0 ahead; signed and centre to centre, so it changes while the two "
-            "overlap; FRONT_RANGE when there is none; passing layout only)"),
+            "overlap; FRONT_RANGE when there is none; passing layout only)", none=FRONT_RANGE),
     Feature("near_dv", -MAX_SPEED, MAX_SPEED, 2.0,
             "that vehicle's speed minus the ego's (m/s; 0 when there is none; passing layout "
-            "only)"),
+            "only)", none=0.0),
     Feature("near_dlat", -MAX_LATERAL, MAX_LATERAL, 1.0,
             "that vehicle's lateral offset minus the ego's (m; 0 when there is none; passing "
-            "layout only)"),
+            "layout only)", none=0.0),
 )
 # The preview state (``observation: preview``): the paper's 3 (or 6) features, then these.
 PREVIEW_DISTANCES = (5.0, 15.0)  # m ahead of the ego's arc length
@@ -198,14 +204,14 @@ SIGNAL_FEATURES = (
     Feature("signal_distance", 0.0, SIGNAL_RANGE, 10.0,
             "the ego's front bumper to the next stop line of a traffic light on its route, "
             f"along the path (m; {SIGNAL_RANGE:g} when there is none within {SIGNAL_RANGE:g} m; "
-            "signals layout only)"),
+            "signals layout only)", none=SIGNAL_RANGE),
     Feature("signal_state", 0.0, 1.0, 0.5,
             "that light's colour for the ego's link: green 0, yellow 0.5, red 1 (off or none: "
-            "0; signals layout only)"),
+            "0; signals layout only)", none=0.0),
     Feature("signal_change", 0.0, SIGNAL_TIME_CAP, 5.0,
             "seconds until that colour changes (exact for a fixed-time program, else the end of "
             f"the current phase; at most and without a light {SIGNAL_TIME_CAP:g}; signals "
-            "layout only)"),
+            "layout only)", none=SIGNAL_TIME_CAP),
     Feature("v_target", 0.0, MAX_SPEED, 2.0,
             "the speed the cost tracks: v_ref, or while the stopping rule says stop (red, or "
             "yellow early enough) the speed from which braking at cost.stop_decel stops "
@@ -223,13 +229,14 @@ FOE_FEATURES = tuple(
                 "ego's path at a junction (crossing it, turning across it from the oncoming "
                 "approach, or merging into the ego's exit): its front bumper's distance to "
                 f"that point along its lanes (m; {FOE_RANGE:g} when there is none; conflicts "
-                "layout only)"),
+                "layout only)", none=FOE_RANGE),
         Feature(f"foe{k}_speed", 0.0, MAX_SPEED, 2.0,
-                "that vehicle's speed (m/s; 0 when there is none; conflicts layout only)"),
+                "that vehicle's speed (m/s; 0 when there is none; conflicts layout only)",
+                none=0.0),
         Feature(f"foe{k}_ego_distance", -FOE_RANGE, FOE_RANGE, 10.0,
                 "the ego's front bumper's distance to that conflict point along its path "
                 f"(m, negative once past it; {FOE_RANGE:g} when there is none; conflicts "
-                "layout only)"),
+                "layout only)", none=FOE_RANGE),
     ))
 LAYOUTS = ("paper", "overtaking", "passing", "preview", "signals", "conflicts")
 # the layouts that read the lanes beside the ego (Cosimulation(lane_features=True))

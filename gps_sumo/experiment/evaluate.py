@@ -17,6 +17,14 @@ default ``"local"`` policy of ``policy.npz``: one network for every condition, a
 observation alone. A run without that file (CEM, SAC, ``gps.global_policy: false``) is a
 one-line error.
 
+**Zero-shot** (``gps-sumo eval RUN --policy global --scenario FOLDER [--obstacle]``): the
+run's network on another scenario (a built-in name or a folder, with ``--set`` scenario
+overrides), its inputs matched by feature name (:mod:`gps_sumo.envs.feature_map`): a feature
+the road lacks reads its "none" value, and the JSON names them (``filled_features``). When the
+road's own observation (``observation: auto``) lacks a feature that has no "none" value (the
+preview's heading ahead, say), the env takes the first layout that has them, else it is a
+one-line error. The run's own ``env`` overrides are for its own roads and are not applied.
+
 ``video`` (``gps-sumo eval RUN --video DIR``) records every evaluation episode as
 ``DIR/<algo>-<scenario>-episode-<k>.mp4`` through ``gymnasium.wrappers.RecordVideo`` on the
 ``rgb_array`` frames (the ``video`` extra: moviepy + imageio-ffmpeg); drawing frames changes no
@@ -118,34 +126,74 @@ def check_policy_choice(run_dir: Path, policy: str) -> None:
         global_policy_file(run_dir)
 
 
-def global_act_for(run_dir: Path, env: Any) -> Callable[[int], ActFn]:
+def global_act_for(run_dir: Path, env: Any, zero_shot: bool = False) -> Callable[[int], ActFn]:
     """``act_for`` of the run's ``global_policy.pt`` (the same network for every condition),
-    checked against the env's observation layout; one-line GpsSumoError without it."""
+    checked against the env's observation layout (the run's own env: the same names in the same
+    order; ``zero_shot``: matched by name, :meth:`DeployedGlobalPolicy.inputs_from`); one-line
+    GpsSumoError without it."""
     from gps_sumo.nn.global_policy import load_global_policy
 
     path = global_policy_file(run_dir)
     policy = load_global_policy(path)
     names = tuple(env.layout.names)
-    if policy.observation_names != names:
-        raise GpsSumoError(f"{path}: the network expects observations "
-                           f"{list(policy.observation_names)}, the run's env gives {list(names)}")
-    return lambda condition: (lambda t, x: policy.act(x))
+    if not zero_shot:
+        if policy.observation_names != names:
+            raise GpsSumoError(f"{path}: the network expects observations "
+                               f"{list(policy.observation_names)}, the run's env gives "
+                               f"{list(names)}")
+        return lambda condition: (lambda t, x: policy.act(x))
+    acts = [policy.on_env(env, k) for k in range(len(env.specs))]
+    return lambda condition: (lambda t, x, act=acts[env.conditions[condition].scenario_index]:
+                              act(x))
+
+
+def zero_shot_env(run_dir: Path, scenario: str, obstacle: bool,
+                  overrides: Mapping[str, Any] | None = None, **kwargs: Any) -> Any:
+    """The env of a zero-shot evaluation: ``scenario`` (``obstacle``, ``overrides``) with an
+    observation that gives every feature of the run's network that has no "none" value (the
+    scenario's own when it does; see the module docstring); one-line GpsSumoError otherwise."""
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.envs.feature_map import fillable, layouts_with
+    from gps_sumo.nn.global_policy import load_global_policy
+
+    policy = load_global_policy(global_policy_file(run_dir))
+    overrides = dict(overrides or {})
+    env = DrivingEnv(scenario=scenario, obstacle=obstacle, config=overrides, **kwargs)
+    needs = [name for name in policy.observation_names
+             if name not in env.layout and not fillable(name)]
+    kinds = layouts_with(needs, env.obstacle)
+    if needs and "observation" not in overrides and kinds:
+        env.close()
+        env = DrivingEnv(scenario=scenario, obstacle=obstacle,
+                         config={**overrides, "observation": kinds[0]}, **kwargs)
+    try:
+        for k in range(len(env.specs)):
+            policy.inputs_from(env, k)  # a one-line error now, not mid-evaluation
+    except GpsSumoError:
+        env.close()
+        raise
+    return env
 
 
 def run_act_for(run_dir: Path, config: RunConfig, payload: Mapping[str, Any], env: Any,
-                policy: str = "local") -> Callable[[int], ActFn]:
+                policy: str = "local", zero_shot: bool = False) -> Callable[[int], ActFn]:
     """``act_for`` of the run's ``policy``: "local" (``policy.npz``, per condition) or
-    "global" (``global_policy.pt``)."""
+    "global" (``global_policy.pt``; ``zero_shot``: on another scenario's env)."""
     check_policy_choice(run_dir, policy)
     if policy == "global":
-        return global_act_for(run_dir, env)
+        return global_act_for(run_dir, env, zero_shot)
     return policy_act_for(config, payload, env)
 
 
 def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
-                 video: Path | None = None, policy: str = "local") -> dict[str, Any]:
+                 video: Path | None = None, policy: str = "local", scenario: str | None = None,
+                 obstacle: bool = False, overrides: Mapping[str, Any] | None = None
+                 ) -> dict[str, Any]:
     """Evaluate a run's saved policy on ``episodes`` held-out starts per condition (None: enough
-    for at least 100 per scenario, :func:`default_episodes_per_condition`).
+    for at least 100 per scenario, :func:`default_episodes_per_condition`); with ``scenario``,
+    the run's network zero-shot on that scenario (``obstacle``, ``overrides``: the module
+    docstring), the JSON's ``scenario``/``obstacle`` then that road's, with ``trained_on``,
+    ``zero_shot`` and ``filled_features``.
 
     Returns ``{run, algo, scenario, obstacle, env_steps, eval_seed, held_out,
     episodes_per_condition[, policy (when "global")], episodes, cost_mean, cost_std,
@@ -160,6 +208,12 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
         raise GpsSumoError(f"--episodes: must be a positive integer, got {episodes!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
+    if scenario is None and (obstacle or overrides):
+        raise GpsSumoError("--obstacle and --set go with --scenario (the run's own scenario "
+                           "is evaluated as it trained)")
+    if scenario is not None and policy != "global":
+        raise GpsSumoError("--scenario: only the network (--policy global) drives another "
+                           "road; the local controllers belong to their own start conditions")
     check_policy_choice(run_dir, policy)
     config, payload = load_run_policy(run_dir, policy)
     global_meta: dict[str, Any] = {}
@@ -170,11 +224,16 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
     algo = (payload_algo(config, payload, Path(POLICY_FILE)) if policy != "global"
             else str(global_meta.get("algo", "gps")))  # only GPS writes the network
     # saved warm-ups (sim.reset) of these starts' own, so held-out starts share none with training
-    env = config.make_env(render_mode=None if video is None else "rgb_array",
-                          bank_seed=seed if seed != config.eval.seed else config.seed)
+    render_mode = None if video is None else "rgb_array"
+    if scenario is None:
+        env = config.make_env(render_mode=render_mode,
+                              bank_seed=seed if seed != config.eval.seed else config.seed)
+    else:  # another road: its starts share nothing with training's
+        env = zero_shot_env(run_dir, scenario, obstacle, overrides, render_mode=render_mode,
+                            bank_seed=seed)
     recorder = None
     try:
-        act_for = run_act_for(run_dir, config, payload, env, policy)
+        act_for = run_act_for(run_dir, config, payload, env, policy, scenario is not None)
         if episodes is None:
             episodes = default_episodes_per_condition(
                 [cond.scenario_index for cond in env.conditions])
@@ -195,14 +254,19 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
                 recorder.close()
         env.close()
     env_steps = payload.get("env_steps") if policy != "global" else global_meta.get("env_steps")
+    zero_shot = {} if scenario is None else {
+        "trained_on": {"scenario": config.scenario, "obstacle": config.obstacle},
+        "zero_shot": True, "observation": env.observation_kind,
+        "filled_features": global_act_filled(run_dir, env)}
     return {
         "run": str(run_dir),
         "algo": algo,
-        "scenario": config.scenario,
-        "obstacle": config.obstacle,
+        "scenario": config.scenario if scenario is None else scenario,
+        "obstacle": config.obstacle if scenario is None else bool(obstacle),
+        **zero_shot,
         "env_steps": None if env_steps is None else int(env_steps),
         "eval_seed": seed,
-        "held_out": seed != config.eval.seed,
+        "held_out": seed != config.eval.seed or scenario is not None,
         "episodes_per_condition": episodes,
         **({} if policy == "local" else {"policy": policy}),
         **({} if policy != "best" else {"policy_round": int(payload["round"]),
@@ -213,6 +277,14 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
             str(Path(video) / f"{recorder.name_prefix}-episode-{k}.mp4")
             for k in range(summary.episodes)]}),
     }
+
+
+def global_act_filled(run_dir: Path, env: Any) -> dict[str, dict[str, float]]:
+    """Per scenario of ``env``, the network's features it reads as constants (zero-shot)."""
+    from gps_sumo.nn.global_policy import load_global_policy
+
+    policy = load_global_policy(global_policy_file(run_dir))
+    return {spec.name: policy.inputs_from(env, k).filled for k, spec in enumerate(env.specs)}
 
 
 def _recorder(env: Any, folder: Path, prefix: str) -> Any:

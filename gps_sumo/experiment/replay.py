@@ -32,11 +32,13 @@ step). ``sumo-gui`` comes with the eclipse-sumo wheel (``.venv/bin/sumo-gui``).
 
 from __future__ import annotations
 
+import functools
 import os
 import shutil
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -44,7 +46,12 @@ import numpy as np
 
 from gps_sumo.envs.rollout import ActFn, Episode, run_episode
 from gps_sumo.errors import GpsSumoError
-from gps_sumo.experiment.evaluate import check_policy_choice, load_run_policy, run_act_for
+from gps_sumo.experiment.evaluate import (
+    check_policy_choice,
+    load_run_policy,
+    run_act_for,
+    zero_shot_env,
+)
 from gps_sumo.experiment.recording import (
     RECORDINGS_DIR,
     WINDOW_SIZE,
@@ -115,28 +122,37 @@ def fcd_args(path: Path) -> list[str]:
 
 
 def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
-               fcd: Path | None = None, policy: str = "local") -> Path | str:
+               fcd: Path | None = None, policy: str = "local", scenario: str | None = None,
+               obstacle: bool = False, overrides: dict[str, Any] | None = None) -> Path | str:
     """Replay one episode of the run's ``policy`` ("local": ``policy.npz``; "global": the
-    network ``global_policy.pt``) from ``reset(seed, condition)``.
+    network ``global_policy.pt``) from ``reset(seed, condition)``; with ``scenario``
+    (``obstacle``, ``overrides``) the network on that road instead, zero-shot
+    (:func:`gps_sumo.experiment.evaluate.zero_shot_env`).
 
     With ``fcd`` returns the written trace's path (and writes :func:`vtypes_path` beside it);
     otherwise (sumo-gui) a one-line summary of the episode.
     """
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
+    if scenario is None and (obstacle or overrides):
+        raise GpsSumoError("--obstacle and --set go with --scenario")
+    if scenario is not None and policy != "global":
+        raise GpsSumoError("--scenario: only the network (--policy global) drives another road")
     check_policy_choice(run_dir, policy)
     config, payload = load_run_policy(run_dir, policy)
     source = (Path(run_dir), policy)
+    make_env = (config.make_env if scenario is None else
+                functools.partial(zero_shot_env, Path(run_dir), scenario, obstacle, overrides))
     if fcd is not None:
         fcd = Path(fcd).resolve()
         fcd.parent.mkdir(parents=True, exist_ok=True)
-        _run_policy_episode(config, payload, condition, seed, fcd, source)
+        _run_policy_episode(config, payload, condition, seed, fcd, source, make_env)
         return fcd
     if not os.environ.get("DISPLAY"):
         raise GpsSumoError("replay: no display (DISPLAY is unset) for sumo-gui; run it as "
                            "'xvfb-run -a gps-sumo replay ...' or record the episodes with "
                            "--record")
-    episode = _run_policy_episode(config, payload, condition, seed, None, source)
+    episode = _run_policy_episode(config, payload, condition, seed, None, source, make_env)
     return (f"condition {condition}, seed {seed}: {episode.steps} steps, cost "
             f"{episode.total_cost:.3f}, {_outcome(episode)}")
 
@@ -146,22 +162,26 @@ def _outcome(episode: Episode) -> str:
 
 
 def _run_policy_episode(config: RunConfig, payload: dict[str, Any], condition: int, seed: int,
-                        fcd: Path | None, source: tuple[Path, str] | None = None) -> Episode:
+                        fcd: Path | None, source: tuple[Path, str] | None = None,
+                        make_env: Callable[..., Any] | None = None) -> Episode:
     """One episode of ``payload`` recorded to ``fcd`` (headless) or shown live in sumo-gui;
-    ``source = (run folder, "global")`` plays the run's network instead."""
+    ``source = (run folder, "global")`` plays the run's network instead; ``make_env``: the
+    env's factory (default ``config.make_env``; another road's for a zero-shot replay)."""
+    make_env = config.make_env if make_env is None else make_env
+    zero_shot = make_env is not config.make_env
     if fcd is not None:
-        env = config.make_env(sumo_args=fcd_args(fcd))
+        env = make_env(sumo_args=fcd_args(fcd))
     else:
-        env = config.make_env(render_mode="human",
-                              sumo_args=["--start", "--quit-on-end", "--delay", "0",
-                                         "--window-size", ",".join(map(str, WINDOW_SIZE))])
+        env = make_env(render_mode="human",
+                       sumo_args=["--start", "--quit-on-end", "--delay", "0",
+                                  "--window-size", ",".join(map(str, WINDOW_SIZE))])
     try:
         if isinstance(condition, bool) or not isinstance(condition, int) or \
                 not 0 <= condition < env.num_conditions:
             raise GpsSumoError(f"--condition: must be in [0, {env.num_conditions}), "
                                f"got {condition!r}")
         run_dir, policy = source if source is not None else (Path("."), "local")
-        act = run_act_for(run_dir, config, payload, env, policy)(condition)
+        act = run_act_for(run_dir, config, payload, env, policy, zero_shot)(condition)
         if fcd is None:
             act = _paced(act, env.specs[env.conditions[condition].scenario_index].sim.step_length)
         try:

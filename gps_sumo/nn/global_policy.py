@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import io
 import pickle
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -31,6 +31,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from gps_sumo.envs.feature_map import FeatureMap
 from gps_sumo.errors import ConfigError, GpsSumoError
 from gps_sumo.nn.adam import Adam
 
@@ -133,6 +134,20 @@ class GlobalPolicy:
         """Actions ``(n, du)`` for observations ``X (n, dx)``."""
         return standardised_forward(self.net, self.x_mean, self.x_std, X)
 
+    def inputs_from(self, env: Any, scenario_index: int = 0) -> FeatureMap:
+        """The map from ``env``'s observations (of its scenario ``scenario_index``) to this
+        network's inputs, matched by feature name (:mod:`gps_sumo.envs.feature_map`: a feature
+        the road lacks reads its "none" value); a one-line ConfigError when the env cannot
+        give a feature the network needs."""
+        v_ref = env.cost_params[scenario_index].v_ref
+        return FeatureMap.build(self.observation_names, env.layout, v_ref, what=self.source)
+
+    def on_env(self, env: Any, scenario_index: int = 0) -> Callable[[np.ndarray], np.ndarray]:
+        """``act`` on ``env``'s own observations (``(dx_env,)`` -> action ``(du,)``), the
+        features matched by name (:meth:`inputs_from`)."""
+        inputs = self.inputs_from(env, scenario_index)
+        return lambda obs: self.act(inputs(obs))
+
     def loss(self, X: np.ndarray, U: np.ndarray, precision: np.ndarray) -> float:
         """Mean precision-weighted squared error ``r^T P r`` of :meth:`predict` on ``X (n, dx)``
         against ``U (n, du)``, ``precision (n, du, du)`` (unnormalised weights)."""
@@ -199,6 +214,7 @@ class DeployedGlobalPolicy:
     """
 
     def __init__(self, content: Mapping[str, Any], source: str = "global policy") -> None:
+        self.source = source
         try:
             if content.get("format") != FILE_FORMAT or content.get("version") != FILE_VERSION:
                 raise GpsSumoError(f"{source}: not a {FILE_FORMAT} file of version "
@@ -239,6 +255,20 @@ class DeployedGlobalPolicy:
     def predict(self, X: np.ndarray) -> np.ndarray:
         """Actions ``(n, du)`` for observations ``X (n, dx)``."""
         return standardised_forward(self.net, self.x_mean, self.x_std, X)
+
+    def inputs_from(self, env: Any, scenario_index: int = 0) -> FeatureMap:
+        """The map from ``env``'s observations (of its scenario ``scenario_index``) to this
+        network's inputs, matched by feature name (:mod:`gps_sumo.envs.feature_map`: a feature
+        the road lacks reads its "none" value); a one-line ConfigError when the env cannot
+        give a feature the network needs."""
+        v_ref = env.cost_params[scenario_index].v_ref
+        return FeatureMap.build(self.observation_names, env.layout, v_ref, what=self.source)
+
+    def on_env(self, env: Any, scenario_index: int = 0) -> Callable[[np.ndarray], np.ndarray]:
+        """``act`` on ``env``'s own observations (``(dx_env,)`` -> action ``(du,)``), the
+        features matched by name (:meth:`inputs_from`)."""
+        inputs = self.inputs_from(env, scenario_index)
+        return lambda obs: self.act(inputs(obs))
 
 
 def load_global_policy(path: str | Path) -> DeployedGlobalPolicy:

@@ -1,0 +1,85 @@
+"""A network's inputs from another env's observation, matched by feature name (zero-shot).
+
+A network trained on one set of roads expects its features, in its order
+(``global_policy.pt`` stores their names). An env on another road gives its own layout
+(:mod:`gps_sumo.envs.observation`). :class:`FeatureMap` takes each feature the network needs
+from the observation by name; a feature the env lacks is filled with its documented *none*
+value (``Feature.none``: no vehicle ahead, no light, no foe) or, for ``v_ref`` and ``v_target``,
+the road's reference speed (without a light the stopping rule never lowers it). A needed
+feature with neither (the preview's heading ahead, the lanes' offsets) is a one-line
+:class:`~gps_sumo.errors.ConfigError` naming the layouts that have it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from gps_sumo.envs.observation import LAYOUTS, ObservationLayout, observation_layout
+from gps_sumo.errors import ConfigError
+
+# features a road without them reads as its own reference speed (ego.v_ref)
+FROM_V_REF = frozenset({"v_ref", "v_target"})
+
+
+def known_features() -> dict[str, float | None]:
+    """Every feature of every layout and its *none* value (None: it has none)."""
+    out: dict[str, float | None] = {}
+    for kind in LAYOUTS:
+        for feature in observation_layout(True, kind).features:
+            out[feature.name] = feature.none
+    return out
+
+
+def fillable(name: str) -> bool:
+    """Whether a road that lacks feature ``name`` can give it a value (its none, or v_ref)."""
+    return name in FROM_V_REF or known_features().get(name) is not None
+
+
+def layouts_with(names: Sequence[str], obstacle: bool) -> list[str]:
+    """The layouts (``observation:`` values) that hold every feature of ``names``."""
+    return [kind for kind in LAYOUTS
+            if set(names) <= set(observation_layout(obstacle, kind).names)]
+
+
+@dataclass(frozen=True)
+class FeatureMap:
+    """``inputs = where(source >= 0, obs[source], fill)``: the network's ``(n,)`` inputs from an
+    observation ``(dx,)`` of ``layout``; ``filled`` names the features read as constants."""
+
+    names: tuple[str, ...]
+    source: np.ndarray  # (n,) int: the observation index of each input, -1 when filled
+    fill: np.ndarray  # (n,) float: the constant of each filled input (0 elsewhere)
+    filled: dict[str, float]
+
+    @classmethod
+    def build(cls, needed: Sequence[str], layout: ObservationLayout, v_ref: float,
+              what: str = "the network") -> FeatureMap:
+        """The map from ``layout`` to ``needed`` (on a road of reference speed ``v_ref``);
+        ConfigError naming the features no value can be given for."""
+        known = known_features()
+        unknown = [name for name in needed if name not in known]
+        if unknown:
+            raise ConfigError(f"{what}: unknown observation features {unknown} (not in any "
+                              f"layout of this version: {', '.join(LAYOUTS)})")
+        missing = [name for name in needed if name not in layout and not fillable(name)]
+        if missing:
+            having = layouts_with(missing, True)
+            raise ConfigError(f"{what} needs {missing}, which this env's observation "
+                              f"({layout.dim} features) does not give and which have no "
+                              "'none' value; "
+                              + (f"use observation: {' or '.join(having)}" if having else
+                                 "no one layout has them all"))
+        source = np.array([layout.index(name) if name in layout else -1 for name in needed],
+                          dtype=int)
+        filled = {name: float(v_ref) if name in FROM_V_REF else float(known[name] or 0.0)
+                  for name in needed if name not in layout}
+        fill = np.array([filled.get(name, 0.0) for name in needed], dtype=float)
+        return cls(tuple(needed), source, fill, filled)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """The network's inputs ``(n,)`` from one observation ``(dx,)``."""
+        x = np.asarray(obs, dtype=float)
+        return np.where(self.source >= 0, x[np.maximum(self.source, 0)], self.fill)
