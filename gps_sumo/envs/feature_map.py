@@ -17,11 +17,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gps_sumo.envs.observation import LAYOUTS, ObservationLayout, observation_layout
+from gps_sumo.envs.observation import (
+    LAYOUTS,
+    V_REF_FEATURES,
+    ObservationLayout,
+    observation_layout,
+)
 from gps_sumo.errors import ConfigError
-
-# features a road without them reads as its own reference speed (ego.v_ref)
-FROM_V_REF = frozenset({"v_ref", "v_target"})
 
 
 def known_features() -> dict[str, float | None]:
@@ -35,7 +37,7 @@ def known_features() -> dict[str, float | None]:
 
 def fillable(name: str) -> bool:
     """Whether a road that lacks feature ``name`` can give it a value (its none, or v_ref)."""
-    return name in FROM_V_REF or known_features().get(name) is not None
+    return name in V_REF_FEATURES or known_features().get(name) is not None
 
 
 def layouts_with(names: Sequence[str], obstacle: bool) -> list[str]:
@@ -74,7 +76,7 @@ class FeatureMap:
                                  "no one layout has them all"))
         source = np.array([layout.index(name) if name in layout else -1 for name in needed],
                           dtype=int)
-        filled = {name: float(v_ref) if name in FROM_V_REF else float(known[name] or 0.0)
+        filled = {name: float(v_ref) if name in V_REF_FEATURES else float(known[name] or 0.0)
                   for name in needed if name not in layout}
         fill = np.array([filled.get(name, 0.0) for name in needed], dtype=float)
         return cls(tuple(needed), source, fill, filled)

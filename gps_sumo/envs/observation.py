@@ -239,6 +239,9 @@ FOE_FEATURES = tuple(
                 "layout only)", none=FOE_RANGE),
     ))
 LAYOUTS = ("paper", "overtaking", "passing", "preview", "signals", "conflicts")
+# the features a road without them reads as its reference speed, ego.v_ref (without a light the
+# stopping rule never lowers v_target)
+V_REF_FEATURES = frozenset({"v_ref", "v_target"})
 # the layouts that read the lanes beside the ego (Cosimulation(lane_features=True))
 LANE_KINDS = ("overtaking", "passing")
 
@@ -334,6 +337,14 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
 OBSERVATION_DOC = "docs/observation.md"
 
 
+def _none(feature: Feature) -> str:
+    """The table's *none* column: the value with nothing to see (what a network reads on a road
+    that lacks the feature, docs/howto/other_road.md); "v_ref" for the reference speeds."""
+    if feature.name in V_REF_FEATURES:
+        return "v_ref"
+    return "–" if feature.none is None else f"{feature.none:g}"
+
+
 def observation_markdown() -> str:
     """The observation table of every layout (``docs/observation.md``), from the features."""
     full = observation_layout(True, "passing")
@@ -350,26 +361,29 @@ def observation_markdown() -> str:
              "offset. The front vehicle is the nearest one ahead that leads the ego within a "
              f"lateral corridor of {FRONT_CORRIDOR:g} m, or, on lanes narrower than 3.2 m, the "
              f"route's narrowest lane spacing less {CORRIDOR_MARGIN:g} m (so a car in the next "
-             "lane is not it; `gps_sumo/sim/detection.py`).", "",
-             "| # | feature | layouts | low | high | scale | meaning |",
-             "|---|---|---|---|---|---|---|"]
+             "lane is not it; `gps_sumo/sim/detection.py`). The *none* column is what a feature "
+             "reads with nothing to see, and what a network trained with it reads on a road "
+             "whose state lacks it ([Evaluate a network on another road]"
+             "(howto/other_road.md)); – : it has none.", "",
+             "| # | feature | layouts | low | high | scale | none | meaning |",
+             "|---|---|---|---|---|---|---|---|"]
     for i, f in enumerate(full.features):
         where = ("paper, overtaking, passing" if i < 3 else
                  "paper + obstacle, overtaking, passing" if i < paper6 else
                  "overtaking, passing" if i < overtaking else "passing")
         lines.append(f"| {i} | `{f.name}` | {where} | {f.low:g} | {f.high:g} | {f.scale:g} | "
-                     f"{f.doc} |")
+                     f"{_none(f)} | {f.doc} |")
     lines += ["", "## The preview layout", "",
               "`observation: preview` (not the paper's; an option for the global network) is "
               "the paper's features, 3 or 6 with the obstacle, followed by the reference path's "
               "heading change ahead. It is not a prefix of the overtaking layout: the cost, the "
               "PD controller and CEM look its features up by name (the cost terms and PD gains "
               "of these features are zero).", "",
-              "| # (no obstacle / obstacle) | feature | low | high | scale | meaning |",
-              "|---|---|---|---|---|---|"]
+              "| # (no obstacle / obstacle) | feature | low | high | scale | none | meaning |",
+              "|---|---|---|---|---|---|---|"]
     for i, f in enumerate(PREVIEW_FEATURES):
         lines.append(f"| {3 + i} / {paper6 + i} | `{f.name}` | {f.low:g} | {f.high:g} | "
-                     f"{f.scale:g} | {f.doc} |")
+                     f"{f.scale:g} | {_none(f)} | {f.doc} |")
     lines += ["", "## The signals layout", "",
               "`observation: signals` (what `observation: auto`, the default, picks when the "
               "ego's route crosses a traffic light; not the paper's) is the paper's 6 features, "
@@ -377,20 +391,22 @@ def observation_markdown() -> str:
               "lights), followed by the next traffic light on the route. The cost's speed term "
               "tracks `v_target` instead of `v_ref` in this layout; the stopping rule and the "
               "red-light cost are in [Traffic lights](signals.md).", "",
-              "| # | feature | low | high | scale | meaning |", "|---|---|---|---|---|---|"]
+              "| # | feature | low | high | scale | none | meaning |",
+              "|---|---|---|---|---|---|---|"]
     for i, f in enumerate(SIGNAL_FEATURES):
         lines.append(f"| {paper6 + i} | `{f.name}` | {f.low:g} | {f.high:g} | {f.scale:g} | "
-                     f"{f.doc} |")
+                     f"{_none(f)} | {f.doc} |")
     signals = paper6 + len(SIGNAL_FEATURES)
     lines += ["", "## The conflicts layout", "",
               "`observation: conflicts` (opt-in; not the paper's) is the signals layout followed "
               f"by the {FOE_SLOTS} nearest vehicles heading for a conflict point with the ego's "
               "path at a junction, from SUMO's foe links (`gps_sumo/sim/foes.py`), nearest to "
               "its point first.", "",
-              "| # | feature | low | high | scale | meaning |", "|---|---|---|---|---|---|"]
+              "| # | feature | low | high | scale | none | meaning |",
+              "|---|---|---|---|---|---|---|"]
     for i, f in enumerate(FOE_FEATURES):
         lines.append(f"| {signals + i} | `{f.name}` | {f.low:g} | {f.high:g} | {f.scale:g} | "
-                     f"{f.doc} |")
+                     f"{_none(f)} | {f.doc} |")
     return "\n".join(lines) + "\n"
 
 
