@@ -1,5 +1,5 @@
-"""``gps-sumo``: train, evaluate, plot, oracle, build-nets, new-scenario, cut-scenario, replay,
-migrate.
+"""``gps-sumo``: train, evaluate, plot, oracle, build-nets, new-scenario, cut-scenario, generate,
+replay, migrate.
 
 Thin: parses flags, calls :mod:`gps_sumo.experiment`, and turns user errors
 (:class:`gps_sumo.errors.GpsSumoError`) into one line on stderr with exit code 2.
@@ -22,7 +22,8 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--algo", help="the learner: a name in gps_sumo.learners.TRAINERS "
                    "(default: the config's algo)")
     p.add_argument("--scenario", help="straight | junction | roundabout | mixed | mixed_all "
-                   "(the three without and with the obstacle) | PATH")
+                   "(the three without and with the obstacle) | PATH: a scenario folder, or a "
+                   "task set (a folder with tasks.yaml)")
     p.add_argument("--obstacle", action="store_true", default=None,
                    help="the front-vehicle variant")
     p.add_argument("--seed", type=int, help="seeds SUMO, numpy and torch (default 0)")
@@ -109,6 +110,17 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
                    help="the built-in to start from (straight, junction, roundabout, ...), "
                    "or ingolstadt: a real network from the SUMO wheel with generated demand "
                    "(docs/tutorials/city_network.md)")
+
+    p = sub.add_parser("generate", help="write N procedural scenario folders (curves, junctions, "
+                       "roundabouts) and their tasks.yaml: a task set, reproducible from the seed")
+    p.add_argument("out", type=Path, help="the new folder (new or empty)")
+    p.add_argument("--count", type=int, default=10, help="roads (default 10)")
+    p.add_argument("--seed", type=int, default=0, help="road i comes from (seed, i) alone")
+    p.add_argument("--kinds", nargs="+", default=None, metavar="KIND",
+                   help="curve junction roundabout (default: all three)")
+    p.add_argument("--obstacle-fraction", type=float, default=None, metavar="F",
+                   help="give each road the slow front vehicle with probability F, fixed in "
+                   "tasks.yaml (default: none fixed; --obstacle at train time decides)")
 
     p = sub.add_parser("cut-scenario", help="write a scenario cut down to a corridor around "
                        "the ego's route (netconvert + SUMO's cutRoutes.py): faster steps on a "
@@ -289,6 +301,17 @@ def _build_nets(args: argparse.Namespace) -> int:
     return 0
 
 
+def _generate(args: argparse.Namespace) -> int:
+    from gps_sumo.scenario.generate import KINDS, generate
+
+    folders = generate(args.out, args.count, args.seed, tuple(args.kinds or KINDS),
+                       args.obstacle_fraction)
+    print(args.out)
+    print(f"{len(folders)} scenario folder(s) and {args.out / 'tasks.yaml'}, built and "
+          f"validated; train on all: gps-sumo train --scenario {args.out}", file=sys.stderr)
+    return 0
+
+
 def _cut_scenario(args: argparse.Namespace) -> int:
     from gps_sumo.scenario.cut import cut_scenario
 
@@ -358,7 +381,7 @@ def main(argv: list[str] | None = None) -> int:
             return _train(args, argv)
         handlers = {"eval": _eval, "plot": _plot, "oracle": _oracle,
                     "build-nets": _build_nets, "new-scenario": _new_scenario,
-                    "cut-scenario": _cut_scenario,
+                    "cut-scenario": _cut_scenario, "generate": _generate,
                     "sweep": _sweep, "replay": _replay, "migrate": _migrate}
         return handlers[args.command](args)
     except GpsSumoError as exc:

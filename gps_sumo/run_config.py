@@ -93,7 +93,7 @@ class RunConfig:
         says otherwise (a held-out evaluation passes its own)."""
         from gps_sumo.envs.driving_env import DrivingEnv
 
-        scenario: str | list[str] = list(self.scenario_paths) or self.scenario
+        scenario: str | list[str] = list(self.scenario_paths) or self.scenario  # copies
         kwargs.setdefault("bank_seed", self.seed)
         return DrivingEnv(scenario=scenario, obstacle=self.obstacle,
                           config=self.env_overrides, **kwargs)

@@ -24,10 +24,13 @@
 * Conditions: each scenario has ``ego.conditions`` start positions times ``sim.phase_slices``
   start conditions (GPS trains one controller each); ``reset(options={"condition": i})``
   picks one, otherwise one is drawn at random.
-  ``Mixed`` concatenates the conditions of straight, junction and roundabout; ``mixed_all``
-  (``MixedAll``) those of the three without and with the obstacle, six tasks in one env with
-  the front-vehicle state (a task without the obstacle reads the documented "no front vehicle"
-  values, gap 50 and 0, 0, and its cost is eq. 11 alone: its ``Mixed`` episode).
+  A task set (:mod:`gps_sumo.scenario.task_set`: a folder with ``tasks.yaml``, or a list of
+  scenarios) concatenates its tasks' conditions, in a state that is the union of theirs (a
+  road without lights in a signals state reads "no light"). The built-in ``mixed``
+  (``Mixed``) is straight, junction and roundabout; ``mixed_all`` (``MixedAll``) the three
+  without and with the obstacle: in a set where some tasks have the obstacle, the state has the
+  front vehicle, a task without it reads the documented "no front vehicle" values (gap 50 and
+  0, 0) on the paper and preview states, and its cost is eq. 11 alone.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -55,6 +59,7 @@ from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.demand import empty_network_problem
 from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.scenario.spec import AUTO, ScenarioSpec
+from gps_sumo.scenario.task_set import resolve_tasks, task_names
 from gps_sumo.sim.cosim import (
     BLOCKER_ID,
     EGO_ID,
@@ -69,9 +74,6 @@ from gps_sumo.sim.render import BLOCKER_RGB, OBSTACLE_RGB, TRAFFIC_RGB, TopDownR
 from gps_sumo.sim.scenario_geometry import ScenarioGeometry
 from gps_sumo.sim.sumo import SumoSimulation
 
-MIXED = ("straight", "junction", "roundabout")
-MIXED_ALL = "mixed_all"  # the three without and with the obstacle: six tasks
-OBSTACLE_SUFFIX = "_obstacle"  # a mixed_all task's name with the obstacle: straight_obstacle
 GUI_FOLLOW_RADIUS = 30.0  # m around the ego that render_mode="human" shows (the view follows it)
 
 
@@ -90,6 +92,20 @@ def flatten_config(config: Mapping[str, Any] | None, prefix: str = "") -> dict[s
         else:
             flat[name] = value
     return flat
+
+
+def union_layout(kinds: Sequence[str], obstacle: bool, names: Sequence[str]) -> str:
+    """The one observation layout of tasks whose own layouts are ``kinds``: the one that holds
+    every other's features (a road without lights in a signals state reads "no light");
+    ConfigError when no one does (e.g. preview and signals)."""
+    distinct = sorted(set(kinds))
+    for kind in distinct:
+        names_of = set(observation_layout(obstacle, kind).names)
+        if all(set(observation_layout(obstacle, other).names) <= names_of for other in distinct):
+            return kind
+    raise ConfigError(f"scenario {'+'.join(Path(n).name for n in names)}: the scenarios' "
+                      f"observation layouts ({', '.join(distinct)}) hold different features "
+                      "and none holds the others'; one env needs one state (set observation)")
 
 
 def _is_real(value: Any) -> bool:
@@ -145,14 +161,12 @@ class DrivingEnv(gym.Env):
                 and all(isinstance(s, str | os.PathLike) for s in scenario) and scenario):
             raise ConfigError(f"scenario: must be a built-in name or a scenario folder path "
                               f"(or a list of them), got {scenario!r}")
-        names = list(MIXED) if scenario in ("mixed", MIXED_ALL) else (
-            [scenario] if isinstance(scenario, str) else [os.fspath(s) for s in scenario])
-        # per scenario: whether it has the obstacle (mixed_all: each of the three twice)
-        with_obstacle = [bool(obstacle)] * len(names)
-        if scenario == MIXED_ALL:
-            with_obstacle = [False] * len(names) + [True] * len(names)
-            names = names * 2
-            obstacle = True  # one state for the six: the front-vehicle features
+        # the tasks: a scenario, a task set (gps_sumo.scenario.task_set) or a list of them, each
+        # with or without the obstacle
+        tasks = resolve_tasks(scenario, bool(obstacle))
+        names = [task.scenario for task in tasks]
+        with_obstacle = [bool(task.obstacle) for task in tasks]
+        obstacle = any(with_obstacle)  # one state for all: with the front vehicle if any has it
         overrides = flatten_config(config)
         self.specs = [load_scenario(name, overrides) for name in names]
         for spec in self.specs:
@@ -161,14 +175,9 @@ class DrivingEnv(gym.Env):
                 raise ScenarioError(problem)
         self.obstacle = bool(obstacle)  # the state has the front vehicle's features
         self.with_obstacle = tuple(with_obstacle)
-        # whether a scenario's front-vehicle features (if the state has them) read what is ahead;
-        # mixed_all's tasks without the obstacle read "none"
-        self._front_observed = tuple(ob or scenario != MIXED_ALL for ob in with_obstacle)
-        # the scenarios' names (metrics columns, info["scenario"]): mixed_all marks its
-        # obstacle tasks, straight_obstacle
-        self.scenario_names = tuple(
-            spec.name + (OBSTACLE_SUFFIX if ob and scenario == MIXED_ALL else "")
-            for spec, ob in zip(self.specs, self.with_obstacle, strict=True))
+        # the tasks' names (metrics columns, info["scenario"]): straight_obstacle where the set
+        # has tasks without the obstacle too
+        self.scenario_names = task_names([spec.name for spec in self.specs], with_obstacle)
         self.render_mode = render_mode
         self.cost_params = [spec.cost_params() for spec in self.specs]
         for spec, params in zip(self.specs, self.cost_params, strict=True):
@@ -191,11 +200,13 @@ class DrivingEnv(gym.Env):
             spec.observation if spec.observation != AUTO
             else "signals" if geometry.signal_stops else "paper"
             for spec, geometry in zip(self.specs, self._geometries, strict=True))
-        kinds = sorted(set(self.observations))
-        if len(kinds) > 1:
-            raise ConfigError(f"scenario {'+'.join(names)}: the scenarios' observation layouts "
-                              f"differ ({', '.join(kinds)}); one env needs one state")
-        self.observation_kind = kinds[0]
+        self.observation_kind = union_layout(self.observations, self.obstacle, names)
+        # whether a task's front-vehicle features (if the state has them) read what is ahead: a
+        # task without the obstacle in a set with it, on the paper or preview state, reads
+        # "none" (its own state has no front vehicle)
+        self._front_observed = tuple(
+            ob or not self.obstacle or self.observation_kind not in ("paper", "preview")
+            for ob in with_obstacle)
         for spec, params in zip(self.specs, self.cost_params, strict=True):
             for key, kinds_with in (("alpha_keep_right", LANE_KINDS),
                                     ("alpha_left_edge", LANE_KINDS), ("beta_side", LANE_KINDS),

@@ -4,7 +4,7 @@ into a frozen :class:`~gps_sumo.run_config.RunConfig`, which is what every consu
 Layout (every key is checked; unknown keys are errors naming the key and the source)::
 
     algo: gps | cem | sac  # any name in gps_sumo.learners.TRAINERS
-    scenario: straight | junction | roundabout | mixed | mixed_all | PATH  # a built-in or a folder
+    scenario: straight | junction | roundabout | mixed | mixed_all | PATH  # a folder or task set
     obstacle: false        # the variant with a slow front (obstacle) vehicle
     seed: 0                # seeds SUMO, numpy and torch
     steps: null            # env-step budget for learning (null: the learner's default_steps)

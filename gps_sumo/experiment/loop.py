@@ -126,7 +126,7 @@ def start_run(config: RunConfig, out_root: Path, argv: list[str],
     lock = RunLock(run_dir)
     try:
         write_run_files(run_dir, config.to_dict(), argv)
-        snapshot_scenarios(run_dir, env.specs)
+        snapshot_scenarios(run_dir, env.specs, env.with_obstacle)
     except BaseException:
         lock.release()
         env.close()

@@ -9,6 +9,10 @@ source changed or gone, every scenario of the run comes from the copies, with on
 naming the source; a copy edited (its source unchanged), the sources are used, with one warning
 line naming the edited copy; both changed, a one-line error. (A run recorded before the hashes
 compares each source with its copy, and the warning says that they differ.)
+
+A run of several tasks (a task set, :mod:`gps_sumo.scenario.task_set`) also gets
+``<run>/scenario/tasks.yaml``, the tasks with their obstacle flags over the copies, so that the
+copies, when used, make the same env (the folder is then a task set).
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import yaml
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.safe_write import atomic_write_bytes
 from gps_sumo.scenario.spec import SCENARIO_FILE, ScenarioSpec
+from gps_sumo.scenario.task_set import TASKS_FILE
 from gps_sumo.yaml_io import load_yaml
 
 SNAPSHOT_DIR = "scenario"
@@ -36,25 +41,43 @@ def _files(spec: ScenarioSpec) -> list[Path]:
     return [p.resolve().relative_to(spec.folder.resolve()) for p in paths]
 
 
-def snapshot_scenarios(run_dir: Path, specs: Sequence[ScenarioSpec]) -> None:
+def snapshot_scenarios(run_dir: Path, specs: Sequence[ScenarioSpec],
+                       with_obstacle: Sequence[bool] | None = None) -> None:
     """Copy each scenario's files into ``<run>/scenario/`` (skipped, with a warning, for a
-    scenario whose files lie outside its folder)."""
+    scenario whose files lie outside its folder); with several tasks, ``with_obstacle`` (one
+    flag per spec) goes into its ``tasks.yaml``."""
     root = Path(run_dir) / SNAPSHOT_DIR
-    entries = []
+    entries: list[dict] = []
+    copies: dict[str, str] = {}  # source folder -> its copy's name (one copy per folder)
     for spec in specs:
+        source = str(spec.folder.resolve())
+        if source in copies:
+            continue
         try:
             files = _files(spec)
         except ValueError:
             print(f"gps-sumo: warning: {spec.folder}: files outside the folder; the run keeps "
                   "no copy of its scenario", file=sys.stderr)
             return
-        dst = root / spec.folder.name
+        name = spec.folder.name
+        if name in copies.values():  # two folders of one name: the later gets its index
+            name = f"{len(copies)}_{name}"
+        copies[source] = name
+        dst = root / name
         for rel in files:
             (dst / rel).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(spec.folder / rel, dst / rel)
-        entries.append({"source": str(spec.folder.resolve()), "copy": spec.folder.name,
+        entries.append({"source": source, "copy": name,
                         "files": [str(rel) for rel in files],
                         "sha256": {str(rel): _sha256(dst / rel) for rel in files}})
+    if len(specs) > 1:
+        flags = list(with_obstacle) if with_obstacle is not None else [None] * len(specs)
+        tasks = [{"scenario": copies[str(spec.folder.resolve())], "obstacle": flag}
+                 if flag is not None else copies[str(spec.folder.resolve())]
+                 for spec, flag in zip(specs, flags, strict=True)]
+        atomic_write_bytes(root / TASKS_FILE, yaml.safe_dump(
+            {"description": "this run's tasks over its copies of their scenarios",
+             "tasks": tasks}, sort_keys=False).encode("utf-8"))
     atomic_write_bytes(root / SOURCES_FILE,
                        yaml.safe_dump(entries, sort_keys=False).encode("utf-8"))
 
@@ -106,7 +129,7 @@ def snapshot_paths(run_dir: Path) -> tuple[str, ...]:
                     print(f"gps-sumo: warning: {src} differs from the run's copy {dup} (or is "
                           f"gone); using the run's copy of its scenario ({root})",
                           file=sys.stderr)
-                    return tuple(str(root / e["copy"]) for e in entries)
+                    return _copies(root, entries)
                 continue
             if _sha256(dup) != hashes.get(rel):
                 copy_edited.append((str(dup), str(src)))
@@ -125,4 +148,11 @@ def snapshot_paths(run_dir: Path) -> tuple[str, ...]:
         return ()
     print(f"gps-sumo: warning: {source_changed[0]} changed or is gone since this run started; "
           f"using the run's copy of its scenario ({root})", file=sys.stderr)
+    return _copies(root, entries)
+
+
+def _copies(root: Path, entries: list[dict]) -> tuple[str, ...]:
+    """The scenario the copies make: the snapshot's task set (``root``) when it has one."""
+    if (root / TASKS_FILE).is_file():
+        return (str(root),)
     return tuple(str(root / entry["copy"]) for entry in entries)

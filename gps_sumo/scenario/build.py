@@ -256,11 +256,19 @@ def validate_scenario(spec: ScenarioSpec) -> Path:
 
 
 def scenario_folders(root: Path | None = None) -> list[Path]:
-    """``root`` itself if it is a scenario folder, else its scenario sub-folders (default: the
+    """``root`` itself if it is a scenario folder, a task set's scenarios
+    (:mod:`gps_sumo.scenario.task_set`), else its scenario sub-folders (default: the
     built-ins); ScenarioError if there is none or ``root`` does not exist."""
+    from gps_sumo.scenario.task_set import load_task_set, task_set_file
+
     root = nets_root() if root is None else Path(root)
     if (root / SCENARIO_FILE).is_file():
         return [root]
+    tasks = task_set_file(root)
+    if tasks is not None:
+        folders = [nets_root() / t.scenario if not Path(t.scenario).is_absolute()
+                   else Path(t.scenario) for t in load_task_set(tasks)]
+        return list(dict.fromkeys(folders))
     if not root.is_dir():
         raise ScenarioError(f"{root}: no such folder")
     folders = sorted(p for p in root.iterdir() if (p / SCENARIO_FILE).is_file())

@@ -1,0 +1,71 @@
+"""Procedural scenarios (issue #31 item 2): gps-sumo generate writes scenario folders and their
+tasks.yaml, byte for byte the same for a seed, each passing build-nets; a tiny generalist run
+trains on two generated roads and drives a third zero-shot."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from gps_sumo.cli import main
+from gps_sumo.scenario.generate import KINDS, generate
+from gps_sumo.scenario.task_set import load_task_set
+from tests.run_folder_fixtures import one_line_error
+
+pytestmark = pytest.mark.sumo
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file() and ".build" not in p.parts}
+
+
+def test_a_seed_gives_the_same_roads_and_more_roads_only_add(tmp_path: Path) -> None:
+    a = generate(tmp_path / "a", 6, 11, validate=False)
+    generate(tmp_path / "b", 6, 11, validate=False)
+    generate(tmp_path / "c", 3, 11, validate=False)
+    generate(tmp_path / "d", 6, 12, validate=False)
+    assert _files(tmp_path / "a") == _files(tmp_path / "b")
+    assert {k: v for k, v in _files(tmp_path / "a").items() if not k.startswith("tasks")
+            and k.split("/")[0] in {p.name for p in (tmp_path / "c").iterdir()}} == {
+        k: v for k, v in _files(tmp_path / "c").items() if not k.startswith("tasks")}
+    assert _files(tmp_path / "a") != _files(tmp_path / "d")
+    assert [t.scenario for t in load_task_set(tmp_path / "a" / "tasks.yaml")] == [
+        str(p.resolve()) for p in a]
+
+
+def test_every_kind_builds_and_validates(tmp_path: Path, capsys: pytest.CaptureFixture[str]
+                                         ) -> None:
+    out = tmp_path / "roads"
+    assert main(["generate", str(out), "--count", "9", "--seed", "3",
+                 "--obstacle-fraction", "0.5"]) == 0
+    assert capsys.readouterr().out.strip() == str(out)
+    kinds = {p.name.rsplit("_", 1)[0] for p in out.iterdir() if p.is_dir()}
+    assert kinds == set(KINDS)
+    assert {t.obstacle for t in load_task_set(out / "tasks.yaml")} == {True, False}
+    assert main(["build-nets", str(out)]) == 0  # every road, by the task set
+    assert "9 scenario(s) valid" in capsys.readouterr().err
+    one_line_error(capsys, ["generate", str(out)], "not empty")
+    one_line_error(capsys, ["generate", str(tmp_path / "x"), "--count", "0"], "--count")
+    one_line_error(capsys, ["generate", str(tmp_path / "x"), "--kinds", "bridge"], "--kinds")
+    one_line_error(capsys, ["generate", str(tmp_path / "x"), "--obstacle-fraction", "2"],
+                   "--obstacle-fraction")
+    assert not (tmp_path / "x").exists()
+
+
+def test_a_tiny_generalist_trains_on_two_roads_and_drives_a_third(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    generate(tmp_path / "train", 2, 21, kinds=("curve",))
+    (test_road,) = generate(tmp_path / "test", 1, 22, kinds=("curve",))
+    assert main(["train", "--algo", "gps", "--scenario", str(tmp_path / "train"), "--steps", "1",
+                 "--set", "env.sim.horizon=15", "--set", "gps.global_epochs=2",
+                 "--set", "eval.episodes=1", "--out", str(tmp_path / "runs")]) == 0
+    run = capsys.readouterr().out.strip().splitlines()[-1]
+    assert main(["eval", run, "--policy", "global", "--scenario", str(test_road), "--set",
+                 "sim.horizon=15", "--episodes", "2"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["zero_shot"] and result["episodes"] == 2 and result["scenario"] == str(
+        test_road)
+    assert result["trained_on"]["scenario"] == str(tmp_path / "train")
