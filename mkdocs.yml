@@ -56,6 +56,7 @@ nav:
       - Run a sweep (local pool): howto/sweeps.md
       - Run a sweep on Ray: ray.md
       - Evaluate a network on another road: howto/other_road.md
+      - Generate roads: howto/generate.md
       - Docker: howto/docker.md
       - Replay in sumo-gui: replay.md
       - TensorBoard: howto/tensorboard.md

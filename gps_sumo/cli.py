@@ -112,12 +112,13 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
                    "(docs/tutorials/city_network.md)")
 
     p = sub.add_parser("generate", help="write N procedural scenario folders (curves, junctions, "
-                       "roundabouts) and their tasks.yaml: a task set, reproducible from the seed")
+                       "signalised junctions, roundabouts) and their tasks.yaml: a task set, "
+                       "reproducible from the seed")
     p.add_argument("out", type=Path, help="the new folder (new or empty)")
     p.add_argument("--count", type=int, default=10, help="roads (default 10)")
     p.add_argument("--seed", type=int, default=0, help="road i comes from (seed, i) alone")
     p.add_argument("--kinds", nargs="+", default=None, metavar="KIND",
-                   help="curve junction roundabout (default: all three)")
+                   help="curve junction signal roundabout (default: all four)")
     p.add_argument("--obstacle-fraction", type=float, default=None, metavar="F",
                    help="give each road the slow front vehicle with probability F, fixed in "
                    "tasks.yaml (default: none fixed; --obstacle at train time decides)")

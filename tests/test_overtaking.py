@@ -360,8 +360,11 @@ def test_bad_overtaking_settings_are_one_line_errors(tmp_path: Path) -> None:
                                        "cost.near_gradient": "sideways"})
     with pytest.raises(ConfigError, match="lane_change_left"):
         initial_policies(DrivingEnv("junction"), PDGains(), 0.1, "lane_change_left")
-    with pytest.raises(ConfigError, match="observation layouts differ"):
-        DrivingEnv(["straight", "overtake"])
+    # two states, one holding the other's features: one env in the larger (tests/test_task_set.py
+    # has the pair of which neither holds the other)
+    env = DrivingEnv(["straight", "overtake"])
+    assert env.observation_kind == "overtaking"
+    env.close()
 
 
 # ---- training ----------------------------------------------------------------------------------

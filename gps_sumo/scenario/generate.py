@@ -8,9 +8,9 @@ same folders byte for byte, and a larger ``--count`` only adds roads. Kinds:
 
 * ``curve``: a two-way road with a bend or an S-bend (radii 35-200 m), 1-3 lanes a direction
   of 2.8-3.6 m, traffic in the other lanes and oncoming;
-* ``junction``: a 3- or 4-arm junction, priority (the ego on the main road, the side roads
-  yield) or signalised (netconvert's default program), the ego straight on or turning right,
-  with crossing and oncoming traffic;
+* ``junction``: a 3- or 4-arm priority junction (the ego on the main road, the side roads
+  yield), the ego straight on or turning right, with crossing and oncoming traffic;
+* ``signal``: the same junction signalised (netconvert's default program; the signals state);
 * ``roundabout``: 3-5 arms, ring radius 15-30 m, one ring lane, the ego entering from one arm
   and leaving at another, with circulating traffic from the others.
 
@@ -34,7 +34,7 @@ import yaml
 
 from gps_sumo.errors import ConfigError
 
-KINDS = ("curve", "junction", "roundabout")
+KINDS = ("curve", "junction", "signal", "roundabout")
 MAX_COUNT = 1000
 SHAPE_STEP_M = 3.0  # m between the shape points of a curved edge
 CAR = {"vClass": "passenger", "length": "4.5", "width": "1.8", "maxSpeed": "13.89",
@@ -112,9 +112,8 @@ def curve_road(name: str, rng: np.random.Generator) -> Road:
     return road
 
 
-def junction_road(name: str, rng: np.random.Generator) -> Road:
+def junction_road(name: str, rng: np.random.Generator, signalised: bool = False) -> Road:
     """A 3- or 4-arm junction at the origin, the ego northbound on the main road (S -> N)."""
-    signalised = bool(rng.random() < 0.5)
     arms = ["S", "N", "E", "W"] if rng.random() < 0.6 else ["S", "N", str(rng.choice(["E",
                                                                                        "W"]))]
     lanes, width = int(rng.integers(1, 3)), float(rng.uniform(3.0, 3.6))
@@ -199,7 +198,13 @@ def roundabout_road(name: str, rng: np.random.Generator) -> Road:
     return road
 
 
-MAKERS = {"curve": curve_road, "junction": junction_road, "roundabout": roundabout_road}
+def signal_road(name: str, rng: np.random.Generator) -> Road:
+    """:func:`junction_road`, signalised."""
+    return junction_road(name, rng, signalised=True)
+
+
+MAKERS = {"curve": curve_road, "junction": junction_road, "signal": signal_road,
+          "roundabout": roundabout_road}
 
 
 def draw_road(seed: int, index: int, kinds: Sequence[str]) -> Road:
