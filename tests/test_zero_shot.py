@@ -126,3 +126,35 @@ def test_a_preview_network_gets_the_preview_state_and_a_bad_one_a_line(
     one_line_error(capsys, ["eval", str(run), *ROAD], "--policy global")
     one_line_error(capsys, ["replay", str(run), "--policy", "global", "--scenario", "junction",
                             "--record"], "--record")
+
+
+@pytest.mark.sumo
+def test_a_sac_actor_drives_another_road_on_its_own_features() -> None:
+    """SAC's policy is a network on the observation too: its payload names its features, and on
+    a road whose state has more (the obstacle's) it reads its own by name."""
+    import gymnasium as gym
+
+    from gps_sumo.envs.driving_env import DrivingEnv
+    from gps_sumo.learners.sac import (
+        SACLearner,
+        actor_state,
+        deterministic_act,
+        make_policy,
+        trained_space,
+    )
+
+    names = ("dy", "dphi", "v")
+    space = trained_space(names)
+    policy = make_policy(space, gym.spaces.Box(-1.0, 1.0, (2,), np.float32), (16, 16))
+    payload = {"kind": "sac", "hidden": [16, 16], "observation_names": list(names),
+               "actor_state_dict": actor_state(policy)}
+    env = DrivingEnv("junction", obstacle=True)
+    try:
+        act = SACLearner.act_for_payload(payload, env)(0)
+        x = np.array([0.3, -0.05, 6.0, 12.0, -1.5, 0.2])  # [dy, dphi, v, gap, dv_front, dlat]
+        np.testing.assert_array_equal(act(0, x), deterministic_act(policy, space)(0, x[:3]))
+        payload["observation_names"] = ["dy", "dphi", "v", "heading_ahead_5"]
+        with pytest.raises(ConfigError, match="heading_ahead_5"):
+            SACLearner.act_for_payload(payload, env)
+    finally:
+        env.close()

@@ -35,6 +35,16 @@ def known_features() -> dict[str, float | None]:
     return out
 
 
+def feature_bounds(names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+    """``(low, high)`` float32 ``(n,)`` of the features ``names`` (ConfigError if unknown)."""
+    features = {f.name: f for kind in LAYOUTS for f in observation_layout(True, kind).features}
+    unknown = [name for name in names if name not in features]
+    if unknown:
+        raise ConfigError(f"unknown observation features {unknown}")
+    return (np.array([features[n].low for n in names], dtype=np.float32),
+            np.array([features[n].high for n in names], dtype=np.float32))
+
+
 def fillable(name: str) -> bool:
     """Whether a road that lacks feature ``name`` can give it a value (its none, or v_ref)."""
     return name in V_REF_FEATURES or known_features().get(name) is not None

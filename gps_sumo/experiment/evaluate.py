@@ -17,8 +17,9 @@ default ``"local"`` policy of ``policy.npz``: one network for every condition, a
 observation alone. A run without that file (CEM, SAC, ``gps.global_policy: false``) is a
 one-line error.
 
-**Zero-shot** (``gps-sumo eval RUN --policy global --scenario FOLDER [--obstacle]``): the
-run's network on another scenario (a built-in name or a folder, with ``--set`` scenario
+**Zero-shot** (``gps-sumo eval RUN --policy global --scenario FOLDER [--obstacle]``; a SAC
+run's own policy, a network too, without ``--policy global``): the run's network on another
+scenario (a built-in name or a folder, with ``--set`` scenario
 overrides), its inputs matched by feature name (:mod:`gps_sumo.envs.feature_map`): a feature
 the road lacks reads its "none" value, and the JSON names them (``filled_features``). When the
 road's own observation (``observation: auto``) lacks a feature that has no "none" value (the
@@ -36,7 +37,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -147,32 +148,53 @@ def global_act_for(run_dir: Path, env: Any, zero_shot: bool = False) -> Callable
                               act(x))
 
 
-def zero_shot_env(run_dir: Path, scenario: str, obstacle: bool,
+def zero_shot_env(names: Sequence[str], scenario: str, obstacle: bool,
                   overrides: Mapping[str, Any] | None = None, **kwargs: Any) -> Any:
-    """The env of a zero-shot evaluation: ``scenario`` (``obstacle``, ``overrides``) with an
-    observation that gives every feature of the run's network that has no "none" value (the
-    scenario's own when it does; see the module docstring); one-line GpsSumoError otherwise."""
+    """The env of a zero-shot evaluation of a policy on features ``names``: ``scenario``
+    (``obstacle``, ``overrides``) with an observation that gives every one of them that has no
+    "none" value (the scenario's own when it does; see the module docstring); one-line
+    GpsSumoError otherwise."""
     from gps_sumo.envs.driving_env import DrivingEnv
-    from gps_sumo.envs.feature_map import fillable, layouts_with
-    from gps_sumo.nn.global_policy import load_global_policy
+    from gps_sumo.envs.feature_map import FeatureMap, fillable, layouts_with
 
-    policy = load_global_policy(global_policy_file(run_dir))
     overrides = dict(overrides or {})
     env = DrivingEnv(scenario=scenario, obstacle=obstacle, config=overrides, **kwargs)
-    needs = [name for name in policy.observation_names
-             if name not in env.layout and not fillable(name)]
+    needs = [name for name in names if name not in env.layout and not fillable(name)]
     kinds = layouts_with(needs, env.obstacle)
     if needs and "observation" not in overrides and kinds:
         env.close()
         env = DrivingEnv(scenario=scenario, obstacle=obstacle,
                          config={**overrides, "observation": kinds[0]}, **kwargs)
     try:
-        for k in range(len(env.specs)):
-            policy.inputs_from(env, k)  # a one-line error now, not mid-evaluation
+        for params in env.cost_params:  # a one-line error now, not mid-evaluation
+            FeatureMap.build(names, env.layout, params.v_ref, what="the policy")
     except GpsSumoError:
         env.close()
         raise
     return env
+
+
+def policy_feature_names(run_dir: Path, config: RunConfig, payload: Mapping[str, Any],
+                         policy: str) -> tuple[str, ...]:
+    """The features a run's ``policy`` acts on, for another road: the network's
+    (``global_policy.pt``), or a learner's whose policy is a network on the observation
+    (``drives_any_road``: SAC); a one-line GpsSumoError for per-condition controllers."""
+    from gps_sumo.learners import TRAINERS
+    from gps_sumo.nn.global_policy import load_global_policy
+
+    if policy == "global":
+        return load_global_policy(global_policy_file(run_dir)).observation_names
+    algo = payload_algo(config, payload, Path(POLICY_FILE))
+    if not getattr(TRAINERS[algo], "drives_any_road", False):
+        raise GpsSumoError(f"--scenario: {algo}'s policy is one controller per start condition "
+                           "of its own roads; only a network drives another road (GPS: "
+                           "--policy global)")
+    names = payload.get("observation_names")
+    if names is None:
+        raise GpsSumoError(f"{run_dir}: its {algo} policy file names no observation features "
+                           "(written before gps-sumo stored them): it cannot drive another "
+                           "road")
+    return tuple(str(n) for n in names)
 
 
 def run_act_for(run_dir: Path, config: RunConfig, payload: Mapping[str, Any], env: Any,
@@ -211,9 +233,6 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
     if scenario is None and (obstacle or overrides):
         raise GpsSumoError("--obstacle and --set go with --scenario (the run's own scenario "
                            "is evaluated as it trained)")
-    if scenario is not None and policy != "global":
-        raise GpsSumoError("--scenario: only the network (--policy global) drives another "
-                           "road; the local controllers belong to their own start conditions")
     check_policy_choice(run_dir, policy)
     config, payload = load_run_policy(run_dir, policy)
     global_meta: dict[str, Any] = {}
@@ -229,8 +248,8 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
         env = config.make_env(render_mode=render_mode,
                               bank_seed=seed if seed != config.eval.seed else config.seed)
     else:  # another road: its starts share nothing with training's
-        env = zero_shot_env(run_dir, scenario, obstacle, overrides, render_mode=render_mode,
-                            bank_seed=seed)
+        env = zero_shot_env(policy_feature_names(run_dir, config, payload, policy), scenario,
+                            obstacle, overrides, render_mode=render_mode, bank_seed=seed)
     recorder = None
     try:
         act_for = run_act_for(run_dir, config, payload, env, policy, scenario is not None)
@@ -257,7 +276,8 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
     zero_shot = {} if scenario is None else {
         "trained_on": {"scenario": config.scenario, "obstacle": config.obstacle},
         "zero_shot": True, "observation": env.observation_kind,
-        "filled_features": global_act_filled(run_dir, env)}
+        "filled_features": filled_features(
+            policy_feature_names(run_dir, config, payload, policy), env)}
     return {
         "run": str(run_dir),
         "algo": algo,
@@ -279,12 +299,12 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
     }
 
 
-def global_act_filled(run_dir: Path, env: Any) -> dict[str, dict[str, float]]:
-    """Per scenario of ``env``, the network's features it reads as constants (zero-shot)."""
-    from gps_sumo.nn.global_policy import load_global_policy
+def filled_features(names: Sequence[str], env: Any) -> dict[str, dict[str, float]]:
+    """Per scenario of ``env``, the features of ``names`` it reads as constants (zero-shot)."""
+    from gps_sumo.envs.feature_map import FeatureMap
 
-    policy = load_global_policy(global_policy_file(run_dir))
-    return {spec.name: policy.inputs_from(env, k).filled for k, spec in enumerate(env.specs)}
+    return {spec.name: FeatureMap.build(names, env.layout, params.v_ref).filled
+            for spec, params in zip(env.specs, env.cost_params, strict=True)}
 
 
 def _recorder(env: Any, folder: Path, prefix: str) -> Any:

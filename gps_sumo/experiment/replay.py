@@ -49,6 +49,7 @@ from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.evaluate import (
     check_policy_choice,
     load_run_policy,
+    policy_feature_names,
     run_act_for,
     zero_shot_env,
 )
@@ -136,13 +137,12 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
         raise GpsSumoError(f"--seed: must be a non-negative integer, got {seed!r}")
     if scenario is None and (obstacle or overrides):
         raise GpsSumoError("--obstacle and --set go with --scenario")
-    if scenario is not None and policy != "global":
-        raise GpsSumoError("--scenario: only the network (--policy global) drives another road")
     check_policy_choice(run_dir, policy)
     config, payload = load_run_policy(run_dir, policy)
     source = (Path(run_dir), policy)
-    make_env = (config.make_env if scenario is None else
-                functools.partial(zero_shot_env, Path(run_dir), scenario, obstacle, overrides))
+    make_env = (config.make_env if scenario is None else functools.partial(
+        zero_shot_env, policy_feature_names(Path(run_dir), config, payload, policy), scenario,
+        obstacle, overrides))
     if fcd is not None:
         fcd = Path(fcd).resolve()
         fcd.parent.mkdir(parents=True, exist_ok=True)

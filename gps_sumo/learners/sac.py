@@ -21,8 +21,10 @@
   bit-identical to an uninterrupted one. Results are deterministic for a fixed seed AND
   ``sac.torch_threads`` (default 1: float reductions depend on the thread count; more threads
   were also much slower on a shared 2-core machine).
-* Policy payload: ``{"kind": "sac", "hidden", "actor_state_dict"}`` (numpy arrays of the actor);
-  :meth:`SACLearner.act_for_payload` rebuilds the deterministic actor from it (no SB3 model file).
+* Policy payload: ``{"kind": "sac", "hidden", "observation_names", "actor_state_dict"}``
+  (numpy arrays of the actor); :meth:`SACLearner.act_for_payload` rebuilds the deterministic
+  actor from it (no SB3 model file), on another road (``eval --scenario``) with its inputs
+  matched by feature name (:mod:`gps_sumo.envs.feature_map`).
 """
 
 from __future__ import annotations
@@ -118,6 +120,16 @@ def deterministic_act(policy: Any, observation_space: Any) -> ActFn:
     return act
 
 
+def trained_space(names: tuple[str, ...]) -> Any:
+    """The observation space the actor was trained on, from its features' names and bounds."""
+    import gymnasium as gym
+
+    from gps_sumo.envs.feature_map import feature_bounds
+
+    low, high = feature_bounds(names)
+    return gym.spaces.Box(low, high, dtype=np.float32)
+
+
 # ---------------------------------------------------------------------------- the learner
 class SACLearner:
     """stable-baselines3 SAC, ``sac.eval_every`` env steps per round."""
@@ -126,6 +138,7 @@ class SACLearner:
     evaluate_in_worker = True
     default_steps = 100_000
     default_patience = 0  # its evaluations spike: the whole budget unless stop.patience
+    drives_any_road = True  # its policy is a network on the observation: eval --scenario
     extra_columns = ("episodes", "train_cost_mean", "fps", "gradient_steps", "actor_loss",
                      "critic_loss", "ent_coef")
 
@@ -140,6 +153,7 @@ class SACLearner:
         if self.settings.torch_threads > 0:
             torch.set_num_threads(self.settings.torch_threads)
         self.vec_env = DummyVecEnv([lambda: Monitor(env)])
+        self.observation_names = tuple(env.layout.names)
         self.model = self._new_model()
         self._logger = Logger(folder=None, output_formats=[])  # losses in name_to_value
         self.model.set_logger(self._logger)
@@ -205,6 +219,7 @@ class SACLearner:
 
     def policy_payload(self) -> dict[str, Any]:
         return {"kind": "sac", "hidden": list(self.settings.hidden),
+                "observation_names": list(self.observation_names),
                 "actor_state_dict": actor_state(self.model.policy)}
 
     def state_dict(self) -> Any:
@@ -243,11 +258,24 @@ class SACLearner:
             state = payload["actor_state_dict"]
         except (KeyError, TypeError, ValueError) as exc:
             raise GpsSumoError(f"SAC policy payload: missing or bad field ({exc})") from None
-        policy = make_policy(env.observation_space, env.action_space, hidden)
+        from gps_sumo.envs.feature_map import FeatureMap
+
+        names = payload.get("observation_names")
+        same = names is None or tuple(names) == tuple(env.layout.names)
+        # another road (zero-shot): the actor's own space, its inputs matched by name
+        maps = [] if same else [FeatureMap.build(tuple(str(n) for n in names), env.layout,
+                                                 params.v_ref, what="the SAC actor")
+                                for params in env.cost_params]
+        space = env.observation_space if same else trained_space(maps[0].names)
+        policy = make_policy(space, env.action_space, hidden)
         try:
             load_actor_state(policy, state)
         except RuntimeError as exc:  # shape mismatch: another observation space or architecture
             first = str(exc).splitlines()[0]
             raise GpsSumoError(f"SAC policy payload does not fit this env ({first})") from None
-        act = deterministic_act(policy, env.observation_space)
-        return lambda condition: act
+        act = deterministic_act(policy, space)
+        if same:
+            return lambda condition: act
+        return lambda condition: (
+            lambda t, x, inputs=maps[env.conditions[condition].scenario_index]:
+            act(t, inputs(x)))
