@@ -1,21 +1,22 @@
 """Zero-shot generalisation against the number of training roads (issue #31 item 5).
 
-GPS's network (``configs/generalist.yaml``) is trained on the first N roads of the generated
-training set (``gps-sumo generate --seed TRAIN_SEED``: road i depends on (seed, i) alone, so the
-sets are nested) with ``STEPS_PER_ROAD`` env steps per road, and evaluated zero-shot
-(``gps-sumo eval RUN --policy global --scenario ROAD``) on every road of the held-out generated
-set (``HELD_OUT_SEED``, ``HELD_OUT_ROADS`` roads, never trained or tuned on) and on the three
-built-ins, ``EPISODES`` starts each from ``EVAL_SEED``; each road's cost is divided by its
-oracle (``gps-sumo oracle --scenario ROAD`` on the same starts: iLQR on the exact ego model,
-no traffic). Nothing here was tuned: the recipe is the one-network recipe as it stood, the
-sizes and budget were fixed before the first run.
+GPS's network (``configs/generalist.yaml``), and SAC on the same state (``observation:
+preview``) and the same budget, are trained on the first N roads of the generated training set
+(``gps-sumo generate --seed TRAIN_SEED``: road i depends on (seed, i) alone, so the sets are
+nested) with ``STEPS_PER_ROAD`` env steps per road, and evaluated zero-shot (``gps-sumo eval RUN
+--policy global --scenario ROAD``; SAC's own policy) on every road of the held-out generated set
+(``HELD_OUT_SEED``, ``HELD_OUT_ROADS`` roads, never trained or tuned on) and on the three built-
+ins, ``EPISODES`` starts each from ``EVAL_SEED``; each road's cost is divided by its oracle
+(``gps-sumo oracle --scenario ROAD`` on the same starts: iLQR on the exact ego model, no
+traffic). Nothing here was tuned: the recipe is the one-network recipe as it stood, the sizes
+and budget were fixed before the first run.
 
 Resumable: every finished training run, evaluation and oracle is a small JSON under
 ``docs/results/generalist/`` and is skipped on a re-run; ``--table`` prints the docs' table,
 ``--plot`` writes ``docs/figures/generalist_curve.png``. Generated roads and runs go to
 ``bench/out/generalist/`` (git-ignored).
 
-    .venv/bin/python bench/generalist.py [--sizes 1 10] [--table] [--plot]
+    .venv/bin/python bench/generalist.py [--sizes 1 10] [--learners gps sac] [--table] [--plot]
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ EPISODES = 5  # starts per held-out road: 100 episodes on the held-out set
 EVAL_SEED = 7_000_000  # gps-sumo eval's and oracle's default held-out starts
 STEPS_PER_ROAD = 1600
 SIZES = (1, 10)
+LEARNERS = ("gps", "sac")
 TRAIN_RUN_SEED = 0
 WORK = ROOT / "bench" / "out" / "generalist"
 RESULTS = ROOT / "docs" / "results" / "generalist"
@@ -84,50 +86,56 @@ def oracle(road: str, name: str) -> dict[str, Any]:
             if isinstance(out.get("cost_mean"), dict) else out["cost_mean"], "oracle": out}
 
 
-def train(size: int) -> dict[str, Any]:
+def train(learner: str, size: int) -> dict[str, Any]:
     folder = WORK / f"train_{size}"
     roads(folder, size, TRAIN_SEED)
-    out = WORK / "runs" / f"gps_{size}"
+    out = WORK / "runs" / f"{learner}_{size}"
     shutil.rmtree(out, ignore_errors=True)
-    done = subprocess.run([*CLI, "train", "--config", "configs/generalist.yaml", "--scenario",
-                           str(folder), "--steps", str(STEPS_PER_ROAD * size), "--seed",
-                           str(TRAIN_RUN_SEED), "--out", str(out)], capture_output=True,
-                          text=True, cwd=ROOT, check=False)
+    recipe = (["--config", "configs/generalist.yaml"] if learner == "gps" else
+              ["--algo", "sac", "--set", "env.observation=preview"])  # the network's state
+    done = subprocess.run([*CLI, "train", *recipe, "--scenario", str(folder), "--steps",
+                           str(STEPS_PER_ROAD * size), "--seed", str(TRAIN_RUN_SEED), "--out",
+                           str(out)], capture_output=True, text=True, cwd=ROOT, check=False)
     if done.returncode != 0:
-        raise SystemExit(f"training on {size} roads failed: {done.stderr[-1500:]}")
+        raise SystemExit(f"{learner} on {size} roads failed: {done.stderr[-1500:]}")
     run = Path(done.stdout.strip().splitlines()[-1])
-    keep = RESULTS / f"gps_{size}"
+    keep = RESULTS / f"{learner}_{size}"
     keep.mkdir(parents=True, exist_ok=True)
     for name in ("config.yaml", "metrics.csv", "global_policy.pt"):
-        shutil.copy2(run / name, keep / name)
-    return {"size": size, "run": str(run), "steps": STEPS_PER_ROAD * size}
+        if (run / name).is_file():
+            shutil.copy2(run / name, keep / name)
+    return {"learner": learner, "size": size, "run": str(run),
+            "steps": STEPS_PER_ROAD * size}
 
 
-def evaluate(size: int, road: str, name: str) -> dict[str, Any]:
-    run = Path(stored(RESULTS / f"gps_{size}" / "train.json", lambda: train(size))["run"])
-    return cli_json(["eval", str(run), "--policy", "global", "--scenario", road, "--episodes",
+def evaluate(learner: str, size: int, road: str, name: str) -> dict[str, Any]:
+    run = Path(stored(RESULTS / f"{learner}_{size}" / "train.json",
+                      lambda: train(learner, size))["run"])
+    network = ["--policy", "global"] if learner == "gps" else []
+    return cli_json(["eval", str(run), *network, "--scenario", road, "--episodes",
                      str(EPISODES), "--seed", str(EVAL_SEED)]) | {"road": name}
 
 
-def measure(sizes: list[int]) -> None:
+def measure(sizes: list[int], learners: list[str]) -> None:
     held_out = roads(WORK / "heldout", HELD_OUT_ROADS, HELD_OUT_SEED)
     targets = [(str(p), p.name) for p in held_out] + [(b, f"builtin_{b}") for b in BUILT_INS]
     for road, name in targets:
         stored(RESULTS / "oracle" / f"{name}.json", lambda r=road, n=name: oracle(r, n))
         print(f"oracle {name}: done", flush=True)
-    for size in sizes:
-        for road, name in targets:
-            stored(RESULTS / f"gps_{size}" / "eval" / f"{name}.json",
-                   lambda s=size, r=road, n=name: evaluate(s, r, n))
-        print(f"{size} road(s): evaluated", flush=True)
+    for learner in learners:
+        for size in sizes:
+            for road, name in targets:
+                stored(RESULTS / f"{learner}_{size}" / "eval" / f"{name}.json",
+                       lambda a=learner, s=size, r=road, n=name: evaluate(a, s, r, n))
+            print(f"{learner}, {size} road(s): evaluated", flush=True)
 
 
-def summary(size: int) -> dict[str, Any] | None:
-    """Held-out and built-in figures of the network trained on ``size`` roads."""
-    folder = RESULTS / f"gps_{size}" / "eval"
+def summary(learner: str, size: int) -> dict[str, Any] | None:
+    """Held-out and built-in figures of ``learner`` trained on ``size`` roads."""
+    folder = RESULTS / f"{learner}_{size}" / "eval"
     if not folder.is_dir():
         return None
-    out: dict[str, Any] = {"size": size, "steps_per_road": STEPS_PER_ROAD}
+    out: dict[str, Any] = {"learner": learner, "size": size, "steps_per_road": STEPS_PER_ROAD}
     for group, prefix in (("held_out", "road"), ("built_ins", "builtin_")):
         evals = [json.loads(p.read_text()) for p in sorted(folder.glob("*.json"))
                  if p.stem.startswith("builtin_") == (prefix == "builtin_")]
@@ -150,12 +158,12 @@ def summary(size: int) -> dict[str, Any] | None:
     return out
 
 
-def table(sizes: list[int]) -> str:
-    rows = ["| training roads | env steps | set | episodes | success (95% Wilson) | collisions | "
-            "cost / oracle, median (mean, 95% bootstrap) | roads ≤ 1.3× |",
-            "|---|---|---|---|---|---|---|---|"]
-    for size in sizes:
-        s = summary(size)
+def table(sizes: list[int], learners: list[str]) -> str:
+    rows = ["| learner | training roads | env steps | set | episodes | success (95% Wilson) | "
+            "collisions | cost / oracle, median (mean, 95% bootstrap) | roads ≤ 1.3× |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for learner, size in ((a, n) for a in learners for n in sizes):
+        s = summary(learner, size)
         if s is None:
             continue
         for group in ("held_out", "built_ins"):
@@ -164,7 +172,8 @@ def table(sizes: list[int]) -> str:
                 continue
             lo, hi = g["success_wilson"]
             mlo, mhi = g["cost_over_oracle_mean_ci"]
-            rows.append(f"| {size} | {size * STEPS_PER_ROAD} | {group.replace('_', '-')} "
+            rows.append(f"| {learner} | {size} | {size * STEPS_PER_ROAD} | "
+                        f"{group.replace('_', '-')} "
                         f"({g['roads']} roads) | {g['episodes']} | {g['success']:.0%} "
                         f"({lo:.2f}–{hi:.2f}) | {g['collisions']} | "
                         f"{g['cost_over_oracle_median']:.2f}× ({g['cost_over_oracle_mean']:.2f}×, "
@@ -172,36 +181,40 @@ def table(sizes: list[int]) -> str:
     return "\n".join(rows)
 
 
-def plot(sizes: list[int]) -> Path:
+def plot(sizes: list[int], learners: list[str]) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    done = [s for s in (summary(size) for size in sizes) if s is not None and "held_out" in s]
     fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.5))
-    xs = [s["size"] for s in done]
-    for group, style in (("held_out", "o-"), ("built_ins", "s--")):
-        pts = [s for s in done if group in s]
+    xs = list(sizes)
+    for learner, group, style in ((a, g, st) for a in learners
+                                  for g, st in (("held_out", "o-"), ("built_ins", "s--"))):
+        pts = [s for s in (summary(learner, n) for n in sizes) if s is not None and group in s]
+        if not pts:
+            continue
+        label = f"{learner}, {group.replace('_', '-')}"
         succ = [s[group]["success"] for s in pts]
         err = np.array([[s[group]["success"] - s[group]["success_wilson"][0],
                          s[group]["success_wilson"][1] - s[group]["success"]] for s in pts]).T
         left.errorbar([s["size"] for s in pts], succ, yerr=err, fmt=style, capsize=3,
-                      label=group.replace("_", "-"))
+                      label=label)
         med = [s[group]["cost_over_oracle_mean"] for s in pts]
         cerr = np.array([[s[group]["cost_over_oracle_mean"] - s[group]
                           ["cost_over_oracle_mean_ci"][0], s[group]["cost_over_oracle_mean_ci"]
                           [1] - s[group]["cost_over_oracle_mean"]] for s in pts]).T
         right.errorbar([s["size"] for s in pts], med, yerr=cerr, fmt=style, capsize=3,
-                       label=group.replace("_", "-"))
+                       label=label)
     for ax, label in ((left, "zero-shot success"), (right, "mean cost / oracle")):
         ax.set_xscale("log")
         ax.set_xticks(xs, [str(x) for x in xs])
         ax.set_xlabel("training roads (generated)")
         ax.set_ylabel(label)
-        ax.legend()
+        ax.legend(fontsize=7)
     right.axhline(1.3, color="grey", lw=0.8, ls=":")
-    fig.suptitle(f"GPS network, zero-shot ({STEPS_PER_ROAD} env steps per training road)")
+    fig.suptitle(f"zero-shot on held-out generated roads and the built-ins "
+                 f"({STEPS_PER_ROAD} env steps per training road)", fontsize=9)
     fig.tight_layout()
     FIGURE.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(FIGURE, dpi=110)
@@ -211,19 +224,21 @@ def plot(sizes: list[int]) -> Path:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", nargs="*", type=int, default=list(SIZES))
+    parser.add_argument("--learners", nargs="*", default=list(LEARNERS), choices=LEARNERS)
     parser.add_argument("--table", action="store_true", help="print the docs' table and stop")
     parser.add_argument("--plot", action="store_true", help="write the figure and stop")
     args = parser.parse_args()
     if args.table:
-        print(table(args.sizes))
+        print(table(args.sizes, args.learners))
         return
     if args.plot:
-        print(plot(args.sizes))
+        print(plot(args.sizes, args.learners))
         return
-    measure(args.sizes)
+    measure(args.sizes, args.learners)
     (RESULTS / "summary.json").write_text(json.dumps(
-        {str(s): summary(s) for s in args.sizes}, indent=1, sort_keys=True) + "\n")
-    print(table(args.sizes))
+        {f"{a}_{n}": summary(a, n) for a in args.learners for n in args.sizes}, indent=1,
+        sort_keys=True) + "\n")
+    print(table(args.sizes, args.learners))
 
 
 if __name__ == "__main__":
