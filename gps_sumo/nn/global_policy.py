@@ -134,20 +134,6 @@ class GlobalPolicy:
         """Actions ``(n, du)`` for observations ``X (n, dx)``."""
         return standardised_forward(self.net, self.x_mean, self.x_std, X)
 
-    def inputs_from(self, env: Any, scenario_index: int = 0) -> FeatureMap:
-        """The map from ``env``'s observations (of its scenario ``scenario_index``) to this
-        network's inputs, matched by feature name (:mod:`gps_sumo.envs.feature_map`: a feature
-        the road lacks reads its "none" value); a one-line ConfigError when the env cannot
-        give a feature the network needs."""
-        v_ref = env.cost_params[scenario_index].v_ref
-        return FeatureMap.build(self.observation_names, env.layout, v_ref, what=self.source)
-
-    def on_env(self, env: Any, scenario_index: int = 0) -> Callable[[np.ndarray], np.ndarray]:
-        """``act`` on ``env``'s own observations (``(dx_env,)`` -> action ``(du,)``), the
-        features matched by name (:meth:`inputs_from`)."""
-        inputs = self.inputs_from(env, scenario_index)
-        return lambda obs: self.act(inputs(obs))
-
     def loss(self, X: np.ndarray, U: np.ndarray, precision: np.ndarray) -> float:
         """Mean precision-weighted squared error ``r^T P r`` of :meth:`predict` on ``X (n, dx)``
         against ``U (n, du)``, ``precision (n, du, du)`` (unnormalised weights)."""
