@@ -12,6 +12,7 @@ import pytest
 from gps_sumo.cli import main
 from gps_sumo.envs import driving_env
 from gps_sumo.envs.driving_env import DrivingEnv
+from gps_sumo.envs.feature_map import union_layout
 from gps_sumo.errors import ConfigError, ScenarioError
 from gps_sumo.scenario.task_set import MAX_TASKS, Task, load_task_set, resolve_tasks
 from gps_sumo.scenario.template import new_scenario
@@ -65,7 +66,7 @@ def test_a_folder_of_roads_is_one_env_with_the_union_of_their_states(task_set: P
     finally:
         env.close()
     with pytest.raises(ConfigError, match="none holds the others"):
-        driving_env.union_layout(("preview", "signals"), False, ["a", "b"])
+        union_layout(("preview", "signals"), False, ["a", "b"])
 
 
 def test_training_on_a_task_set_keeps_its_flags_in_the_runs_copy(task_set: Path,

@@ -24,13 +24,10 @@
 * Conditions: each scenario has ``ego.conditions`` start positions times ``sim.phase_slices``
   start conditions (GPS trains one controller each); ``reset(options={"condition": i})``
   picks one, otherwise one is drawn at random.
-  A task set (:mod:`gps_sumo.scenario.task_set`: a folder with ``tasks.yaml``, or a list of
-  scenarios) concatenates its tasks' conditions, in a state that is the union of theirs (a
-  road without lights in a signals state reads "no light"). The built-in ``mixed``
-  (``Mixed``) is straight, junction and roundabout; ``mixed_all`` (``MixedAll``) the three
-  without and with the obstacle: in a set where some tasks have the obstacle, the state has the
-  front vehicle, a task without it reads the documented "no front vehicle" values (gap 50 and
-  0, 0) on the paper and preview states, and its cost is eq. 11 alone.
+  A task set (:mod:`gps_sumo.scenario.task_set`, e.g. ``mixed``, ``mixed_all``) concatenates
+  its tasks' conditions in the union of their states: a road without lights reads "no light";
+  with the obstacle in some tasks, the others read "no front vehicle" (gap 50, 0, 0) on the
+  paper and preview states and cost eq. 11 alone.
 """
 
 from __future__ import annotations
@@ -39,13 +36,13 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from gps_sumo.envs.cost import DrivingCost
+from gps_sumo.envs.feature_map import union_layout
 from gps_sumo.envs.observation import (
     DU,
     LANE_KINDS,
@@ -92,20 +89,6 @@ def flatten_config(config: Mapping[str, Any] | None, prefix: str = "") -> dict[s
         else:
             flat[name] = value
     return flat
-
-
-def union_layout(kinds: Sequence[str], obstacle: bool, names: Sequence[str]) -> str:
-    """The one observation layout of tasks whose own layouts are ``kinds``: the one that holds
-    every other's features (a road without lights in a signals state reads "no light");
-    ConfigError when no one does (e.g. preview and signals)."""
-    distinct = sorted(set(kinds))
-    for kind in distinct:
-        names_of = set(observation_layout(obstacle, kind).names)
-        if all(set(observation_layout(obstacle, other).names) <= names_of for other in distinct):
-            return kind
-    raise ConfigError(f"scenario {'+'.join(Path(n).name for n in names)}: the scenarios' "
-                      f"observation layouts ({', '.join(distinct)}) hold different features "
-                      "and none holds the others'; one env needs one state (set observation)")
 
 
 def _is_real(value: Any) -> bool:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -54,6 +55,20 @@ def layouts_with(names: Sequence[str], obstacle: bool) -> list[str]:
     """The layouts (``observation:`` values) that hold every feature of ``names``."""
     return [kind for kind in LAYOUTS
             if set(names) <= set(observation_layout(obstacle, kind).names)]
+
+
+def union_layout(kinds: Sequence[str], obstacle: bool, names: Sequence[str]) -> str:
+    """The one observation layout of tasks whose own layouts are ``kinds``: the one that holds
+    every other's features (a road without lights in a signals state reads "no light");
+    ConfigError when no one does (e.g. preview and signals)."""
+    distinct = sorted(set(kinds))
+    for kind in distinct:
+        names_of = set(observation_layout(obstacle, kind).names)
+        if all(set(observation_layout(obstacle, other).names) <= names_of for other in distinct):
+            return kind
+    raise ConfigError(f"scenario {'+'.join(Path(n).name for n in names)}: the scenarios' "
+                      f"observation layouts ({', '.join(distinct)}) hold different features "
+                      "and none holds the others'; one env needs one state (set observation)")
 
 
 @dataclass(frozen=True)
