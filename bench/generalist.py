@@ -26,6 +26,7 @@ import json
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -48,6 +49,7 @@ STEPS_PER_ROAD = 1600
 SIZES = (1, 10)
 LEARNERS = ("gps", "sac")
 TRAIN_RUN_SEED = 0
+WORKERS = 2  # oracles and evaluations at once (each a process; training runs alone)
 WORK = ROOT / "bench" / "out" / "generalist"
 RESULTS = ROOT / "docs" / "results" / "generalist"
 FIGURE = ROOT / "docs" / "figures" / "generalist_curve.png"
@@ -119,15 +121,18 @@ def evaluate(learner: str, size: int, road: str, name: str) -> dict[str, Any]:
 def measure(sizes: list[int], learners: list[str]) -> None:
     held_out = roads(WORK / "heldout", HELD_OUT_ROADS, HELD_OUT_SEED)
     targets = [(str(p), p.name) for p in held_out] + [(b, f"builtin_{b}") for b in BUILT_INS]
-    for road, name in targets:
-        stored(RESULTS / "oracle" / f"{name}.json", lambda r=road, n=name: oracle(r, n))
-        print(f"oracle {name}: done", flush=True)
-    for learner in learners:
-        for size in sizes:
-            for road, name in targets:
-                stored(RESULTS / f"{learner}_{size}" / "eval" / f"{name}.json",
-                       lambda a=learner, s=size, r=road, n=name: evaluate(a, s, r, n))
-            print(f"{learner}, {size} road(s): evaluated", flush=True)
+    with ThreadPoolExecutor(WORKERS) as pool:  # each job is a gps-sumo process
+        list(pool.map(lambda t: stored(RESULTS / "oracle" / f"{t[1]}.json",
+                                       lambda: oracle(*t)), targets))
+        print("oracles: done", flush=True)
+        for learner in learners:
+            for size in sizes:
+                stored(RESULTS / f"{learner}_{size}" / "train.json",
+                       lambda a=learner, n=size: train(a, n))
+                list(pool.map(lambda t, a=learner, n=size: stored(
+                    RESULTS / f"{a}_{n}" / "eval" / f"{t[1]}.json",
+                    lambda: evaluate(a, n, *t)), targets))
+                print(f"{learner}, {size} road(s): evaluated", flush=True)
 
 
 def summary(learner: str, size: int) -> dict[str, Any] | None:
