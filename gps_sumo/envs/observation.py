@@ -188,7 +188,11 @@ NEAR_FEATURES = (
             "layout only)", none=0.0),
 )
 # The preview state (``observation: preview``): the paper's 3 (or 6) features, then these.
-PREVIEW_DISTANCES = (5.0, 15.0)  # m ahead of the ego's arc length
+# m ahead of the ego's arc length. Not the built-ins' lanes: in arc length, like the PD start's
+# lateral loop, whose error decays over 4.2 m on any ego and at any speed (PDGains): about one
+# and three and a half decay distances ahead. Fixed, so that one network reads the same features
+# on every road (the names carry the distances).
+PREVIEW_DISTANCES = (5.0, 15.0)
 PREVIEW_FEATURES = (
     *(Feature(f"heading_ahead_{d:g}", -math.pi, math.pi, 0.5,
               f"the reference path's heading {d:g} m ahead of the ego's arc length minus its "
