@@ -205,13 +205,14 @@ def plot(sizes: list[int], learners: list[str]) -> Path:
                          s[group]["success_wilson"][1] - s[group]["success"]] for s in pts]).T
         left.errorbar([s["size"] for s in pts], succ, yerr=err, fmt=style, capsize=3,
                       label=label)
-        med = [s[group]["cost_over_oracle_mean"] for s in pts]
-        cerr = np.array([[s[group]["cost_over_oracle_mean"] - s[group]
-                          ["cost_over_oracle_mean_ci"][0], s[group]["cost_over_oracle_mean_ci"]
-                          [1] - s[group]["cost_over_oracle_mean"]] for s in pts]).T
-        right.errorbar([s["size"] for s in pts], med, yerr=cerr, fmt=style, capsize=3,
-                       label=label)
-    for ax, label in ((left, "zero-shot success"), (right, "mean cost / oracle")):
+        per_road = [np.array(list(s[group]["per_road"].values())) for s in pts]
+        med = np.array([np.median(r) for r in per_road])
+        quartiles = np.array([np.percentile(r, [25, 75]) for r in per_road])
+        right.errorbar([s["size"] for s in pts], med, fmt=style, capsize=3, label=label,
+                       yerr=np.array([med - quartiles[:, 0], quartiles[:, 1] - med]))
+    right.set_yscale("log")
+    for ax, label in ((left, "zero-shot success (95% Wilson)"),
+                      (right, "cost / oracle per road: median, quartiles")):
         ax.set_xscale("log")
         ax.set_xticks(xs, [str(x) for x in xs])
         ax.set_xlabel("training roads (generated)")
