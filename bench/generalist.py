@@ -17,6 +17,7 @@ Resumable: every finished training run, evaluation and oracle is a small JSON un
 ``bench/out/generalist/`` (git-ignored).
 
     .venv/bin/python bench/generalist.py [--sizes 1 10] [--learners gps sac] [--table] [--plot]
+    .venv/bin/python bench/generalist.py --scaling   # GPS with 1 and 2 sampling workers
 """
 
 from __future__ import annotations
@@ -135,6 +136,36 @@ def measure(sizes: list[int], learners: list[str]) -> None:
                 print(f"{learner}, {size} road(s): evaluated", flush=True)
 
 
+SCALING_SIZE = 10  # roads of the sampling-workers measurement
+SCALING_STEPS = 3200  # its budget: the first GPS iterations on those roads
+
+
+def scaling() -> dict[str, Any]:
+    """Wall time of GPS on ``SCALING_SIZE`` roads with 1 and 2 sampling workers (``--workers``),
+    measured in one run, and whether the two runs' metrics are the same."""
+    import time
+
+    folder = WORK / f"train_{SCALING_SIZE}"
+    roads(folder, SCALING_SIZE, TRAIN_SEED)
+    out: dict[str, Any] = {"roads": SCALING_SIZE, "steps": SCALING_STEPS}
+    metrics = {}
+    for workers in (1, 2):
+        runs = WORK / "runs" / f"scaling_{workers}"
+        shutil.rmtree(runs, ignore_errors=True)
+        t0 = time.perf_counter()
+        done = subprocess.run([*CLI, "train", "--config", "configs/generalist.yaml", "--scenario",
+                               str(folder), "--steps", str(SCALING_STEPS), "--workers",
+                               str(workers), "--out", str(runs)], capture_output=True,
+                              text=True, cwd=ROOT, check=True)
+        out[f"wall_s_{workers}"] = round(time.perf_counter() - t0, 1)
+        run = Path(done.stdout.strip().splitlines()[-1])
+        metrics[workers] = [line.split(",")[:3] for line in
+                            (run / "metrics.csv").read_text().splitlines()]
+    out["speedup"] = round(out["wall_s_1"] / out["wall_s_2"], 2)
+    out["same_metrics"] = metrics[1] == metrics[2]  # env steps, cost, ... of every round
+    return out
+
+
 def summary(learner: str, size: int) -> dict[str, Any] | None:
     """Held-out and built-in figures of ``learner`` trained on ``size`` roads."""
     folder = RESULTS / f"{learner}_{size}" / "eval"
@@ -233,7 +264,12 @@ def main() -> None:
     parser.add_argument("--learners", nargs="*", default=list(LEARNERS), choices=LEARNERS)
     parser.add_argument("--table", action="store_true", help="print the docs' table and stop")
     parser.add_argument("--plot", action="store_true", help="write the figure and stop")
+    parser.add_argument("--scaling", action="store_true",
+                        help="measure GPS with 1 and 2 sampling workers and stop")
     args = parser.parse_args()
+    if args.scaling:
+        print(stored(RESULTS / "scaling.json", scaling))
+        return
     if args.table:
         print(table(args.sizes, args.learners))
         return

@@ -14,8 +14,20 @@ from gps_sumo.experiment.config import load_config_file, parse_set, resolve_conf
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 
 
+# configs whose scenario is a task set their header has you generate first: (folder, seed)
+GENERATED = {"generalist.yaml": ("roads", 1)}
+
+
 @pytest.mark.parametrize("path", sorted(CONFIGS.glob("*.yaml")), ids=lambda p: p.name)
-def test_every_shipped_config_resolves(path: Path) -> None:
+def test_every_shipped_config_resolves(path: Path, tmp_path: Path,
+                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    if path.name in GENERATED:
+        from gps_sumo.scenario.generate import generate
+
+        folder, seed = GENERATED[path.name]
+        monkeypatch.chdir(tmp_path)
+        generate(tmp_path / folder, 2, seed, ("curve", "junction", "roundabout"),
+                 validate=False)
     config = resolve_config(load_config_file(path), file_name=str(path))
     env = config.make_env()
     try:
