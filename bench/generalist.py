@@ -258,9 +258,17 @@ def plot(sizes: list[int], learners: list[str]) -> Path:
     return FIGURE
 
 
+def stored_sizes() -> list[int]:
+    """Every training-set size with stored evaluations (of any learner), ascending."""
+    return sorted({int(p.name.split("_")[1]) for p in RESULTS.glob("*_*")
+                   if p.is_dir() and p.name.split("_")[0] in LEARNERS and (p / "eval").is_dir()})
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--sizes", nargs="*", type=int, default=list(SIZES))
+    parser.add_argument("--sizes", nargs="*", type=int, default=None,
+                        help=f"training-set sizes (default: {SIZES} to measure; every stored "
+                        "size for --table and --plot)")
     parser.add_argument("--learners", nargs="*", default=list(LEARNERS), choices=LEARNERS)
     parser.add_argument("--table", action="store_true", help="print the docs' table and stop")
     parser.add_argument("--plot", action="store_true", help="write the figure and stop")
@@ -270,17 +278,16 @@ def main() -> None:
     if args.scaling:
         print(stored(RESULTS / "scaling.json", scaling))
         return
-    if args.table:
-        print(table(args.sizes, args.learners))
+    if args.table or args.plot:
+        sizes = args.sizes or stored_sizes()
+        print(table(sizes, args.learners) if args.table else plot(sizes, args.learners))
         return
-    if args.plot:
-        print(plot(args.sizes, args.learners))
-        return
-    measure(args.sizes, args.learners)
+    measure(args.sizes or list(SIZES), args.learners)
+    everything = {f"{a}_{n}": summary(a, n) for a in LEARNERS for n in stored_sizes()}
     (RESULTS / "summary.json").write_text(json.dumps(
-        {f"{a}_{n}": summary(a, n) for a in args.learners for n in args.sizes}, indent=1,
-        sort_keys=True) + "\n")
-    print(table(args.sizes, args.learners))
+        {k: v for k, v in everything.items() if v is not None}, indent=1, sort_keys=True)
+        + "\n")
+    print(table(stored_sizes(), list(LEARNERS)))
 
 
 if __name__ == "__main__":
