@@ -46,9 +46,10 @@ def _add_train(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_zero_shot(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--scenario", help="with --policy global: drive the run's network on this "
-                   "scenario instead (a built-in name or a folder; zero-shot, features matched "
-                   "by name, those the road lacks at their 'none' values)")
+    p.add_argument("--scenario", help="drive the run's network (GPS: --policy global; a SAC "
+                   "run's own policy) on this scenario instead (a built-in name or a folder; "
+                   "zero-shot, features matched by name, those the road lacks at their 'none' "
+                   "values)")
     p.add_argument("--obstacle", action="store_true",
                    help="with --scenario: its front-vehicle variant")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
