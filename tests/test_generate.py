@@ -1,10 +1,10 @@
 """Procedural scenarios (issue #31 item 2): gps-sumo generate writes scenario folders and their
-tasks.yaml, byte for byte the same for a seed, each passing build-nets; a tiny generalist run
-trains on two generated roads and drives a third zero-shot."""
+tasks.yaml, byte for byte the same for a seed, each passing build-nets. The tiny generalist run
+(two generated roads trained on, a held-out one driven zero-shot) is docs/howto/generate.md's
+runnable block, which tests/test_docs_commands.py runs."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
@@ -53,19 +53,3 @@ def test_every_kind_builds_and_validates(tmp_path: Path, capsys: pytest.CaptureF
     one_line_error(capsys, ["generate", str(tmp_path / "x"), "--obstacle-fraction", "2"],
                    "--obstacle-fraction")
     assert not (tmp_path / "x").exists()
-
-
-def test_a_tiny_generalist_trains_on_two_roads_and_drives_a_third(
-        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    generate(tmp_path / "train", 2, 21, kinds=("curve",))
-    (test_road,) = generate(tmp_path / "test", 1, 22, kinds=("curve",))
-    assert main(["train", "--algo", "gps", "--scenario", str(tmp_path / "train"), "--steps", "1",
-                 "--set", "env.sim.horizon=15", "--set", "gps.global_epochs=2",
-                 "--set", "eval.episodes=1", "--out", str(tmp_path / "runs")]) == 0
-    run = capsys.readouterr().out.strip().splitlines()[-1]
-    assert main(["eval", run, "--policy", "global", "--scenario", str(test_road), "--set",
-                 "sim.horizon=15", "--episodes", "2"]) == 0
-    result = json.loads(capsys.readouterr().out)
-    assert result["zero_shot"] and result["episodes"] == 2 and result["scenario"] == str(
-        test_road)
-    assert result["trained_on"]["scenario"] == str(tmp_path / "train")
