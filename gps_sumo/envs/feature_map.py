@@ -12,7 +12,9 @@ feature with neither (the preview's heading ahead, the lanes' offsets) is a one-
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import functools
+import types
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,24 +23,23 @@ import numpy as np
 from gps_sumo.envs.observation import (
     LAYOUTS,
     V_REF_FEATURES,
+    Feature,
     ObservationLayout,
     observation_layout,
 )
 from gps_sumo.errors import ConfigError
 
 
-def known_features() -> dict[str, float | None]:
-    """Every feature of every layout and its *none* value (None: it has none)."""
-    out: dict[str, float | None] = {}
-    for kind in LAYOUTS:
-        for feature in observation_layout(True, kind).features:
-            out[feature.name] = feature.none
-    return out
+@functools.cache
+def features_by_name() -> Mapping[str, Feature]:
+    """Every feature of every layout, by name (built once; read-only)."""
+    return types.MappingProxyType(
+        {f.name: f for kind in LAYOUTS for f in observation_layout(True, kind).features})
 
 
 def feature_bounds(names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
     """``(low, high)`` float32 ``(n,)`` of the features ``names`` (ConfigError if unknown)."""
-    features = {f.name: f for kind in LAYOUTS for f in observation_layout(True, kind).features}
+    features = features_by_name()
     unknown = [name for name in names if name not in features]
     if unknown:
         raise ConfigError(f"unknown observation features {unknown}")
@@ -48,7 +49,8 @@ def feature_bounds(names: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
 
 def fillable(name: str) -> bool:
     """Whether a road that lacks feature ``name`` can give it a value (its none, or v_ref)."""
-    return name in V_REF_FEATURES or known_features().get(name) is not None
+    feature = features_by_name().get(name)
+    return name in V_REF_FEATURES or (feature is not None and feature.none is not None)
 
 
 def layouts_with(names: Sequence[str], obstacle: bool) -> list[str]:
@@ -86,7 +88,7 @@ class FeatureMap:
               what: str = "the network") -> FeatureMap:
         """The map from ``layout`` to ``needed`` (on a road of reference speed ``v_ref``);
         ConfigError naming the features no value can be given for."""
-        known = known_features()
+        known = features_by_name()
         unknown = [name for name in needed if name not in known]
         if unknown:
             raise ConfigError(f"{what}: unknown observation features {unknown} (not in any "
@@ -101,7 +103,7 @@ class FeatureMap:
                                  "no one layout has them all"))
         source = np.array([layout.index(name) if name in layout else -1 for name in needed],
                           dtype=int)
-        filled = {name: float(v_ref) if name in V_REF_FEATURES else float(known[name] or 0.0)
+        filled = {name: float(v_ref) if name in V_REF_FEATURES else float(known[name].none)
                   for name in needed if name not in layout}
         fill = np.array([filled.get(name, 0.0) for name in needed], dtype=float)
         return cls(tuple(needed), source, fill, filled)
