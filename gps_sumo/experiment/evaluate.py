@@ -175,15 +175,15 @@ def zero_shot_env(names: Sequence[str], scenario: str, obstacle: bool,
 
 
 def policy_feature_names(run_dir: Path, config: RunConfig, payload: Mapping[str, Any],
-                         policy: str) -> tuple[str, ...]:
-    """The features a run's ``policy`` acts on, for another road: the network's
-    (``global_policy.pt``), or a learner's whose policy is a network on the observation
-    (``drives_any_road``: SAC); a one-line GpsSumoError for per-condition controllers."""
+                         network: Any = None) -> tuple[str, ...]:
+    """The features a run's policy acts on, for another road: those of ``network`` (its loaded
+    ``global_policy.pt``, for ``--policy global``), else of a learner's payload whose policy is
+    a network on the observation (``drives_any_road``: SAC); a one-line GpsSumoError for
+    per-condition controllers."""
     from gps_sumo.learners import TRAINERS
-    from gps_sumo.nn.global_policy import load_global_policy
 
-    if policy == "global":
-        return load_global_policy(global_policy_file(run_dir)).observation_names
+    if network is not None:
+        return tuple(network.observation_names)
     algo = payload_algo(config, payload, Path(POLICY_FILE))
     if not getattr(TRAINERS[algo], "drives_any_road", False):
         raise GpsSumoError(f"--scenario: {algo}'s policy is one controller per start condition "
@@ -235,11 +235,15 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
                            "is evaluated as it trained)")
     check_policy_choice(run_dir, policy)
     config, payload = load_run_policy(run_dir, policy)
-    global_meta: dict[str, Any] = {}
+    network = None  # the run's global_policy.pt, read once here
     if policy == "global":
         from gps_sumo.nn.global_policy import load_global_policy
 
-        global_meta = load_global_policy(global_policy_file(run_dir)).meta
+        network = load_global_policy(global_policy_file(run_dir))
+    global_meta: dict[str, Any] = {} if network is None else network.meta
+    # the features a zero-shot policy reads (on the run's own scenario: None, checked as it is)
+    names = (None if scenario is None
+             else policy_feature_names(run_dir, config, payload, network))
     algo = (payload_algo(config, payload, Path(POLICY_FILE)) if policy != "global"
             else str(global_meta.get("algo", "gps")))  # only GPS writes the network
     # saved warm-ups (sim.reset) of these starts' own, so held-out starts share none with training
@@ -248,8 +252,9 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
         env = config.make_env(render_mode=render_mode,
                               bank_seed=seed if seed != config.eval.seed else config.seed)
     else:  # another road: its starts share nothing with training's
-        env = zero_shot_env(policy_feature_names(run_dir, config, payload, policy), scenario,
-                            obstacle, overrides, render_mode=render_mode, bank_seed=seed)
+        assert names is not None
+        env = zero_shot_env(names, scenario, obstacle, overrides, render_mode=render_mode,
+                            bank_seed=seed)
     recorder = None
     try:
         act_for = run_act_for(run_dir, config, payload, env, policy, scenario is not None)
@@ -273,11 +278,10 @@ def evaluate_run(run_dir: Path, episodes: int | None, seed: int,
                 recorder.close()
         env.close()
     env_steps = payload.get("env_steps") if policy != "global" else global_meta.get("env_steps")
-    zero_shot = {} if scenario is None else {
+    zero_shot = {} if names is None else {
         "trained_on": {"scenario": config.scenario, "obstacle": config.obstacle},
         "zero_shot": True, "observation": env.observation_kind,
-        "filled_features": filled_features(
-            policy_feature_names(run_dir, config, payload, policy), env)}
+        "filled_features": filled_features(names, env)}
     return {
         "run": str(run_dir),
         "algo": algo,

@@ -48,6 +48,7 @@ from gps_sumo.envs.rollout import ActFn, Episode, run_episode
 from gps_sumo.errors import GpsSumoError
 from gps_sumo.experiment.evaluate import (
     check_policy_choice,
+    global_policy_file,
     load_run_policy,
     policy_feature_names,
     run_act_for,
@@ -140,9 +141,16 @@ def replay_run(run_dir: Path, condition: int = 0, seed: int = 0,
     check_policy_choice(run_dir, policy)
     config, payload = load_run_policy(run_dir, policy)
     source = (Path(run_dir), policy)
-    make_env = (config.make_env if scenario is None else functools.partial(
-        zero_shot_env, policy_feature_names(Path(run_dir), config, payload, policy), scenario,
-        obstacle, overrides))
+    if scenario is None:
+        make_env = config.make_env
+    else:
+        from gps_sumo.nn.global_policy import load_global_policy
+
+        network = (load_global_policy(global_policy_file(Path(run_dir))) if policy == "global"
+                   else None)
+        make_env = functools.partial(
+            zero_shot_env, policy_feature_names(Path(run_dir), config, payload, network),
+            scenario, obstacle, overrides)
     if fcd is not None:
         fcd = Path(fcd).resolve()
         fcd.parent.mkdir(parents=True, exist_ok=True)
