@@ -67,10 +67,11 @@ def trace_net_file(trace: Path) -> Path:
     return Path(match.group(1))
 
 
-def ego_rows(trace: Path, ego_id: str = "ego") -> list[tuple[float, float, float]]:
-    """``[(t, x, y), ...]`` of the ego in an FCD trace."""
+def ego_rows(trace: Path, ego_id: str = "ego", root: ET.Element | None = None
+             ) -> list[tuple[float, float, float]]:
+    """``[(t, x, y), ...]`` of the ego in an FCD trace (``root``: the trace already parsed)."""
     rows = []
-    for ts in ET.parse(trace).getroot().iter("timestep"):
+    for ts in (ET.parse(trace).getroot() if root is None else root).iter("timestep"):
         t = float(ts.get("time", "0"))
         for veh in ts.iter("vehicle"):
             if veh.get("id") == ego_id:
@@ -138,11 +139,11 @@ def _config_tree(begin: float, end: float, step_length: float,
     return root
 
 
-def trim_trace(trace: Path, ego_id: str = "ego") -> int:
+def trim_trace(trace: Path, ego_id: str = "ego") -> ET.Element:
     """Rewrite an FCD trace to start at the ego's first row (a cold reset's trace holds the
     whole warm-up) with every vehicle's first row on a normal lane (its rows on a junction's
     internal lane, ``:...``, before that are dropped; the module docstring says why); the
-    number of vehicle rows dropped."""
+    trimmed trace's root."""
     tree = parse_xml(trace)
     root = tree.getroot()
     on_road: set[str] = set()
@@ -165,7 +166,7 @@ def trim_trace(trace: Path, ego_id: str = "ego") -> int:
                 on_road.add(vehicle_id)
     if dropped:
         tree.write(trace, encoding="UTF-8", xml_declaration=True)
-    return dropped
+    return root
 
 
 def package_recording(folder: Path, trace: Path, vtypes: Path, step_length: float,
@@ -181,8 +182,7 @@ def package_recording(folder: Path, trace: Path, vtypes: Path, step_length: floa
         shutil.move(trace, folder / "trace.xml")
     if vtypes != folder / "vtypes.xml":
         shutil.move(vtypes, folder / "vtypes.xml")
-    trim_trace(folder / "trace.xml")
-    rows = ego_rows(folder / "trace.xml")
+    rows = ego_rows(folder / "trace.xml", root=trim_trace(folder / "trace.xml"))
     begin, end = rows[0][0], rows[-1][0]
     write_view(folder / "view.xml", rows, folder / "net.xml")
     names = [SIGNALS_FILE] if write_signals(folder / SIGNALS_FILE, additional) else []
