@@ -114,8 +114,8 @@ def curve_road(name: str, rng: np.random.Generator) -> Road:
 
 def junction_road(name: str, rng: np.random.Generator, signalised: bool = False) -> Road:
     """A 3- or 4-arm junction at the origin, the ego northbound on the main road (S -> N)."""
-    arms = ["S", "N", "E", "W"] if rng.random() < 0.6 else ["S", "N", str(rng.choice(["E",
-                                                                                       "W"]))]
+    four_arms = rng.random() < 0.6
+    arms = ["S", "N", "E", "W"] if four_arms else ["S", "N", str(rng.choice(["E", "W"]))]
     lanes, width = int(rng.integers(1, 3)), float(rng.uniform(3.0, 3.6))
     length = {a: float(rng.uniform(110.0, 160.0)) for a in arms}
     unit = {"S": (0, -1), "N": (0, 1), "E": (1, 0), "W": (-1, 0)}
@@ -185,7 +185,7 @@ def roundabout_road(name: str, rng: np.random.Generator) -> Road:
     leave = int(rng.integers(1, n))  # the ego's exit arm
     density = float(rng.uniform(0.5, 1.5))
     for k in range(1, n):  # circulating traffic from every other arm, to the next-but-one arm
-        out = (k + 2) % n if (k + 2) % n != k else (k + 1) % n
+        out = (k + 2) % n
         ring = [f"ring{j % n}" for j in range(k, k + (out - k) % n)]
         road.routes[f"r_{k}"] = [f"A{k}_in", *ring, f"A{out}_out"]
         _flow(road, f"from_{k}", f"r_{k}", 250 * density)
