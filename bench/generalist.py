@@ -85,8 +85,7 @@ def stored(path: Path, make: Any) -> Any:
 def oracle(road: str, name: str) -> dict[str, Any]:
     out = cli_json(["oracle", "--scenario", road, "--episodes", str(EPISODES), "--seed",
                     str(EVAL_SEED)])
-    return {"road": name, "cost_mean": next(iter(out["cost_mean"].values()))
-            if isinstance(out.get("cost_mean"), dict) else out["cost_mean"], "oracle": out}
+    return {"road": name, "cost_mean": out["cost_mean"], "oracle": out}
 
 
 def train(learner: str, size: int) -> dict[str, Any]:
