@@ -53,8 +53,8 @@ def test_the_foe_links_of_the_intersection_and_their_conflict_points(signal_link
 
 def test_the_watch_against_vehicles_at_known_positions() -> None:
     link = FoeLink(120.0, ("in_0", ":J_0_0"), (60.0, 8.0), "crossing")
-    lanes = {"in_0": [("a", 30.0, 5.0), ("b", 55.0, 0.0)], ":J_0_0": [("c", 9.0, 6.0)],
-             "elsewhere_0": [("d", 0.0, 9.0)]}
+    lanes = {"in_0": [("a", 30.0, 5.0, 0), ("b", 55.0, 0.0, 0)], ":J_0_0": [("c", 9.0, 6.0, 0)],
+             "elsewhere_0": [("d", 0.0, 9.0, 0)]}
     watch = FoeWatch((link,), ego_length=4.5)
     foes = watch.observe(lambda lane: lanes.get(lane, []), s_front=100.0)
     # b 5 m from the point (stopped), a 30 m; c passed it (9 > 8); d is on no foe lane
@@ -87,7 +87,7 @@ def test_the_conflicts_state_reads_a_car_placed_on_a_foe_lane(quiet_signal: Path
         names = env.layout.names
         _, info = env.reset(seed=0, options={"condition": 0})
         x = dict(zip(names, info["obs_raw"], strict=True))
-        assert env.layout.dim == 16
+        assert env.layout.dim == 19
         assert (x["foe1_distance"], x["foe1_speed"], x["foe1_ego_distance"]) == NO_FOE
         cosim = env.cosimulation(0)
         cosim.sim.add_vehicle("crosser", ["N_in", "S_out"], length=4.5, width=1.8,
@@ -112,6 +112,6 @@ def test_the_conflicts_state_reads_a_car_placed_on_a_foe_lane(quiet_signal: Path
         model = exact_model(env, 0, start, 0)
         X, _ = model.observe_trajectory(model.rollout(cosim.initial_state(start),
                                                       np.zeros((3, 2))))
-        assert X.shape == (4, 16) and [tuple(row[10:13]) for row in X] == [NO_FOE] * 4
+        assert X.shape == (4, 19) and [tuple(row[10:13]) for row in X] == [NO_FOE] * 4
     finally:
         env.close()

@@ -37,7 +37,9 @@ PREVIEW = ("dy", "dphi", "v", "heading_ahead_5", "heading_ahead_15", "v_ref")
 def test_none_values_are_what_the_env_reads_with_nothing_there() -> None:
     assert tuple(f.none for f in FRONT_FEATURES) == _NONE
     assert tuple(f.none for f in SIGNAL_FEATURES[:3]) == _NO_SIGNAL
-    foes = observation_layout(True, "conflicts").features[-3:]
+    layout = observation_layout(True, "conflicts")
+    foes = [layout.features[layout.index(f"foe2_{name}")]
+            for name in ("distance", "speed", "ego_distance")]
     assert tuple(f.none for f in foes) == NO_FOE
 
 

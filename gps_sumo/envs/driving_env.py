@@ -254,24 +254,33 @@ class DrivingEnv(gym.Env):
                                  extra_sumo_args=self._sumo_args, sim=self._sim,
                                  lane_features=self.observation_kind in LANE_KINDS,
                                  heading_preview=PREVIEW_DISTANCES
-                                 if self.observation_kind == "preview" else (),
+                                 if self.observation_kind in ("preview", "conflicts") else (),
                                  foe_features=self.observation_kind == "conflicts",
                                  bank_seed=self.bank_seed)
             self._cosims[scenario_index] = cosim
         return cosim
 
     def draw_start(self, rng: np.random.Generator, condition: int,
-                   wait_at: float | None = None) -> tuple[EgoStart, int]:
+                   wait_at: float | None = None, spread: float | None = None
+                   ) -> tuple[EgoStart, int]:
         """The randomised start of ``condition`` and a SUMO seed, drawn from ``rng`` (what
         ``reset`` does; ``gymnasium.utils.seeding.np_random(seed)`` reproduces a reset's draw).
         ``wait_at`` in [0, 1] places the extra warm-up in the condition's phase slice instead of
-        drawing it (0.5: the slice's centre)."""
+        drawing it (0.5: the slice's centre); ``spread`` in [0, 1] shrinks the ``ego.randomize``
+        ranges about their centres to that fraction (0: every start at the centre; the same
+        draws, so 1 and None are the scenario's own starts)."""
         cond = self.conditions[condition]
         rnd = self.specs[cond.scenario_index].ego.randomize
-        start = EgoStart(s=cond.base_s + rng.uniform(*rnd.pos),
-                         lateral=rng.uniform(*rnd.lateral),
-                         heading=rng.uniform(*rnd.heading),
-                         speed=rng.uniform(*rnd.speed))
+
+        def draw(bounds: tuple[float, float]) -> float:
+            value = rng.uniform(*bounds)
+            if spread is None or spread == 1.0:
+                return value
+            centre = 0.5 * (bounds[0] + bounds[1])
+            return centre + spread * (value - centre)
+
+        start = EgoStart(s=cond.base_s + draw(rnd.pos), lateral=draw(rnd.lateral),
+                         heading=draw(rnd.heading), speed=draw(rnd.speed))
         sumo_seed = int(rng.integers(0, 2**31 - 1))
         jitter = self.cosimulation(cond.scenario_index).warmup_jitter
         if jitter > 0:  # drawn last, so a scenario without it draws what it always did
@@ -293,13 +302,15 @@ class DrivingEnv(gym.Env):
         options = dict(options or {})
         condition = options.pop("condition", None)
         wait_at = options.pop("wait_at", None)
+        spread = options.pop("spread", None)
         if options:
             raise ConfigError(f"reset options: unknown key(s) {sorted(options)} (valid: "
-                              "condition, wait_at)")
-        if wait_at is not None and (isinstance(wait_at, bool) or not isinstance(
-                wait_at, int | float) or not 0.0 <= wait_at <= 1.0):
-            raise ConfigError(f"reset options: wait_at must be a number in [0, 1], got "
-                              f"{wait_at!r}")
+                              "condition, wait_at, spread)")
+        for key, value in (("wait_at", wait_at), ("spread", spread)):
+            if value is not None and (isinstance(value, bool) or not isinstance(
+                    value, int | float) or not 0.0 <= value <= 1.0):
+                raise ConfigError(f"reset options: {key} must be a number in [0, 1], got "
+                                  f"{value!r}")
         if condition is not None and (isinstance(condition, bool | np.bool_) or not isinstance(
                 condition, int | np.integer) or not 0 <= condition < self.num_conditions):
             raise ConfigError(f"reset options: condition must be an integer in "
@@ -310,7 +321,8 @@ class DrivingEnv(gym.Env):
         self.condition = int(condition)
         cond = self.conditions[self.condition]
         start, sumo_seed = self.draw_start(self.np_random, self.condition,
-                                           None if wait_at is None else float(wait_at))
+                                           None if wait_at is None else float(wait_at),
+                                           None if spread is None else float(spread))
         self._active = cond.scenario_index
         snap = self.cosimulation(cond.scenario_index).reset(sumo_seed, start)
         if self.render_mode == "human" and self._sim is not None:

@@ -197,11 +197,11 @@ PREVIEW_FEATURES = (
     *(Feature(f"heading_ahead_{d:g}", -math.pi, math.pi, 0.5,
               f"the reference path's heading {d:g} m ahead of the ego's arc length minus its "
               "heading there (rad, wrapped, left +; the turn to come; 0 on a straight road; "
-              "preview layout only)")
+              "preview and conflicts layouts only)")
       for d in PREVIEW_DISTANCES),
     Feature("v_ref", 0.0, MAX_SPEED, 2.0,
             "the route's reference speed, the scenario's ego.v_ref (m/s; the speed the cost "
-            "tracks, which differs between scenarios; preview layout only)"),
+            "tracks, which differs between scenarios; preview and conflicts layouts only)"),
 )
 # The signals state (``observation: signals``): the paper's 6 features, then these.
 SIGNAL_FEATURES = (
@@ -219,7 +219,10 @@ SIGNAL_FEATURES = (
     Feature("v_target", 0.0, MAX_SPEED, 2.0,
             "the speed the cost tracks: v_ref, or while the stopping rule says stop (red, or "
             "yellow early enough) the speed from which braking at cost.stop_decel stops "
-            "cost.stop_margin before the line (m/s; docs/signals.md; signals layout only)"),
+            "cost.stop_margin before the line (m/s; docs/signals.md; signals layout only); "
+            "in the conflicts layout the lower of that and the give-way rule's, which stops "
+            "the same way at a junction's give-way line while the gap to a priority vehicle "
+            "is unsafe (docs/junctions.md)"),
 )
 _ORDINALS = {1: "", 2: "second ", 3: "third ", 4: "fourth "}  # "the [second ]nearest"
 # The conflicts state (``observation: conflicts``): the signals state, then per foe slot these
@@ -258,7 +261,8 @@ def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout
     ``PREVIEW_FEATURES`` (6 features, 9 with ``obstacle``). ``"passing"``: the overtaking
     layout followed by ``NEAR_FEATURES`` (25 features). ``"signals"``: the 6-feature layout
     followed by ``SIGNAL_FEATURES`` (10 features, with or without ``obstacle``);
-    ``"conflicts"``: the signals layout followed by ``FOE_FEATURES`` (16 features)."""
+    ``"conflicts"``: the signals layout followed by ``FOE_FEATURES`` and ``PREVIEW_FEATURES``
+    (19 features: a junction's turn needs its heading ahead as much as its traffic)."""
     if kind == "overtaking":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + LANE_FEATURES)
     if kind == "passing":
@@ -266,7 +270,8 @@ def observation_layout(obstacle: bool, kind: str = "paper") -> ObservationLayout
     if kind == "signals":
         return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + SIGNAL_FEATURES)
     if kind == "conflicts":
-        return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + SIGNAL_FEATURES + FOE_FEATURES)
+        return ObservationLayout(EGO_FEATURES + FRONT_FEATURES + SIGNAL_FEATURES + FOE_FEATURES
+                                 + PREVIEW_FEATURES)
     if kind not in ("paper", "preview"):
         raise ConfigError(f"observation: unknown layout {kind!r} (valid: {', '.join(LAYOUTS)})")
     paper = EGO_FEATURES + (FRONT_FEATURES if obstacle else ())
@@ -283,6 +288,15 @@ _NONE = (FRONT_RANGE, 0.0, 0.0)
 _NO_SIGNAL = (SIGNAL_RANGE, 0.0, SIGNAL_TIME_CAP)
 
 
+def _preview_values(snap: Snapshot) -> list[float]:
+    """``PREVIEW_FEATURES`` of a snapshot taken with the heading ahead."""
+    if len(snap.heading_ahead) != len(PREVIEW_DISTANCES):
+        raise ValueError("observe_values: the preview and conflicts layouts need a snapshot "
+                         "with the heading ahead "
+                         "(Cosimulation(heading_preview=PREVIEW_DISTANCES))")
+    return [*snap.heading_ahead, snap.v_ref]
+
+
 def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
                    front_vehicle: bool = True) -> list[float]:
     """:func:`observe` as a list of floats in the layout's order (the environment's per-step
@@ -293,12 +307,8 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
     if not obstacle and kind == "paper":
         return [snap.dy, snap.dphi, v]
     if kind == "preview":
-        if len(snap.heading_ahead) != len(PREVIEW_DISTANCES):
-            raise ValueError("observe_values: the preview layout needs a snapshot with the "
-                             "heading ahead (Cosimulation(heading_preview=PREVIEW_DISTANCES))")
         values = observe_values(snap, obstacle, "paper", front_vehicle)
-        values.extend(snap.heading_ahead)
-        values.append(snap.v_ref)
+        values.extend(_preview_values(snap))
         return values
     if not front_vehicle:
         if kind != "paper":
@@ -318,11 +328,14 @@ def observe_values(snap: Snapshot, obstacle: bool, kind: str = "paper",
         else:
             values.extend((signal.distance, signal.state, signal.time_to_change,
                            signal.v_target))
+        if snap.give_way is not None:  # waiting for a safe gap (gps_sumo.sim.give_way)
+            values[-1] = min(values[-1], snap.give_way.v_target)
         if kind == "conflicts":
             if snap.foes is None:
                 raise ValueError("observe_values: the conflicts layout needs a snapshot with "
                                  "foes (Cosimulation(foe_features=True))")
             values.extend(foe_features(snap.foes))
+            values.extend(_preview_values(snap))
         return values
     values.append(snap.y_route)
     scene = snap.lanes
@@ -402,13 +415,15 @@ def observation_markdown() -> str:
                      f"{_none(f)} | {f.doc} |")
     signals = paper6 + len(SIGNAL_FEATURES)
     lines += ["", "## The conflicts layout", "",
-              "`observation: conflicts` (opt-in; not the paper's) is the signals layout followed "
-              f"by the {FOE_SLOTS} nearest vehicles heading for a conflict point with the ego's "
-              "path at a junction, from SUMO's foe links (`gps_sumo/sim/foes.py`), nearest to "
-              "its point first.", "",
+              "`observation: conflicts` (the built-in junction tasks'; not the paper's) is the "
+              f"signals layout followed by the {FOE_SLOTS} nearest vehicles heading for a "
+              "conflict point with the ego's path at a junction, from SUMO's foe links "
+              "(`gps_sumo/sim/foes.py`), nearest to its point first, and by the preview's "
+              "heading ahead and `v_ref`. `v_target` also follows the give-way rule "
+              "([Junctions](junctions.md)).", "",
               "| # | feature | low | high | scale | none | meaning |",
               "|---|---|---|---|---|---|---|"]
-    for i, f in enumerate(FOE_FEATURES):
+    for i, f in enumerate(FOE_FEATURES + PREVIEW_FEATURES):
         lines.append(f"| {signals + i} | `{f.name}` | {f.low:g} | {f.high:g} | {f.scale:g} | "
                      f"{_none(f)} | {f.doc} |")
     return "\n".join(lines) + "\n"

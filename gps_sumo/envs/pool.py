@@ -30,8 +30,10 @@ if TYPE_CHECKING:
 
 ENV_VAR = "GPS_SUMO_WORKERS"
 
-# (act, condition, reset seed[, wait_at]); act must pickle for a pool; wait_at: run_episode's
-Job = tuple[ActFn, int, int] | tuple[ActFn, int, int, float | None]
+# (act, condition, reset seed[, wait_at[, spread]]); act must pickle for a pool; wait_at and
+# spread: run_episode's
+Job = (tuple[ActFn, int, int] | tuple[ActFn, int, int, float | None]
+       | tuple[ActFn, int, int, float | None, float | None])
 
 
 def worker_count(conditions: int, requested: int | None = None) -> int:

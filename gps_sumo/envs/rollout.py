@@ -90,12 +90,14 @@ def episode_seed(*keys: int) -> int:
 
 
 def run_episode(env: Any, act: ActFn, condition: int, seed: int,
-                wait_at: float | None = None) -> Episode:
-    """Reset on ``condition`` with ``seed`` (and the reset option ``wait_at`` unless None) and
-    run ``act`` until the episode ends."""
+                wait_at: float | None = None, spread: float | None = None) -> Episode:
+    """Reset on ``condition`` with ``seed`` (and the reset options ``wait_at`` and ``spread``
+    unless None) and run ``act`` until the episode ends."""
     options: dict[str, Any] = {"condition": condition}
     if wait_at is not None:
         options["wait_at"] = wait_at
+    if spread is not None:
+        options["spread"] = spread
     _, info = env.reset(seed=seed, options=options)
     s_start = info.get("s", 0.0)
     route_target = info.get("route_target")

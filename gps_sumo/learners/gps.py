@@ -44,7 +44,7 @@ from gps_sumo.learners.base import (
     linear_gaussian_act_for,
     linear_gaussian_payload,
 )
-from gps_sumo.learners.gps_settings import AUGMENT_MAX_SCALES, GPSSettings
+from gps_sumo.learners.gps_settings import AUGMENT_MAX_SCALES, GPSSettings, resolved_settings
 from gps_sumo.learners.local_state import local_state
 from gps_sumo.learners.regression_buffer import RegressionBuffer
 from gps_sumo.nn import GLOBAL_POLICY_FILE, remote
@@ -105,6 +105,7 @@ class GPSLearner:
     def _build(self, env: DrivingEnv, config: RunConfig) -> None:
         """The local controllers, their costs, GPS, the evaluation starts, the episode runner
         and the network's buffer."""
+        self.settings = resolved_settings(self.settings, env.layout)  # its "auto" values
         kinds = resolve_initial_controllers(self.settings.initial_controllers, env.layout)
         inits = initial_starts(kinds, config.pd)
         self.locals_per_condition = len(inits)
@@ -166,7 +167,7 @@ class GPSLearner:
                 # so its samples meet one signal phase (docs/signals.md)
                 jobs.append((NoisyLinearGaussian(acting, policy.sample_noise(rng, 1)[0]),
                              self.condition_of(k), episode_seed(self.seed, round_index, k, j),
-                             PHASE_CENTRE))
+                             PHASE_CENTRE, self.settings.sample_spread))
         episodes = self.runner.run(jobs, progress)  # every condition's samples, maybe at once
         steps = sum(ep.steps for ep in episodes)
         # per local controller, its samples' whole observations of the real (not padded)

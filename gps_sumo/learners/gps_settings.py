@@ -4,10 +4,11 @@ the global network, the local controllers' state), each field with its meaning a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import ClassVar
+from dataclasses import dataclass, replace
+from typing import ClassVar, Literal
 
 from gps_sumo.envs.controllers import AUTO_INITIAL, INITIAL_CONTROLLERS
+from gps_sumo.envs.observation import ObservationLayout
 from gps_sumo.gps.algorithm import GPSConfig
 from gps_sumo.learners.local_state import LOCAL_STATES
 from gps_sumo.sections import check_in, check_range
@@ -16,6 +17,16 @@ from gps_sumo.state_tree import register_dataclass
 # the cap of a perturbed feature's standard deviation, in its typical scales (observation
 # table): a diverging forward pass of a poor dynamics fit otherwise predicts any spread
 AUGMENT_MAX_SCALES = 3.0
+# What gps.init_variance, gps.sample_spread and gps.local_state: auto become (resolved_settings):
+# where the state shows the traffic the ego gives way to (observation: conflicts, the junction
+# tasks: docs/junctions.md), measured on their tuning seed (docs/report/junctions.md): less
+# exploration noise, every sample of a condition from its centre start (a local controller is
+# linear: its samples must agree on waiting or going) and local controllers on the driving
+# features only; elsewhere the paper's setting.
+INIT_VARIANCE = 0.1
+JUNCTION_INIT_VARIANCE = 0.03
+JUNCTION_SAMPLE_SPREAD = 0.0
+JUNCTION_LAYOUT_FEATURE = "foe1_distance"  # a layout with it shows the junctions' traffic
 
 
 @dataclass(frozen=True)
@@ -25,7 +36,9 @@ class GPSSettings(GPSConfig):
 
     HIDDEN: ClassVar[tuple[str, ...]] = ("seed", "eta_search")
 
-    init_variance: float = 0.1  # variance of the PD initialisation (normalised action units)
+    # variance of the PD initialisation (normalised action units); auto: INIT_VARIANCE, or
+    # JUNCTION_INIT_VARIANCE in the conflicts state
+    init_variance: float | Literal["auto"] = "auto"
     global_policy: bool = True  # distil a global MLP from the local controllers every iteration
     global_epochs: int = 100  # training epochs of the network per iteration
     global_hidden: tuple[int, ...] = (64, 64)  # the network's hidden layer sizes
@@ -46,14 +59,22 @@ class GPSSettings(GPSConfig):
     # bounds [-1, 1], i.e. what the environment applies (a linear controller's action far from
     # its samples can be several times the bound; fitting it distorts the network elsewhere)
     global_clip_targets: bool = False
-    # what the local controllers see: "observation" (all of it) or "paper" (only the paper's
+    # what the local controllers see: "observation" (all of it), "paper" (only the paper's
     # features of it, 3 or 6 with the obstacle: their dynamics fit, cost and LQR run on those,
     # while the network still sees the whole observation, e.g. the preview's path ahead; GPS's
-    # state vs observation)
-    local_state: str = "observation"
+    # state vs observation) or "driving" (all but the junctions' traffic and the light's own
+    # features: what the cost reads and the path ahead); auto: driving in the conflicts state,
+    # else observation
+    local_state: str = "auto"
     # the features the local controllers see, by name (empty: as local_state says); e.g. the
     # overtaking layout without its neighbour vehicles
     local_features: tuple[str, ...] = ()
+    # the local controllers' samples start within this fraction of the scenario's
+    # ego.randomize ranges about their centres (0: all of a condition's samples from its
+    # centre start, 1: the scenario's ranges): a local controller is linear, so where the
+    # start decides whether the ego waits at a junction or goes, its samples must agree;
+    # auto: JUNCTION_SAMPLE_SPREAD in the conflicts state, else 1
+    sample_spread: float | Literal["auto"] = "auto"
     # perturbed copies of every buffered state in the network's regression, each labelled by
     # its local controller: the state moved by delta ~ N(0, global_augment_scale^2 Sigma_t),
     # Sigma_t the controller's predicted state spread under its fitted dynamics, each
@@ -78,7 +99,8 @@ class GPSSettings(GPSConfig):
             check_range(name in names, f"gps.initial_controllers[{i}]",
                         f"must be one of {', '.join(names)}", name)
         # normalised actions live in [-1, 1]: a variance above 10 (std 3.2) only saturates
-        check_in("gps.init_variance", self.init_variance, 0.0, 10.0, lo_open=True)
+        if self.init_variance != "auto":
+            check_in("gps.init_variance", self.init_variance, 0.0, 10.0, lo_open=True)
         check_in("gps.global_epochs", self.global_epochs, 1, 100_000)
         check_in("gps.global_buffer_iterations", self.global_buffer_iterations, 1, 10_000)
         check_range(1 <= len(self.global_hidden) <= 10, "gps.global_hidden",
@@ -91,6 +113,8 @@ class GPSSettings(GPSConfig):
                     "'mdgps' needs gps.global_policy: true", self.global_mode)
         check_in("gps.global_lin_strength", self.global_lin_strength, 0.0, 1e6, lo_open=True)
         check_in("gps.global_rollouts", self.global_rollouts, 0, 1000)
+        if self.sample_spread != "auto":
+            check_in("gps.sample_spread", self.sample_spread, 0.0, 1.0)
         check_in("gps.global_augment", self.global_augment, 0, 100)
         check_in("gps.global_augment_scale", self.global_augment_scale, 0.0, 10.0,
                  lo_open=True)
@@ -100,16 +124,35 @@ class GPSSettings(GPSConfig):
                     "needs gps.global_policy: true", self.global_rollouts)
         check_range(self.local_state in LOCAL_STATES, "gps.local_state",
                     f"must be one of {', '.join(LOCAL_STATES)}", self.local_state)
-        check_range(not (self.local_features and self.local_state != "observation"),
+        check_range(not (self.local_features
+                         and self.local_state not in ("observation", "auto")),
                     "gps.local_features", "give gps.local_state or gps.local_features, not both",
                     list(self.local_features))
         check_range(not self.local_features or self.global_mode == "distil",
                     "gps.local_features", "needs gps.global_mode: distil (as gps.local_state)",
                     list(self.local_features))
-        check_range(self.local_state == "observation" or self.global_mode == "distil",
+        check_range(self.local_state in ("observation", "auto") or self.global_mode == "distil",
                     "gps.local_state", "'paper' needs gps.global_mode: distil (MDGPS bounds "
                     "the local controllers to the network's linearisation in their own state)",
                     self.local_state)
+
+
+def resolved_settings(settings: GPSSettings, layout: ObservationLayout) -> GPSSettings:
+    """``settings`` with ``auto`` values resolved for an env's state ``layout`` (the constants
+    above; ``local_state: auto`` is ``driving`` in the conflicts state under distil, where no
+    ``local_features`` are given, else ``observation``)."""
+    junction = JUNCTION_LAYOUT_FEATURE in layout
+    local = settings.local_state
+    if local == "auto":
+        local = ("driving" if junction and settings.global_mode == "distil"
+                 and not settings.local_features else "observation")
+    return replace(
+        settings,
+        init_variance=(settings.init_variance if settings.init_variance != "auto"
+                       else JUNCTION_INIT_VARIANCE if junction else INIT_VARIANCE),
+        sample_spread=(settings.sample_spread if settings.sample_spread != "auto"
+                       else JUNCTION_SAMPLE_SPREAD if junction else 1.0),
+        local_state=local)
 
 
 register_dataclass(GPSSettings, "gps.GPSSettings")  # the config GPS's checkpoint state holds

@@ -14,12 +14,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from gps_sumo.envs.cost import DrivingCost
-from gps_sumo.envs.observation import ObservationLayout, observation_layout
+from gps_sumo.envs.observation import (
+    FOE_FEATURES,
+    SIGNAL_FEATURES,
+    ObservationLayout,
+    observation_layout,
+)
 from gps_sumo.gps.policy import LinearGaussianPolicy, embed_policy, restrict_policy
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.sections import check_range
 
-LOCAL_STATES = ("observation", "paper")
+LOCAL_STATES = ("auto", "observation", "paper", "driving")
+# what the "driving" local state leaves out: the traffic at junctions and the light's own
+# features (its v_target stays: the cost tracks it)
+_NOT_DRIVING = frozenset(f.name for f in FOE_FEATURES) | frozenset(
+    f.name for f in SIGNAL_FEATURES if f.name != "v_target")
 
 
 @dataclass(frozen=True)
@@ -51,6 +60,9 @@ def local_state(observation: ObservationLayout, obstacle: bool, kind: str,
     setting) when it leaves out a feature any of the ``costs`` reads."""
     if kind == "paper":
         layout = observation_layout(obstacle, "paper")
+    elif kind == "driving":
+        layout = ObservationLayout(tuple(f for f in observation.features
+                                         if f.name not in _NOT_DRIVING))
     elif features:
         layout = ObservationLayout(tuple(observation.features[observation.index(name)]
                                          for name in features))

@@ -19,7 +19,8 @@ import numpy as np
 
 from gps_sumo.errors import ScenarioError
 from gps_sumo.scenario.spec import AUTO, ScenarioSpec
-from gps_sumo.sim.foes import Foe, FoeWatch
+from gps_sumo.sim.foes import Foe, FoeWatch, nearest_per_vehicle
+from gps_sumo.sim.give_way import GiveWayRule, GiveWayView, give_way_lines
 from gps_sumo.sim.lanes import LaneTracker
 from gps_sumo.sim.perception import (
     NO_FRONT,
@@ -100,7 +101,9 @@ class Snapshot:
     none), ``red_light`` whether this step crossed a stop line the stopping rule said to stop
     at; ``collision_kinds`` one of ``COLLISION_KINDS`` per ``collided_with`` id; ``foes`` the
     vehicles heading for the ego's conflict points at junctions
-    (:class:`~gps_sumo.sim.foes.FoeWatch`; None unless ``Cosimulation(foe_features=True)``).
+    (:class:`~gps_sumo.sim.foes.FoeWatch`; None unless ``Cosimulation(foe_features=True)``);
+    ``give_way`` the give-way rule at the next junction where the ego must yield to a priority
+    foe (:class:`~gps_sumo.sim.give_way.GiveWayView`; None without foes or such a junction).
     """
 
     ego: np.ndarray
@@ -122,6 +125,7 @@ class Snapshot:
     red_light: bool = False
     collision_kinds: tuple[str, ...] = ()
     foes: tuple[Foe, ...] | None = None
+    give_way: GiveWayView | None = None
 
 
 class Cosimulation:
@@ -171,6 +175,10 @@ class Cosimulation:
                                    params.stop_decel, params.stop_margin
                                    ) if self.geometry.signal_stops else None
         self.foes = FoeWatch(self.geometry.foe_links, ego.length) if foe_features else None
+        lines = give_way_lines(self.geometry.foe_links)
+        self.give_way = (GiveWayRule(lines, ego.v_ref, ego.accel_limit, params.stop_decel,
+                                     params.stop_margin, ego.length)
+                         if foe_features and lines else None)
         # sim.reset: saved: resets load warmed-up states (``bank_seed``: which warm-up runs)
         self.state_bank = StateBank(spec, self.geometry.net_file, self.warmup_jitter,
                                     bank_seed, self.extra_sumo_args
@@ -245,6 +253,8 @@ class Cosimulation:
         self.perception.reset()
         if self.signals is not None:
             self.signals.reset(self.sim, proj.s + 0.5 * self.vehicle.length, self._xs[3])
+        if self.give_way is not None:
+            self.give_way.reset()
         return self._snapshot()
 
     def fixed_time_clock(self) -> FixedTimeClock | None:
@@ -352,9 +362,14 @@ class Cosimulation:
         if self.signals is not None:
             signal = self.signals.update(self.sim, s_ego + 0.5 * veh.length, v_ego)
             red_light = self.signals.violation is not None
-        foes = (None if self.foes is None
-                else self.foes.observe(self.sim.lane_vehicles, s_ego + 0.5 * veh.length))
+        foes = give_way = None
+        if self.foes is not None:
+            s_front = s_ego + 0.5 * veh.length
+            every = self.foes.observe(self.sim.lane_vehicles, s_front, every=True)
+            foes = nearest_per_vehicle(every, self.foes.slots)
+            if self.give_way is not None:
+                give_way = self.give_way.update(every, s_front, v_ego)
         return Snapshot(ego, s_ego, dy, dphi, front, collided, offroad, route_end, self._time,
                         d_ego, lane, obstacle_gap, scene, ahead, self.spec.ego.v_ref, signal,
-                        red_light, kinds, foes)
+                        red_light, kinds, foes, give_way)
 

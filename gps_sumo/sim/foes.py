@@ -32,6 +32,12 @@ FOE_SLOTS = 2  # foes in the state
 FOE_RANGE = 100.0  # m: the "none" distance, and how far ahead conflict points are watched
 ONCOMING_FOE_ANGLE = 3.0 * math.pi / 4.0  # rad: a foe approaching this far from the ego's heading
 NO_FOE = (FOE_RANGE, 0.0, FOE_RANGE)
+# SUMO's turn-indicator signal bits (VEH_SIGNAL_BLINKER_RIGHT / _LEFT); SUMO's drivers indicate
+# a turn about 100 m before the junction
+INDICATOR_RIGHT, INDICATOR_LEFT = 1, 2
+# the indicator a turning link's vehicles show, by sumolib's link direction
+_DIRECTION_INDICATOR = {"r": INDICATOR_RIGHT, "R": INDICATOR_RIGHT, "l": INDICATOR_LEFT,
+                        "L": INDICATOR_LEFT, "t": INDICATOR_LEFT}
 
 
 @dataclass(frozen=True)
@@ -39,12 +45,18 @@ class FoeLink:
     """A link that conflicts with the ego's at a junction: the conflict point at arc length
     ``s_conflict`` of the ego's path; the foe's lanes up to it, ``lanes`` (its approach lane,
     then its internal lanes), each with the foe's distance from that lane's start to the
-    conflict point, ``to_conflict`` (m); ``kind``: crossing, oncoming or merging."""
+    conflict point, ``to_conflict`` (m); ``kind``: crossing, oncoming or merging;
+    ``s_stop``: the arc length where the ego's lane before that junction ends (its give-way
+    line); ``ego_yields``: the junction's logic gives the foe's link priority over the ego's
+    (the ego must give way to it: :mod:`gps_sumo.sim.give_way`)."""
 
     s_conflict: float
     lanes: tuple[str, ...]
     to_conflict: tuple[float, ...]
     kind: str
+    s_stop: float = math.inf
+    ego_yields: bool = False
+    indicator: int = 0  # the indicator its vehicles show (a turn's), 0 for straight on
 
 
 @dataclass(frozen=True)
@@ -56,6 +68,8 @@ class Foe:
     speed: float
     ego_distance: float
     kind: str
+    s_stop: float = math.inf  # the ego's give-way line at that junction (FoeLink.s_stop)
+    ego_yields: bool = False  # the ego must give way to it (FoeLink.ego_yields)
 
 
 def _internal_chain(net: Any, via_lane_id: str) -> list[Any]:
@@ -118,9 +132,11 @@ def _kind(merges: bool, ego_approach: Any, foe_approach: Any) -> str:
     return "oncoming" if angle > ONCOMING_FOE_ANGLE else "crossing"
 
 
-def foe_links(net: Any, lane_ids: Sequence[str], path: ReferencePath) -> tuple[FoeLink, ...]:
+def foe_links(net: Any, lane_ids: Sequence[str], path: ReferencePath,
+              lane_end_s: Sequence[float] | None = None) -> tuple[FoeLink, ...]:
     """The foe links of every junction passage of a lane sequence (the ego's reference lanes,
-    internal ones included) in a sumolib ``net`` read with internal lanes, in path order."""
+    internal ones included) in a sumolib ``net`` read with internal lanes, in path order;
+    ``lane_end_s[k]``: the arc length where lane ``k`` ends (the links' ``s_stop``)."""
     out: list[FoeLink] = []
     normal = [k for k, lane_id in enumerate(lane_ids) if not lane_id.startswith(":")]
     for k, k_next in itertools.pairwise(normal):
@@ -153,11 +169,16 @@ def foe_links(net: Any, lane_ids: Sequence[str], path: ReferencePath) -> tuple[F
             to_conflict = (approach.getLength() + along,
                            *(along - float(start) for start in starts[:-1]))
             out.append(FoeLink(float(s_conflict), lanes, tuple(float(d) for d in to_conflict),
-                               _kind(merges, net.getLane(lane_ids[k]), approach)))
+                               _kind(merges, net.getLane(lane_ids[k]), approach),
+                               math.inf if lane_end_s is None else float(lane_end_s[k]),
+                               # a light decides at a signalised link, not the give-way rule
+                               bool(node.forbids(conn, ego_conn)) and not ego_conn.getTLSID(),
+                               _DIRECTION_INDICATOR.get(conn.getDirection(), 0)))
     return tuple(sorted(out, key=lambda link: link.s_conflict))
 
 
-LaneVehicles = Callable[[str], Sequence[tuple[str, float, float]]]  # lane -> (id, pos, speed)
+# lane -> (id, front-bumper pos, speed, indicator bits)
+LaneVehicles = Callable[[str], Sequence[tuple[str, float, float, int]]]
 
 
 class FoeWatch:
@@ -171,26 +192,43 @@ class FoeWatch:
         self.ego_length = ego_length
         self.slots = slots
 
-    def observe(self, lane_vehicles: LaneVehicles, s_front: float) -> tuple[Foe, ...]:
+    def observe(self, lane_vehicles: LaneVehicles, s_front: float, every: bool = False
+                ) -> tuple[Foe, ...]:
         """The nearest foes (at most ``slots``) for an ego whose front bumper is at
-        ``s_front``; ``lane_vehicles(lane)`` gives ``(id, front-bumper position, speed)`` of the
-        vehicles on a lane (SUMO's)."""
-        best: dict[str, Foe] = {}
+        ``s_front``, each vehicle once, at its nearest conflict point; with ``every``, each
+        vehicle at each of its conflict points, all of them (what the give-way rule reads).
+        ``lane_vehicles(lane)`` gives ``(id, front-bumper position, speed, indicator)`` of the
+        vehicles on a lane (SUMO's). On a link's approach lane, which its vehicles share with
+        the lane's other links, a vehicle counts for the links its indicator agrees with: a
+        turn's when it shows that turn's, straight on's when it shows none (so a driver who
+        has not yet indicated counts as going straight on); on a link's internal lanes every
+        vehicle counts."""
+        pairs: list[Foe] = []
         for link in self.links:
             ego_distance = link.s_conflict - s_front
             if ego_distance > FOE_RANGE or ego_distance < -self.ego_length:
                 continue
-            for lane, to_conflict in zip(link.lanes, link.to_conflict, strict=True):
-                for vehicle_id, pos, speed in lane_vehicles(lane):
+            for k, (lane, to_conflict) in enumerate(zip(link.lanes, link.to_conflict,
+                                                        strict=True)):
+                for vehicle_id, pos, speed, indicator in lane_vehicles(lane):
+                    if k == 0 and indicator != link.indicator:
+                        continue  # it indicates another link of its lane
                     distance = to_conflict - pos
                     if distance < 0.0 or distance > FOE_RANGE:
                         continue  # passed the point (its front), or too far to matter yet
-                    known = best.get(vehicle_id)
-                    if known is None or distance < known.distance:
-                        best[vehicle_id] = Foe(vehicle_id, distance, speed, ego_distance,
-                                               link.kind)
-        return tuple(sorted(best.values(), key=lambda f: (f.distance, f.vehicle_id))
-                     [: self.slots])
+                    pairs.append(Foe(vehicle_id, distance, speed, ego_distance, link.kind,
+                                     link.s_stop, link.ego_yields))
+        pairs.sort(key=lambda f: (f.distance, f.vehicle_id, f.ego_distance))
+        return tuple(pairs) if every else nearest_per_vehicle(pairs, self.slots)
+
+
+def nearest_per_vehicle(pairs: Sequence[Foe], slots: int = FOE_SLOTS) -> tuple[Foe, ...]:
+    """Each vehicle of ``pairs`` (sorted nearest first, :meth:`FoeWatch.observe` with
+    ``every``) once, at its nearest conflict point; the first ``slots``."""
+    best: dict[str, Foe] = {}
+    for foe in pairs:
+        best.setdefault(foe.vehicle_id, foe)
+    return tuple(list(best.values())[:slots])
 
 
 def foe_features(foes: Sequence[Foe], slots: int = FOE_SLOTS) -> list[float]:

@@ -174,7 +174,7 @@ class ScenarioGeometry:
                               for tls in {s.tls_id for s in stops}), default=0.0),
             yields=_route_yields(net, ref.lane_ids),
             crosses_traffic=_crosses_other_arms(net, ref.lane_ids),
-            foe_links=foe_links(net, ref.lane_ids, path),
+            foe_links=foe_links(net, ref.lane_ids, path, lane_end_s),
             front_corridor=front_corridor(_lane_spacing(
                 [lane for lane in lanes if lane.getEdge().getFunction() != "internal"])),
         )

@@ -46,6 +46,14 @@ _COLOURS = {"G": GREEN, "g": GREEN, "s": GREEN, "o": GREEN, "O": GREEN, "y": YEL
             "r": RED, "R": RED, "u": RED}
 
 
+def stopping_speed(v_ref: float, stop_decel: float, stop_margin: float, distance: float
+                   ) -> float:
+    """The speed (m/s, at most ``v_ref``) from which braking at ``stop_decel`` (m/s^2) stops
+    ``stop_margin`` (m) before a line ``distance`` (m) ahead (the target while the ego must
+    stop)."""
+    return min(v_ref, math.sqrt(2.0 * stop_decel * max(0.0, distance - stop_margin)))
+
+
 def link_colour(state_char: str) -> str:
     """The colour class of one SUMO signal state letter (``G g s o O`` green, ``y Y`` yellow,
     ``r R u`` red)."""
@@ -252,8 +260,7 @@ class SignalWatch:
         """``v_target`` (m/s) at ``distance`` (m) from the stop line (module docstring)."""
         if not must_stop:
             return self.v_ref
-        room = max(0.0, distance - self.stop_margin)
-        return min(self.v_ref, math.sqrt(2.0 * self.stop_decel * room))
+        return stopping_speed(self.v_ref, self.stop_decel, self.stop_margin, distance)
 
     def moved(self, view: SignalView, ds: float) -> SignalView:
         """``view`` with the front bumper ``ds`` (m) further along the path and the light's

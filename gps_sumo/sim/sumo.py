@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from gps_sumo.errors import SimulationError
+from gps_sumo.sim.foes import INDICATOR_LEFT, INDICATOR_RIGHT
 from gps_sumo.sim.signals import SignalPlan
 from gps_sumo.sim.vehicle import box_from_front_bumper
 
@@ -279,11 +280,13 @@ class SumoSimulation:
         """IDs of every vehicle in the network."""
         return tuple(self._api.vehicle.getIDList())
 
-    def lane_vehicles(self, lane_id: str) -> list[tuple[str, float, float]]:
-        """``(id, front-bumper position on the lane (m), speed (m/s))`` of the vehicles on a
-        lane, from the last step."""
+    def lane_vehicles(self, lane_id: str) -> list[tuple[str, float, float, int]]:
+        """``(id, front-bumper position on the lane (m), speed (m/s), indicator)`` of the
+        vehicles on a lane, from the last step; the indicator is SUMO's signal bits' turn
+        indicators: ``INDICATOR_RIGHT``, ``INDICATOR_LEFT``, both or 0."""
         v = self._api.vehicle
-        return [(str(i), float(v.getLanePosition(i)), float(v.getSpeed(i)))
+        return [(str(i), float(v.getLanePosition(i)), float(v.getSpeed(i)),
+                 int(v.getSignals(i)) & (INDICATOR_RIGHT | INDICATOR_LEFT))
                 for i in self._api.lane.getLastStepVehicleIDs(lane_id)]
 
     def remove_vehicle(self, veh_id: str) -> None:
