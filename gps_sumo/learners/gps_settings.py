@@ -17,15 +17,19 @@ from gps_sumo.state_tree import register_dataclass
 # the cap of a perturbed feature's standard deviation, in its typical scales (observation
 # table): a diverging forward pass of a poor dynamics fit otherwise predicts any spread
 AUGMENT_MAX_SCALES = 3.0
-# What gps.init_variance, gps.sample_spread and gps.local_state: auto become (resolved_settings):
-# where the state shows the traffic the ego gives way to (observation: conflicts, the junction
-# tasks: docs/junctions.md), measured on their tuning seed (docs/report/junctions.md): less
-# exploration noise, every sample of a condition from its centre start (a local controller is
-# linear: its samples must agree on waiting or going) and local controllers on the driving
-# features only; elsewhere the paper's setting.
+# What gps.init_variance, sample_spread, local_state, global_shuffle and global_clip_targets:
+# auto become (resolved_settings): where the state shows the traffic the ego gives way to
+# (observation: conflicts, the junction tasks: docs/junctions.md), as measured on their tuning
+# seeds (docs/report/junctions.md): less exploration noise, every sample of a condition from its
+# centre start (a local controller is linear: its samples must agree on waiting or going),
+# local controllers on the driving features only, the network taught that the traffic they
+# ignore does not change their actions, and its targets clipped to the action bounds;
+# elsewhere the settings the stored results were measured with.
 INIT_VARIANCE = 0.1
 JUNCTION_INIT_VARIANCE = 0.03
 JUNCTION_SAMPLE_SPREAD = 0.0
+JUNCTION_SHUFFLE = 3  # gps.global_shuffle: auto with local_state driving
+JUNCTION_CLIP_TARGETS = True  # gps.global_clip_targets: auto in the conflicts state
 JUNCTION_LAYOUT_FEATURE = "foe1_distance"  # a layout with it shows the junctions' traffic
 
 
@@ -58,7 +62,8 @@ class GPSSettings(GPSConfig):
     # regress the network onto the local controllers' mean actions clipped to the action
     # bounds [-1, 1], i.e. what the environment applies (a linear controller's action far from
     # its samples can be several times the bound; fitting it distorts the network elsewhere)
-    global_clip_targets: bool = False
+    # (auto: true in the conflicts state, JUNCTION_CLIP_TARGETS; else false)
+    global_clip_targets: bool | Literal["auto"] = "auto"
     # what the local controllers see: "observation" (all of it), "paper" (only the paper's
     # features of it, 3 or 6 with the obstacle: their dynamics fit, cost and LQR run on those,
     # while the network still sees the whole observation, e.g. the preview's path ahead; GPS's
@@ -83,6 +88,11 @@ class GPSSettings(GPSConfig):
     # visited states only
     global_augment: int = 0
     global_augment_scale: float = 1.0  # scale of global_augment's state spread (above)
+    # copies of every buffered state in the network's regression whose features the local
+    # controllers do not see (gps.local_state / local_features) come from random buffered
+    # states, with the same labels (gps_sumo/learners/regression_buffer.py); auto:
+    # JUNCTION_SHUFFLE with local_state driving, else 0
+    global_shuffle: int | Literal["auto"] = "auto"
     # distil mode: fit and evaluate the network (and drive its global_rollouts episodes) in a
     # worker process of its own (gps_sumo/nn/remote.py), the fit overlapping the next iteration
     # on another core; the same numbers. Only on a machine with 2 or more cores.
@@ -116,6 +126,8 @@ class GPSSettings(GPSConfig):
         if self.sample_spread != "auto":
             check_in("gps.sample_spread", self.sample_spread, 0.0, 1.0)
         check_in("gps.global_augment", self.global_augment, 0, 100)
+        if self.global_shuffle != "auto":
+            check_in("gps.global_shuffle", self.global_shuffle, 0, 100)
         check_in("gps.global_augment_scale", self.global_augment_scale, 0.0, 10.0,
                  lo_open=True)
         check_range(self.global_augment == 0 or self.global_policy, "gps.global_augment",
@@ -152,6 +164,11 @@ def resolved_settings(settings: GPSSettings, layout: ObservationLayout) -> GPSSe
                        else JUNCTION_INIT_VARIANCE if junction else INIT_VARIANCE),
         sample_spread=(settings.sample_spread if settings.sample_spread != "auto"
                        else JUNCTION_SAMPLE_SPREAD if junction else 1.0),
+        global_shuffle=(settings.global_shuffle if settings.global_shuffle != "auto"
+                        else JUNCTION_SHUFFLE if local == "driving" else 0),
+        global_clip_targets=(settings.global_clip_targets
+                             if settings.global_clip_targets != "auto"
+                             else JUNCTION_CLIP_TARGETS and junction),
         local_state=local)
 
 

@@ -29,7 +29,12 @@ class RegressionBuffer:
     ``augment`` perturbed copies per state, moved by ``augment_scale`` times the controller's
     predicted state spread, each feature's standard deviation capped at ``max_std (m,)`` (the
     local controllers' features; None: uncapped), the moved observations clipped to
-    ``bounds = (low, high)`` (each ``(dx,)``: the observation space; None: unclipped)."""
+    ``bounds = (low, high)`` (each ``(dx,)``: the observation space; None: unclipped);
+    ``shuffle`` copies per visited state whose features the local controllers do not see are
+    those of random buffered states (their labels, which do not depend on them, the same): the
+    network learns that what its teachers ignore does not matter, instead of a correlation of
+    a few samples (the junction tasks' foes, whose gaps reach the teachers through
+    ``v_target``; needs ``local``)."""
 
     iterations: int
     local: LocalState | None = None
@@ -38,6 +43,7 @@ class RegressionBuffer:
     augment_scale: float = 1.0
     max_std: np.ndarray | None = None
     bounds: tuple[np.ndarray, np.ndarray] | None = None
+    shuffle: int = 0
     entries: list[Entry] = field(default_factory=list)
 
     def add(self, observed: Sequence[Sequence[np.ndarray]], chosen: Sequence[int]
@@ -62,8 +68,10 @@ class RegressionBuffer:
         """The buffered observations ``X (n, dx)`` with the current ``policies``' mean actions
         ``U (n, du)`` and precisions ``P (n, du, du)``, each trajectory followed by its
         :attr:`augment` perturbed copies (drawn from ``rng`` along the spread each controller
-        predicts under its latest fitted ``dynamics``)."""
+        predicts under its latest fitted ``dynamics``), then the :attr:`shuffle` copies of the
+        visited states."""
         xs, us, ps = [], [], []
+        visited: list[int] = []  # the indices in xs of the visited (not perturbed) states
         spreads: dict[int, np.ndarray] = {}  # local controller -> its state spread (T, m, m)
         for c, trajectories in self.entries:
             policy = policies[c]
@@ -71,6 +79,7 @@ class RegressionBuffer:
                 local = X if self.local is None else self.local.of(X)
                 t = np.arange(len(X))
                 U, P = policy.regression_targets(local, t)
+                visited.append(len(xs))
                 xs.append(X)
                 us.append(self.as_target(U))
                 ps.append(P)
@@ -92,4 +101,15 @@ class RegressionBuffer:
                     xs.append(moved)
                     us.append(self.as_target(U))
                     ps.append(P)
+        if self.shuffle and self.local is not None:
+            X_seen = np.concatenate([xs[i] for i in visited])
+            U_seen = np.concatenate([us[i] for i in visited])
+            P_seen = np.concatenate([ps[i] for i in visited])
+            unseen = np.setdiff1d(np.arange(X_seen.shape[1]), self.local.features)
+            for _ in range(self.shuffle):
+                mixed = X_seen.copy()
+                mixed[:, unseen] = X_seen[rng.integers(len(X_seen), size=len(X_seen))][:, unseen]
+                xs.append(mixed)
+                us.append(U_seen)
+                ps.append(P_seen)
         return np.concatenate(xs), np.concatenate(us), np.concatenate(ps)

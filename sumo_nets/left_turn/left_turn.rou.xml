@@ -5,7 +5,7 @@
      decides which gap the ego meets; the two periods (10 s and 30 s) make the gaps uneven. -->
 <routes>
     <vType id="car" vClass="passenger" length="4.5" width="1.8" maxSpeed="13.89"
-           accel="2.6" decel="4.5" sigma="0.0"/>
+           accel="2.6" decel="4.5" sigma="0.0" speedDev="0"/>
     <route id="r_oncoming" edges="E_in W_out"/>
     <route id="r_oncoming_right" edges="E_in N_out"/>
     <!-- Straight on (has priority over the ego's left turn). -->

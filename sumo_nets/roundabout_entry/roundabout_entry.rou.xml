@@ -6,7 +6,7 @@
      uneven. The ego's entry arm S_in carries no background traffic. -->
 <routes>
     <vType id="car" vClass="passenger" length="4.5" width="1.8" maxSpeed="13.89"
-           accel="2.6" decel="4.5" sigma="0.0"/>
+           accel="2.6" decel="4.5" sigma="0.0" speedDev="0"/>
     <!-- Passes the ego's entry and leaves where the ego leaves (E_out). -->
     <route id="r_W_E" edges="W_in ring_WS ring_SE E_out"/>
     <!-- Three quarters round: passes the ego's entry and leaves at the ego's exit. -->
