@@ -67,6 +67,7 @@ nav:
       - Scenario keys: scenario_format.md
       - Observation: observation.md
       - Traffic lights: signals.md
+      - Junctions (giving way): junctions.md
       - Environment: reference/environment.md
       - Run folder: reference/run_folder.md
       - Python API: reference/api.md
@@ -81,6 +82,7 @@ nav:
       - One network (full report): global_policy.md
       - Roundabout recipe and stopping: report/roundabout.md
       - The signal task: report/signals.md
+      - The give-way tasks: report/junctions.md
       - Generalisation: report/generalisation.md
       - Defaults chosen by measurement: report/defaults.md
       - Performance: report/performance.md

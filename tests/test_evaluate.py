@@ -50,16 +50,18 @@ def test_eval_is_deterministic_and_depends_on_the_seed(gps_run: Path) -> None:
     assert evaluate_run(gps_run, 1, 100_000)["held_out"] is False  # the training eval seed
     intervals = a["intervals"]
     assert set(intervals) == {"cost_mean", "success_rate", "collision_rate", "offroad_rate",
-                              "red_light_rate", "lane_change_rate",
+                              "red_light_rate", "failed_to_yield_rate", "lane_change_rate",
                               "driving_score"}  # no overtake rate without the obstacle
     for key, (low, high) in intervals.items():
         assert low <= a[key] <= high, key
     assert intervals["collision_rate"] == list(wilson_interval(round(2 * a["collision_rate"]), 2))
     assert set(a["infractions"]) == {"collision_obstacle", "collision_blocker",
                                      "collision_traffic", "collision_rear_end", "collision_side",
-                                     "collision_oncoming", "offroad", "red_light"}
+                                     "collision_oncoming", "offroad", "red_light",
+                                     "failed_to_yield"}
     assert a["infractions"]["offroad"] == round(2 * a["offroad_rate"])
     assert a["infractions"]["red_light"] == round(2 * a["red_light_rate"]) == 0  # no signal
+    assert a["infractions"]["failed_to_yield"] == a["failed_to_yield_rate"] == 0  # no give-way
 
 
 def test_eval_defaults_to_100_episodes_per_scenario(gps_run: Path) -> None:

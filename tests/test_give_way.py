@@ -73,12 +73,23 @@ def test_the_target_speed_is_the_stopping_rules_and_the_decision_latches() -> No
     assert r.update([], LINE - 7.0, 8.0).must_yield is False
     # ... so a foe that turns up now no longer stops it at this line
     assert r.update([foe(5.0, 10.0, LINE - 6.0)], LINE - 6.0, 8.0).must_yield is False
-    # a new episode forgets it; an ego that crept over the line while it had to wait waits
+    # past the line the view is the next line's (none here)
+    assert r.update([], LINE + 1.0, 8.0) == r.none and r.violation is None
+
+
+def test_crossing_the_line_while_it_must_wait_is_a_violation() -> None:
+    r = rule()
+    assert r.update([foe(5.0, 10.0, LINE - 1.0)], LINE - 1.0, 2.0).must_yield
+    assert r.violation is None
+    view = r.update([foe(3.0, 10.0, LINE + 0.5)], LINE + 0.5, 2.0)
+    assert r.violation == LINE
+    assert view.must_yield and view.v_target == 0.0 and view.distance == -0.5
+    # a new episode forgets it; stopping short of the line is none
     r.reset()
-    view = r.update([foe(5.0, 10.0, LINE + 1.0)], LINE + 1.0, 1.0)
-    assert view.must_yield and view.v_target == 0.0 and view.distance == -1.0
-    # past the conflict point the line is behind it
-    assert r.update([], CONFLICT + 0.1, 1.0) == r.none
+    assert r.violation is None
+    r.update([foe(5.0, 10.0, LINE - 3.0)], LINE - 3.0, 0.0)
+    r.update([foe(4.0, 10.0, LINE - 3.0)], LINE - 3.0, 0.0)
+    assert r.violation is None
 
 
 def test_give_way_lines_take_the_nearest_priority_point_per_line() -> None:
@@ -163,6 +174,15 @@ def test_a_car_placed_on_the_oncoming_lane_makes_the_ego_wait(quiet_left_turn: P
         # the observation's v_target is the rule's: the braking curve to the line
         assert x["v_target"] == pytest.approx(view.v_target, abs=1e-9)
         assert x["v_target"] < env.specs[0].ego.v_ref
+        # full throttle over the line while the car is still coming: a failure to give way
+        for _ in range(40):
+            _, _, terminated, _, info = env.step(np.array([1.0, 0.0]))
+            if terminated:
+                break
+        assert terminated and info["failed_to_yield"] and not info["collision"]
+        assert info["cost_terms"]["give_way"] == env.cost_params[0].give_way_cost
+        x = dict(zip(names, info["obs_raw"], strict=True))
+        assert x["v_target"] == 0.0
     finally:
         env.close()
 

@@ -70,7 +70,7 @@ def test_evaluation_intervals_leave_out_undefined_rates() -> None:
                           episode_costs=(1.0, 2.0, 3.0, 4.0))  # overtake_rate: NaN
     out = evaluation_intervals(summary)
     assert set(out) == {"cost_mean", "success_rate", "collision_rate", "offroad_rate",
-                        "red_light_rate", "lane_change_rate"}
+                        "red_light_rate", "failed_to_yield_rate", "lane_change_rate"}
     assert out["collision_rate"] == list(wilson_interval(1, 4))
     assert 1.0 <= out["cost_mean"][0] < 2.5 < out["cost_mean"][1] <= 4.0
 
@@ -85,16 +85,18 @@ def test_default_episodes_give_every_scenario_100(scenarios: list[int], want: in
 
 def test_infractions_count_episodes_by_what_the_ego_hit() -> None:
     def episode(hit: tuple[str, ...], kinds: tuple[str, ...] = (), offroad: bool = False,
-                red_light: bool = False) -> Episode:
+                red_light: bool = False, failed_to_yield: bool = False) -> Episode:
         return Episode(0, 0, np.zeros((2, 3)), np.zeros((1, 2)), np.zeros(1),
                        collision=bool(hit), offroad=offroad, route_end=False, collided_with=hit,
-                       collision_kinds=kinds, red_light=red_light)
+                       collision_kinds=kinds, red_light=red_light,
+                       failed_to_yield=failed_to_yield)
 
     episodes = [episode(()), episode((OBSTACLE_ID,), ("rear_end",)),
                 episode(("flow1.0", BLOCKER_ID), ("side", "rear_end")),
                 episode(("flow2.3", "flow2.4"), ("oncoming", "oncoming")),
-                episode((), offroad=True), episode((), red_light=True)]
+                episode((), offroad=True), episode((), red_light=True),
+                episode((), failed_to_yield=True)]
     assert dict(infraction_counts(episodes)) == {
         "collision_obstacle": 1, "collision_blocker": 1, "collision_traffic": 2,
         "collision_rear_end": 2, "collision_side": 1, "collision_oncoming": 1, "offroad": 1,
-        "red_light": 1}
+        "red_light": 1, "failed_to_yield": 1}

@@ -51,6 +51,7 @@ from gps_sumo.envs.observation import (
     observe,
     observe_values,
 )
+from gps_sumo.envs.reset_options import parse_reset, shrunk
 from gps_sumo.errors import ActionError, ConfigError, EnvStateError, ScenarioError
 from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.scenario.demand import empty_network_problem
@@ -273,11 +274,7 @@ class DrivingEnv(gym.Env):
         rnd = self.specs[cond.scenario_index].ego.randomize
 
         def draw(bounds: tuple[float, float]) -> float:
-            value = rng.uniform(*bounds)
-            if spread is None or spread == 1.0:
-                return value
-            centre = 0.5 * (bounds[0] + bounds[1])
-            return centre + spread * (value - centre)
+            return shrunk(rng.uniform(*bounds), bounds, spread)
 
         start = EgoStart(s=cond.base_s + draw(rnd.pos), lateral=draw(rnd.lateral),
                          heading=draw(rnd.heading), speed=draw(rnd.speed))
@@ -293,36 +290,15 @@ class DrivingEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
         self._done, self._active = True, None  # a failed reset leaves no episode to step
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)
-                                 or seed < 0):
-            raise ConfigError(f"reset seed: must be an integer >= 0 or None, got {seed!r}")
-        if options is not None and not isinstance(options, Mapping):
-            raise ConfigError(f"reset options: must be a dict like {{'condition': 0}}, "
-                              f"got {options!r}")
-        options = dict(options or {})
-        condition = options.pop("condition", None)
-        wait_at = options.pop("wait_at", None)
-        spread = options.pop("spread", None)
-        if options:
-            raise ConfigError(f"reset options: unknown key(s) {sorted(options)} (valid: "
-                              "condition, wait_at, spread)")
-        for key, value in (("wait_at", wait_at), ("spread", spread)):
-            if value is not None and (isinstance(value, bool) or not isinstance(
-                    value, int | float) or not 0.0 <= value <= 1.0):
-                raise ConfigError(f"reset options: {key} must be a number in [0, 1], got "
-                                  f"{value!r}")
-        if condition is not None and (isinstance(condition, bool | np.bool_) or not isinstance(
-                condition, int | np.integer) or not 0 <= condition < self.num_conditions):
-            raise ConfigError(f"reset options: condition must be an integer in "
-                              f"[0, {self.num_conditions}), got {condition!r}")
+        parsed = parse_reset(seed, options, self.num_conditions)
+        condition = parsed.condition
         super().reset(seed=seed)
         if condition is None:
             condition = int(self.np_random.integers(self.num_conditions))
         self.condition = int(condition)
         cond = self.conditions[self.condition]
-        start, sumo_seed = self.draw_start(self.np_random, self.condition,
-                                           None if wait_at is None else float(wait_at),
-                                           None if spread is None else float(spread))
+        start, sumo_seed = self.draw_start(self.np_random, self.condition, parsed.wait_at,
+                                           parsed.spread)
         self._active = cond.scenario_index
         snap = self.cosimulation(cond.scenario_index).reset(sumo_seed, start)
         if self.render_mode == "human" and self._sim is not None:
@@ -360,8 +336,10 @@ class DrivingEnv(gym.Env):
         terms["collision"] = params.collision_cost if collision else 0.0
         terms["offroad"] = params.offroad_cost if snap.offroad else 0.0
         terms["red_light"] = params.red_light_cost if snap.red_light else 0.0
-        cost += terms["collision"] + terms["offroad"] + terms["red_light"]
-        terminated = collision or snap.offroad or snap.red_light or snap.route_end
+        terms["give_way"] = params.give_way_cost if snap.failed_to_yield else 0.0
+        cost += terms["collision"] + terms["offroad"] + terms["red_light"] + terms["give_way"]
+        violation = snap.red_light or snap.failed_to_yield
+        terminated = collision or snap.offroad or violation or snap.route_end
         truncated = not terminated and self._steps >= self._horizon
         self._done = terminated or truncated
         self._last_x = x = observe_values(snap, self.obstacle, self.observation_kind,
@@ -369,7 +347,7 @@ class DrivingEnv(gym.Env):
         self._last_obs = obs = np.array(x)
         info = self._info(snap, terms, cost, obs)
         if self._done:  # SB3 logs success rates from it (rollout.Episode.success: the same rule)
-            info["is_success"] = not (collision or snap.offroad or snap.red_light)
+            info["is_success"] = not (collision or snap.offroad or violation)
         return self._clip(x), -cost, terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
@@ -452,6 +430,7 @@ class DrivingEnv(gym.Env):
             "collided_with": snap.collided_with,
             "collision_kinds": snap.collision_kinds,
             "red_light": snap.red_light,
+            "failed_to_yield": snap.failed_to_yield,
             "signal": snap.signal,
             "offroad": snap.offroad,
             "route_end": snap.route_end,

@@ -24,7 +24,7 @@ ActFn = Callable[[int, np.ndarray], np.ndarray]  # (t, x (dx,)) -> u (du,)
 # collision with a vehicle 0.60, running a red light 0.70): an episode scores its route
 # completion times the penalty of its infraction (episodes end at the first). Leaving the road
 # has no factor of its own: it ends the episode, which stops its route completion.
-SCORE_PENALTIES = {"collision": 0.60, "red_light": 0.70}
+SCORE_PENALTIES = {"collision": 0.60, "red_light": 0.70, "failed_to_yield": 0.70}
 
 
 @dataclass(frozen=True)
@@ -48,6 +48,7 @@ class Episode:
     # the distance driven over the env's yardstick (driving at v_ref for the horizon, or to the
     # route's end when nearer), in [0, 1]
     route_completion: float = float("nan")
+    failed_to_yield: bool = False  # it ended crossing a give-way line the rule said to wait at
 
     @property
     def steps(self) -> int:
@@ -61,16 +62,17 @@ class Episode:
 
     @property
     def success(self) -> bool:
-        """Finished (horizon or route end) without a collision, leaving the road or running a
-        red light."""
-        return not (self.collision or self.offroad or self.red_light)
+        """Finished (horizon or route end) without a collision, leaving the road, running a
+        red light or failing to give way."""
+        return not (self.collision or self.offroad or self.red_light or self.failed_to_yield)
 
     @property
     def driving_score(self) -> float:
         """Route completion times the penalty of the infraction it ended with
         (``SCORE_PENALTIES``)."""
         penalty = (SCORE_PENALTIES["collision"] if self.collision else 1.0) * (
-            SCORE_PENALTIES["red_light"] if self.red_light else 1.0)
+            SCORE_PENALTIES["red_light"] if self.red_light else 1.0) * (
+            SCORE_PENALTIES["failed_to_yield"] if self.failed_to_yield else 1.0)
         return self.route_completion * penalty
 
 
@@ -117,14 +119,15 @@ def run_episode(env: Any, act: ActFn, condition: int, seed: int,
             break
     collision, offroad = bool(info["collision"]), bool(info["offroad"])
     red_light = bool(info.get("red_light", False))
-    lane_changed, overtook = _lane_change_and_overtake(lanes, info,
-                                                       not (collision or offroad or red_light))
+    failed_to_yield = bool(info.get("failed_to_yield", False))
+    lane_changed, overtook = _lane_change_and_overtake(
+        lanes, info, not (collision or offroad or red_light or failed_to_yield))
     completion = (float("nan") if route_target is None else
                   min(max((info.get("s", s_start) - s_start) / route_target, 0.0), 1.0))
     return Episode(condition, seed, np.array(xs), np.array(us), np.array(costs), collision,
                    offroad, bool(info["route_end"]), lane_changed, overtook,
                    tuple(info.get("collided_with", ())), tuple(info.get("collision_kinds", ())),
-                   red_light, completion)
+                   red_light, completion, failed_to_yield)
 
 
 def to_sample_batch(episodes: Sequence[Episode], T: int, cost: DrivingCost) -> SampleBatch:
@@ -169,9 +172,10 @@ class EvalSummary:
     episode_costs: tuple[float, ...] = ()  # (episodes,) in the order of the starts
     # episodes per infraction: "collision_obstacle", "collision_blocker", "collision_traffic"
     # (by what the ego hit), "collision_rear_end", "collision_side", "collision_oncoming" (by
-    # how; one episode may count in several), "offroad", "red_light"
+    # how; one episode may count in several), "offroad", "red_light", "failed_to_yield"
     infractions: tuple[tuple[str, int], ...] = ()
     red_light_rate: float = 0.0
+    failed_to_yield_rate: float = 0.0
     route_completion: float = float("nan")  # mean over the episodes
     driving_score: float = float("nan")  # mean over the episodes (rollout.SCORE_PENALTIES)
     episode_scores: tuple[float, ...] = ()  # (episodes,) driving scores, as episode_costs
@@ -189,6 +193,7 @@ class EvalSummary:
             "overtake_rate": None if np.isnan(self.overtake_rate) else self.overtake_rate,
             "infractions": dict(self.infractions),
             "red_light_rate": self.red_light_rate,
+            "failed_to_yield_rate": self.failed_to_yield_rate,
             "route_completion": _or_none(self.route_completion),
             "driving_score": _or_none(self.driving_score),
             "collisions": [{"episode": k, "other": other, "kind": kind}
@@ -227,6 +232,7 @@ def evaluate(env: Any, act_for: Callable[[int], ActFn], starts: Sequence[tuple[i
         episodes=len(episodes), per_condition_cost=per_cond,
         episode_costs=tuple(float(c) for c in costs), infractions=infraction_counts(episodes),
         red_light_rate=float(np.mean([ep.red_light for ep in episodes])),
+        failed_to_yield_rate=float(np.mean([ep.failed_to_yield for ep in episodes])),
         route_completion=float(np.mean([ep.route_completion for ep in episodes])),
         driving_score=float(np.mean([ep.driving_score for ep in episodes])),
         episode_scores=tuple(ep.driving_score for ep in episodes),
@@ -243,7 +249,7 @@ def infraction_counts(episodes: Sequence[Episode]) -> tuple[tuple[str, int], ...
     """Episodes per infraction kind (see :class:`EvalSummary`), every kind listed."""
     counts = dict.fromkeys(("collision_obstacle", "collision_blocker", "collision_traffic",
                             *(f"collision_{kind}" for kind in COLLISION_KINDS), "offroad",
-                            "red_light"), 0)
+                            "red_light", "failed_to_yield"), 0)
     for episode in episodes:
         hit = set(episode.collided_with)
         counts["collision_obstacle"] += OBSTACLE_ID in hit
@@ -253,6 +259,7 @@ def infraction_counts(episodes: Sequence[Episode]) -> tuple[tuple[str, int], ...
             counts[f"collision_{kind}"] += 1
         counts["offroad"] += episode.offroad
         counts["red_light"] += episode.red_light
+        counts["failed_to_yield"] += episode.failed_to_yield
     return tuple(counts.items())
 
 

@@ -23,8 +23,8 @@ __all__ = ["CONFIDENCE", "MIN_EPISODES_PER_SCENARIO", "RATES", "bootstrap_mean_i
 
 CONFIDENCE = 0.95
 MIN_EPISODES_PER_SCENARIO = 100  # gps-sumo eval's default: episodes per scenario, at least
-RATES = ("success_rate", "collision_rate", "offroad_rate", "red_light_rate", "lane_change_rate",
-         "overtake_rate")
+RATES = ("success_rate", "collision_rate", "offroad_rate", "red_light_rate",
+         "failed_to_yield_rate", "lane_change_rate", "overtake_rate")
 BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 0  # fixed: the same episodes give the same interval
 

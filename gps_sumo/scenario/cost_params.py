@@ -46,6 +46,7 @@ class CostParams:
     collision_cost: float = 1000.0
     offroad_cost: float = 1000.0
     red_light_cost: float = 1000.0
+    give_way_cost: float = 1000.0  # crossing a give-way line while it must wait (sim.give_way)
     stop_decel: float = 2.0  # m/s^2, the stopping rule's target speed (sim.signals)
     stop_margin: float = 3.0  # m before the stop line
 

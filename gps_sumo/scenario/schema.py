@@ -34,9 +34,10 @@ SCHEMA: dict[str, Any] = {
                        "5 m and 15 m ahead; signals the paper's 6 (the front vehicle's whether "
                        "or not there is an obstacle) and the next traffic light on the route: "
                        "its distance, colour, time to change and the target speed of the "
-                       "stopping rule (docs/signals.md); conflicts the signals state and the "
+                       "stopping rule (docs/signals.md); conflicts the signals state, the "
                        "2 nearest vehicles heading for a conflict point with the ego's path at "
-                       "a junction (docs/observation.md)"),
+                       "a junction and the preview's heading ahead and v_ref, with the "
+                       "give-way rule in v_target (docs/junctions.md)"),
     "net": {
         "file": Key("file or null", "a built SUMO network (*.net.xml, e.g. from OpenStreetMap) "
                     "used as it is: no netconvert, its speeds, connections and signal plans "
@@ -193,6 +194,10 @@ SCHEMA: dict[str, Any] = {
                               "crosses a stop line while the stopping rule says stop (red, or "
                               "yellow early enough to stop); the episode ends there "
                               "(docs/signals.md)"),
+        "give_way_cost": Key("number >= 0", "charged once on the step whose front bumper "
+                             "crosses a give-way line while the give-way rule says wait (a "
+                             "priority vehicle's gap is unsafe; conflicts state only); the "
+                             "episode ends there (docs/junctions.md)"),
         "stop_decel": Key("number > 0 (m/s^2), <= ego.accel_limit", "the stopping rule's "
                           "target speed brakes at this rate to the stop line (signals state)"),
         "stop_margin": Key("number >= 0 (m)", "... and stops this far before it"),

@@ -103,7 +103,8 @@ class Snapshot:
     vehicles heading for the ego's conflict points at junctions
     (:class:`~gps_sumo.sim.foes.FoeWatch`; None unless ``Cosimulation(foe_features=True)``);
     ``give_way`` the give-way rule at the next junction where the ego must yield to a priority
-    foe (:class:`~gps_sumo.sim.give_way.GiveWayView`; None without foes or such a junction).
+    foe (:class:`~gps_sumo.sim.give_way.GiveWayView`; None without foes or such a junction),
+    ``failed_to_yield`` whether this step crossed a give-way line the rule said to wait at.
     """
 
     ego: np.ndarray
@@ -126,6 +127,7 @@ class Snapshot:
     collision_kinds: tuple[str, ...] = ()
     foes: tuple[Foe, ...] | None = None
     give_way: GiveWayView | None = None
+    failed_to_yield: bool = False
 
 
 class Cosimulation:
@@ -363,13 +365,15 @@ class Cosimulation:
             signal = self.signals.update(self.sim, s_ego + 0.5 * veh.length, v_ego)
             red_light = self.signals.violation is not None
         foes = give_way = None
+        failed_to_yield = False
         if self.foes is not None:
             s_front = s_ego + 0.5 * veh.length
             every = self.foes.observe(self.sim.lane_vehicles, s_front, every=True)
             foes = nearest_per_vehicle(every, self.foes.slots)
             if self.give_way is not None:
                 give_way = self.give_way.update(every, s_front, v_ego)
+                failed_to_yield = self.give_way.violation is not None
         return Snapshot(ego, s_ego, dy, dphi, front, collided, offroad, route_end, self._time,
                         d_ego, lane, obstacle_gap, scene, ahead, self.spec.ego.v_ref, signal,
-                        red_light, kinds, foes, give_way)
+                        red_light, kinds, foes, give_way, failed_to_yield)
 

@@ -16,17 +16,18 @@ and decides whether the gap is safe:
 
 The ego **must give way** while any priority foe's gap is unsafe, until it is committed: once
 it can no longer stop before the line at full braking (``v^2 / (2 accel_limit)`` at least its
-distance to it) while the gap is safe, it goes, and the decision holds for that junction, as the
-yellow rule's does (:mod:`gps_sumo.sim.signals`). An ego that crept over the line while it had
-to wait still waits (its target speed 0) until the gap is safe or its front bumper has passed
-the junction's first conflict point with a priority link.
+distance to it) while it need not wait (every gap safe, or a gap that closed only now, too late
+to stop for), it goes, and the decision holds for that junction, as the yellow rule's does
+(:mod:`gps_sumo.sim.signals`). A wait decided while it could still stop holds until the gaps
+are safe. Crossing the line while the rule says to wait
+is a **failure to give way** (:attr:`GiveWayRule.violation`): the env charges it
+``cost.give_way_cost`` and ends the episode there, as a red light.
 
 While the ego must give way its target speed is the stopping rule's,
 ``min(v_ref, sqrt(2 stop_decel max(0, distance - stop_margin)))``, else ``v_ref``; the
 observation's ``v_target`` is the lower of this and the traffic light's
 (:mod:`gps_sumo.envs.observation`), so the cost's speed term charges neither waiting for a
-safe gap nor waiting at a red light. Crossing the line while the rule says to wait is not
-charged by itself: what it risks is a collision.
+safe gap nor waiting at a red light.
 """
 
 from __future__ import annotations
@@ -99,10 +100,16 @@ class GiveWayRule:
         self.ego_length = ego_length
         self.none = GiveWayView(FOE_RANGE, False, v_ref)
         self._committed: float | None = None  # the line the ego is committed to cross
+        self._last = self.none
+        self._last_line: float | None = None
+        self.violation: float | None = None  # the line crossed while it had to wait
 
     def reset(self) -> None:
-        """A new episode: no commitment."""
+        """A new episode: no commitment, no violation."""
         self._committed = None
+        self._last = self.none
+        self._last_line = None
+        self.violation = None
 
     def safe(self, foe: Foe, v: float) -> bool:
         """Whether the gap to ``foe`` is safe for an ego at speed ``v`` (module docstring)."""
@@ -113,18 +120,31 @@ class GiveWayRule:
 
     def update(self, foes: Sequence[Foe], s_front: float, v: float) -> GiveWayView:
         """The view for an ego whose front bumper is at ``s_front`` at speed ``v``, given every
-        foe pair (:meth:`~gps_sumo.sim.foes.FoeWatch.observe` with ``every``)."""
-        line = next((s for s, s_conflict in self.lines
-                     if s_conflict > s_front and s != self._committed), None)
+        foe pair (:meth:`~gps_sumo.sim.foes.FoeWatch.observe` with ``every``); sets
+        :attr:`violation` when the front bumper crossed a line the previous view said to wait
+        at, and then returns that view at the line crossed (``v_target`` 0)."""
+        self.violation = None
+        if (self._last.must_yield and self._last_line is not None
+                and s_front >= self._last_line):
+            self.violation = self._last_line
+            self._last = GiveWayView(self._last_line - s_front, True, 0.0, self._last.foe_id)
+            return self._last
+        self._last = self._view(foes, s_front, v)
+        return self._last
+
+    def _view(self, foes: Sequence[Foe], s_front: float, v: float) -> GiveWayView:
+        line = next((s for s, _ in self.lines if s > s_front and s != self._committed), None)
+        self._last_line = line
         if line is None or line - s_front > FOE_RANGE:
             return self.none
         distance = line - s_front
         blocking = next((f for f in foes if f.ego_yields
                          and abs(f.s_stop - line) < LINE_TOLERANCE and not self.safe(f, v)),
                         None)
-        if blocking is None:
-            if v * v / (2.0 * self.accel_limit) >= distance:
-                self._committed = line  # too close to stop, with a safe gap: it goes
+        too_close = v * v / (2.0 * self.accel_limit) >= distance
+        if blocking is None or (too_close and not self._last.must_yield):
+            if too_close:  # too close to stop, with a safe gap (or one that closed too late)
+                self._committed = line
             return GiveWayView(distance, False, self.v_ref)
         return GiveWayView(distance, True,
                            stopping_speed(self.v_ref, self.stop_decel, self.stop_margin, distance),
