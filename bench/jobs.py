@@ -75,6 +75,24 @@ def run_cli(args: list[str], env: Mapping[str, str] | None = None) -> str:
     return proc.stdout
 
 
+SMALL_FILES = ("metrics.csv", "config.yaml", "command.txt")  # a run's files a result keeps
+
+
+def train_and_evaluate(train_args: list[str], runs: Path, eval_args: list[str], dest: Path
+                       ) -> None:
+    """``gps-sumo train TRAIN_ARGS --out RUNS``, then ``gps-sumo eval RUN EVAL_ARGS``; the
+    run's small files and ``eval.json`` go to ``dest``."""
+    out = run_cli(["train", *train_args, "--out", str(runs)])
+    run_dir = Path(out.strip().splitlines()[-1])
+    log(f"evaluating {run_dir}")
+    evaluation = json.loads(run_cli(["eval", str(run_dir), *eval_args]))
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in SMALL_FILES:
+        if (run_dir / name).is_file():
+            shutil.copy2(run_dir / name, dest / name)
+    write_result(dest / "eval.json", evaluation)
+
+
 @dataclass(frozen=True)
 class Job:
     """One training run: ``gps-sumo train`` with these keys (``sets``: ``KEY=VALUE`` config

@@ -27,8 +27,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
-import shutil
 import sys
 from pathlib import Path
 from typing import Any
@@ -36,7 +34,7 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import fmt, load_json, markdown_table, parse_list
-from jobs import REPO, log, replace_marked_block, run_cli, write_result
+from jobs import REPO, log, replace_marked_block, train_and_evaluate, write_result
 
 TASKS = ("left_turn", "roundabout_entry")
 TUNING_SEEDS = (0, 10, 11)  # what the junction defaults were chosen on (eval seed 100000)
@@ -51,9 +49,7 @@ POLICY = {"gps": "global", "cem": "local", "sac": "local"}
 RUNS = REPO / "bench" / "out" / "junctions"
 RESULTS = REPO / "docs" / "results" / "junctions"
 REPORT = REPO / "docs" / "report" / "junctions.md"
-SMALL_FILES = ("metrics.csv", "config.yaml", "command.txt")
 BEGIN, END = "<!-- junction-table:begin -->", "<!-- junction-table:end -->"
-COUNTS = ("collision_rear_end", "collision_side", "collision_oncoming", "offroad")
 
 
 def run_one(task: str, algo: str, seed: int) -> None:
@@ -62,17 +58,9 @@ def run_one(task: str, algo: str, seed: int) -> None:
     if (dest / "eval.json").is_file():
         return
     log(f"junctions: {task} {algo} seed {seed}: training {STEPS[algo]} steps")
-    out = run_cli(["train", "--algo", algo, "--scenario", task, "--seed", str(seed),
-                   "--steps", str(STEPS[algo]), "--out", str(RUNS)])
-    run_dir = Path(out.strip().splitlines()[-1])
-    log(f"junctions: {task} {algo} seed {seed}: evaluating {run_dir}")
-    evaluation = json.loads(run_cli(["eval", str(run_dir), "--seed", str(EVAL_SEED),
-                                     "--policy", POLICY[algo]]))
-    dest.mkdir(parents=True, exist_ok=True)
-    for name in SMALL_FILES:
-        if (run_dir / name).is_file():
-            shutil.copy2(run_dir / name, dest / name)
-    write_result(dest / "eval.json", evaluation)
+    train_and_evaluate(["--algo", algo, "--scenario", task, "--seed", str(seed),
+                        "--steps", str(STEPS[algo])], RUNS,
+                       ["--seed", str(EVAL_SEED), "--policy", POLICY[algo]], dest)
 
 
 def run_pd(task: str) -> None:
@@ -107,11 +95,13 @@ def _row(task: str, algo: str, evals: list[dict[str, Any]], pd: float | None) ->
     episodes = sum(e["episodes"] for e in evals)
     crashes = sum(round(e["collision_rate"] * e["episodes"]) for e in evals)
     offroad = sum(e["infractions"]["offroad"] for e in evals)
+    unyielded = sum(e["infractions"]["failed_to_yield"] for e in evals)
     costs = [e["cost_mean"] for e in evals]
     mean = sum(costs) / len(costs)
     ratio = "–" if not pd else f"{mean / pd:.2f}× (worst {max(costs) / pd:.2f}×)"
     return [task, algo.upper(), f"{len(evals)} ({', '.join(str(e['seed']) for e in evals)})",
-            episodes, f"{crashes} / {episodes}", f"{offroad} / {episodes}", fmt(mean), ratio,
+            episodes, f"{crashes} / {episodes}", f"{unyielded} / {episodes}",
+            f"{offroad} / {episodes}", fmt(mean), ratio,
             fmt(sum(e["route_completion"] for e in evals) / len(evals))]
 
 
@@ -125,27 +115,29 @@ def report() -> dict[str, Any]:
         pd = None if pd_json is None else float(pd_json["cost_mean"])
         entry: dict[str, Any] = {"pd": pd_json, "learners": {}}
         if pd_json is not None:
-            collisions = round(pd_json["collision_rate"] * pd_json["episodes"])
-            rows.append([task, "PD (initial controller)", "–", pd_json["episodes"],
-                         f"{collisions} / {pd_json['episodes']}",
-                         f"{round(pd_json['offroad_rate'] * pd_json['episodes'])} / "
-                         f"{pd_json['episodes']}", fmt(pd), "1.00×",
-                         fmt(pd_json["route_completion"])])
+            n = pd_json["episodes"]
+            counts = pd_json["infractions"]
+            rows.append([task, "PD (initial controller)", "–", n,
+                         f"{round(pd_json['collision_rate'] * n)} / {n}",
+                         f"{counts['failed_to_yield']} / {n}", f"{counts['offroad']} / {n}",
+                         fmt(pd), "1.00×", fmt(pd_json["route_completion"])])
         for algo, seeds in REPORT_SEEDS.items():
             evals = [{**e, "seed": seed} for seed in seeds
                      if (e := load_json(RESULTS / task / algo / f"seed{seed}" / "eval.json"))]
             if not evals:
                 continue
             entry["learners"][algo] = [
-                {k: e[k] for k in ("seed", "episodes", "cost_mean", "collision_rate",
-                                   "offroad_rate", "route_completion", "driving_score",
-                                   "infractions", "intervals")} | {"policy": POLICY[algo]}
+                {k: e[k] for k in ("seed", "episodes", "env_steps", "cost_mean",
+                                   "collision_rate", "failed_to_yield_rate", "offroad_rate",
+                                   "route_completion", "driving_score", "infractions",
+                                   "intervals")} | {"policy": POLICY[algo]}
                 for e in evals]
             rows.append(_row(task, algo, evals, pd))
         summary["tasks"][task] = entry
     write_result(RESULTS / "summary.json", summary)
     table = markdown_table(["task", "learner", "seeds", "held-out episodes", "collisions",
-                            "off the road", "mean cost", "× PD", "route completion"], rows)
+                            "failed to give way", "off the road", "mean cost", "× PD",
+                            "route completion"], rows)
     if REPORT.is_file() and BEGIN in REPORT.read_text():
         replace_marked_block(REPORT, BEGIN, END, table)
     print(table)

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
 import sys
 from pathlib import Path
 from typing import Any
@@ -37,7 +36,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import fmt, load_json, markdown_table, parse_list
-from jobs import REPO, log, replace_marked_block, run_cli, write_result
+from jobs import REPO, log, replace_marked_block, run_cli, train_and_evaluate, write_result
 
 SCENARIO = "signal"
 TUNING_SEEDS = (0,)  # what the defaults were chosen on (with eval seed 100000)
@@ -52,7 +51,6 @@ POLICY = {"gps": "global", "cem": "local", "sac": "local"}
 RUNS = REPO / "bench" / "out" / "signal"
 RESULTS = REPO / "docs" / "results" / "signal"
 REPORT = REPO / "docs" / "report" / "signals.md"
-SMALL_FILES = ("metrics.csv", "config.yaml", "command.txt")
 BEGIN, END = "<!-- signal-table:begin -->", "<!-- signal-table:end -->"
 
 
@@ -65,17 +63,9 @@ def run_one(algo: str, seed: int) -> None:
     # GPS as stored: from lane_keep, the default then (auto picks lane_keep_follow here now;
     # on the tuning seeds both scored the same, docs/results/initial_controller/)
     pin = ["--set", "gps.initial_controllers=[lane_keep]"] if algo == "gps" else []
-    out = run_cli(["train", "--algo", algo, "--scenario", SCENARIO, "--seed", str(seed),
-                   "--steps", str(STEPS[algo]), "--out", str(RUNS), *pin])
-    run_dir = Path(out.strip().splitlines()[-1])
-    log(f"signal: {algo} seed {seed}: evaluating {run_dir}")
-    evaluation = json.loads(run_cli(["eval", str(run_dir), "--seed", str(EVAL_SEED),
-                                     "--policy", POLICY[algo]]))
-    dest.mkdir(parents=True, exist_ok=True)
-    for name in SMALL_FILES:
-        if (run_dir / name).is_file():
-            shutil.copy2(run_dir / name, dest / name)
-    write_result(dest / "eval.json", evaluation)
+    train_and_evaluate(["--algo", algo, "--scenario", SCENARIO, "--seed", str(seed),
+                        "--steps", str(STEPS[algo]), *pin], RUNS,
+                       ["--seed", str(EVAL_SEED), "--policy", POLICY[algo]], dest)
 
 
 def run_oracle() -> None:

@@ -4,13 +4,13 @@ positions (scripted, and placed in SUMO), and the conflicts observation."""
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
+from quiet_scenarios import quiet_copy
 
-from gps_sumo.scenario.loader import load_scenario, nets_root
+from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.sim.foes import FOE_RANGE, NO_FOE, FoeLink, FoeWatch, foe_features
 
 # the signal task: the ego drives W_in -> E_out straight through C at y = -1.6 (its lane's
@@ -71,10 +71,7 @@ def test_the_watch_against_vehicles_at_known_positions() -> None:
 @pytest.fixture(scope="module")
 def quiet_signal(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The signal scenario without background traffic (an empty route file)."""
-    folder = tmp_path_factory.mktemp("quiet") / "signal"
-    shutil.copytree(nets_root() / "signal", folder, ignore=shutil.ignore_patterns(".build"))
-    (folder / "signal.rou.xml").write_text("<routes/>\n")
-    return folder
+    return quiet_copy(tmp_path_factory.mktemp("quiet"), "signal")
 
 
 @pytest.mark.sumo

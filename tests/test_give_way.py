@@ -5,13 +5,13 @@ with a car placed on the oncoming lane."""
 from __future__ import annotations
 
 import math
-import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
+from quiet_scenarios import quiet_copy
 
-from gps_sumo.scenario.loader import load_scenario, nets_root
+from gps_sumo.scenario.loader import load_scenario
 from gps_sumo.sim.foes import INDICATOR_RIGHT, Foe, FoeLink, FoeWatch
 from gps_sumo.sim.give_way import (
     CLEAR_MARGIN,
@@ -135,10 +135,7 @@ def test_the_built_in_junction_tasks_give_way_to_the_priority_flows(name: str,
 @pytest.fixture(scope="module")
 def quiet_left_turn(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The left-turn task without background traffic."""
-    folder = tmp_path_factory.mktemp("quiet") / "left_turn"
-    shutil.copytree(nets_root() / "left_turn", folder, ignore=shutil.ignore_patterns(".build"))
-    (folder / "left_turn.rou.xml").write_text("<routes/>\n")
-    return folder
+    return quiet_copy(tmp_path_factory.mktemp("quiet"), "left_turn")
 
 
 @pytest.mark.sumo

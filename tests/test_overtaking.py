@@ -416,10 +416,10 @@ def test_gps_starts_one_lane_change_local_per_delay() -> None:
     env = config.make_env()
     try:
         learner = make_learner(env, config)
-        expected = [initial_policies(env, PDGains(), config.settings().init_variance,
-                                     "lane_keep")[0]]
-        expected += [initial_policies(env, PDGains(lane_change_delay=d),
-                                      config.settings().init_variance, "lane_change_left")[0]
+        variance = learner.settings.init_variance  # auto resolved on the env's state
+        expected = [initial_policies(env, PDGains(), variance, "lane_keep")[0]]
+        expected += [initial_policies(env, PDGains(lane_change_delay=d), variance,
+                                      "lane_change_left")[0]
                      for d in (2.0, 3.5)]
         assert learner.locals_per_condition == 3
         assert len(learner.gps.policies) == 3 * env.num_conditions

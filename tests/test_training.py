@@ -149,7 +149,10 @@ def test_oracle_actions_replayed_in_the_env_cost_what_the_oracle_says() -> None:
     env = DrivingEnv("junction")
     try:
         config = _config(scenario="junction")
-        init = initial_policies(env, config.pd, config.settings().init_variance)
+        from gps_sumo.learners.gps_settings import resolved_settings
+
+        variance = resolved_settings(config.settings(), env.layout).init_variance
+        init = initial_policies(env, config.pd, variance)
         for condition, seed in evaluation_starts(1, 2, 100_000):
             cost, W, U = oracle_episode(env, condition, seed, init[condition])
             episode = run_episode(env, lambda t, x, U=U: U[t], condition, seed)
