@@ -27,7 +27,7 @@ LINE, CONFLICT = 100.0, 110.0  # a give-way line and its conflict point 10 m bey
 
 
 def rule() -> GiveWayRule:
-    return GiveWayRule([(LINE, CONFLICT)], V_REF, ACCEL_LIMIT, STOP_DECEL, STOP_MARGIN, LENGTH)
+    return GiveWayRule([LINE], V_REF, ACCEL_LIMIT, STOP_DECEL, STOP_MARGIN, LENGTH)
 
 
 def foe(distance: float, speed: float, s_front: float, yields: bool = True) -> Foe:
@@ -92,12 +92,12 @@ def test_crossing_the_line_while_it_must_wait_is_a_violation() -> None:
     assert r.violation is None
 
 
-def test_give_way_lines_take_the_nearest_priority_point_per_line() -> None:
+def test_give_way_lines_are_the_lines_of_the_priority_links() -> None:
     links = [FoeLink(120.0, ("a_0",), (5.0,), "crossing", 100.0, True),
              FoeLink(112.0, ("b_0",), (5.0,), "oncoming", 100.0, True),
              FoeLink(105.0, ("c_0",), (5.0,), "crossing", 100.0, False),
              FoeLink(230.0, ("d_0",), (5.0,), "merging", 200.0, True)]
-    assert give_way_lines(links) == [(100.0, 112.0), (200.0, 230.0)]
+    assert give_way_lines(links) == [100.0, 200.0]
 
 
 def test_the_watch_counts_an_approach_lane_vehicle_for_the_link_it_indicates() -> None:
@@ -124,9 +124,9 @@ def test_the_built_in_junction_tasks_give_way_to_the_priority_flows(name: str,
     priority = [link for link in geometry.foe_links if link.ego_yields]
     assert {link.kind for link in priority} == kinds
     # one give-way line: the end of the ego's approach lane, before every conflict point
-    (line, first), = give_way_lines(geometry.foe_links)
+    line, = give_way_lines(geometry.foe_links)
     assert line == pytest.approx(geometry.lane_start_s[1], abs=0.5)
-    assert first == min(link.s_conflict for link in priority) > line
+    assert min(link.s_conflict for link in priority) > line
     # the signal task's links are the light's: no give-way line there
     signal = ScenarioGeometry.from_spec(load_scenario("signal"))
     assert not any(link.ego_yields for link in signal.foe_links)

@@ -70,27 +70,22 @@ def time_to_cover(distance: float, v: float, accel: float, v_max: float) -> floa
     return t_up + (distance - d_up) / v_max
 
 
-def give_way_lines(links: Sequence[FoeLink]) -> list[tuple[float, float]]:
-    """``(s_line, s_conflict)`` per give-way line of ``links`` (:class:`GiveWayRule`): the
-    lines of the links the ego yields to, each with its nearest such conflict point."""
-    first: dict[float, float] = {}
-    for link in links:
-        if link.ego_yields:
-            first[link.s_stop] = min(first.get(link.s_stop, math.inf), link.s_conflict)
-    return sorted(first.items())
+def give_way_lines(links: Sequence[FoeLink]) -> list[float]:
+    """The give-way lines (arc lengths, m, path order) of ``links``: the ``s_stop`` of the
+    links the ego yields to (:class:`GiveWayRule`)."""
+    return sorted({link.s_stop for link in links if link.ego_yields})
 
 
 class GiveWayRule:
     """The give-way rule of the module docstring, step by step.
 
-    ``lines``: per give-way line ``(s_line, s_conflict)``, its arc length and that of the
-    junction's first conflict point with a priority link (m), path order; ``v_ref`` (m/s);
+    ``lines``: the give-way lines' arc lengths (m, :func:`give_way_lines`); ``v_ref`` (m/s);
     ``accel_limit`` (m/s^2, the commitment test); ``stop_decel`` (m/s^2, the target's braking
     and the ego's assumed acceleration when it goes) and ``stop_margin`` (m);
     ``ego_length`` (m). Call :meth:`reset` at each insertion and :meth:`update` every step.
     """
 
-    def __init__(self, lines: Sequence[tuple[float, float]], v_ref: float, accel_limit: float,
+    def __init__(self, lines: Sequence[float], v_ref: float, accel_limit: float,
                  stop_decel: float, stop_margin: float, ego_length: float) -> None:
         self.lines = tuple(sorted(set(lines)))
         self.v_ref = v_ref
@@ -133,7 +128,7 @@ class GiveWayRule:
         return self._last
 
     def _view(self, foes: Sequence[Foe], s_front: float, v: float) -> GiveWayView:
-        line = next((s for s, _ in self.lines if s > s_front and s != self._committed), None)
+        line = next((s for s in self.lines if s > s_front and s != self._committed), None)
         self._last_line = line
         if line is None or line - s_front > FOE_RANGE:
             return self.none
