@@ -39,7 +39,7 @@ from jobs import REPO, log, replace_marked_block, train_and_evaluate, write_resu
 TASKS = ("left_turn", "roundabout_entry")
 TUNING_SEEDS = (0, 10, 11)  # what the junction defaults were chosen on (eval seed 100000)
 REPORT_SEEDS = {"gps": (1, 2, 3, 4, 5), "cem": (1, 2, 3, 4, 5), "sac": (1, 2, 3)}
-# GPS: whole rounds within the 5,000 env steps (4 phase slices x 4 samples x 100 steps
+# GPS: whole rounds within the 5,000 env steps (8 phase slices x 2 samples x 100 steps
 # = 1,600 a round at most; a round starts while fewer than 3,300 are spent, so 3 rounds);
 # CEM: its cap as on the signal task, 12,000; SAC: 20,000, a fifth of its cap there (SAC runs
 # about 50 env steps a second here: 100,000 would take half an hour a seed)

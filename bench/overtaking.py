@@ -195,7 +195,7 @@ def _variant_of(config: dict[str, Any]) -> str:
                 edge = float(env.get("cost.alpha_left_edge", 0.0))
                 if edge > 0:
                     late += f"-edge{edge:g}"
-            elif gps.get("global_clip_targets"):
+            elif gps.get("global_clip_targets") is True:  # not "auto"
                 late += f"-clip{int(config['steps']) // 1000}k"
             return f"gps-prior{follow}-near{near:g}{full}{late}"
         if gps.get("local_features"):

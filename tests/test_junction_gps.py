@@ -15,6 +15,7 @@ from gps_sumo.learners.gps_settings import (
     INIT_VARIANCE,
     JUNCTION_INIT_VARIANCE,
     JUNCTION_SAMPLE_SPREAD,
+    JUNCTION_SAMPLES,
     JUNCTION_SHUFFLE,
     GPSSettings,
     resolved_settings,
@@ -27,14 +28,16 @@ from gps_sumo.scenario.cost_params import CostParams
 def test_auto_settings_resolve_by_the_state() -> None:
     junction = resolved_settings(GPSSettings(), observation_layout(False, "conflicts"))
     assert (junction.init_variance, junction.sample_spread, junction.local_state,
-            junction.global_shuffle, junction.global_clip_targets) == (
-        JUNCTION_INIT_VARIANCE, JUNCTION_SAMPLE_SPREAD, "driving", JUNCTION_SHUFFLE, True)
+            junction.global_shuffle, junction.global_clip_targets,
+            junction.samples_per_condition) == (
+        JUNCTION_INIT_VARIANCE, JUNCTION_SAMPLE_SPREAD, "driving", JUNCTION_SHUFFLE, True,
+        JUNCTION_SAMPLES)
     # elsewhere the settings every stored result was measured with
     for kind in ("paper", "signals", "preview", "overtaking"):
         other = resolved_settings(GPSSettings(), observation_layout(True, kind))
         assert (other.init_variance, other.sample_spread, other.local_state,
-                other.global_shuffle, other.global_clip_targets) == (
-            INIT_VARIANCE, 1.0, "observation", 0, False)
+                other.global_shuffle, other.global_clip_targets,
+                other.samples_per_condition) == (INIT_VARIANCE, 1.0, "observation", 0, False, 4)
     # a value given wins; local features given keep the whole observation as the local state
     given = resolved_settings(GPSSettings(init_variance=0.2, sample_spread=1.0,
                                           global_shuffle=0, global_clip_targets=False,
@@ -89,13 +92,13 @@ def test_a_short_gps_run_on_a_give_way_task(task: str, tmp_path: Path,
     from gps_sumo.cli import main
     from gps_sumo.experiment.metrics import read_metrics
 
-    # 2 slices x 4 samples x 30 steps: one round
+    # 2 slices x 2 samples (auto in the conflicts state) x 30 steps: two rounds
     assert main(["train", "--algo", "gps", "--scenario", task, "--steps", "200",
                  "--set", "env.sim.horizon=30", "--set", "env.sim.phase_slices=2",
                  "--out", str(tmp_path)]) == 0
     run = Path(capsys.readouterr().out.strip().splitlines()[-1])
     m = read_metrics(run / "metrics.csv")
-    assert list(m["env_steps"]) == [0, 240]
+    assert list(m["env_steps"]) == [0, 120, 240]
     for column in ("collision_rate", "route_completion", "driving_score", "success_rate"):
         assert np.all((m[column] >= 0) & (m[column] <= 1)), column
     assert np.all(np.isfinite(m["global_cost_mean"][1:]))

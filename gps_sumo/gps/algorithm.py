@@ -99,7 +99,8 @@ class GPSConfig:
 
     def __post_init__(self) -> None:
         for name, (lo, hi, lo_open) in self.RANGES.items():
-            check_in(f"gps.{name}", getattr(self, name), lo, hi, lo_open=lo_open)
+            if getattr(self, name) != "auto":  # a subclass's placeholder, resolved before use
+                check_in(f"gps.{name}", getattr(self, name), lo, hi, lo_open=lo_open)
         if self.max_step_mult < self.min_step_mult:
             raise ConfigError(f"gps.max_step_mult: must be >= gps.min_step_mult "
                               f"{self.min_step_mult!r}, got {self.max_step_mult!r}")

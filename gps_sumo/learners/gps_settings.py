@@ -17,18 +17,21 @@ from gps_sumo.state_tree import register_dataclass
 # the cap of a perturbed feature's standard deviation, in its typical scales (observation
 # table): a diverging forward pass of a poor dynamics fit otherwise predicts any spread
 AUGMENT_MAX_SCALES = 3.0
-# What gps.init_variance, sample_spread, local_state, global_shuffle and global_clip_targets:
-# auto become (resolved_settings): where the state shows the traffic the ego gives way to
-# (observation: conflicts, the junction tasks: docs/junctions.md), as measured on their tuning
-# seeds (docs/report/junctions.md): less exploration noise, every sample of a condition from its
-# centre start (a local controller is linear: its samples must agree on waiting or going),
-# local controllers on the driving features only, the network taught that the traffic they
-# ignore does not change their actions, and its targets clipped to the action bounds;
-# elsewhere the settings the stored results were measured with.
+# What gps.init_variance, samples_per_condition, sample_spread, local_state, global_shuffle and
+# global_clip_targets: auto become (resolved_settings): where the state shows the traffic the
+# ego gives way to (observation: conflicts, the junction tasks: docs/junctions.md), as measured
+# on their tuning seeds (docs/report/junctions.md): less exploration noise, 2 samples for each
+# of the tasks' 8 slices, every sample of a condition from its centre start (a local controller
+# is linear: its samples must agree on waiting or going), local controllers on the driving
+# features only, the network taught that the traffic they ignore does not change their
+# actions, and its targets clipped to the action bounds; elsewhere the settings the stored
+# results were measured with.
 INIT_VARIANCE = 0.1
 JUNCTION_INIT_VARIANCE = 0.03
 JUNCTION_SAMPLE_SPREAD = 0.0
 JUNCTION_SHUFFLE = 3  # gps.global_shuffle: auto with local_state driving
+JUNCTION_SAMPLES = 2  # gps.samples_per_condition: auto in the conflicts state
+SAMPLES_PER_CONDITION = 4  # elsewhere
 JUNCTION_CLIP_TARGETS = True  # gps.global_clip_targets: auto in the conflicts state
 JUNCTION_LAYOUT_FEATURE = "foe1_distance"  # a layout with it shows the junctions' traffic
 
@@ -43,6 +46,9 @@ class GPSSettings(GPSConfig):
     # variance of the PD initialisation (normalised action units); auto: INIT_VARIANCE, or
     # JUNCTION_INIT_VARIANCE in the conflicts state
     init_variance: float | Literal["auto"] = "auto"
+    # episodes sampled per condition and iteration; auto: JUNCTION_SAMPLES in the conflicts
+    # state (its tasks' 8 slices: 16 episodes a round, as 4 conditions x 4), else 4
+    samples_per_condition: int | Literal["auto"] = "auto"  # type: ignore[assignment]
     global_policy: bool = True  # distil a global MLP from the local controllers every iteration
     global_epochs: int = 100  # training epochs of the network per iteration
     global_hidden: tuple[int, ...] = (64, 64)  # the network's hidden layer sizes
@@ -162,6 +168,9 @@ def resolved_settings(settings: GPSSettings, layout: ObservationLayout) -> GPSSe
         settings,
         init_variance=(settings.init_variance if settings.init_variance != "auto"
                        else JUNCTION_INIT_VARIANCE if junction else INIT_VARIANCE),
+        samples_per_condition=(settings.samples_per_condition
+                               if settings.samples_per_condition != "auto"
+                               else JUNCTION_SAMPLES if junction else SAMPLES_PER_CONDITION),
         sample_spread=(settings.sample_spread if settings.sample_spread != "auto"
                        else JUNCTION_SAMPLE_SPREAD if junction else 1.0),
         global_shuffle=(settings.global_shuffle if settings.global_shuffle != "auto"

@@ -6,7 +6,7 @@ description: >-
   on every 10 s, turning right into the ego's exit every 30 s) has priority: the ego must wait
   at the junction's edge for a safe gap (the give-way rule, docs/junctions.md) and then turn.
   The traffic is deterministic; each start waits a seeded extra warm-up of up to 60 s
-  (sim.warmup_jitter), split into 4 slices, so starts meet an open road, a closing gap and a
+  (sim.warmup_jitter), split into 8 slices, so starts meet an open road, a closing gap and a
   queue of oncoming cars.
 net:
   nodes: left_turn.nod.xml
@@ -27,3 +27,4 @@ sim:
   horizon: 100
   warmup: 30.0
   warmup_jitter: 60.0
+  phase_slices: 8

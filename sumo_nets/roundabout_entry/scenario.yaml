@@ -7,7 +7,7 @@ description: >-
   every 9 s from the west, two every 27 s from the north) and has priority: the ego must wait
   at the entry for a safe gap (the give-way rule, docs/junctions.md) and then merge. The
   traffic is deterministic; each start waits a seeded extra warm-up of up to 54 s
-  (sim.warmup_jitter, two of the north arm's periods), split into 4 slices.
+  (sim.warmup_jitter, two of the north arm's periods), split into 8 slices.
 net:
   nodes: roundabout_entry.nod.xml
   edges: roundabout_entry.edg.xml
@@ -27,4 +27,4 @@ sim:
   horizon: 100
   warmup: 40.0
   warmup_jitter: 54.0
-  phase_slices: 4
+  phase_slices: 8
