@@ -27,7 +27,7 @@ TRAIN_CASES: list[tuple[list[str], str]] = [
      "gps.init_variance: must be a number or 'auto', got 'abc'"),
     (["--set", "sac.learning_rate=abc"], "sac.learning_rate: must be a number, got 'abc'"),
     (["--set", "gps.global_hidden=abc"], "gps.global_hidden: must be a list of integers"),
-    (["--set", "gps.samples_per_condition=2.7"], "must be an integer, got 2.7"),
+    (["--set", "gps.samples_per_condition=2.7"], "must be an integer or 'auto', got 2.7"),
     (["--set", "gps.kl_step=1000000000"], "gps.kl_step: must be in (0, 10], got 1000000000"),
     (["--set", "gps.kl_step=1e30"], "gps.kl_step: must be in (0, 10], got 1e+30"),
     (["--set", "gps.kl_step=-1e-3"], "gps.kl_step: must be in (0, 10], got -0.001"),

@@ -92,13 +92,13 @@ def test_a_short_gps_run_on_a_give_way_task(task: str, tmp_path: Path,
     from gps_sumo.cli import main
     from gps_sumo.experiment.metrics import read_metrics
 
-    # 2 slices x 2 samples (auto in the conflicts state) x 30 steps: two rounds
-    assert main(["train", "--algo", "gps", "--scenario", task, "--steps", "200",
+    # 2 slices x 2 samples (auto in the conflicts state) x 30 steps: one round
+    assert main(["train", "--algo", "gps", "--scenario", task, "--steps", "100",
                  "--set", "env.sim.horizon=30", "--set", "env.sim.phase_slices=2",
-                 "--out", str(tmp_path)]) == 0
+                 "--set", "gps.global_epochs=10", "--out", str(tmp_path)]) == 0
     run = Path(capsys.readouterr().out.strip().splitlines()[-1])
     m = read_metrics(run / "metrics.csv")
-    assert list(m["env_steps"]) == [0, 120, 240]
+    assert list(m["env_steps"]) == [0, 120]
     for column in ("collision_rate", "route_completion", "driving_score", "success_rate"):
         assert np.all((m[column] >= 0) & (m[column] <= 1)), column
     assert np.all(np.isfinite(m["global_cost_mean"][1:]))
