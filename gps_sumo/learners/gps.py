@@ -135,7 +135,7 @@ class GPSLearner:
             self.settings.global_clip_targets, self.settings.global_augment,
             self.settings.global_augment_scale, AUGMENT_MAX_SCALES * layout.scales,
             (env.layout.low.astype(float), env.layout.high.astype(float)),
-            self.settings.global_shuffle if self._local is not None else 0)
+            self.settings.global_shuffle)
         if len(env.specs) > 1 and self.settings.global_policy:  # mixed: the network per scenario
             self.extra_columns = GPSLearner.extra_columns + tuple(
                 f"global_cost_{name}" for name in env.scenario_names)

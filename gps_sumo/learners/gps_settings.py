@@ -5,7 +5,7 @@ the global network, the local controllers' state), each field with its meaning a
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
 from gps_sumo.envs.controllers import AUTO_INITIAL, INITIAL_CONTROLLERS
 from gps_sumo.envs.observation import ObservationLayout
@@ -160,25 +160,22 @@ def resolved_settings(settings: GPSSettings, layout: ObservationLayout) -> GPSSe
     above; ``local_state: auto`` is ``driving`` in the conflicts state under distil, where no
     ``local_features`` are given, else ``observation``)."""
     junction = JUNCTION_LAYOUT_FEATURE in layout
-    local = settings.local_state
-    if local == "auto":
-        local = ("driving" if junction and settings.global_mode == "distil"
-                 and not settings.local_features else "observation")
+
+    def given_or(name: str, auto: Any) -> Any:
+        value = getattr(settings, name)
+        return auto if value == "auto" else value
+
+    local = given_or("local_state", "driving" if junction and settings.global_mode == "distil"
+                     and not settings.local_features else "observation")
     return replace(
-        settings,
-        init_variance=(settings.init_variance if settings.init_variance != "auto"
-                       else JUNCTION_INIT_VARIANCE if junction else INIT_VARIANCE),
-        samples_per_condition=(settings.samples_per_condition
-                               if settings.samples_per_condition != "auto"
-                               else JUNCTION_SAMPLES if junction else SAMPLES_PER_CONDITION),
-        sample_spread=(settings.sample_spread if settings.sample_spread != "auto"
-                       else JUNCTION_SAMPLE_SPREAD if junction else 1.0),
-        global_shuffle=(settings.global_shuffle if settings.global_shuffle != "auto"
-                        else JUNCTION_SHUFFLE if local == "driving" else 0),
-        global_clip_targets=(settings.global_clip_targets
-                             if settings.global_clip_targets != "auto"
-                             else JUNCTION_CLIP_TARGETS and junction),
-        local_state=local)
+        settings, local_state=local,
+        init_variance=given_or("init_variance",
+                               JUNCTION_INIT_VARIANCE if junction else INIT_VARIANCE),
+        samples_per_condition=given_or("samples_per_condition", JUNCTION_SAMPLES if junction
+                                       else SAMPLES_PER_CONDITION),
+        sample_spread=given_or("sample_spread", JUNCTION_SAMPLE_SPREAD if junction else 1.0),
+        global_shuffle=given_or("global_shuffle", JUNCTION_SHUFFLE if local == "driving" else 0),
+        global_clip_targets=given_or("global_clip_targets", JUNCTION_CLIP_TARGETS and junction))
 
 
 register_dataclass(GPSSettings, "gps.GPSSettings")  # the config GPS's checkpoint state holds

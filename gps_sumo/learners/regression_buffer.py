@@ -71,7 +71,7 @@ class RegressionBuffer:
         predicts under its latest fitted ``dynamics``), then the :attr:`shuffle` copies of the
         visited states."""
         xs, us, ps = [], [], []
-        visited: list[int] = []  # the indices in xs of the visited (not perturbed) states
+        seen: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # the visited states
         spreads: dict[int, np.ndarray] = {}  # local controller -> its state spread (T, m, m)
         for c, trajectories in self.entries:
             policy = policies[c]
@@ -79,10 +79,10 @@ class RegressionBuffer:
                 local = X if self.local is None else self.local.of(X)
                 t = np.arange(len(X))
                 U, P = policy.regression_targets(local, t)
-                visited.append(len(xs))
                 xs.append(X)
                 us.append(self.as_target(U))
                 ps.append(P)
+                seen.append((X, us[-1], P))
                 if self.augment and c not in spreads:
                     fitted = dynamics[c]
                     assert fitted is not None, "the network is fitted after a GPS iteration"
@@ -102,9 +102,7 @@ class RegressionBuffer:
                     us.append(self.as_target(U))
                     ps.append(P)
         if self.shuffle and self.local is not None:
-            X_seen = np.concatenate([xs[i] for i in visited])
-            U_seen = np.concatenate([us[i] for i in visited])
-            P_seen = np.concatenate([ps[i] for i in visited])
+            X_seen, U_seen, P_seen = (np.concatenate(part) for part in zip(*seen, strict=True))
             unseen = np.setdiff1d(np.arange(X_seen.shape[1]), self.local.features)
             for _ in range(self.shuffle):
                 mixed = X_seen.copy()
