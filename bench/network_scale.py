@@ -64,9 +64,9 @@ OUT = ROOT / "docs" / "bench" / "network_scale.json"
 WORK = ROOT / "bench" / "out" / "network_scale"
 NETWORKS = ("grid3", "grid5", "grid10", "grid10_cut", "city", "city_routed")
 CUT_MARGIN_M = 150.0  # grid10_cut: gps-sumo cut-scenario grid10 --margin 150
-MODES = ("cold", "saved", "reinsert")
+MODES = ("cold", "saved", "reinsert", "load")
 # saved: the bank's 8 runs are built within the first resets
-RESETS = {"cold": 3, "saved": 24, "reinsert": 24}
+RESETS = {"cold": 3, "saved": 24, "reinsert": 24, "load": 8}
 HORIZON = 60  # steps of 0.1 s after each reset, as in the issue's measurement
 WARMUP = 100.0  # s, so that the demand fills the streets
 DEMAND_PERIOD_S = 0.2  # a trip every 0.2 s for the whole warm-up and episode
@@ -246,6 +246,48 @@ def measure_reinsert(name: str, resets: int) -> dict[str, Any]:
             "warmup_s": spec.sim.warmup}
 
 
+def measure_load(name: str, resets: int) -> dict[str, Any]:
+    """The floor of a reproducible reset: SUMO's own start from a saved warm-up state (the
+    call a saved reset makes, nothing of the env's), and within it the network's load alone
+    (the same SUMO start without routes or state), against the same network's env steps and
+    saved resets, all in one process (ratios measured together)."""
+    folder = make_network(name)
+    env = DrivingEnv(str(folder), config={"sim": {"reset": "saved"}})
+    load_s, net_s, reset_s, step_s = [], [], [], []
+    try:
+        env.reset(seed=0)  # builds the bank's run 0: every start below loads one of its states
+        cosim = env.cosimulation(0)
+        bank, spec = cosim.state_bank, env.specs[0]
+        assert bank is not None
+        for i in range(resets):
+            seed = bank.runs * i  # run 0, at no extra warm-up
+            t0 = time.perf_counter()
+            bank.start(cosim.sim, seed, 0.0)
+            load_s.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            cosim.sim.start(cosim.geometry.net_file, [], spec.sim.step_length, seed,
+                            cosim.extra_sumo_args, begin=spec.sim.begin)
+            net_s.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            env.reset(seed=seed, options={"wait_at": 0.0})
+            reset_s.append(time.perf_counter() - t0)
+            for _ in range(HORIZON):
+                t0 = time.perf_counter()
+                _, _, terminated, truncated, _ = env.step(np.array([0.3, 0.0]))
+                step_s.append(time.perf_counter() - t0)
+                if terminated or truncated:
+                    break
+    finally:
+        env.close()
+    load_ms, net_ms, reset_ms, step_ms = (1e3 * float(np.median(x))
+                                          for x in (load_s, net_s, reset_s, step_s))
+    return {"load_ms": round(load_ms, 1), "network_load_ms": round(net_ms, 1),
+            "reset_ms": round(reset_ms, 1), "step_ms": round(step_ms, 3),
+            "load_over_episode": round(load_ms / (HORIZON * step_ms), 2),
+            "reset_over_episode": round(reset_ms / (HORIZON * step_ms), 2),
+            "resets": resets, "horizon": HORIZON}
+
+
 def raw_step_s(spec: Any, net_file: Path) -> float:
     """The median time (s) of one plain SUMO step of the warmed-up network, without the ego or
     the env (the "raw SUMO step" env.step is compared with)."""
@@ -314,8 +356,9 @@ def main() -> None:
             entry = networks.setdefault(name, {})
             if mode in entry and not args.force:
                 continue
-            entry[mode] = (measure_reinsert(name, RESETS[mode]) if mode == "reinsert"
-                           else measure(name, mode, RESETS[mode]))
+            measure_mode = {"reinsert": measure_reinsert, "load": measure_load}.get(
+                mode, lambda n, r, m=mode: measure(n, m, r))
+            entry[mode] = measure_mode(name, RESETS[mode])
             if "cold" in entry and "saved" in entry:
                 entry["saved_speedup"] = round(entry["cold"]["reset_ms"]
                                                / entry["saved"]["reset_ms"], 1)

@@ -108,11 +108,12 @@ def default_plan() -> Plan:
 
 
 # what the stored comparison ran where a default has moved since: its training evaluation, 2
-# starts a round (eval.episodes: auto evaluates 10), and GPS the paper's PD start
-# (gps.initial_controllers: auto also brakes for the front vehicle); sweeps/paper_comparison.yaml
-# says the same
+# starts a round (eval.episodes: auto evaluates 10), and GPS and CEM the paper's PD start
+# (gps.initial_controllers and cem.initial_controller: auto also brake for the front vehicle);
+# sweeps/paper_comparison.yaml says the same
 PINNED = {"gps": ("eval.episodes=2", "gps.initial_controllers=[lane_keep]"),
-          "cem": ("eval.episodes=2",), "sac": ("eval.episodes=2",)}
+          "cem": ("eval.episodes=2", "cem.initial_controller=lane_keep"),
+          "sac": ("eval.episodes=2",)}
 
 
 def make_jobs(plan: Plan, results_dir: Path, sets: dict[str, tuple[str, ...]]) -> list[Job]:

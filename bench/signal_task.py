@@ -60,9 +60,10 @@ def run_one(algo: str, seed: int) -> None:
     if (dest / "eval.json").is_file():
         return
     log(f"signal: {algo} seed {seed}: training {STEPS[algo]} steps")
-    # GPS as stored: from lane_keep, the default then (auto picks lane_keep_follow here now;
-    # on the tuning seeds both scored the same, docs/results/initial_controller/)
-    pin = ["--set", "gps.initial_controllers=[lane_keep]"] if algo == "gps" else []
+    # GPS and CEM as stored: from lane_keep, the default then (auto picks lane_keep_follow here
+    # now; on the tuning seeds both scored the same for GPS, docs/results/initial_controller/)
+    pin = {"gps": ["--set", "gps.initial_controllers=[lane_keep]"],
+           "cem": ["--set", "cem.initial_controller=lane_keep"]}.get(algo, [])
     train_and_evaluate(["--algo", algo, "--scenario", SCENARIO, "--seed", str(seed),
                         "--steps", str(STEPS[algo]), *pin], RUNS,
                        ["--seed", str(EVAL_SEED), "--policy", POLICY[algo]], dest)

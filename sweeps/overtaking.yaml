@@ -22,6 +22,8 @@ grids:
     seed: [0, 1, 2, 3, 4]
   - algo: cem
     steps: 6000
+    # the stored runs' start, as GPS's PD start (auto now also brakes for the front vehicle)
+    cem.initial_controller: lane_keep
     scenario: [overtake, overtake_blocked, overtake_curve]
     obstacle: true
     seed: [0, 1, 2, 3, 4]

@@ -84,6 +84,8 @@ grids:
     seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
   - algo: cem
     steps: 6000
+    # the stored runs' start, as GPS's PD start (auto now also brakes for the front vehicle)
+    cem.initial_controller: lane_keep
     scenario: overtake_curve_blocked
     obstacle: true
     seed: [0, 1, 2, 3, 4]

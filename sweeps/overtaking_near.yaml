@@ -126,6 +126,8 @@ grids:
   # CEM on the same state and cost, at its budget of the comparison
   - algo: cem
     steps: 6000
+    # the stored runs' start, as GPS's PD start (auto now also brakes for the front vehicle)
+    cem.initial_controller: lane_keep
     scenario: overtake_blocked
     obstacle: true
     env.observation: passing

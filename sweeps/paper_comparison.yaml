@@ -17,6 +17,8 @@ grids:
     seed: [0, 1, 2, 3, 4]
   - algo: cem
     steps: 6000
+    # the stored runs' start, as GPS's PD start (auto now also brakes for the front vehicle)
+    cem.initial_controller: lane_keep
     eval.episodes: 2
     scenario: [straight, junction, roundabout]
     obstacle: [false, true]

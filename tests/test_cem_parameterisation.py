@@ -68,3 +68,38 @@ def test_time_varying_parameters_act_at_their_own_step() -> None:
         expected = [0.0, 1.0] if t == 5 else [0.0, 0.0]
         np.testing.assert_allclose(policy.mean_action(t, x) - base.mean_action(t, x), expected,
                                    atol=1e-12)
+
+
+@pytest.mark.parametrize(("setting", "expected"), [("auto", "lane_keep_follow"),
+                                                   ("lane_keep", "lane_keep")])
+def test_cem_starts_from_gps_initial_controller(setting: str, expected: str) -> None:
+    """cem.initial_controller: auto starts CEM's search where GPS's auto start is (lane
+    keeping that brakes for the front vehicle, in a state that has it); z = 0 is that PD."""
+    from gps_sumo.envs.controllers import initial_policies
+    from gps_sumo.experiment.config import resolve_config
+    from gps_sumo.learners.cem import EXPORT_VARIANCE, CEMLearner
+
+    config = resolve_config(None, {"algo": "cem", "scenario": "straight", "obstacle": True,
+                                   "cem.initial_controller": setting})
+    env = config.make_env()
+    learner = CEMLearner(env, config)
+    try:
+        (want,) = initial_policies(env, config.pd, EXPORT_VARIANCE, expected)
+        (other,) = initial_policies(env, config.pd, EXPORT_VARIANCE,
+                                    "lane_keep" if expected != "lane_keep" else
+                                    "lane_keep_follow")
+        got = learner.policy(0)
+        np.testing.assert_allclose(got.K, want.K, atol=1e-12)
+        np.testing.assert_allclose(got.k, want.k, atol=1e-12)
+        assert not np.allclose(got.K, other.K)  # the two starts do differ here
+    finally:
+        learner.close()
+        env.close()
+
+
+def test_cem_initial_controller_is_checked() -> None:
+    from gps_sumo.errors import ConfigError
+    from gps_sumo.experiment.config import resolve_config
+
+    with pytest.raises(ConfigError, match=r"cem\.initial_controller: must be one of auto"):
+        resolve_config(None, {"algo": "cem", "cem.initial_controller": "brake"})

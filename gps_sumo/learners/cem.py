@@ -13,7 +13,13 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 
 from gps_sumo.baselines.cem import CEM, CEMConfig
-from gps_sumo.envs.controllers import initial_policies, set_point
+from gps_sumo.envs.controllers import (
+    AUTO_INITIAL,
+    INITIAL_CONTROLLERS,
+    initial_policies,
+    resolve_initial_controllers,
+    set_point,
+)
 from gps_sumo.envs.pool import EpisodeRunner
 from gps_sumo.envs.rollout import ActFn, episode_seed
 from gps_sumo.gps.policy import LinearGaussianPolicy
@@ -23,6 +29,7 @@ from gps_sumo.learners.base import (
     linear_gaussian_act_for,
     linear_gaussian_payload,
 )
+from gps_sumo.sections import check_range
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -45,6 +52,16 @@ class CEMSettings(CEMConfig):
     # barely move (junction -> 10.7, roundabout diverged). Both are the GPS policy class.
     time_varying: bool = False
     paired_starts: bool = True  # a generation's samples share one start (common random numbers)
+    # the PD controller the search starts from (its initial mean), one of GPS's initial
+    # controllers; "auto" resolves as GPS's gps.initial_controllers: auto does, so both learners
+    # start from the same prior (lane_keep_follow where the state holds the front vehicle)
+    initial_controller: str = AUTO_INITIAL
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        names = (AUTO_INITIAL, *INITIAL_CONTROLLERS)
+        check_range(self.initial_controller in names, "cem.initial_controller",
+                    f"must be one of {', '.join(names)}", self.initial_controller)
 
 
 @dataclass(frozen=True)
@@ -112,7 +129,8 @@ class CEMLearner:
         self.paired = settings.paired_starts
         layout = env.layout
         self.maps = []
-        templates = initial_policies(env, config.pd, EXPORT_VARIANCE)
+        (kind,) = resolve_initial_controllers((settings.initial_controller,), layout)
+        templates = initial_policies(env, config.pd, EXPORT_VARIANCE, kind)
         for c, template in enumerate(templates):
             params = env.cost_params[env.conditions[c].scenario_index]
             self.maps.append(CEMParameterisation(template, set_point(layout, params),

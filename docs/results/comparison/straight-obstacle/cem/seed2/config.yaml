@@ -2,6 +2,7 @@ algo: cem
 cem:
   elite_frac: 0.5
   init_std: 0.1
+  initial_controller: lane_keep
   keep_elite: true
   min_std: 0.02
   paired_starts: true
