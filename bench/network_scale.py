@@ -255,12 +255,13 @@ def measure_load(name: str, resets: int) -> dict[str, Any]:
     env = DrivingEnv(str(folder), config={"sim": {"reset": "saved"}})
     load_s, net_s, reset_s, step_s = [], [], [], []
     try:
-        env.reset(seed=0)  # builds the bank's run 0: every start below loads one of its states
+        env.reset(seed=0)  # builds one of the bank's runs: every start below loads its states
         cosim = env.cosimulation(0)
         bank, spec = cosim.state_bank, env.specs[0]
         assert bank is not None
+        built = min(bank._built)  # the run the first reset built: no build is timed below
         for i in range(resets):
-            seed = bank.runs * i  # run 0, at no extra warm-up
+            seed = built + bank.runs * i  # that run, at no extra warm-up
             t0 = time.perf_counter()
             bank.start(cosim.sim, seed, 0.0)
             load_s.append(time.perf_counter() - t0)
@@ -269,7 +270,7 @@ def measure_load(name: str, resets: int) -> dict[str, Any]:
                             cosim.extra_sumo_args, begin=spec.sim.begin)
             net_s.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
-            env.reset(seed=seed, options={"wait_at": 0.0})
+            env.reset(seed=0)  # the first reset's start again: a saved reset, no build
             reset_s.append(time.perf_counter() - t0)
             for _ in range(HORIZON):
                 t0 = time.perf_counter()
