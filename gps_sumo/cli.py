@@ -431,6 +431,9 @@ def console_main() -> None:
     except BrokenPipeError:
         code = _stdout_gone()
     finally:
+        remote = sys.modules.get("gps_sumo.nn.remote")  # a head start no run adopted (an error)
+        if remote is not None:
+            remote.stop_standby()
         reap_children()
     # what is left is the interpreter's exit: without its garbage-collection passes over every
     # object of scipy, scikit-learn and SUMO's bindings it takes 0.05 s instead of 0.25 s

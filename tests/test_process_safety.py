@@ -169,6 +169,22 @@ def test_train_leaves_no_process_of_its_group_when_it_exits(tmp_path: Path) -> N
     assert _group(proc.pid) == set()  # at once: reaped before the command exited
 
 
+@pytest.mark.parametrize("bad", [["--set", "gps.foo=1"], ["--scenario", "no_such_road"]])
+def test_a_config_error_after_gps_head_start_is_one_line_and_leaves_no_process(
+        bad: list[str]) -> None:
+    """GPS's network worker starts before the config is read (gps_sumo/head_start.py); a bad
+    key must still end as one line on stderr, exit code 2, no leaked-semaphore warning or
+    traceback from the worker's pool, and no process left."""
+    proc = subprocess.Popen([sys.executable, "-m", "gps_sumo.cli", "train", "--algo", "gps",
+                             *bad], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            start_new_session=True)
+    _, err = proc.communicate(timeout=120)
+    text = err.decode()
+    assert proc.returncode == 2, text
+    assert text.startswith("gps-sumo: error:") and text.count("\n") == 1, text
+    assert _group(proc.pid) == set()
+
+
 @pytest.mark.sumo
 def test_a_second_identical_sweep_neither_deletes_nor_trains_in_the_first_s_run(
         tmp_path: Path) -> None:
