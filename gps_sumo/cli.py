@@ -13,6 +13,7 @@ import json
 import os
 import sys
 from pathlib import Path
+from typing import NoReturn
 
 from gps_sumo.errors import USER_ERROR_EXIT_CODE, GpsSumoError
 
@@ -160,10 +161,20 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
                    "runs any code it holds)")
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, as every other bad input's: ``gps-sumo
+    train: error: argument --seed: invalid int value: 'abc' (see gps-sumo train --help)``, exit
+    code 2 (argparse's own prints the whole usage first)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(USER_ERROR_EXIT_CODE,
+                  f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``gps-sumo``."""
-    parser = argparse.ArgumentParser(prog="gps-sumo", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _OneLineParser(prog="gps-sumo", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
     _add_train(sub)
     _add_others(sub)
     for p in sub.choices.values():

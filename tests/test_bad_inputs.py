@@ -152,6 +152,22 @@ def test_bad_other_command_is_one_line(args: list[str], needle: str,
     assert code == 2 and needle in err and "\n" not in err, err
 
 
+@pytest.mark.parametrize(("args", "needle"), [
+    (["train", "--seed", "abc"], "gps-sumo train: error: argument --seed: invalid int value"),
+    (["trian"], "gps-sumo: error: argument command: invalid choice: 'trian'"),
+    (["eval"], "gps-sumo eval: error: the following arguments are required: run"),
+    (["eval", "/tmp", "--policy", "foo"], "argument --policy: invalid choice: 'foo'"),
+])
+def test_a_bad_command_line_is_one_line_too(args: list[str], needle: str,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    """argparse's errors as the others: one line (not the whole usage first), exit code 2."""
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    err = capsys.readouterr().err.strip()
+    assert exc.value.code == 2 and err.startswith(needle) and "\n" not in err, err
+    assert err.endswith("--help)")
+
+
 def test_build_nets_on_an_empty_folder_and_an_invalid_scenario(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["build-nets", str(tmp_path)]) == 2
