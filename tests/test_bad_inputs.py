@@ -156,7 +156,7 @@ def test_bad_other_command_is_one_line(args: list[str], needle: str,
     (["train", "--seed", "abc"], "gps-sumo train: error: argument --seed: invalid int value"),
     (["trian"], "gps-sumo: error: argument command: invalid choice: 'trian'"),
     (["eval"], "gps-sumo eval: error: the following arguments are required: run"),
-    (["eval", "/tmp", "--policy", "foo"], "argument --policy: invalid choice: 'foo'"),
+    (["eval", "/tmp", "--policy", "foo"], "gps-sumo eval: error: argument --policy: invalid"),
 ])
 def test_a_bad_command_line_is_one_line_too(args: list[str], needle: str,
                                             capsys: pytest.CaptureFixture[str]) -> None:
