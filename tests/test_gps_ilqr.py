@@ -8,6 +8,7 @@ import pytest
 from scipy.optimize import minimize
 from synthetic_systems import QuadraticCost, lqr_finite_horizon
 
+from gps_sumo.gps.cost import CostExpansion
 from gps_sumo.gps.ilqr import finite_difference_jacobian, ilqr
 
 
@@ -90,3 +91,25 @@ def test_finite_difference_jacobian() -> None:
     )
     np.testing.assert_allclose(B, [[dt * dt], [dt]], atol=1e-8)
 
+
+
+def test_a_cost_value_function_gives_the_same_ilqr_with_fewer_expansions() -> None:
+    """``cost_value_fn`` (what the line search reads) returns the expansion's ``l``: the same
+    iterates bit for bit, and the expansion is called once an iteration instead of on every
+    tried step."""
+    T = 40
+    target = np.array([1.2, 0.0])
+    cost = QuadraticCost(Q=np.diag([1.0, 0.1]), R=np.array([[0.05]]), x_target=target)
+    calls = {"n": 0}
+
+    def counted(X: np.ndarray, U: np.ndarray) -> CostExpansion:
+        calls["n"] += 1
+        return cost(X, U)
+
+    plain = ilqr(_pendulum, counted, np.zeros(2), np.zeros((T, 1)), max_iter=50)
+    expansions_plain, calls["n"] = calls["n"], 0
+    fast = ilqr(_pendulum, counted, np.zeros(2), np.zeros((T, 1)), max_iter=50,
+                cost_value_fn=lambda X, U: cost(X, U).l)
+    assert fast.cost == plain.cost and fast.iterations == plain.iterations
+    np.testing.assert_array_equal(fast.U, plain.U)
+    assert calls["n"] == fast.iterations < expansions_plain

@@ -227,6 +227,38 @@ def test_exact_model_sees_the_obstacle_as_the_cosimulation_does(quiet_overtake: 
 
 
 @pytest.mark.sumo
+def test_the_model_puts_the_obstacle_where_the_env_does_past_a_junction() -> None:
+    """On the junction the obstacle's gap ends inside the junction, and SUMO inserts it at the
+    exit's start (15 m on); the model's obstacle is there too: the following PD's episode
+    observed by the model equals the env's, and so does its cost (before the fix the model's
+    gap read 20 where the env's read 35, and the oracle cost 186 against GPS's 52)."""
+    env = DrivingEnv("junction", obstacle=True)
+    try:
+        spec = env.specs[0]
+        policy = initial_policies(env, PDGains(), 1.0, "lane_keep_follow")[0]
+        episode = run_episode(env, policy.mean_action, 0, 3)
+        _, info = env.reset(seed=3, options={"condition": 0})
+        start = info["start"]
+        asked = start.s + spec.obstacle.gap + spec.obstacle.length
+        placed = env.cosimulation(0).geometry.placed_s(asked)
+        assert placed > asked + 5.0  # the case this test is about: inside the junction
+        W = [info["ego_state"]]
+        for u in episode.U:
+            W.append(env.step(u)[4]["ego_state"])
+        model = exact_model(env, 0, start)
+        X, _ = model.observe_trajectory(np.array(W))
+        gap, dv = LAYOUT.index("gap"), LAYOUT.index("dv_front")
+        # SUMO's car sits up to 0.2 m off its lane's centre for its first steps on the exit
+        # (0.03 m of gap): the model's is on it
+        np.testing.assert_allclose(X[:, [gap, dv]], episode.X[:, [gap, dv]], atol=0.05)
+        np.testing.assert_allclose(X[6:], episode.X[6:], atol=1e-6)
+        assert model.trajectory_cost(np.array(W), episode.U) == pytest.approx(
+            episode.total_cost, rel=1e-3)
+    finally:
+        env.close()
+
+
+@pytest.mark.sumo
 def test_obstacle_oracle_beats_following_and_its_actions_cost_the_same_in_sumo(
         quiet_overtake: Path) -> None:
     env = DrivingEnv(str(quiet_overtake), obstacle=True)

@@ -280,6 +280,13 @@ class ExactEgoModel:
         X, _ = self.observe_trajectory(W[:n])
         return float(np.sum(self.cost_fn.value(X, np.clip(U[:n], -1, 1)))) + penalty
 
+    def cost_values_world(self, W: np.ndarray, U: np.ndarray) -> np.ndarray:
+        """Per-step costs ``(T,)`` of ``W (T, 4)`` under ``U (T, 2)``: the ``l`` of
+        :meth:`cost_expansion_world` without its Jacobian (the same numbers)."""
+        W = np.asarray(W, dtype=float)[: len(U)]
+        X, _, _, _, _ = self._observe_all(W)
+        return self.cost_fn.value(X, np.clip(U, -1, 1))
+
     def cost_expansion_world(self, W: np.ndarray, U: np.ndarray) -> CostExpansion:
         """Gauss-Newton expansion in world coordinates: ``lx = J^T l_x``, ``lxx = J^T l_xx J``
         with ``J (T, 3, 4)`` the finite-difference Jacobian of the observation."""

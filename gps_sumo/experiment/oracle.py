@@ -5,12 +5,14 @@ iLQR (warm-started from the PD controller's open-loop actions) minimises the env
 cost of the bicycle model on the reference path. Its mean cost over the evaluation starts is
 the lower bound the learners are measured against.
 
-Obstacle tasks: the obstacle is in the model, on its scripted speed profile (known in advance),
-and its features enter the state as the env computes them; background traffic (and the
-blocker) are left out, so on a task whose passing lane is busy the oracle is optimistic. iLQR
-runs from each PD warm start that exists for the condition (lane keeping and, with a lane to
-the left and the overtaking state, the lane-change prior) and the cheapest result counts, its
-cost including the collision / off-road penalty where the trajectory has one.
+Obstacle tasks: the obstacle is in the model where the env inserts it (past a junction when its
+gap ends inside one, :meth:`ScenarioGeometry.placed_s`), on its scripted speed profile (known in
+advance), and its features enter the state as the env computes them; background traffic (and
+the blocker) are left out, so on a task whose passing lane is busy the oracle is optimistic.
+iLQR runs from each PD warm start that exists for the condition (lane keeping, following the
+obstacle and, with a lane to the left and the overtaking state, the lane-change prior) and the
+cheapest result counts, its cost including the collision / off-road penalty where the
+trajectory has one. Its line search reads the model's costs without their Jacobian.
 
 Traffic lights: where every light on the route runs a fixed-time program, its schedule is in
 the model (read from SUMO at the start's insertion, so it is the env's phase), with the
@@ -42,8 +44,9 @@ if TYPE_CHECKING:
     from gps_sumo.run_config import RunConfig
 
 # the initial controllers the oracle also starts iLQR from on the obstacle tasks, besides lane
-# keeping (where the state allows: the overtaking tasks' lane-change prior)
-LANE_CHANGE_STARTS = ("lane_change_left",)
+# keeping, where the state allows: following the obstacle (lane keeping that brakes for it)
+# and the overtaking tasks' lane-change prior
+OBSTACLE_STARTS = ("lane_keep_follow", "lane_change_left")
 
 
 @dataclass(frozen=True)
@@ -114,7 +117,9 @@ def exact_model(env: DrivingEnv, condition: int, start: EgoStart | None = None,
         if start is None:
             raise ConfigError("exact_model: an obstacle task needs the start")
         ob = spec.obstacle
-        track = ObstacleTrack.scripted(start.s + ob.gap + ob.length, ob.speed_at,
+        # where the env inserts it: past a junction when the gap ends inside one
+        front = cosim.geometry.placed_s(start.s + ob.gap + ob.length)
+        track = ObstacleTrack.scripted(front, ob.speed_at,
                                        env.horizon(condition), spec.sim.step_length, ob.length,
                                        ob.width)
     layout = None if env.layout.dim == 3 else env.layout
@@ -160,7 +165,8 @@ def oracle_episode(env: DrivingEnv, condition: int, seed: int,
     best: tuple[float, np.ndarray, np.ndarray] | None = None
     for U0 in warm:
         result = ilqr(model.step, model.cost_expansion_world, w0, U0, max_iter=max_iter,
-                      u_bounds=(-np.ones(2), np.ones(2)))
+                      u_bounds=(-np.ones(2), np.ones(2)),
+                      cost_value_fn=model.cost_values_world)
         W = model.rollout(w0, result.U)
         cost = model.trajectory_cost(W, result.U)
         if best is None or cost < best[0]:
@@ -179,11 +185,11 @@ def oracle_costs(env: DrivingEnv, episodes: int, seed: int,
     if pd is not None and any(env.with_obstacle):
         # the oracle's lane-change warm start does not move with the prior's delays
         at_once = replace(pd, lane_change_delay=0.0, lane_change_delays=())
-        for kind in LANE_CHANGE_STARTS:
+        for kind in OBSTACLE_STARTS:
             try:
                 for c, p in enumerate(initial_policies(env, at_once, variance=1.0, kind=kind)):
                     extra[c].append(p)
-            except ConfigError:  # no lane to the left / no y_route: lane keeping only
+            except ConfigError:  # no lane to the left / no y_route / no front vehicle
                 pass
     costs = [oracle_episode(env, c, s, None if init is None else init[c],
                             extra_inits=tuple(extra[c]))[0]

@@ -14,6 +14,8 @@ from gps_sumo.gps.cost import CostExpansion
 DynamicsFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 JacobianFn = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 TrajCostFn = Callable[[np.ndarray, np.ndarray], CostExpansion]
+# per-step costs (T,) of X (T, dx), U (T, du): what TrajCostFn's expansion has as ``l``
+TrajCostValueFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 TerminalCostFn = Callable[[np.ndarray], tuple[float, np.ndarray, np.ndarray]]
 
 
@@ -48,9 +50,11 @@ class ILQRResult:
 
 
 def _total_cost(
-    X: np.ndarray, U: np.ndarray, cost_fn: TrajCostFn, terminal: TerminalCostFn | None
+    X: np.ndarray, U: np.ndarray, cost_fn: TrajCostFn, terminal: TerminalCostFn | None,
+    cost_value_fn: TrajCostValueFn | None = None,
 ) -> float:
-    c = float(np.sum(cost_fn(X[:-1], U).l))
+    steps = cost_fn(X[:-1], U).l if cost_value_fn is None else cost_value_fn(X[:-1], U)
+    c = float(np.sum(steps))
     if terminal is not None:
         c += float(terminal(X[-1])[0])
     return c if np.isfinite(c) else np.inf
@@ -71,11 +75,14 @@ def ilqr(
     tol: float = 1e-8,
     u_bounds: tuple[np.ndarray, np.ndarray] | None = None,
     mu_init: float = 1e-6,
+    cost_value_fn: TrajCostValueFn | None = None,
 ) -> ILQRResult:
     """Iterative LQR with Levenberg-Marquardt regularisation of ``Q_uu`` and a backtracking line
     search; ``cost_fn(X (T, dx), U (T, du)) -> CostExpansion``, optional
     ``terminal_cost_fn(x_T) -> (l, lx (dx,), lxx (dx, dx))``. ``u_bounds = (lo (du,), hi (du,))``
-    is enforced by projecting the controls of every rollout."""
+    is enforced by projecting the controls of every rollout. ``cost_value_fn(X, U) -> (T,)``,
+    when given, is what the line search and convergence test read instead of the whole
+    expansion's ``l`` (the same numbers, for a cost whose derivatives are dear)."""
     if max_iter < 1 or tol <= 0:
         raise ConfigError("ilqr: need max_iter >= 1 and tol > 0")
     x0 = np.asarray(x0, dtype=float)
@@ -92,7 +99,7 @@ def ilqr(
         return X
 
     X = rollout(U)
-    J = _total_cost(X, U, cost_fn, terminal_cost_fn)
+    J = _total_cost(X, U, cost_fn, terminal_cost_fn, cost_value_fn)
     K = np.zeros((T, du, dx))
     mu = mu_init
     converged = False
@@ -147,7 +154,7 @@ def ilqr(
                 if u_bounds is not None:
                     Un[t] = np.clip(Un[t], u_bounds[0], u_bounds[1])
                 Xn[t + 1] = dynamics_fn(Xn[t], Un[t])
-            Jn = _total_cost(Xn, Un, cost_fn, terminal_cost_fn)
+            Jn = _total_cost(Xn, Un, cost_fn, terminal_cost_fn, cost_value_fn)
             if Jn < J:
                 accepted = True
                 break

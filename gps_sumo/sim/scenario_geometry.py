@@ -179,16 +179,29 @@ class ScenarioGeometry:
                 [lane for lane in lanes if lane.getEdge().getFunction() != "internal"])),
         )
 
-    def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:
-        """For arc length ``s``: ``(remaining route edges, lane index, position on that edge)``;
-        inside a junction the next normal edge's start is used."""
+    def _normal_lane_at(self, s: float) -> tuple[int, float]:
+        """The path's normal lane (its index in ``lane_ids``) a vehicle placed at arc length
+        ``s`` goes on, and its position on it (inside a junction: the next normal lane's
+        start, as SUMO inserts on normal lanes only)."""
         k = int(np.searchsorted(self.lane_start_s, s, side="right")) - 1
         k = max(k, 0)
         while k < len(self.lane_ids) and self.lane_internal[k]:
             k += 1
         if k >= len(self.lane_ids):
             k = max(i for i, internal in enumerate(self.lane_internal) if not internal)
-        pos = max(s - self.lane_start_s[k], 0.0)
+        return k, max(s - self.lane_start_s[k], 0.0)
+
+    def placed_s(self, s: float) -> float:
+        """The arc length where a vehicle asked for at ``s`` is inserted
+        (:meth:`route_position`'s place: past a junction's internal lanes when ``s`` is inside
+        one)."""
+        k, pos = self._normal_lane_at(s)
+        return float(self.lane_start_s[k] + pos)
+
+    def route_position(self, s: float, route: tuple[str, ...]) -> tuple[list[str], int, float]:
+        """For arc length ``s``: ``(remaining route edges, lane index, position on that edge)``;
+        inside a junction the next normal edge's start is used."""
+        k, pos = self._normal_lane_at(s)
         edge = self.lane_edges[k]
         lane_index = int(self.lane_ids[k].rsplit("_", 1)[1])
         return list(route[route.index(edge):]), lane_index, pos
