@@ -413,6 +413,9 @@ def write_report(summary: dict[str, Any], plan: Plan, figs: list[tuple[str, Path
                        "episodes over its final window, i.e. no algorithm solves this task "
                        "within its budget yet; the threshold (and the ratios below) only "
                        "compare failures.", ""]
+        gps_cell = v["algos"].get("gps", {})
+        md += oracle_lines(v.get("oracle"),
+                           gps_cell.get("final_iqm") if gps_cell.get("n") else None)
         rows = []
         for algo in plan.algos:
             c = v["algos"].get(algo, {"n": 0, "planned": 0})
@@ -479,6 +482,44 @@ def print_summary(summary: dict[str, Any], plan: Plan) -> None:
 # --------------------------------------------------------------------------------------- main
 
 
+ORACLE_FILE = "oracle.json"  # per task folder: the oracle on the training-evaluation starts
+ORACLE_EPISODES, ORACLE_SEED = 2, 100_000  # the stored runs' eval.episodes and eval.seed
+
+
+def oracle_on_training_starts(results_dir: Path, scenario: str, obstacle: bool,
+                              compute: bool) -> dict[str, Any] | None:
+    """``gps-sumo oracle`` on the starts the final costs were evaluated on, stored as
+    ``<task>/oracle.json`` (made when ``compute`` and missing; else None when missing)."""
+    import subprocess
+
+    path = results_dir / task_label(scenario, obstacle) / ORACLE_FILE
+    if not path.is_file():
+        if not compute:
+            return None
+        args = [sys.executable, "-m", "gps_sumo.cli", "oracle", "--scenario", scenario,
+                "--episodes", str(ORACLE_EPISODES), "--seed", str(ORACLE_SEED),
+                *(["--obstacle"] if obstacle else [])]
+        log(f"oracle: {task_label(scenario, obstacle)}")
+        done = subprocess.run(args, capture_output=True, text=True, cwd=REPO, check=True)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(done.stdout)
+    return load_json(path)
+
+
+def oracle_lines(oracle: dict[str, Any] | None, gps_final: float | None) -> list[str]:
+    """The report's line on a task's oracle (nothing without one)."""
+    if oracle is None:
+        return []
+    what = ("a lower bound" if oracle["models"]["bound"]
+            else "not a bound (traffic it leaves out meets the ego)")
+    ratio = ("" if gps_final is None
+             else f"; GPS's final cost {gps_final / oracle['cost_mean']:.2f}×")
+    obstacle = ", with the obstacle" if oracle["obstacle"] else ""
+    return [f"Oracle on the same starts (`gps-sumo oracle --seed {ORACLE_SEED} --episodes "
+            f"{ORACLE_EPISODES}`, iLQR on the exact ego model{obstacle}): "
+            f"{fmt(oracle['cost_mean'], 4)}, {what}{ratio}.", ""]
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--algos", default=",".join(ALGOS))
@@ -500,6 +541,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="training run folders (bench/out/comparison)")
     p.add_argument("--report", type=Path, default=None, help="markdown report (docs/results.md)")
     p.add_argument("--fig-dir", type=Path, default=None, help="PNG folder (docs/figures)")
+    p.add_argument("--oracles", action="store_true",
+                   help="compute each task's missing oracle on the training-evaluation starts "
+                        "(<task>/oracle.json; the report shows the stored ones)")
     p.add_argument("--smoke", action="store_true",
                    help="1 scenario, 1 seed, tiny budgets; needs --results-dir (a temp dir)")
     add_pool_args(p)
@@ -547,6 +591,11 @@ def main(argv: list[str] | None = None) -> int:
 
     stored = collect(results_dir)
     summary = summarise(stored, plan)
+    for scenario, obstacle in plan.tasks:
+        task = task_label(scenario, obstacle)
+        if task in summary:
+            summary[task]["oracle"] = oracle_on_training_starts(results_dir, scenario, obstacle,
+                                                                args.oracles)
     figs = write_figures(results_dir, fig_dir, stored) if stored else []
     write_report(summary, plan, figs, report, results_dir, args.smoke)
     print_summary(summary, plan)
