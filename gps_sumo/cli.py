@@ -120,7 +120,8 @@ def _add_others(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--count", type=int, default=10, help="roads (default 10)")
     p.add_argument("--seed", type=int, default=0, help="road i comes from (seed, i) alone")
     p.add_argument("--kinds", nargs="+", default=None, metavar="KIND",
-                   help="curve junction signal roundabout (default: all four)")
+                   help="curve junction signal roundabout left_turn (default: the first "
+                   "four)")
     p.add_argument("--obstacle-fraction", type=float, default=None, metavar="F",
                    help="give each road the slow front vehicle with probability F, fixed in "
                    "tasks.yaml (default: none fixed; --obstacle at train time decides)")
@@ -315,9 +316,9 @@ def _build_nets(args: argparse.Namespace) -> int:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from gps_sumo.scenario.generate import KINDS, generate
+    from gps_sumo.scenario.generate import DEFAULT_KINDS, generate
 
-    folders = generate(args.out, args.count, args.seed, tuple(args.kinds or KINDS),
+    folders = generate(args.out, args.count, args.seed, tuple(args.kinds or DEFAULT_KINDS),
                        args.obstacle_fraction)
     print(args.out)
     print(f"{len(folders)} scenario folder(s) and {args.out / 'tasks.yaml'}, built and "

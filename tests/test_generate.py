@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from gps_sumo.cli import main
-from gps_sumo.scenario.generate import KINDS, generate
+from gps_sumo.scenario.generate import DEFAULT_KINDS, KINDS, generate
 from gps_sumo.scenario.task_set import load_task_set
 from tests.run_folder_fixtures import one_line_error
 
@@ -43,7 +43,7 @@ def test_every_kind_builds_and_validates(tmp_path: Path, capsys: pytest.CaptureF
                  "--obstacle-fraction", "0.5"]) == 0
     assert capsys.readouterr().out.strip() == str(out)
     kinds = {p.name.rsplit("_", 1)[0] for p in out.iterdir() if p.is_dir()}
-    assert kinds == set(KINDS)
+    assert kinds == set(DEFAULT_KINDS)  # left_turn only when asked for
     assert {t.obstacle for t in load_task_set(out / "tasks.yaml")} == {True, False}
     assert main(["build-nets", str(out)]) == 0  # every road, by the task set
     assert "9 scenario(s) valid" in capsys.readouterr().err
@@ -53,3 +53,24 @@ def test_every_kind_builds_and_validates(tmp_path: Path, capsys: pytest.CaptureF
     one_line_error(capsys, ["generate", str(tmp_path / "x"), "--obstacle-fraction", "2"],
                    "--obstacle-fraction")
     assert not (tmp_path / "x").exists()
+
+
+def test_a_generated_left_turn_gives_way_to_the_oncoming_flow(tmp_path: Path) -> None:
+    """left_turn (asked for by name): the ego turns left across the oncoming main-road flow,
+    SUMO's junction logic makes it yield (a give-way line before the junction), and the
+    scenario shows it the conflicts state, its starts over a minute in 8 slices."""
+    from gps_sumo.scenario.loader import load_scenario
+    from gps_sumo.sim.give_way import give_way_lines
+    from gps_sumo.sim.scenario_geometry import ScenarioGeometry
+
+    assert "left_turn" in KINDS and "left_turn" not in DEFAULT_KINDS
+    folders = generate(tmp_path / "roads", 2, 5, kinds=("left_turn",))
+    for folder in folders:
+        spec = load_scenario(folder)
+        assert spec.observation == "conflicts"
+        assert (spec.sim.warmup_jitter, spec.sim.phase_slices) == (60.0, 8)
+        geometry = ScenarioGeometry.from_spec(spec)
+        lines = give_way_lines(geometry.foe_links)
+        assert len(lines) == 1 and geometry.yields
+        # the line is where the ego's approach ends: the end of its first (normal) lane
+        assert lines[0] == pytest.approx(geometry.lane_start_s[1], abs=1.0)

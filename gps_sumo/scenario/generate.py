@@ -12,12 +12,14 @@ same folders byte for byte, and a larger ``--count`` only adds roads. Kinds:
   yield), the ego straight on or turning right, with crossing and oncoming traffic;
 * ``signal``: the same junction signalised (netconvert's default program; the signals state);
 * ``roundabout``: 3-5 arms, ring radius 15-30 m, one ring lane, the ego entering from one arm
-  and leaving at another, with circulating traffic from the others.
+  and leaving at another, with circulating traffic from the others;
+* ``left_turn`` (only when asked for, ``--kinds ... left_turn``): the priority junction with the
+  ego turning left across the oncoming flow it must give way to, in the conflicts state
+  (``observation: conflicts``), its starts over a minute of traffic in 8 slices.
 
 Every road also draws its reference speed (6-11 m/s) and its traffic density;
 ``--obstacle-fraction F`` gives each task the slow front vehicle with probability F (fixed in
-``tasks.yaml``). Left turns across oncoming traffic are not generated: the default state cannot
-see the oncoming flow (issue #26).
+``tasks.yaml``).
 """
 
 from __future__ import annotations
@@ -34,7 +36,12 @@ import yaml
 
 from gps_sumo.errors import ConfigError
 
-KINDS = ("curve", "junction", "signal", "roundabout")
+KINDS = ("curve", "junction", "signal", "roundabout", "left_turn")
+# what --kinds defaults to: the first four (a seed's default set is the one it was before
+# left_turn existed)
+DEFAULT_KINDS = KINDS[:4]
+# a left turn's starts: the built-in left_turn's minute of traffic in 8 slices (docs/junctions.md)
+LEFT_TURN_JITTER_S, LEFT_TURN_SLICES = 60.0, 8
 MAX_COUNT = 1000
 SHAPE_STEP_M = 3.0  # m between the shape points of a curved edge
 CAR = {"vClass": "passenger", "length": "4.5", "width": "1.8", "maxSpeed": "13.89",
@@ -112,16 +119,12 @@ def curve_road(name: str, rng: np.random.Generator) -> Road:
     return road
 
 
-def junction_road(name: str, rng: np.random.Generator, signalised: bool = False) -> Road:
-    """A 3- or 4-arm junction at the origin, the ego northbound on the main road (S -> N)."""
-    four_arms = rng.random() < 0.6
-    arms = ["S", "N", "E", "W"] if four_arms else ["S", "N", str(rng.choice(["E", "W"]))]
-    lanes, width = int(rng.integers(1, 3)), float(rng.uniform(3.0, 3.6))
-    length = {a: float(rng.uniform(110.0, 160.0)) for a in arms}
+def _junction(road: Road, arms: Sequence[str], lanes: int, width: float,
+              length: dict[str, float], node_type: str) -> None:
+    """The nodes and edges of a junction at the origin with ``arms`` (S and N the main road
+    of ``lanes`` lanes, the side arms one lane), each arm ``length[arm]`` m long."""
     unit = {"S": (0, -1), "N": (0, 1), "E": (1, 0), "W": (-1, 0)}
-    road = Road(name, "")
-    road.nodes = [{"id": "C", "x": "0.00", "y": "0.00",
-                   "type": "traffic_light" if signalised else "priority"}]
+    road.nodes = [{"id": "C", "x": "0.00", "y": "0.00", "type": node_type}]
     for a in arms:
         ux, uy = unit[a]
         road.nodes.append({"id": a, "x": f"{ux * length[a]:.2f}", "y": f"{uy * length[a]:.2f}",
@@ -132,17 +135,32 @@ def junction_road(name: str, rng: np.random.Generator, signalised: bool = False)
                                "priority": "2" if main else "1",
                                "numLanes": str(lanes if main else 1), "speed": "13.89",
                                "width": f"{width:.2f}"})
+
+
+def _crossing_flows(road: Road, side: Sequence[str], density: float) -> None:
+    """A flow from each side arm across the main road (or into it, on a 3-arm junction)."""
+    for a in side:
+        other = "W" if a == "E" else "E"
+        target = f"{other}_out" if other in side else "N_out" if a == "W" else "S_out"
+        road.routes[f"r_cross_{a}"] = [f"{a}_in", target]
+        _flow(road, f"crossing_{a}", f"r_cross_{a}", 250 * density)
+
+
+def junction_road(name: str, rng: np.random.Generator, signalised: bool = False) -> Road:
+    """A 3- or 4-arm junction at the origin, the ego northbound on the main road (S -> N)."""
+    four_arms = rng.random() < 0.6
+    arms = ["S", "N", "E", "W"] if four_arms else ["S", "N", str(rng.choice(["E", "W"]))]
+    lanes, width = int(rng.integers(1, 3)), float(rng.uniform(3.0, 3.6))
+    length = {a: float(rng.uniform(110.0, 160.0)) for a in arms}
+    road = Road(name, "")
+    _junction(road, arms, lanes, width, length, "traffic_light" if signalised else "priority")
     side = [a for a in arms if a in ("E", "W")]
     right = "E" in side and rng.random() < 0.4  # S -> E is the right turn
     exit_edge = "E_out" if right else "N_out"
     density = float(rng.uniform(0.5, 1.5))
     road.routes = {"r_oncoming": ["N_in", "S_out"]}
     _flow(road, "oncoming", "r_oncoming", 400 * density)
-    for a in side:
-        other = "W" if a == "E" else "E"
-        target = f"{other}_out" if other in side else "N_out" if a == "W" else "S_out"
-        road.routes[f"r_cross_{a}"] = [f"{a}_in", target]
-        _flow(road, f"crossing_{a}", f"r_cross_{a}", 250 * density)
+    _crossing_flows(road, side, density)
     kind = "signalised" if signalised else "priority (the side roads yield)"
     road.description = (f"A generated {len(arms)}-arm {kind} junction, {lanes} lane(s) of "
                         f"{width:.2f} m on the main road; the ego drives north and "
@@ -151,6 +169,32 @@ def junction_road(name: str, rng: np.random.Generator, signalised: bool = False)
     start = length["S"] - float(rng.uniform(20.0, 35.0))
     _ego(road, ["S_in", exit_edge], start, float(rng.uniform(6.0, 10.0)), 70,
          warmup=30.0 if signalised else 20.0)
+    return road
+
+
+def left_turn_road(name: str, rng: np.random.Generator) -> Road:
+    """A 3- or 4-arm priority junction, the ego northbound on the main road turning left
+    (S -> W) across the oncoming flow it must give way to; the conflicts state, and starts
+    over a minute of the traffic in 8 slices, as the built-in ``left_turn``."""
+    arms = ["S", "N", "W", "E"] if rng.random() < 0.6 else ["S", "N", "W"]
+    lanes, width = int(rng.integers(1, 3)), float(rng.uniform(3.0, 3.6))
+    length = {a: float(rng.uniform(110.0, 160.0)) for a in arms}
+    road = Road(name, "")
+    _junction(road, arms, lanes, width, length, "priority")
+    density = float(rng.uniform(0.5, 1.5))
+    # oncoming: straight on, and turning right into the ego's exit
+    road.routes = {"r_oncoming": ["N_in", "S_out"], "r_oncoming_right": ["N_in", "W_out"]}
+    _flow(road, "oncoming", "r_oncoming", 360 * density)
+    _flow(road, "oncoming_right", "r_oncoming_right", 120 * density)
+    _crossing_flows(road, [a for a in arms if a in ("E", "W")], 0.5 * density)
+    road.description = (f"A generated {len(arms)}-arm priority junction, {lanes} lane(s) of "
+                        f"{width:.2f} m on the main road; the ego drives north and turns left "
+                        "across the oncoming flow, which has priority (it must give way), and "
+                        "side roads that yield to both.")
+    start = length["S"] - float(rng.uniform(20.0, 35.0))
+    _ego(road, ["S_in", "W_out"], start, float(rng.uniform(6.0, 10.0)), 100, warmup=30.0)
+    road.scenario["observation"] = "conflicts"
+    road.scenario["sim"].update(warmup_jitter=LEFT_TURN_JITTER_S, phase_slices=LEFT_TURN_SLICES)
     return road
 
 
@@ -204,7 +248,7 @@ def signal_road(name: str, rng: np.random.Generator) -> Road:
 
 
 MAKERS = {"curve": curve_road, "junction": junction_road, "signal": signal_road,
-          "roundabout": roundabout_road}
+          "roundabout": roundabout_road, "left_turn": left_turn_road}
 
 
 def draw_road(seed: int, index: int, kinds: Sequence[str]) -> Road:
@@ -255,7 +299,7 @@ def check_request(count: int, kinds: Sequence[str], obstacle_fraction: float | N
         raise ConfigError(f"--obstacle-fraction: in [0, 1], got {obstacle_fraction}")
 
 
-def generate(out: Path, count: int, seed: int, kinds: Sequence[str] = KINDS,
+def generate(out: Path, count: int, seed: int, kinds: Sequence[str] = DEFAULT_KINDS,
              obstacle_fraction: float | None = None, validate: bool = True) -> list[Path]:
     """Write ``count`` generated scenario folders and their ``tasks.yaml`` into the new (or
     empty) folder ``out``, all or nothing; each is built and validated like any scenario
