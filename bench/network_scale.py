@@ -150,6 +150,18 @@ def make_city(routed: bool) -> Path:
     return folder
 
 
+def timed_episode(env: DrivingEnv) -> list[float]:
+    """The seconds of each step of up to ``HORIZON`` steps at a constant action."""
+    step_s = []
+    for _ in range(HORIZON):
+        t0 = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(np.array([0.3, 0.0]))
+        step_s.append(time.perf_counter() - t0)
+        if terminated or truncated:
+            break
+    return step_s
+
+
 def measure(name: str, mode: str, resets: int) -> dict[str, Any]:
     """Reset and step times of one network in one reset mode (see the module docstring)."""
     folder = make_network(name)
@@ -173,12 +185,7 @@ def measure(name: str, mode: str, resets: int) -> dict[str, Any]:
                     if math.hypot(r[1] - ego.cx, r[2] - ego.cy) < NEAR_M]
             near.append(len(rows))
             near_speed.extend(r[6] for r in rows)
-            for _ in range(HORIZON):
-                t0 = time.perf_counter()
-                _, _, terminated, truncated, _ = env.step(np.array([0.3, 0.0]))
-                step_s.append(time.perf_counter() - t0)
-                if terminated or truncated:
-                    break
+            step_s.extend(timed_episode(env))
         jitter = env.cosimulation(0).warmup_jitter
         net_file = env.cosimulation(0).geometry.net_file
     finally:
@@ -272,12 +279,7 @@ def measure_load(name: str, resets: int) -> dict[str, Any]:
             t0 = time.perf_counter()
             env.reset(seed=0)  # the first reset's start again: a saved reset, no build
             reset_s.append(time.perf_counter() - t0)
-            for _ in range(HORIZON):
-                t0 = time.perf_counter()
-                _, _, terminated, truncated, _ = env.step(np.array([0.3, 0.0]))
-                step_s.append(time.perf_counter() - t0)
-                if terminated or truncated:
-                    break
+            step_s.extend(timed_episode(env))
     finally:
         env.close()
     load_ms, net_ms, reset_ms, step_ms = (1e3 * float(np.median(x))
