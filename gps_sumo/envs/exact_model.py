@@ -32,7 +32,7 @@ from gps_sumo.scenario.cost_params import CostParams
 from gps_sumo.sim.collision import overlaps_any
 from gps_sumo.sim.detection import FRONT_CORRIDOR, FRONT_RANGE
 from gps_sumo.sim.foes import foe_features
-from gps_sumo.sim.geometry import ReferencePath
+from gps_sumo.sim.geometry import Projection, ReferencePath
 from gps_sumo.sim.lanes import LaneLayout, LaneTracker
 from gps_sumo.sim.signals import (
     GREEN,
@@ -151,7 +151,11 @@ class ExactEgoModel:
         layout reads ``signal = (view, s)``, the light's view at a state whose centre projects
         at ``s``, moved to this state (None: no light)."""
         centre = centre_point(np.asarray(w, dtype=float), self.vehicle)
-        proj = self.path.project(centre, s_hint)
+        if s_hint is None:
+            proj = self.path.project(centre, s_hint)
+        else:  # the co-simulation's projection: a local walk from the hint
+            proj = Projection(*self.path.project_local_values(float(centre[0]), float(centre[1]),
+                                                               s_hint))
         dphi = float(wrap_angle(w[2] - proj.heading))
         if self._simple and not self.reference.nearest:
             return np.array([proj.d, dphi, w[3]]), proj.s
