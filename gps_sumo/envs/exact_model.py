@@ -127,6 +127,15 @@ class ExactEgoModel:
         """The body centre ``(2,)`` of world state ``w (4,)``."""
         return centre_point(np.asarray(w, dtype=float), self.vehicle)
 
+    def project_ego(self, w: np.ndarray, s_hint: float | None = None) -> Projection:
+        """The body centre of ``w (4,)`` on the path, as the co-simulation projects the ego: a
+        local walk from the last arc length ``s_hint`` (None: a search of the whole path)."""
+        centre = self.centre(w)
+        if s_hint is None:
+            return self.path.project(centre)
+        return Projection(*self.path.project_local_values(float(centre[0]), float(centre[1]),
+                                                           s_hint))
+
     def front_s(self, s: float) -> float:
         """The front bumper's arc length (m) of a body centre projected at ``s``."""
         return s + 0.5 * self.vehicle.length
@@ -150,12 +159,7 @@ class ExactEgoModel:
         ``lane`` (centre of the body projected; ``dx = 3``: ``[dy, dphi, v]``). The signals
         layout reads ``signal = (view, s)``, the light's view at a state whose centre projects
         at ``s``, moved to this state (None: no light)."""
-        centre = centre_point(np.asarray(w, dtype=float), self.vehicle)
-        if s_hint is None:
-            proj = self.path.project(centre, s_hint)
-        else:  # the co-simulation's projection: a local walk from the hint
-            proj = Projection(*self.path.project_local_values(float(centre[0]), float(centre[1]),
-                                                               s_hint))
+        proj = self.project_ego(w, s_hint)
         dphi = float(wrap_angle(w[2] - proj.heading))
         if self._simple and not self.reference.nearest:
             return np.array([proj.d, dphi, w[3]]), proj.s
@@ -232,7 +236,7 @@ class ExactEgoModel:
         lanes = []
         s = None
         for t, w in enumerate(W):
-            proj = self.path.project(centre_point(np.asarray(w, dtype=float), self.vehicle), s)
+            proj = self.project_ego(w, s)
             s = proj.s
             lanes.append(tracker.reset(s, proj.d) if t == 0 else tracker.update(s, proj.d))
         return lanes
@@ -252,7 +256,7 @@ class ExactEgoModel:
             if t == red_at:
                 return t, self.cost.red_light_cost
             centre = centre_point(W[t], veh)
-            proj = self.path.project(centre, s)
+            proj = self.project_ego(W[t], s)
             s = proj.s
             right, left = self.path.margins_at(s)
             offroad = proj.d > left or proj.d < -right

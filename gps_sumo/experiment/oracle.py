@@ -137,9 +137,9 @@ def _warm_start(model: ExactEgoModel, w0: np.ndarray, T: int,
     w = w0
     s = None
     for t in range(T):
-        _, s_now = model.observe(w, s, t)
-        d = model.path.project(model.centre(w), s).d
-        lane = tracker.reset(s_now, d) if t == 0 else tracker.update(s_now, d)
+        proj = model.project_ego(w, s)
+        s_now = proj.s
+        lane = tracker.reset(s_now, proj.d) if t == 0 else tracker.update(s_now, proj.d)
         signal = None if model.signals is None else (model.signal_step(t, w, s_now)[0], s_now)
         x, s = model.observe(w, s, t, lane, signal)
         U0[t] = np.clip(policy.mean_action(t, x), -1, 1)
