@@ -24,7 +24,7 @@ from gps_sumo.envs.observation import (
 from gps_sumo.errors import ConfigError
 from gps_sumo.gps.policy import LinearGaussianPolicy, pd_init
 from gps_sumo.scenario.cost_params import CostParams
-from gps_sumo.sections import check_in
+from gps_sumo.sections import check_in, check_range
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -145,6 +145,13 @@ INITIAL_CONTROLLERS = ("lane_keep", "lane_change_left", "lane_keep_follow")
 # paper's lane_keep elsewhere (bench/initial_controller_default.py measured the choice)
 AUTO_INITIAL = "auto"
 FOLLOW_FEATURES = frozenset({"gap", "dv_front"})
+INITIAL_CHOICES = (AUTO_INITIAL, *INITIAL_CONTROLLERS)  # what a setting may name
+
+
+def check_initial_controller(key: str, name: str) -> None:
+    """ConfigError naming ``key`` unless ``name`` is one of :data:`INITIAL_CHOICES`."""
+    check_range(name in INITIAL_CHOICES, key, f"must be one of {', '.join(INITIAL_CHOICES)}",
+                name)
 
 
 def resolve_initial_controllers(kinds: Sequence[str], layout: ObservationLayout

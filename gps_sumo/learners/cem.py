@@ -15,7 +15,7 @@ import numpy as np
 from gps_sumo.baselines.cem import CEM, CEMConfig
 from gps_sumo.envs.controllers import (
     AUTO_INITIAL,
-    INITIAL_CONTROLLERS,
+    check_initial_controller,
     initial_policies,
     resolve_initial_controllers,
     set_point,
@@ -29,7 +29,6 @@ from gps_sumo.learners.base import (
     linear_gaussian_act_for,
     linear_gaussian_payload,
 )
-from gps_sumo.sections import check_range
 
 if TYPE_CHECKING:
     from gps_sumo.envs.driving_env import DrivingEnv
@@ -59,9 +58,7 @@ class CEMSettings(CEMConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        names = (AUTO_INITIAL, *INITIAL_CONTROLLERS)
-        check_range(self.initial_controller in names, "cem.initial_controller",
-                    f"must be one of {', '.join(names)}", self.initial_controller)
+        check_initial_controller("cem.initial_controller", self.initial_controller)
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,11 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any, ClassVar, Literal
 
-from gps_sumo.envs.controllers import AUTO_INITIAL, INITIAL_CONTROLLERS
+from gps_sumo.envs.controllers import (
+    INITIAL_CHOICES,
+    INITIAL_CONTROLLERS,
+    check_initial_controller,
+)
 from gps_sumo.envs.observation import ObservationLayout
 from gps_sumo.gps.algorithm import GPSConfig
 from gps_sumo.learners.local_state import LOCAL_STATES
@@ -106,14 +110,12 @@ class GPSSettings(GPSConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        names = (AUTO_INITIAL, *INITIAL_CONTROLLERS)
         check_range(1 <= len(self.initial_controllers) <= len(INITIAL_CONTROLLERS)
                     and len(set(self.initial_controllers)) == len(self.initial_controllers),
                     "gps.initial_controllers", "must list distinct names of "
-                    + ", ".join(names), list(self.initial_controllers))
+                    + ", ".join(INITIAL_CHOICES), list(self.initial_controllers))
         for i, name in enumerate(self.initial_controllers):
-            check_range(name in names, f"gps.initial_controllers[{i}]",
-                        f"must be one of {', '.join(names)}", name)
+            check_initial_controller(f"gps.initial_controllers[{i}]", name)
         # normalised actions live in [-1, 1]: a variance above 10 (std 3.2) only saturates
         if self.init_variance != "auto":
             check_in("gps.init_variance", self.init_variance, 0.0, 10.0, lo_open=True)
