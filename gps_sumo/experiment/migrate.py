@@ -1,12 +1,12 @@
 """``gps-sumo migrate RUN --trust-pickles``: convert a run folder of the old pickle format once.
 
 Before state files (:mod:`gps_sumo.state_tree`), a run folder held ``policy.pkl`` and
-``checkpoint.pkl``, read with ``pickle.load``, which runs whatever code a crafted file names.
-gps-sumo no longer opens them anywhere else; this is the one place that does, and only with
-``--trust-pickles`` and a warning that says why. Even then no ``pickle.load``: an unpickler
-that resolves only :data:`ALLOWED_GLOBALS` (the types and rebuild functions the old loop's files
-hold, found by loading the old format of every learner) refuses anything else by name, and
-torch's storage rebuild, which would call ``torch.load(weights_only=False)``, is replaced by one
+``checkpoint.pkl``, read with Python's plain unpickler, which runs whatever code a crafted
+file names. gps-sumo no longer opens them anywhere else; this is the one place that does, and
+only with ``--trust-pickles`` and a warning that says why. Even then never the plain unpickler:
+one that resolves only :data:`ALLOWED_GLOBALS` (the types and rebuild functions the old loop's
+files hold, found by loading the old format of every learner) refuses anything else by name,
+and torch's storage rebuild, which would load torch's full (unsafe) format, is replaced by one
 with ``weights_only=True``. Each pickle is loaded, converted (torch tensors to arrays, an SB3
 replay buffer to its filled rows, dataclass configs to mappings), written as ``policy.npz`` /
 ``checkpoint.npz``, read back, and only then deleted. The
