@@ -50,7 +50,7 @@ from common import (
     run_pool,
     text_table,
 )
-from jobs import EVAL_FILE, REPO, RUN_INFO_FILE, Job, is_done, log
+from jobs import EVAL_FILE, REPO, RUN_INFO_FILE, Job, is_done, log, run_cli
 
 from gps_sumo.experiment.metrics import read_metrics
 from gps_sumo.experiment.plot import discover_runs, plot_learning_curves
@@ -490,19 +490,15 @@ def oracle_on_training_starts(results_dir: Path, scenario: str, obstacle: bool,
                               compute: bool) -> dict[str, Any] | None:
     """``gps-sumo oracle`` on the starts the final costs were evaluated on, stored as
     ``<task>/oracle.json`` (made when ``compute`` and missing; else None when missing)."""
-    import subprocess
-
     path = results_dir / task_label(scenario, obstacle) / ORACLE_FILE
     if not path.is_file():
         if not compute:
             return None
-        args = [sys.executable, "-m", "gps_sumo.cli", "oracle", "--scenario", scenario,
-                "--episodes", str(ORACLE_EPISODES), "--seed", str(ORACLE_SEED),
-                *(["--obstacle"] if obstacle else [])]
         log(f"oracle: {task_label(scenario, obstacle)}")
-        done = subprocess.run(args, capture_output=True, text=True, cwd=REPO, check=True)
+        out = run_cli(["oracle", "--scenario", scenario, "--episodes", str(ORACLE_EPISODES),
+                       "--seed", str(ORACLE_SEED), *(["--obstacle"] if obstacle else [])])
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(done.stdout)
+        path.write_text(out)
     return load_json(path)
 
 
